@@ -1,0 +1,30 @@
+cmake_minimum_required(VERSION 3.25)
+project(wheelset_track LANGUAGES CXX VERSION 0.1.0)
+
+# Release by default: the solvers are numerical kernels and the benchmarks mean nothing in Debug.
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(WHEELSET_WERROR "Treat compiler warnings as errors" ON)
+add_compile_options(-Wall -Wextra -Wpedantic)
+if(WHEELSET_WERROR)
+  add_compile_options(-Werror)
+endif()
+
+find_package(Eigen3 3.4 REQUIRED CONFIG)
+find_package(nlohmann_json 3 REQUIRED CONFIG)
+
+enable_testing()
+
+add_subdirectory(solver)
+add_subdirectory(optimiser)
+add_subdirectory(proto)
+add_subdirectory(server)
+add_subdirectory(clients)
+add_subdirectory(tests)

@@ -1,0 +1,56 @@
+#include "args.hpp"
+
+#include <cmath>
+#include <cstdlib>
+
+#include "wheelset/validation.hpp"
+
+namespace wheelset::cli {
+
+Args::Args(const std::vector<std::string>& argv, const std::set<std::string>& options,
+           const std::set<std::string>& flags) {
+  for (std::size_t i = 0; i < argv.size(); ++i) {
+    const std::string& a = argv[i];
+    if (a.rfind("--", 0) != 0) throw ValidationError("argument", "'" + a + "'", "arguments are --options");
+    const std::string name = a.substr(2);
+    if (flags.count(name)) {
+      flags_.insert(name);
+    } else if (options.count(name)) {
+      if (i + 1 >= argv.size()) throw ValidationError("--" + name, "(missing)", "--" + name + " takes a value");
+      values_[name] = argv[++i];
+    } else {
+      std::string known;
+      for (const auto& o : options) known += " --" + o;
+      for (const auto& f : flags) known += " --" + f;
+      throw ValidationError("option", "'" + a + "'", "option is one of" + known);
+    }
+  }
+}
+
+std::string Args::text(const std::string& name, const std::string& fallback) const {
+  const auto it = values_.find(name);
+  return it == values_.end() ? fallback : it->second;
+}
+
+double Args::number(const std::string& name, double fallback) const {
+  const auto it = values_.find(name);
+  if (it == values_.end()) return fallback;
+  char* end = nullptr;
+  const double v = std::strtod(it->second.c_str(), &end);
+  if (it->second.empty() || end != it->second.c_str() + it->second.size())
+    throw ValidationError("--" + name, "'" + it->second + "'", "--" + name + " is a number");
+  requireFinite("--" + name, v);
+  return v;
+}
+
+int Args::integer(const std::string& name, int fallback) const {
+  const auto it = values_.find(name);
+  if (it == values_.end()) return fallback;
+  char* end = nullptr;
+  const long v = std::strtol(it->second.c_str(), &end, 10);
+  if (it->second.empty() || end != it->second.c_str() + it->second.size() || v < -1000000000 || v > 1000000000)
+    throw ValidationError("--" + name, "'" + it->second + "'", "--" + name + " is an integer");
+  return static_cast<int>(v);
+}
+
+}  // namespace wheelset::cli

@@ -1,0 +1,25 @@
+#include <iostream>
+
+#include "commands.hpp"
+#include "common.hpp"
+
+namespace wheelset::cli {
+
+int runParams(const std::vector<std::string>& argv) {
+  const Args a(argv, {"params"}, {"json"});
+  const ParameterTable t = loadTable(a);
+  WheelsetParameters::fromTable(t);  // validates what the wheelset models read
+  if (a.flag("json")) {
+    nlohmann::json j = {{"parameter_file", t.origin()}};
+    for (const auto& [k, e] : t.entries())
+      j["parameters"][k] = {{"value", e.value}, {"unit", e.unit}, {"source", e.source}, {"meaning", e.meaning}};
+    std::cout << j.dump(2) << '\n';
+    return 0;
+  }
+  std::cout << "Parameter set: " << t.origin() << "\n";
+  for (const auto& [k, e] : t.entries())
+    std::cout << "  " << k << " = " << e.value << ' ' << e.unit << "  [" << e.source << "] " << e.meaning << '\n';
+  return 0;
+}
+
+}  // namespace wheelset::cli

@@ -1,0 +1,14 @@
+#pragma once
+// Subcommands of the `wheelset` program. Each takes its arguments (after the subcommand name)
+// and returns the process exit code; --json prints the result as one JSON document on stdout.
+
+#include <string>
+#include <vector>
+
+namespace wheelset::cli {
+
+int runParams(const std::vector<std::string>& args);      // the parameter set with provenance
+int runModes(const std::vector<std::string>& args);       // torsion + bending natural frequencies
+int runReceptance(const std::vector<std::string>& args);  // receptance table to CSV
+
+}  // namespace wheelset::cli

@@ -1,0 +1,54 @@
+// wheelset: command-line front end of the wheelset–track solver.
+//   wheelset params      [--params FILE] [--json]
+//   wheelset modes       [--wear new|half-worn|worn] [--crown-position M] [--modes N] [--axle-boxes] [--json]
+//   wheelset receptance  [--model torsion|bending] [--method modal|exact] [--fmin HZ] [--fmax HZ]
+//                        [--points N] [--modes N] [--loss-factor ETA] [--out FILE.csv] [--json]
+// Exit codes: 0 success, 2 invalid input (message names the field and the rule), 1 internal error.
+
+#include <iostream>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "commands.hpp"
+#include "wheelset/validation.hpp"
+
+namespace {
+
+const char* kUsage =
+    "usage: wheelset <command> [options]\n"
+    "commands:\n"
+    "  params      print the parameter set with units and provenance\n"
+    "  modes       torsion and bending natural frequencies of the wheelset\n"
+    "  receptance  receptance table (CSV) of the torsion or bending model\n"
+    "common options: --params FILE (default: embedded reference set), --wear new|half-worn|worn,\n"
+    "                --crown-position M (from the end next to wheel 1), --json\n";
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  using Command = int (*)(const std::vector<std::string>&);
+  const std::map<std::string, Command> commands = {
+      {"params", wheelset::cli::runParams},
+      {"modes", wheelset::cli::runModes},
+      {"receptance", wheelset::cli::runReceptance},
+  };
+  if (argc < 2 || std::string(argv[1]) == "--help" || std::string(argv[1]) == "help") {
+    std::cout << kUsage;
+    return argc < 2 ? 2 : 0;
+  }
+  const auto it = commands.find(argv[1]);
+  if (it == commands.end()) {
+    std::cerr << "error: unknown command '" << argv[1] << "'\n" << kUsage;
+    return 2;
+  }
+  try {
+    return it->second(std::vector<std::string>(argv + 2, argv + argc));
+  } catch (const wheelset::ValidationError& e) {
+    std::cerr << "error: " << e.what() << '\n';
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "internal error: " << e.what() << '\n';
+    return 1;
+  }
+}

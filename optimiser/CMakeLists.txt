@@ -1,0 +1,1 @@
+# optimiser: see README.md in this folder.

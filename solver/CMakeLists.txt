@@ -1,0 +1,19 @@
+# solver: the physics (MODEL.md). Depends on Eigen only.
+
+# The reference parameter set is embedded in the library at build time (generated, not committed).
+set(WHEELSET_REFERENCE_CSV ${CMAKE_CURRENT_SOURCE_DIR}/data/lema_reference.csv)
+set(WHEELSET_EMBEDDED_CPP ${CMAKE_CURRENT_BINARY_DIR}/embedded_reference.cpp)
+add_custom_command(
+  OUTPUT ${WHEELSET_EMBEDDED_CPP}
+  COMMAND ${CMAKE_COMMAND} -DINPUT=${WHEELSET_REFERENCE_CSV} -DOUTPUT=${WHEELSET_EMBEDDED_CPP}
+          -DSYMBOL=kEmbeddedReferenceCsv -P ${CMAKE_CURRENT_SOURCE_DIR}/embed_text.cmake
+  DEPENDS ${WHEELSET_REFERENCE_CSV} ${CMAKE_CURRENT_SOURCE_DIR}/embed_text.cmake
+  COMMENT "Embedding the reference parameter set")
+
+# Every solver/src/*.cpp is part of the library (one file per submodel).
+file(GLOB WHEELSET_SOLVER_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+add_library(wheelset_solver ${WHEELSET_SOLVER_SOURCES} ${WHEELSET_EMBEDDED_CPP})
+target_include_directories(wheelset_solver PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(wheelset_solver PUBLIC Eigen3::Eigen)
+target_compile_definitions(wheelset_solver PUBLIC
+  WHEELSET_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")

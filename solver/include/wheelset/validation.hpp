@@ -1,0 +1,37 @@
+#pragma once
+// Input validation shared by every parameter struct. An error names the field, the offending
+// value and the violated rule, in the style of Ceres' Options::IsValid:
+//   "Invalid input. axle.length = -1. Violated constraint: axle.length > 0"
+// NaN and infinity are rejected by every numeric check unless the rule explicitly allows inf.
+
+#include <stdexcept>
+#include <string>
+#include <string_view>
+
+namespace wheelset {
+
+/// Thrown for bad user input (parameters, grids, tables). Internal invariants use assert.
+class ValidationError : public std::invalid_argument {
+ public:
+  ValidationError(std::string field, std::string value, std::string rule);
+  const std::string& field() const { return field_; }
+  const std::string& value() const { return value_; }
+  const std::string& rule() const { return rule_; }
+
+ private:
+  std::string field_, value_, rule_;
+};
+
+/// Formats a double exactly enough to be re-read (shortest round-trip form).
+std::string formatValue(double v);
+
+void requireFinite(std::string_view field, double v);
+void requirePositive(std::string_view field, double v);            // finite, > 0
+void requireNonNegative(std::string_view field, double v);         // finite, >= 0
+void requireInOpenRange(std::string_view field, double v, double lo, double hi);    // lo < v < hi
+void requireInClosedRange(std::string_view field, double v, double lo, double hi);  // lo <= v <= hi
+void requireLess(std::string_view field, double v, std::string_view bound_name, double bound);
+/// Generic rule: throws ValidationError(field, value, rule) when !ok.
+void require(bool ok, std::string_view field, double v, std::string_view rule);
+
+}  // namespace wheelset

@@ -1,0 +1,231 @@
+#include "wheelset/continuum_chain.hpp"
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <cassert>
+#include <cmath>
+#include <numbers>
+#include <stdexcept>
+
+#include "wheelset/bending_field.hpp"
+#include "wheelset/gauss_legendre.hpp"
+#include "wheelset/torsion_field.hpp"
+
+namespace wheelset {
+
+namespace {
+constexpr double kNodeMergeTolerance_m = 1e-9;   // bodies this close share a node
+constexpr double kRootRelativeTolerance = 1e-13; // bisection stops at this relative width
+constexpr int kQuadraturePoints = 12;            // per segment; segments are << a wavelength
+}  // namespace
+
+double ChainMode::frequencyHz() const { return omega_rad_s / (2.0 * std::numbers::pi); }
+
+template <class Field>
+ContinuumChain<Field>::ContinuumChain(double length_m, Section section, const std::vector<Body>& bodies,
+                                      double max_segment_m)
+    : length_(length_m), section_(section) {
+  assert(length_m > 0 && max_segment_m > 0);
+  std::vector<std::pair<double, std::array<double, kDof>>> pts;
+  std::array<double, kDof> zero{};
+  pts.push_back({0.0, zero});
+  pts.push_back({length_m, zero});
+  for (const Body& b : bodies) pts.push_back({b.x_m, b.inertia});
+  std::sort(pts.begin(), pts.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  // Merge coincident points, summing inertias.
+  std::vector<std::pair<double, std::array<double, kDof>>> merged;
+  for (const auto& p : pts) {
+    if (!merged.empty() && std::abs(p.first - merged.back().first) < kNodeMergeTolerance_m) {
+      for (int d = 0; d < kDof; ++d) merged.back().second[d] += p.second[d];
+    } else {
+      merged.push_back(p);
+    }
+  }
+  // Subdivide long segments (nodes without inertia).
+  for (std::size_t i = 0; i < merged.size(); ++i) {
+    if (i > 0) {
+      const double x0 = merged[i - 1].first, x1 = merged[i].first;
+      const int pieces = static_cast<int>(std::ceil((x1 - x0) / max_segment_m));
+      for (int k = 1; k < pieces; ++k) {
+        nodes_.push_back(x0 + (x1 - x0) * k / pieces);
+        lumped_.push_back(zero);
+      }
+    }
+    nodes_.push_back(merged[i].first);
+    lumped_.push_back(merged[i].second);
+  }
+}
+
+template <class Field>
+int ContinuumChain<Field>::nodeAt(double x_m) const {
+  for (std::size_t i = 0; i < nodes_.size(); ++i)
+    if (std::abs(nodes_[i] - x_m) < kNodeMergeTolerance_m) return static_cast<int>(i);
+  return -1;
+}
+
+template <class Field>
+template <class S>
+Eigen::Matrix<S, Eigen::Dynamic, Eigen::Dynamic> ContinuumChain<Field>::dynamicStiffness(double omega,
+                                                                                         S factor) const {
+  const int n = dofCount();
+  Eigen::Matrix<S, Eigen::Dynamic, Eigen::Dynamic> k = Eigen::Matrix<S, Eigen::Dynamic, Eigen::Dynamic>::Zero(n, n);
+  for (std::size_t e = 0; e + 1 < nodes_.size(); ++e) {
+    const double len = nodes_[e + 1] - nodes_[e];
+    const auto t = Field::transfer(section_, factor, omega, len);
+    Eigen::Matrix<S, kState, kState> f;
+    f.template topRows<kDof>() = Field::forceLeft(section_, factor);
+    f.template bottomRows<kDof>() = Field::forceRight(section_, factor) * t;
+    const Eigen::Matrix<S, kState, kState> ke = f * segmentLeftStateMap(omega, factor, len);
+    k.template block<kState, kState>(static_cast<int>(e) * kDof, static_cast<int>(e) * kDof) +=
+        S(0.5) * (ke + ke.transpose());  // exact K_e is symmetric; remove round-off asymmetry
+  }
+  for (std::size_t i = 0; i < nodes_.size(); ++i)
+    for (int d = 0; d < kDof; ++d)
+      k(static_cast<int>(i) * kDof + d, static_cast<int>(i) * kDof + d) -= omega * omega * lumped_[i][d];
+  return k;
+}
+
+template <class Field>
+int ContinuumChain<Field>::modesBelow(double omega) const {
+  int count = 0;
+  for (std::size_t e = 0; e + 1 < nodes_.size(); ++e)
+    count += Field::clampedModesBelow(section_, omega, nodes_[e + 1] - nodes_[e]);
+  const Eigen::MatrixXd k = dynamicStiffness<double>(omega, 1.0);
+  const Eigen::VectorXd ev = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(k, Eigen::EigenvaluesOnly).eigenvalues();
+  for (int i = 0; i < ev.size(); ++i) count += ev[i] < 0.0;
+  return count;
+}
+
+template <class Field>
+template <class S>
+typename ContinuumChain<Field>::template State<S> ContinuumChain<Field>::state(
+    const Eigen::Matrix<S, Eigen::Dynamic, 1>& u, double omega, S factor, double x) const {
+  assert(x >= -kNodeMergeTolerance_m && x <= length_ + kNodeMergeTolerance_m);
+  auto it = std::upper_bound(nodes_.begin(), nodes_.end(), x);
+  std::size_t e = (it == nodes_.begin()) ? 0 : static_cast<std::size_t>(it - nodes_.begin()) - 1;
+  if (e + 1 >= nodes_.size()) e = nodes_.size() - 2;
+  const double len = nodes_[e + 1] - nodes_[e];
+  Eigen::Matrix<S, kState, 1> ends;
+  ends.template head<kDof>() = u.template segment<kDof>(static_cast<int>(e) * kDof);
+  ends.template tail<kDof>() = u.template segment<kDof>(static_cast<int>(e + 1) * kDof);
+  const State<S> y0 = segmentLeftStateMap(omega, factor, len) * ends;
+  return Field::transfer(section_, factor, omega, x - nodes_[e]) * y0;
+}
+
+template <class Field>
+typename ContinuumChain<Field>::template State<double> ContinuumChain<Field>::modeState(const ChainMode& m,
+                                                                                        double x) const {
+  return state<double>(m.nodal, m.omega_rad_s, 1.0, x);
+}
+
+template <class Field>
+double ContinuumChain<Field>::massProduct(const ChainMode& a, const ChainMode& b) const {
+  static const QuadratureRule rule = gaussLegendre(kQuadraturePoints);
+  double sum = 0.0;
+  for (std::size_t e = 0; e + 1 < nodes_.size(); ++e) {
+    const double x0 = nodes_[e], len = nodes_[e + 1] - nodes_[e];
+    for (std::size_t q = 0; q < rule.points.size(); ++q) {
+      const double x = x0 + rule.points[q] * len;
+      sum += rule.weights[q] * len * section_.inertia_per_length * modeState(a, x)[0] * modeState(b, x)[0];
+    }
+  }
+  for (std::size_t i = 0; i < nodes_.size(); ++i)
+    for (int d = 0; d < kDof; ++d) {
+      const int idx = static_cast<int>(i) * kDof + d;
+      sum += lumped_[i][d] * a.nodal[idx] * b.nodal[idx];
+    }
+  return sum;
+}
+
+template <class Field>
+std::vector<ChainMode> ContinuumChain<Field>::modes(int n_elastic) const {
+  assert(n_elastic >= 0);
+  std::vector<ChainMode> out;
+  const int n = dofCount();
+  // Rigid modes: Gram–Schmidt in the mass inner product.
+  for (int r = 0; r < Field::kRigidModes; ++r) {
+    ChainMode m;
+    m.rigid = true;
+    m.nodal.resize(n);
+    for (std::size_t i = 0; i < nodes_.size(); ++i)
+      m.nodal.template segment<kDof>(static_cast<int>(i) * kDof) = Field::rigidState(r, nodes_[i]).template head<kDof>();
+    for (const ChainMode& prev : out) m.nodal -= massProduct(m, prev) * prev.nodal;
+    m.nodal /= std::sqrt(massProduct(m, m));
+    out.push_back(std::move(m));
+  }
+  if (n_elastic == 0) return out;
+
+  // Bracket: grow the upper bound until it lies above the last wanted mode.
+  const int wanted = Field::kRigidModes + n_elastic;
+  std::vector<std::pair<double, int>> evaluated;  // (omega, count), for tighter brackets
+  auto count = [&](double w) {
+    const int c = modesBelow(w);
+    evaluated.push_back({w, c});
+    return c;
+  };
+  double hi = 2.0 * std::numbers::pi * 10.0;
+  for (int it = 0; count(hi) < wanted; ++it) {
+    if (it > 60) throw std::runtime_error("ContinuumChain::modes: no upper bracket found");
+    hi *= 2.0;
+  }
+  std::vector<double> omegas;
+  for (int m = Field::kRigidModes; m < wanted; ++m) {
+    double lo = 0.0, up = hi;
+    for (const auto& [w, c] : evaluated) {
+      if (c <= m) lo = std::max(lo, w);
+      else up = std::min(up, w);
+    }
+    while (up - lo > kRootRelativeTolerance * up) {
+      const double mid = 0.5 * (lo + up);
+      if (count(mid) <= m) lo = mid;
+      else up = mid;
+    }
+    omegas.push_back(0.5 * (lo + up));
+  }
+
+  // Mode shapes: null vectors of K(omega_n); a repeated root takes as many null vectors.
+  for (std::size_t i = 0; i < omegas.size();) {
+    std::size_t j = i + 1;
+    while (j < omegas.size() && omegas[j] - omegas[i] < 1e-9 * omegas[i]) ++j;
+    const Eigen::MatrixXd k = dynamicStiffness<double>(omegas[i], 1.0);
+    Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(k);
+    std::vector<int> order(static_cast<std::size_t>(n));
+    for (int q = 0; q < n; ++q) order[static_cast<std::size_t>(q)] = q;
+    std::sort(order.begin(), order.end(), [&](int p, int q) {
+      return std::abs(es.eigenvalues()[p]) < std::abs(es.eigenvalues()[q]);
+    });
+    for (std::size_t g = i; g < j; ++g) {
+      ChainMode m;
+      m.omega_rad_s = omegas[g];
+      m.nodal = es.eigenvectors().col(order[g - i]);
+      for (std::size_t p = i; p < g; ++p) m.nodal -= massProduct(m, out[Field::kRigidModes + p]) * out[Field::kRigidModes + p].nodal;
+      m.nodal /= std::sqrt(massProduct(m, m));
+      // Sign convention: the largest nodal component is positive.
+      Eigen::Index imax;
+      m.nodal.cwiseAbs().maxCoeff(&imax);
+      if (m.nodal[imax] < 0) m.nodal = -m.nodal;
+      out.push_back(std::move(m));
+    }
+    i = j;
+  }
+  return out;
+}
+
+template <class Field>
+Eigen::VectorXcd ContinuumChain<Field>::solve(double omega, double loss_factor, const Eigen::VectorXcd& f) const {
+  const Eigen::MatrixXcd k = dynamicStiffness<Complex>(omega, Complex(1.0, loss_factor));
+  return k.partialPivLu().solve(f);
+}
+
+template class ContinuumChain<TorsionField>;
+template class ContinuumChain<BendingField>;
+template Eigen::MatrixXd ContinuumChain<TorsionField>::dynamicStiffness<double>(double, double) const;
+template Eigen::MatrixXcd ContinuumChain<TorsionField>::dynamicStiffness<Complex>(double, Complex) const;
+template Eigen::MatrixXd ContinuumChain<BendingField>::dynamicStiffness<double>(double, double) const;
+template Eigen::MatrixXcd ContinuumChain<BendingField>::dynamicStiffness<Complex>(double, Complex) const;
+template ContinuumChain<TorsionField>::State<Complex> ContinuumChain<TorsionField>::state<Complex>(
+    const Eigen::VectorXcd&, double, Complex, double) const;
+template ContinuumChain<BendingField>::State<Complex> ContinuumChain<BendingField>::state<Complex>(
+    const Eigen::VectorXcd&, double, Complex, double) const;
+
+}  // namespace wheelset

@@ -1,0 +1,59 @@
+#include "wheelset/validation.hpp"
+
+#include <charconv>
+#include <cmath>
+
+namespace wheelset {
+
+ValidationError::ValidationError(std::string field, std::string value, std::string rule)
+    : std::invalid_argument("Invalid input. " + field + " = " + value +
+                            ". Violated constraint: " + rule),
+      field_(std::move(field)),
+      value_(std::move(value)),
+      rule_(std::move(rule)) {}
+
+std::string formatValue(double v) {
+  if (std::isnan(v)) return "nan";
+  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
+  char buf[32];
+  auto res = std::to_chars(buf, buf + sizeof buf, v);
+  return std::string(buf, res.ptr);
+}
+
+void require(bool ok, std::string_view field, double v, std::string_view rule) {
+  if (!ok) throw ValidationError(std::string(field), formatValue(v), std::string(rule));
+}
+
+void requireFinite(std::string_view field, double v) {
+  require(std::isfinite(v), field, v, std::string(field) + " is finite");
+}
+
+void requirePositive(std::string_view field, double v) {
+  requireFinite(field, v);
+  require(v > 0.0, field, v, std::string(field) + " > 0");
+}
+
+void requireNonNegative(std::string_view field, double v) {
+  requireFinite(field, v);
+  require(v >= 0.0, field, v, std::string(field) + " >= 0");
+}
+
+void requireInOpenRange(std::string_view field, double v, double lo, double hi) {
+  requireFinite(field, v);
+  require(v > lo && v < hi, field, v,
+          formatValue(lo) + " < " + std::string(field) + " < " + formatValue(hi));
+}
+
+void requireInClosedRange(std::string_view field, double v, double lo, double hi) {
+  requireFinite(field, v);
+  require(v >= lo && v <= hi, field, v,
+          formatValue(lo) + " <= " + std::string(field) + " <= " + formatValue(hi));
+}
+
+void requireLess(std::string_view field, double v, std::string_view bound_name, double bound) {
+  requireFinite(field, v);
+  require(v < bound, field, v,
+          std::string(field) + " < " + std::string(bound_name) + " (= " + formatValue(bound) + ")");
+}
+
+}  // namespace wheelset

@@ -1,0 +1,26 @@
+# Unit and regression tests (GoogleTest, via CTest) and benchmarks (Google Benchmark).
+find_package(GTest REQUIRED)
+find_package(benchmark REQUIRED)
+include(GoogleTest)
+
+add_library(wheelset_test_support INTERFACE)
+target_include_directories(wheelset_test_support INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/support)
+target_link_libraries(wheelset_test_support INTERFACE wheelset_solver GTest::gtest_main)
+
+# One executable per tests/unit/test_<module>.cpp, labelled "unit;<module>".
+file(GLOB WHEELSET_UNIT_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/test_*.cpp)
+foreach(src ${WHEELSET_UNIT_TESTS})
+  get_filename_component(name ${src} NAME_WE)
+  string(REGEX REPLACE "^test_" "" module ${name})
+  add_executable(${name} ${src})
+  target_link_libraries(${name} PRIVATE wheelset_test_support)
+  gtest_discover_tests(${name} PROPERTIES LABELS "unit;${module}" DISCOVERY_TIMEOUT 60)
+endforeach()
+
+# Benchmarks: built with the tests, run by hand (see README, Performance).
+file(GLOB WHEELSET_BENCHMARKS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/benchmarks/bench_*.cpp)
+foreach(src ${WHEELSET_BENCHMARKS})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(${name} ${src})
+  target_link_libraries(${name} PRIVATE wheelset_solver benchmark::benchmark_main)
+endforeach()
