@@ -69,16 +69,9 @@ Eigen::Matrix<S, Eigen::Dynamic, Eigen::Dynamic> ContinuumChain<Field>::dynamicS
                                                                                          S factor) const {
   const int n = dofCount();
   Eigen::Matrix<S, Eigen::Dynamic, Eigen::Dynamic> k = Eigen::Matrix<S, Eigen::Dynamic, Eigen::Dynamic>::Zero(n, n);
-  for (std::size_t e = 0; e + 1 < nodes_.size(); ++e) {
-    const double len = nodes_[e + 1] - nodes_[e];
-    const auto t = Field::transfer(section_, factor, omega, len);
-    Eigen::Matrix<S, kState, kState> f;
-    f.template topRows<kDof>() = Field::forceLeft(section_, factor);
-    f.template bottomRows<kDof>() = Field::forceRight(section_, factor) * t;
-    const Eigen::Matrix<S, kState, kState> ke = f * segmentLeftStateMap(omega, factor, len);
+  for (std::size_t e = 0; e + 1 < nodes_.size(); ++e)
     k.template block<kState, kState>(static_cast<int>(e) * kDof, static_cast<int>(e) * kDof) +=
-        S(0.5) * (ke + ke.transpose());  // exact K_e is symmetric; remove round-off asymmetry
-  }
+        segmentStiffness(omega, factor, nodes_[e + 1] - nodes_[e]);
   for (std::size_t i = 0; i < nodes_.size(); ++i)
     for (int d = 0; d < kDof; ++d)
       k(static_cast<int>(i) * kDof + d, static_cast<int>(i) * kDof + d) -= omega * omega * lumped_[i][d];
@@ -86,14 +79,60 @@ Eigen::Matrix<S, Eigen::Dynamic, Eigen::Dynamic> ContinuumChain<Field>::dynamicS
 }
 
 template <class Field>
+typename ContinuumChain<Field>::StiffnessInertia ContinuumChain<Field>::inertia(double omega) const {
+  using Block = Eigen::Matrix<double, kDof, kDof>;
+  StiffnessInertia out;
+  const std::size_t n = nodes_.size();
+  Block pivot = Block::Zero();   // D_i of the block LDL^T, accumulated node by node
+  Block coupling = Block::Zero();  // K(i-1, i)
+  Eigen::Matrix<double, kState, kState> segment = Eigen::Matrix<double, kState, kState>::Zero(), next = segment;
+  for (std::size_t i = 0; i < n; ++i) {
+    Block diag = Block::Zero();
+    for (int d = 0; d < kDof; ++d) diag(d, d) = -omega * omega * lumped_[i][d];
+    if (i > 0) diag += segment.template bottomRightCorner<kDof, kDof>();  // segment (i-1, i)
+    if (i + 1 < n) {
+      next = segmentStiffness(omega, 1.0, nodes_[i + 1] - nodes_[i]);
+      diag += next.template topLeftCorner<kDof, kDof>();
+      out.clamped += Field::clampedModesBelow(section_, omega, nodes_[i + 1] - nodes_[i]);
+    }
+    if (i > 0) diag -= coupling.transpose() * pivot.inverse() * coupling;
+    pivot = diag;
+    const Eigen::SelfAdjointEigenSolver<Block> es(pivot, Eigen::EigenvaluesOnly);
+    for (int d = 0; d < kDof; ++d) {
+      const double ev = es.eigenvalues()[d];
+      if (ev == 0.0 || !std::isfinite(ev)) {
+        // Singular pivot (measure zero): fall back to the full eigen-decomposition.
+        const Eigen::MatrixXd k = dynamicStiffness<double>(omega, 1.0);
+        const Eigen::VectorXd all = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(k, Eigen::EigenvaluesOnly).eigenvalues();
+        out.negative = 0;
+        out.log_abs_det = 0.0;
+        out.det_sign = 1;
+        for (int q = 0; q < all.size(); ++q) {
+          out.negative += all[q] < 0.0;
+          out.log_abs_det += std::log(std::abs(all[q]));
+          if (all[q] < 0.0) out.det_sign = -out.det_sign;
+        }
+        if (i + 1 < n)
+          for (std::size_t e = i + 1; e + 1 < n; ++e)
+            out.clamped += Field::clampedModesBelow(section_, omega, nodes_[e + 1] - nodes_[e]);
+        return out;
+      }
+      out.negative += ev < 0.0;
+      if (ev < 0.0) out.det_sign = -out.det_sign;
+      out.log_abs_det += std::log(std::abs(ev));
+    }
+    if (i + 1 < n) {
+      coupling = next.template topRightCorner<kDof, kDof>();
+      segment = next;
+    }
+  }
+  return out;
+}
+
+template <class Field>
 int ContinuumChain<Field>::modesBelow(double omega) const {
-  int count = 0;
-  for (std::size_t e = 0; e + 1 < nodes_.size(); ++e)
-    count += Field::clampedModesBelow(section_, omega, nodes_[e + 1] - nodes_[e]);
-  const Eigen::MatrixXd k = dynamicStiffness<double>(omega, 1.0);
-  const Eigen::VectorXd ev = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(k, Eigen::EigenvaluesOnly).eigenvalues();
-  for (int i = 0; i < ev.size(); ++i) count += ev[i] < 0.0;
-  return count;
+  const StiffnessInertia in = inertia(omega);
+  return in.clamped + in.negative;
 }
 
 template <class Field>
@@ -175,10 +214,51 @@ std::vector<ChainMode> ContinuumChain<Field>::modes(int n_elastic) const {
       if (c <= m) lo = std::max(lo, w);
       else up = std::min(up, w);
     }
+    // Bisect on the count until [lo, up] holds this root alone and no fixed-end segment
+    // frequency (no pole of K): then det K(omega) is continuous there and changes sign once,
+    // because the eigenvalues of the exact K decrease monotonically with omega between poles.
+    StiffnessInertia in_lo = lo > 0 ? inertia(lo) : StiffnessInertia{};
+    StiffnessInertia in_up = inertia(up);
     while (up - lo > kRootRelativeTolerance * up) {
+      if (lo > 0 && in_lo.clamped == in_up.clamped && in_lo.clamped + in_lo.negative == m &&
+          in_up.clamped + in_up.negative == m + 1)
+        break;
       const double mid = 0.5 * (lo + up);
-      if (count(mid) <= m) lo = mid;
-      else up = mid;
+      const StiffnessInertia in_mid = inertia(mid);
+      evaluated.push_back({mid, in_mid.clamped + in_mid.negative});
+      if (in_mid.clamped + in_mid.negative <= m) {
+        lo = mid;
+        in_lo = in_mid;
+      } else {
+        up = mid;
+        in_up = in_mid;
+      }
+    }
+    // Illinois (modified regula falsi) on det K scaled by its value at lo: bracketing, and
+    // superlinear on this smooth, simple root.
+    double f_lo = in_lo.det_sign, f_up = in_up.det_sign * std::exp(in_up.log_abs_det - in_lo.log_abs_det);
+    const double log_ref = in_lo.log_abs_det;
+    int side = 0;
+    for (int it = 0; it < 200 && up - lo > kRootRelativeTolerance * up; ++it) {
+      double w = (lo * f_up - up * f_lo) / (f_up - f_lo);
+      if (!(w > lo && w < up)) w = 0.5 * (lo + up);
+      const StiffnessInertia in_w = inertia(w);
+      const double f_w = in_w.det_sign * std::exp(in_w.log_abs_det - log_ref);
+      if (f_w == 0.0) {
+        lo = up = w;
+        break;
+      }
+      if ((f_w > 0) == (f_lo > 0)) {
+        lo = w;
+        f_lo = f_w;
+        if (side == -1) f_up *= 0.5;
+        side = -1;
+      } else {
+        up = w;
+        f_up = f_w;
+        if (side == 1) f_lo *= 0.5;
+        side = 1;
+      }
     }
     omegas.push_back(0.5 * (lo + up));
   }

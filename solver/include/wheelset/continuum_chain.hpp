@@ -15,6 +15,7 @@
 
 #include <Eigen/Core>
 #include <Eigen/LU>
+#include <Eigen/Eigenvalues>
 #include <array>
 #include <complex>
 #include <vector>
@@ -65,6 +66,16 @@ class ContinuumChain {
   /// Wittrick–Williams: number of natural frequencies (rigid modes included) below omega > 0.
   int modesBelow(double omega_rad_s) const;
 
+  /// Inertia and determinant of the real K(omega) by block LDL^T along the chain (the matrix is
+  /// block tridiagonal): O(nodes) instead of an O(n^3) eigen-decomposition.
+  struct StiffnessInertia {
+    int negative = 0;          // negative eigenvalues of K(omega)
+    int clamped = 0;           // J0: fixed-end segment frequencies below omega
+    double log_abs_det = 0.0;  // log |det K(omega)|
+    int det_sign = 1;
+  };
+  StiffnessInertia inertia(double omega_rad_s) const;
+
   /// The rigid modes followed by the first n_elastic elastic modes, mass-normalised and
   /// mutually orthogonal.
   std::vector<ChainMode> modes(int n_elastic) const;
@@ -84,6 +95,17 @@ class ContinuumChain {
   Eigen::VectorXcd solve(double omega, double loss_factor, const Eigen::VectorXcd& f) const;
 
  private:
+  /// Exact dynamic stiffness of one segment of length len (end DOFs [left; right]).
+  template <class S>
+  Eigen::Matrix<S, kState, kState> segmentStiffness(double omega, S stiffness_factor, double len) const {
+    const auto t = Field::transfer(section_, stiffness_factor, omega, len);
+    Eigen::Matrix<S, kState, kState> f;
+    f.template topRows<kDof>() = Field::forceLeft(section_, stiffness_factor);
+    f.template bottomRows<kDof>() = Field::forceRight(section_, stiffness_factor) * t;
+    const Eigen::Matrix<S, kState, kState> ke = f * segmentLeftStateMap(omega, stiffness_factor, len);
+    return S(0.5) * (ke + ke.transpose());  // exact K_e is symmetric; remove round-off asymmetry
+  }
+
   /// Inverse of D, the map from a segment's left state y(0) to its end displacements
   /// [u(0); u(L)]: gives the state inside a segment from its nodal displacements.
   template <class S>
