@@ -19,9 +19,9 @@
 #include <complex>
 #include <vector>
 
-namespace wheelset {
+#include "wheelset/complex.hpp"
 
-using Complex = std::complex<double>;
+namespace wheelset {
 
 /// One natural mode of a chain: frequency and nodal displacements (DOF-major per node),
 /// normalised to unit modal inertia.
