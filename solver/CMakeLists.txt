@@ -10,9 +10,20 @@ add_custom_command(
   DEPENDS ${WHEELSET_REFERENCE_CSV} ${CMAKE_CURRENT_SOURCE_DIR}/embed_text.cmake
   COMMENT "Embedding the reference parameter set")
 
+# The roughness level spectra (MODEL.md §4), embedded the same way.
+set(WHEELSET_ROUGHNESS_CSV ${CMAKE_CURRENT_SOURCE_DIR}/data/roughness.csv)
+set(WHEELSET_EMBEDDED_ROUGHNESS_CPP ${CMAKE_CURRENT_BINARY_DIR}/embedded_roughness.cpp)
+add_custom_command(
+  OUTPUT ${WHEELSET_EMBEDDED_ROUGHNESS_CPP}
+  COMMAND ${CMAKE_COMMAND} -DINPUT=${WHEELSET_ROUGHNESS_CSV} -DOUTPUT=${WHEELSET_EMBEDDED_ROUGHNESS_CPP}
+          -DSYMBOL=kEmbeddedRoughnessCsv -P ${CMAKE_CURRENT_SOURCE_DIR}/embed_text.cmake
+  DEPENDS ${WHEELSET_ROUGHNESS_CSV} ${CMAKE_CURRENT_SOURCE_DIR}/embed_text.cmake
+  COMMENT "Embedding the roughness spectra")
+
 # Every solver/src/*.cpp is part of the library (one file per submodel).
 file(GLOB WHEELSET_SOLVER_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
-add_library(wheelset_solver ${WHEELSET_SOLVER_SOURCES} ${WHEELSET_EMBEDDED_CPP})
+add_library(wheelset_solver ${WHEELSET_SOLVER_SOURCES} ${WHEELSET_EMBEDDED_CPP}
+  ${WHEELSET_EMBEDDED_ROUGHNESS_CPP})
 target_include_directories(wheelset_solver PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(wheelset_solver PUBLIC Eigen3::Eigen)
 target_compile_definitions(wheelset_solver PUBLIC

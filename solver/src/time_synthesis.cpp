@@ -1,0 +1,138 @@
+#include "wheelset/time_synthesis.hpp"
+
+#include <cmath>
+#include <numbers>
+#include <string>
+#include <string_view>
+#include <unsupported/Eigen/FFT>
+
+#include "wheelset/validation.hpp"
+
+namespace wheelset {
+
+using std::numbers::pi;
+
+namespace {
+constexpr double kBinTolerance = 1e-6;  // |f T - m| for a line to count as on bin m
+constexpr std::size_t kReseedEvery = 256;  // phasor recursion: exact re-seed interval, samples
+constexpr std::size_t kMaxFftPrime = 64;
+
+std::size_t largestPrimeFactor(std::size_t n) {
+  std::size_t largest = 1;
+  for (std::size_t p = 2; p * p <= n; ++p) {
+    while (n % p == 0) largest = p, n /= p;
+  }
+  return n > 1 ? n : largest;
+}
+
+// "name[i]". Built with append: g++ 12 warns falsely (-Wrestrict) on "lit" + std::string&&.
+std::string indexed(std::string_view name, std::size_t i) {
+  std::string s(name);
+  s += '[';
+  s += std::to_string(i);
+  s += ']';
+  return s;
+}
+
+// 2 pi * fractional part of (f t): keeps the phase argument small for long records.
+double cyclePhase(double f_hz, double t_s) {
+  const double c = f_hz * t_s;
+  return 2.0 * pi * (c - std::floor(c));
+}
+}  // namespace
+
+void TimeGrid::validate() const {
+  requirePositive("time.sample_rate", sample_rate_hz);
+  requirePositive("time.duration", duration_s);
+  const double n = sample_rate_hz * duration_s;
+  require(std::abs(n - std::round(n)) <= 1e-9 * n, "time.duration", duration_s,
+          "time.sample_rate * time.duration is an integer number of samples");
+  require(std::round(n) >= 2.0, "time.duration", duration_s, "at least 2 samples");
+}
+
+std::size_t TimeGrid::samples() const {
+  validate();
+  return static_cast<std::size_t>(std::llround(sample_rate_hz * duration_s));
+}
+
+bool linesOnFftBins(const std::vector<double>& f, const TimeGrid& grid) {
+  grid.validate();
+  for (double fi : f) {
+    const double m = fi * grid.duration_s;
+    if (std::abs(m - std::round(m)) > kBinTolerance) return false;
+  }
+  return true;
+}
+
+std::vector<double> synthesise(const std::vector<double>& f, const std::vector<Complex>& z,
+                               const std::vector<double>& phase, double mean, const TimeGrid& grid,
+                               SynthesisMethod method) {
+  const std::size_t n = grid.samples();
+  const double fs = grid.sample_rate_hz;
+  require(!f.empty(), "lines.frequency", 0.0, "at least one line");
+  require(z.size() == f.size(), "lines.amplitude", static_cast<double>(z.size()),
+          "as many amplitudes as frequencies (" + std::to_string(f.size()) + ")");
+  require(phase.size() == f.size(), "lines.phase", static_cast<double>(phase.size()),
+          "as many phases as frequencies (" + std::to_string(f.size()) + ")");
+  for (std::size_t i = 0; i < f.size(); ++i) {
+    requirePositive(indexed("lines.frequency", i), f[i]);
+    if (i > 0) requireLess(indexed("lines.frequency", i - 1), f[i - 1], indexed("lines.frequency", i), f[i]);
+    requireFinite(indexed("lines.amplitude", i) + ".real", z[i].real());
+    requireFinite(indexed("lines.amplitude", i) + ".imag", z[i].imag());
+    requireFinite(indexed("lines.phase", i), phase[i]);
+  }
+  requireLess(indexed("lines.frequency", f.size() - 1), f.back(), "time.sample_rate / 2", fs / 2);
+  requireFinite("mean", mean);
+
+  const bool on_bins = linesOnFftBins(f, grid);
+  if (method == SynthesisMethod::kAuto) {
+    method = on_bins && largestPrimeFactor(n) <= kMaxFftPrime ? SynthesisMethod::kFft
+                                                             : SynthesisMethod::kPhasorRecursion;
+  }
+  std::vector<double> x(n, mean);
+  switch (method) {
+    case SynthesisMethod::kFft: {
+      require(on_bins, "lines.frequency", f.front(),
+              "every line on an FFT bin (lines.frequency * time.duration integer) for the FFT method");
+      std::vector<Complex> spectrum(n, Complex(0.0, 0.0));
+      for (std::size_t i = 0; i < f.size(); ++i) {
+        const auto m = static_cast<std::size_t>(std::llround(f[i] * grid.duration_s));
+        spectrum[m] += z[i] * std::polar(1.0, phase[i]);
+      }
+      Eigen::FFT<double> fft;
+      fft.SetFlag(Eigen::FFT<double>::Unscaled);
+      std::vector<Complex> series;
+      fft.inv(series, spectrum);  // sum_m X[m] e^{+2 pi i m k / N}
+      for (std::size_t k = 0; k < n; ++k) x[k] += series[k].real();
+      break;
+    }
+    case SynthesisMethod::kPhasorRecursion: {
+      for (std::size_t i = 0; i < f.size(); ++i) {
+        const double mag = std::abs(z[i]);
+        const double psi = phase[i] + std::arg(z[i]);
+        const Complex step = std::polar(1.0, 2.0 * pi * f[i] / fs);
+        for (std::size_t k0 = 0; k0 < n; k0 += kReseedEvery) {
+          Complex p = std::polar(mag, psi + cyclePhase(f[i], static_cast<double>(k0) / fs));
+          const std::size_t k1 = std::min(n, k0 + kReseedEvery);
+          for (std::size_t k = k0; k < k1; ++k) {
+            x[k] += p.real();
+            p *= step;
+          }
+        }
+      }
+      break;
+    }
+    case SynthesisMethod::kDirect:
+    case SynthesisMethod::kAuto: {
+      for (std::size_t i = 0; i < f.size(); ++i) {
+        const double mag = std::abs(z[i]);
+        const double psi = phase[i] + std::arg(z[i]);
+        for (std::size_t k = 0; k < n; ++k) x[k] += mag * std::cos(cyclePhase(f[i], static_cast<double>(k) / fs) + psi);
+      }
+      break;
+    }
+  }
+  return x;
+}
+
+}  // namespace wheelset
