@@ -1,5 +1,6 @@
 #include "wheelset/time_synthesis.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <string>
@@ -16,6 +17,7 @@ namespace {
 constexpr double kBinTolerance = 1e-6;  // |f T - m| for a line to count as on bin m
 constexpr std::size_t kReseedEvery = 256;  // phasor recursion: exact re-seed interval, samples
 constexpr std::size_t kMaxFftPrime = 64;
+constexpr std::size_t kGroup = 8;  // phasor recursion: lines advanced together
 
 std::size_t largestPrimeFactor(std::size_t n) {
   std::size_t largest = 1;
@@ -107,16 +109,40 @@ std::vector<double> synthesise(const std::vector<double>& f, const std::vector<C
       break;
     }
     case SynthesisMethod::kPhasorRecursion: {
+      // Block-major: a block of kReseedEvery samples stays in L1 while every line adds into it.
+      // Per line and block one exact seed (polar), then one complex rotation per sample,
+      // written out in real arithmetic (std::complex's operator* carries NaN/inf recovery).
+      std::vector<double> mag(f.size()), psi(f.size()), rot_re(f.size()), rot_im(f.size());
       for (std::size_t i = 0; i < f.size(); ++i) {
-        const double mag = std::abs(z[i]);
-        const double psi = phase[i] + std::arg(z[i]);
-        const Complex step = std::polar(1.0, 2.0 * pi * f[i] / fs);
-        for (std::size_t k0 = 0; k0 < n; k0 += kReseedEvery) {
-          Complex p = std::polar(mag, psi + cyclePhase(f[i], static_cast<double>(k0) / fs));
-          const std::size_t k1 = std::min(n, k0 + kReseedEvery);
-          for (std::size_t k = k0; k < k1; ++k) {
-            x[k] += p.real();
-            p *= step;
+        mag[i] = std::abs(z[i]);
+        psi[i] = phase[i] + std::arg(z[i]);
+        rot_re[i] = std::cos(2.0 * pi * f[i] / fs);
+        rot_im[i] = std::sin(2.0 * pi * f[i] / fs);
+      }
+      for (std::size_t k0 = 0; k0 < n; k0 += kReseedEvery) {
+        const std::size_t k1 = std::min(n, k0 + kReseedEvery);
+        double* block = x.data() + k0;
+        const std::size_t len = k1 - k0;
+        // Lines in groups of kGroup: independent recursions interleave (no latency chain).
+        for (std::size_t i0 = 0; i0 < f.size(); i0 += kGroup) {
+          double re[kGroup] = {}, im[kGroup] = {}, cr[kGroup] = {}, ci[kGroup] = {};
+          for (std::size_t g = 0; g < kGroup && i0 + g < f.size(); ++g) {
+            const std::size_t i = i0 + g;
+            const double start = psi[i] + cyclePhase(f[i], static_cast<double>(k0) / fs);
+            re[g] = mag[i] * std::cos(start);
+            im[g] = mag[i] * std::sin(start);
+            cr[g] = rot_re[i];
+            ci[g] = rot_im[i];
+          }
+          for (std::size_t k = 0; k < len; ++k) {
+            double sum = 0.0;
+            for (std::size_t g = 0; g < kGroup; ++g) {
+              sum += re[g];
+              const double t = re[g] * cr[g] - im[g] * ci[g];
+              im[g] = re[g] * ci[g] + im[g] * cr[g];
+              re[g] = t;
+            }
+            block[k] += sum;
           }
         }
       }

@@ -11,7 +11,9 @@
 //    periodic with period 1/df.
 //  - kPhasorRecursion: any line frequencies; each line is a phasor z <- z e^{i 2 pi f_n / fs}
 //    advanced sample by sample (one complex multiply per line and sample, no cos calls), re-seeded
-//    exactly every 256 samples so that rounding does not accumulate.
+//    exactly every 256 samples so that rounding does not accumulate; lines are advanced in
+//    groups of 8 within a cache-resident block. Still O(N_lines N) multiplies: 30 s at 10 kHz
+//    with 5000 lines, two rails, takes ~4.5 s against ~70 ms for kFft (bench_roughness).
 //  - kDirect: the sum of cosines (O(N_lines N) cos calls), for checking only.
 //  - kAuto: kFft when the lines are on bins and N has no prime factor above 64 (the FFT of
 //    Eigen/kissfft is slow for large prime factors), else kPhasorRecursion.
