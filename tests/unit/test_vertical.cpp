@@ -1,0 +1,228 @@
+// Vertical wheelset–bogie–track interaction (MODEL.md §4): modal vs exact vehicle receptance,
+// the quasi-static limit, compatibility at the contact, symmetry, the suspended-mass and
+// track frequencies, time synthesis of the contact forces, and the published comparison.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "wheelset/published.hpp"
+#include "wheelset/validation.hpp"
+#include "wheelset/vertical_interaction.hpp"
+
+namespace wheelset {
+namespace {
+
+using std::numbers::pi;
+
+const ParameterTable& ref() { return ParameterTable::reference(); }
+
+VerticalInteraction model(PadPreset pads, WheelsetParameters w = WheelsetParameters::reference(),
+                          VerticalOptions o = {}) {
+  return VerticalInteraction(w, SuspensionParameters::fromTable(ref()), ContactParameters::fromTable(ref()),
+                             TrackParameters::reference(pads), o);
+}
+
+TEST(VerticalVehicle, ModalReceptanceConvergesToTheExactOne) {
+  // Wheelset modal damping off (viscous modal vs hysteretic exact would differ by design);
+  // the primary suspension damping is the same in both routes.
+  WheelsetParameters w = WheelsetParameters::reference();
+  w.modal_damping_ratio = 0.0;
+  const SuspensionParameters s = SuspensionParameters::fromTable(ref());
+  const VerticalVehicle exact(w, s, 2);
+  std::vector<double> f;
+  const auto modes = exact.wheelset().modes(2);
+  for (double x = 1.0; x < 300.0; x *= 1.02) {
+    bool near_mode = false;
+    for (const auto& m : modes) near_mode |= !m.rigid && std::abs(x / m.frequencyHz() - 1) < 0.03;
+    if (!near_mode) f.push_back(x);
+  }
+  // Normalised by the largest exact entry on the grid (the rigid-body line at 1 Hz):
+  constexpr double kTwoModeRelTol = 1e-4;  // residual flexibility of modes >= 424 Hz
+  constexpr double kTenModeRelTol = 1e-6;  // residual flexibility of modes above 5 kHz
+  for (int n : {2, 10}) {
+    const VerticalVehicle modal(w, s, n);
+    double num = 0, den = 0;
+    for (double x : f) {
+      const auto a = modal.receptance(2 * pi * x).wheels, b = exact.exactReceptance(2 * pi * x).wheels;
+      num = std::max(num, (a - b).cwiseAbs().maxCoeff());
+      den = std::max(den, b.cwiseAbs().maxCoeff());
+    }
+    std::cout << n << " elastic modes: max rel. difference " << num / den << "\n";
+    EXPECT_LT(num / den, n == 2 ? kTwoModeRelTol : kTenModeRelTol);
+  }
+}
+
+TEST(VerticalVehicle, BogieOnTheSuspensionLiesInThePublishedBand) {
+  const VerticalVehicle v(WheelsetParameters::reference(), SuspensionParameters::fromTable(ref()));
+  EXPECT_GT(v.bogieBounceHz(), 3.5);
+  EXPECT_LT(v.bogieBounceHz(), 5.5);
+  EXPECT_GT(v.bogieRollHz(), 3.5);
+  EXPECT_LT(v.bogieRollHz(), 5.5);
+}
+
+TEST(VerticalInteraction, QuasiStaticContactForceAcceleratesTheWholeMass) {
+  // Far below the suspension (3.9 Hz), the wheelset and the bogie follow equal roughness on
+  // both rails together: dQ1 + dQ2 = -omega^2 (m_wheelset + M_b) r. At 0.2 Hz the suspension
+  // and track flexibility add (0.2 / 3.9)^2 ~ 0.3 %.
+  constexpr double kQuasiStaticRelTol = 0.01;
+  for (PadPreset pads : {PadPreset::kRigid, PadPreset::kElastic}) {
+    const auto m = model(pads);
+    const double w = 2 * pi * 0.2;
+    const auto h = m.frf(w)[VerticalOutput::kContactForce];
+    const Complex total = h(0, 0) + h(0, 1) + h(1, 0) + h(1, 1);
+    const double mass = m.vehicle().wheelsetMass() + m.vehicle().suspension().bogie_mass_kg;
+    EXPECT_NEAR(total.real() / (-w * w * mass), 1.0, kQuasiStaticRelTol) << toString(pads);
+  }
+}
+
+TEST(VerticalInteraction, OutputsAreCompatibleAtTheContact) {
+  // Two routes to the contact compression: dQ / k_H and z_w - z_r + r.
+  constexpr double kCompatibilityRelTol = 1e-9;  // 2x2 solve, round-off only
+  const auto m = model(PadPreset::kElastic);
+  for (double f : {2.0, 40.0, 150.0, 600.0}) {
+    const auto p = m.frf(2 * pi * f);
+    const Eigen::Matrix2cd lhs = p[VerticalOutput::kContactForce] / m.contact().stiffness_n_m;
+    const Eigen::Matrix2cd rhs =
+        p[VerticalOutput::kWheelDisplacement] - p[VerticalOutput::kRailDisplacement] + Eigen::Matrix2cd::Identity();
+    EXPECT_LT((lhs - rhs).cwiseAbs().maxCoeff(), kCompatibilityRelTol * lhs.cwiseAbs().maxCoeff()) << f << " Hz";
+  }
+}
+
+TEST(VerticalInteraction, SymmetricWheelsetAndEqualRoughnessGiveEqualContactForces) {
+  constexpr double kSymmetryRelTol = 1e-9;  // exact mirror symmetry, round-off only
+  WheelsetParameters w = WheelsetParameters::reference();
+  w.crown_position_m = 0.5 * w.axle_length_m;
+  const auto m = model(PadPreset::kRigid, w);
+  for (double f = 1.0; f < 700.0; f *= 1.1) {
+    const auto h = m.frf(2 * pi * f)[VerticalOutput::kContactForce];
+    const Complex q1 = h(0, 0) + h(0, 1), q2 = h(1, 0) + h(1, 1);
+    EXPECT_LT(std::abs(q1 - q2), kSymmetryRelTol * std::abs(q1)) << f << " Hz";
+  }
+  // The reference (off-centre) crown breaks the symmetry.
+  const auto h = model(PadPreset::kRigid).frf(2 * pi * 150.0)[VerticalOutput::kContactForce];
+  EXPECT_GT(std::abs((h(0, 0) + h(0, 1)) - (h(1, 0) + h(1, 1))), 1e-3 * std::abs(h(0, 0) + h(0, 1)));
+}
+
+TEST(VerticalInteraction, DampingLowersTheWheelsetOnTrackResonance) {
+  const auto damped = model(PadPreset::kRigid);
+  const auto undamped = model(PadPreset::kRigid, WheelsetParameters::reference(), {2, false});
+  const double f = characteristics(damped).wheelset_on_track_hz;
+  const auto hd = damped.frf(2 * pi * f)[VerticalOutput::kContactForce];
+  const auto hu = undamped.frf(2 * pi * characteristics(undamped).wheelset_on_track_hz)[VerticalOutput::kContactForce];
+  EXPECT_GT(std::abs(hu(0, 0) + hu(0, 1)), 2.0 * std::abs(hd(0, 0) + hd(0, 1)));
+}
+
+TEST(VerticalInteraction, RecordsTheCharacteristicFrequenciesAgainstThePublishedOnes) {
+  // The suspended-mass frequencies must lie in 3.5–5.5 Hz (published 4–5 Hz). The wheelset on
+  // the track and the rail anti-resonance are recorded against the published ~40/36 Hz and
+  // ~200/150 Hz; the pads' order is physics (softer pads, lower frequencies). The band for
+  // the rigid mode on the track is a sanity band: the track parameters are estimates.
+  constexpr double kRigidModeSanityBand = 0.25;
+  constexpr double kAntiResonanceTol_hz = 5.0;  // lema.md set s_p so that the closed form gives it
+  // Pad and ballast damping (eta_b = 1) move the located minimum up to ~10 % off the closed form.
+  constexpr double kDampingShiftRelTol = 0.15;
+  const auto rigid = characteristics(model(PadPreset::kRigid));
+  const auto elastic = characteristics(model(PadPreset::kElastic));
+  for (const auto& [name, c, rigid_hz, anti_hz] :
+       {std::tuple{"rigid pads", rigid, published::kRigidOnTrackRigidPadsHz, published::kRailAntiResonanceRigidPadsHz},
+        std::tuple{"elastic pads", elastic, published::kRigidOnTrackElasticPadsHz,
+                   published::kRailAntiResonanceElasticPadsHz}}) {
+    std::cout << name << ": bogie bounce " << c.bogie_bounce_hz << " Hz, roll " << c.bogie_roll_hz
+              << " Hz; wheelset on track " << c.wheelset_on_track_hz << " Hz (published " << rigid_hz << ", "
+              << 100 * (c.wheelset_on_track_hz / rigid_hz - 1) << " %); rail anti-resonance "
+              << c.rail_antiresonance_hz << " Hz (published " << anti_hz << ", "
+              << 100 * (c.rail_antiresonance_hz / anti_hz - 1) << " %)\n";
+    RecordProperty(std::string(name) + " wheelset_on_track_hz", std::to_string(c.wheelset_on_track_hz));
+    RecordProperty(std::string(name) + " rail_antiresonance_hz", std::to_string(c.rail_antiresonance_hz));
+    EXPECT_GT(c.bogie_bounce_hz, 3.5);
+    EXPECT_LT(c.bogie_bounce_hz, 5.5);
+    EXPECT_GT(c.bogie_roll_hz, 3.5);
+    EXPECT_LT(c.bogie_roll_hz, 5.5);
+    EXPECT_NEAR(c.wheelset_on_track_hz / rigid_hz, 1.0, kRigidModeSanityBand);
+    EXPECT_NEAR(c.rail_antiresonance_closed_form_hz, anti_hz, kAntiResonanceTol_hz);
+    EXPECT_NEAR(c.rail_antiresonance_hz / c.rail_antiresonance_closed_form_hz, 1.0, kDampingShiftRelTol);
+  }
+  EXPECT_GT(rigid.wheelset_on_track_hz, elastic.wheelset_on_track_hz);
+  EXPECT_GT(rigid.rail_antiresonance_hz, elastic.rail_antiresonance_hz);
+}
+
+struct Excitation {
+  RoughnessLines lines;
+  RailPhases phases;
+};
+
+Excitation referenceExcitation(std::uint64_t seed, bool equal) {
+  const double v = published::kNominalSpeedKmh / 3.6;
+  Excitation e{roughnessLines(RoughnessExcitation::reference(), v, LineGrid{0.5, 1000.0}), {}};
+  e.phases = drawPhases(e.lines.frequency_hz.size(), PhaseOptions{seed, equal});
+  return e;
+}
+
+TEST(VerticalInteraction, ReferenceExcitationGivesAFewKilonewtonsRms) {
+  // lema.md: with the reference excitation the contact-force variation is a few kN RMS, a few
+  // per cent of the 100 kN static load, as in the thesis.
+  const auto e = referenceExcitation(1, false);
+  const auto s = responseSpectra(model(PadPreset::kRigid), e.lines, e.phases);
+  for (int j = 0; j < 2; ++j) {
+    const double rms = s.rms(VerticalOutput::kContactForce, j);
+    std::cout << "wheel " << j + 1 << ": contact force RMS " << rms << " N, axle-box acceleration RMS "
+              << s.rms(VerticalOutput::kAxleBoxAcceleration, j) << " m/s^2\n";
+    EXPECT_GT(rms, 1e3);
+    EXPECT_LT(rms, 1e4);
+  }
+}
+
+TEST(ContactForceSeries, SeriesCarryTheMeanAndTheSpectralRms) {
+  // Lines on the FFT bins of a 2 s record: Parseval holds to round-off.
+  constexpr double kParsevalRelTol = 1e-9;
+  const auto m = model(PadPreset::kElastic);
+  const auto e = referenceExcitation(7, false);
+  const auto s = responseSpectra(m, e.lines, e.phases);
+  const auto q = contactForceSeries(s, m.staticWheelLoad(), TimeGrid{4096.0, 2.0});
+  for (int j = 0; j < 2; ++j) {
+    const auto& x = j == 0 ? q.wheel1_n : q.wheel2_n;
+    double mean = 0, var = 0;
+    for (double v : x) mean += v;
+    mean /= static_cast<double>(x.size());
+    for (double v : x) var += (v - mean) * (v - mean);
+    var /= static_cast<double>(x.size());
+    EXPECT_NEAR(mean / m.staticWheelLoad(), 1.0, kParsevalRelTol);
+    EXPECT_NEAR(std::sqrt(var) / s.rms(VerticalOutput::kContactForce, j), 1.0, kParsevalRelTol);
+  }
+}
+
+TEST(ContactForceSeries, SeedsAndEqualRailsBehave) {
+  WheelsetParameters w = WheelsetParameters::reference();
+  w.crown_position_m = 0.5 * w.axle_length_m;
+  const auto m = model(PadPreset::kRigid, w);
+  const TimeGrid grid{4096.0, 2.0};
+  auto series = [&](std::uint64_t seed, bool equal) {
+    const auto e = referenceExcitation(seed, equal);
+    return contactForceSeries(responseSpectra(m, e.lines, e.phases), m.staticWheelLoad(), grid);
+  };
+  const auto a = series(3, false), b = series(3, false), c = series(4, false), d = series(3, true);
+  EXPECT_EQ(a.wheel1_n, b.wheel1_n);
+  EXPECT_NE(a.wheel1_n, c.wheel1_n);
+  double max_diff = 0;
+  for (std::size_t i = 0; i < d.wheel1_n.size(); ++i) max_diff = std::max(max_diff, std::abs(d.wheel1_n[i] - d.wheel2_n[i]));
+  EXPECT_LT(max_diff, 1e-6);  // N: symmetric wheelset, equal rails, round-off of a 1e5 N mean
+}
+
+TEST(VerticalInteraction, RejectsBadInputNamingTheField) {
+  SuspensionParameters s = SuspensionParameters::fromTable(ref());
+  s.primary_stiffness_n_m = -1;
+  try {
+    VerticalInteraction(WheelsetParameters::reference(), s, ContactParameters::fromTable(ref()),
+                        TrackParameters::reference(PadPreset::kRigid));
+    FAIL();
+  } catch (const ValidationError& e) {
+    EXPECT_EQ(e.field(), "primary.stiffness");
+  }
+  EXPECT_THROW(model(PadPreset::kRigid).frf(0.0), ValidationError);
+  EXPECT_THROW(model(PadPreset::kRigid).frf(std::nan("")), ValidationError);
+}
+
+}  // namespace
+}  // namespace wheelset
