@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
-# Installs the Debian packages, builds, and runs the main job on the embedded reference data:
-# the wheelset's natural frequencies and its torsion and bending receptances, written to out/.
+# Installs the Debian packages, builds, and runs the main job on the embedded reference data,
+# writing to out/: the wheelset's natural frequencies and receptances, the track receptances,
+# the vertical wheelset-track FRFs and response spectra for the reference roughness at 71.4 km/h,
+# and the synthesised contact forces Q1(t), Q2(t) (both pad presets).
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 build=${WHEELSET_BUILD_DIR:-$root/build}
@@ -13,4 +15,8 @@ cli="$build/clients/cli/wheelset"
 "$cli" modes --json > "$out/modes.json"
 "$cli" receptance --model torsion --method modal --out "$out/receptance_torsion.csv"
 "$cli" receptance --model bending --method modal --out "$out/receptance_bending.csv"
+"$cli" track --out-dir "$out"
+"$cli" frf --out-dir "$out"
+"$cli" spectra --out-dir "$out"
+"$cli" forces --duration 30 --out-dir "$out"
 echo "main job: results in $out"

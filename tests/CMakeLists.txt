@@ -24,3 +24,7 @@ foreach(src ${WHEELSET_BENCHMARKS})
   add_executable(${name} ${src})
   target_link_libraries(${name} PRIVATE wheelset_solver benchmark::benchmark_main)
 endforeach()
+
+# End-to-end: the command-line program on the embedded reference set.
+add_test(NAME e2e.cli_smoke COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/e2e/cli_smoke.py $<TARGET_FILE:wheelset>)
+set_tests_properties(e2e.cli_smoke PROPERTIES LABELS "e2e" TIMEOUT 300)

@@ -4,5 +4,9 @@ add_executable(wheelset
   common.cpp
   command_params.cpp
   command_modes.cpp
-  command_receptance.cpp)
+  command_receptance.cpp
+  vertical_common.cpp
+  command_track.cpp
+  command_frf.cpp
+  command_spectra.cpp)
 target_link_libraries(wheelset PRIVATE wheelset_solver nlohmann_json::nlohmann_json)

@@ -10,5 +10,9 @@ namespace wheelset::cli {
 int runParams(const std::vector<std::string>& args);      // the parameter set with provenance
 int runModes(const std::vector<std::string>& args);       // torsion + bending natural frequencies
 int runReceptance(const std::vector<std::string>& args);  // receptance table to CSV
+int runTrack(const std::vector<std::string>& args);       // rail receptance, both pad presets
+int runFrf(const std::vector<std::string>& args);         // vertical wheelset-track FRFs
+int runSpectra(const std::vector<std::string>& args);     // response spectra for a roughness
+int runForces(const std::vector<std::string>& args);      // contact-force time series
 
 }  // namespace wheelset::cli

@@ -3,6 +3,11 @@
 //   wheelset modes       [--wear new|half-worn|worn] [--crown-position M] [--modes N] [--axle-boxes] [--json]
 //   wheelset receptance  [--model torsion|bending] [--method modal|exact] [--fmin HZ] [--fmax HZ]
 //                        [--points N] [--modes N] [--loss-factor ETA] [--out FILE.csv] [--json]
+//   wheelset track       [--pads elastic|rigid|both] [--damping hysteretic|viscous] [--out-dir DIR]
+//   wheelset frf         [--pads ...] [--damping ...] [--undamped] [--fmin] [--fmax] [--points] [--out-dir DIR]
+//   wheelset spectra     [--pads ...] [--speed M/S] [--roughness FILE] [--roughness-column NAME] [--df HZ]
+//                        [--fmax HZ] [--seed N] [--equal-phases] [--out-dir DIR]
+//   wheelset forces      (spectra options) [--duration S] [--sample-rate HZ]
 // Exit codes: 0 success, 2 invalid input (message names the field and the rule), 1 internal error.
 
 #include <iostream>
@@ -21,6 +26,10 @@ const char* kUsage =
     "  params      print the parameter set with units and provenance\n"
     "  modes       torsion and bending natural frequencies of the wheelset\n"
     "  receptance  receptance table (CSV) of the torsion or bending model\n"
+    "  track       rail point receptance (CSV) and characteristic frequencies of the pad presets\n"
+    "  frf         vertical wheelset-bogie-track FRFs per unit roughness (CSV), characteristic frequencies\n"
+    "  spectra     response spectra and RMS for a rail roughness at a running speed (CSV)\n"
+    "  forces      contact-force time series Q1(t), Q2(t) synthesised from the spectra (CSV)\n"
     "common options: --params FILE (default: embedded reference set), --wear new|half-worn|worn,\n"
     "                --crown-position M (from the end next to wheel 1), --json\n";
 
@@ -32,6 +41,10 @@ int main(int argc, char** argv) {
       {"params", wheelset::cli::runParams},
       {"modes", wheelset::cli::runModes},
       {"receptance", wheelset::cli::runReceptance},
+      {"track", wheelset::cli::runTrack},
+      {"frf", wheelset::cli::runFrf},
+      {"spectra", wheelset::cli::runSpectra},
+      {"forces", wheelset::cli::runForces},
   };
   if (argc < 2 || std::string(argv[1]) == "--help" || std::string(argv[1]) == "help") {
     std::cout << kUsage;

@@ -1,0 +1,89 @@
+#!/usr/bin/python3
+"""End-to-end smoke test of the `wheelset` program: every subcommand runs on the embedded
+reference set, prints valid JSON with --json, writes its CSV, and rejects bad input with exit
+status 2 and a message naming the field. Usage: cli_smoke.py PATH_TO_WHEELSET"""
+import csv
+import json
+import subprocess
+import sys
+import tempfile
+import unittest
+
+WHEELSET = sys.argv.pop(1) if len(sys.argv) > 1 else "build/clients/cli/wheelset"
+PUBLISHED_TORSION_HZ = (54.5, 494.6)
+PUBLISHED_REL_TOL = 0.01  # the reference set was fitted to the published torsion frequencies
+
+
+def run(*args, expect=0):
+    p = subprocess.run([WHEELSET, *args], capture_output=True, text=True, timeout=120)
+    if p.returncode != expect:
+        raise AssertionError(f"{args}: exit {p.returncode}, stderr: {p.stderr}")
+    return p
+
+
+def run_json(*args):
+    return json.loads(run(*args, "--json").stdout)
+
+
+def csv_rows(path):
+    with open(path) as f:
+        return [r for r in csv.reader(line for line in f if not line.startswith("#"))]
+
+
+class CliSmoke(unittest.TestCase):
+    def setUp(self):
+        self.tmp = tempfile.TemporaryDirectory()
+        self.dir = self.tmp.name
+
+    def tearDown(self):
+        self.tmp.cleanup()
+
+    def test_modes_reports_the_published_torsion_frequencies(self):
+        j = run_json("modes")
+        elastic = [m for m in j["torsion"]["modes"] if m["kind"] == "elastic"]
+        for m, pub in zip(elastic, PUBLISHED_TORSION_HZ):
+            self.assertAlmostEqual(m["frequency_hz"] / pub, 1.0, delta=PUBLISHED_REL_TOL)
+        self.assertEqual(len(j["bending"]["modes"]), 4)
+
+    def test_receptance_writes_the_table(self):
+        out = f"{self.dir}/r.csv"
+        j = run_json("receptance", "--model", "bending", "--points", "300", "--out", out)
+        rows = csv_rows(out)
+        self.assertEqual(len(rows), 301)  # header + points
+        self.assertEqual(len(j["receptance"]["frequency_hz"]), 300)
+        self.assertIn("sym_wheel1_amplitude_m_per_N", rows[0])
+
+    def test_track_and_frf_report_both_pad_presets(self):
+        t = run_json("track", "--out-dir", self.dir)
+        self.assertGreater(t["presets"]["rigid"]["sleeper_antiresonance_hz"],
+                           t["presets"]["elastic"]["sleeper_antiresonance_hz"])
+        f = run_json("frf", "--points", "200", "--out-dir", self.dir)
+        for preset in ("rigid", "elastic"):
+            p = f["presets"][preset]
+            self.assertTrue(3.5 < p["bogie_bounce_hz"] < 5.5)
+            self.assertEqual(len(csv_rows(p["csv"])), 201)
+
+    def test_spectra_and_forces_are_consistent(self):
+        s = run_json("spectra", "--pads", "rigid", "--df", "0.5", "--out-dir", self.dir)
+        q = run_json("forces", "--pads", "rigid", "--df", "0.5", "--duration", "2", "--sample-rate", "4096",
+                     "--out-dir", self.dir)
+        rms_spectrum = s["presets"]["rigid"]["rms"]["contact_force_N"][0]
+        wheel = q["presets"]["rigid"]["wheels"][0]
+        self.assertAlmostEqual(wheel["mean_n"] / 100e3, 1.0, places=9)
+        # lines on the FFT bins of the 2 s record: Parseval holds to round-off
+        self.assertAlmostEqual(wheel["rms_variation_n"] / rms_spectrum, 1.0, places=6)
+
+    def test_bad_input_names_the_field(self):
+        for args, field in ((["modes", "--wear", "x"], "--wear"),
+                            (["modes", "--crown-position", "nan"], "--crown-position"),
+                            (["receptance", "--fmin", "-1"], "f_min"),
+                            (["spectra", "--speed", "0"], "--speed"),
+                            (["frf", "--pads", "soft"], "--pads"),
+                            (["modes", "--bogus", "1"], "option")):
+            p = run(*args, expect=2)
+            self.assertIn(field, p.stderr)
+            self.assertIn("Violated constraint", p.stderr)
+
+
+if __name__ == "__main__":
+    unittest.main(verbosity=2)
