@@ -7,16 +7,16 @@
 
 namespace wheelset {
 
-double locateExtremum(const std::function<double(double)>& value, double f_lo_hz, double f_hi_hz, bool find_max,
-                      int scan_points, double tol_hz) {
-  requirePositive("f_lo", f_lo_hz);
-  requireLess("f_lo", f_lo_hz, "f_hi", f_hi_hz);
-  requireFinite("f_hi", f_hi_hz);
+double locateExtremum(const std::function<double(double)>& value, double lo, double hi, bool find_max,
+                      int scan_points, double tolerance) {
+  requirePositive("lo", lo);
+  requireLess("lo", lo, "hi", hi);
+  requireFinite("hi", hi);
   require(scan_points >= 3, "scan_points", scan_points, "scan_points >= 3");
-  requirePositive("tol_hz", tol_hz);
+  requirePositive("tolerance", tolerance);
   // Objective to minimise.
   auto g = [&](double f) { return find_max ? -value(f) : value(f); };
-  const FrequencyGrid grid = FrequencyGrid::logarithmic(f_lo_hz, f_hi_hz, scan_points);
+  const FrequencyGrid grid = FrequencyGrid::logarithmic(lo, hi, scan_points);
   std::size_t best = 0;
   double g_best = g(grid[0]);
   for (std::size_t i = 1; i < grid.size(); ++i) {
@@ -28,7 +28,7 @@ double locateExtremum(const std::function<double(double)>& value, double f_lo_hz
   const double r = (std::sqrt(5.0) - 1.0) / 2.0;
   double x1 = b - r * (b - a), x2 = a + r * (b - a);
   double g1 = g(x1), g2 = g(x2);
-  while (b - a > tol_hz) {
+  while (b - a > tolerance) {
     if (g1 < g2) {
       b = x2, x2 = x1, g2 = g1;
       x1 = b - r * (b - a), g1 = g(x1);

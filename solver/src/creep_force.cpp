@@ -1,0 +1,83 @@
+#include "wheelset/creep_force.hpp"
+
+#include <cmath>
+
+#include "wheelset/extremum.hpp"
+#include "wheelset/kalker.hpp"
+#include "wheelset/validation.hpp"
+
+namespace wheelset {
+
+std::string_view toString(RailCondition c) { return c == RailCondition::kDry ? "dry" : "wet"; }
+
+RailCondition parseRailCondition(std::string_view text, std::string_view field) {
+  if (text == "dry") return RailCondition::kDry;
+  if (text == "wet") return RailCondition::kWet;
+  throw ValidationError(std::string(field), "'" + std::string(text) + "'", std::string(field) + " is dry or wet");
+}
+
+void PolachParameters::validate() const {
+  requireInOpenRange("creep.initial_slope_reduction", initial_slope_reduction, 0.0, 1.0 + 1e-12);
+  requireInOpenRange("creep.slip_slope_reduction", slip_slope_reduction, 0.0, initial_slope_reduction + 1e-12);
+  requireInOpenRange("creep.max_friction", max_friction, 0.0, 1.0 + 1e-12);
+  requireInOpenRange("creep.friction_limit_ratio", friction_limit_ratio, 0.0, 1.0 + 1e-12);
+  requireNonNegative("creep.friction_decay", friction_decay_s_m);
+}
+
+PolachParameters PolachParameters::fromTable(const ParameterTable& t, RailCondition c) {
+  const std::string k = std::string("creep.") + std::string(toString(c)) + ".";
+  PolachParameters p;
+  p.initial_slope_reduction = t.get(k + "initial_slope_reduction", "1");
+  p.slip_slope_reduction = t.get(k + "slip_slope_reduction", "1");
+  p.max_friction = t.get(k + "max_friction", "1");
+  p.friction_limit_ratio = t.get(k + "friction_limit_ratio", "1");
+  p.friction_decay_s_m = t.get(k + "friction_decay", "s/m");
+  p.validate();
+  return p;
+}
+
+PolachParameters PolachParameters::withStaticFriction(double mu_s) const {
+  requireInOpenRange("mu_s", mu_s, 0.0, 1.0 + 1e-12);
+  PolachParameters p = *this;
+  p.max_friction = mu_s;
+  return p;
+}
+
+CreepContact CreepContact::fromHertz(const HertzContact& h, const Material& m, double reference_load_n) {
+  CreepContact c;
+  c.shear_modulus_pa = m.shear_modulus_pa;
+  c.reference_load_n = reference_load_n;
+  c.semi_axis_x_m = h.semi_axis_x_m;
+  c.semi_axis_y_m = h.semi_axis_y_m;
+  c.c11 = kalkerC11(m.poisson_ratio, h.semi_axis_x_m / h.semi_axis_y_m);
+  return c;
+}
+
+PolachCreepModel::PolachCreepModel(const PolachParameters& p, const CreepContact& c) : p_(p), c_(c) {
+  p_.validate();
+  requirePositive("creep.shear_modulus", c_.shear_modulus_pa);
+  requirePositive("creep.reference_load", c_.reference_load_n);
+  requirePositive("creep.semi_axis_x", c_.semi_axis_x_m);
+  requirePositive("creep.semi_axis_y", c_.semi_axis_y_m);
+  requirePositive("creep.c11", c_.c11);
+}
+
+double PolachCreepModel::kalkerSlope(double load_n) const {
+  const double r = load_n / c_.reference_load_n;
+  return c_.shear_modulus_pa * c_.semi_axis_x_m * c_.semi_axis_y_m * std::cbrt(r * r) * c_.c11;
+}
+
+PolachCreepModel::AdhesionLimit PolachCreepModel::adhesionLimit(double speed, double load, double s_max) const {
+  requirePositive("speed", speed);
+  requirePositive("load", load);
+  requirePositive("s_max", s_max);
+  constexpr double kRelativeTolerance = 1e-10;  // creepage located to 1e-10 of s_max
+  const double s = locateExtremum([&](double x) { return force(x, speed, load); }, 1e-5 * s_max, s_max, true, 400,
+                                  kRelativeTolerance * s_max);
+  AdhesionLimit out;
+  out.creepage = s;
+  out.force_n = force(out.creepage, speed, load);
+  return out;
+}
+
+}  // namespace wheelset

@@ -1,0 +1,130 @@
+#include "wheelset/drive_linear.hpp"
+
+#include <cmath>
+#include <numbers>
+
+#include "wheelset/dual.hpp"
+
+namespace wheelset {
+
+using std::numbers::pi;
+
+LinearDrive linearise(const DriveModel& m, const StationaryRegime& r) {
+  using D = Dual<11>;  // 9 states + 2 wheel loads
+  DriveModel::State<D> y;
+  for (int k = 0; k < 9; ++k) y[k] = D::variable(r.state[k], k);
+  const D q1 = D::variable(m.staticLoad(), 9), q2 = D::variable(m.staticLoad(), 10);
+  const DriveModel::State<D> dy = m.derivative(y, q1, q2);
+  const auto out = m.outputs(y, q1, q2);
+  const D z[kDriveOutputs] = {out.traction_force_n, out.motor_torque_wheelset, out.friction1_n, out.friction2_n};
+  LinearDrive lin;
+  for (int k = 0; k < 9; ++k) {
+    lin.a.row(k) = dy[k].d.head<9>().transpose();
+    lin.b.row(k) = dy[k].d.tail<2>().transpose();
+  }
+  for (int k = 0; k < kDriveOutputs; ++k) {
+    lin.c.row(k) = z[k].d.head<9>().transpose();
+    lin.d.row(k) = z[k].d.tail<2>().transpose();
+  }
+  return lin;
+}
+
+std::string_view toString(StabilityClass c) {
+  switch (c) {
+    case StabilityClass::kAsymptoticallyStable: return "asymptotically stable";
+    case StabilityClass::kSimplyStable: return "simply stable";
+    case StabilityClass::kUnstable: return "unstable";
+  }
+  return "?";
+}
+
+const DriveEigenmode* StabilityResult::mode(const std::string& kind) const {
+  for (const auto& m : modes)
+    if (m.kind == kind) return &m;
+  return nullptr;
+}
+
+namespace {
+
+// Dominant participation of an eigenvector, by the kinetic energy of its velocity components
+// (the rigid-mode-only real mode is "rigid").
+std::string classify(const DriveModel& m, const Eigen::Matrix<std::complex<double>, 9, 1>& v) {
+  const double e[5] = {m.drive().rotor_inertia_kgm2 * std::norm(v[DriveModel::kRotorSpeed]),
+                       std::norm(v[DriveModel::kV0]), std::norm(v[DriveModel::kV1]), std::norm(v[DriveModel::kV2]),
+                       m.drive().wheelset_mass_kg * std::norm(v[DriveModel::kReboundSpeed])};
+  const char* names[5] = {"rotor", "rigid", "torsion 1", "torsion 2", "rebound"};
+  int best = 0;
+  for (int k = 1; k < 5; ++k)
+    if (e[k] > e[best]) best = k;
+  return names[best];
+}
+
+}  // namespace
+
+StabilityResult linearStability(const DriveModel& m, const StationaryRegime& r, double critical) {
+  const LinearDrive lin = linearise(m, r);
+  Eigen::EigenSolver<Eigen::Matrix<double, 9, 9>> es(lin.a);
+  StabilityResult out;
+  out.max_real_part = -1e300;
+  bool any_unstable = false, any_critical = false;
+  for (int k = 0; k < 9; ++k) {
+    const std::complex<double> l = es.eigenvalues()[k];
+    if (l.imag() < 0) continue;  // conjugate of a kept one
+    DriveEigenmode mode;
+    mode.eigenvalue = l;
+    mode.frequency_hz = l.imag() / (2 * pi);
+    mode.damping_ratio = std::abs(l) > 0 ? -l.real() / std::abs(l) : 0.0;
+    // Velocity components of the eigenvector, scaled by lambda for the displacement-only ones.
+    mode.kind = classify(m, es.eigenvectors().col(k));
+    out.max_real_part = std::max(out.max_real_part, l.real());
+    if (std::abs(mode.damping_ratio) <= critical) any_critical = true;
+    else if (l.real() > 0) any_unstable = true;
+    out.modes.push_back(mode);
+  }
+  std::sort(out.modes.begin(), out.modes.end(),
+            [](const auto& a, const auto& b) { return std::abs(a.eigenvalue) < std::abs(b.eigenvalue); });
+  out.classification = any_unstable   ? StabilityClass::kUnstable
+                       : any_critical ? StabilityClass::kSimplyStable
+                                      : StabilityClass::kAsymptoticallyStable;
+  return out;
+}
+
+namespace {
+
+Eigen::Matrix<std::complex<double>, kDriveOutputs, 2> directResponse(const LinearDrive& lin, double f_hz) {
+  const Eigen::Matrix<std::complex<double>, 9, 9> z =
+      std::complex<double>(0.0, 2 * pi * f_hz) * Eigen::Matrix<std::complex<double>, 9, 9>::Identity() -
+      lin.a.cast<std::complex<double>>();
+  return lin.c.cast<std::complex<double>>() * z.partialPivLu().solve(lin.b.cast<std::complex<double>>()) +
+         lin.d.cast<std::complex<double>>();
+}
+
+}  // namespace
+
+DriveFrequencyResponse::DriveFrequencyResponse(const LinearDrive& lin) : d_(lin.d), lin_(lin) {
+  Eigen::EigenSolver<Eigen::Matrix<double, 9, 9>> es(lin.a);
+  const Eigen::Matrix<std::complex<double>, 9, 9> v = es.eigenvectors();
+  lambda_ = es.eigenvalues();
+  cv_ = lin.c.cast<std::complex<double>>() * v;
+  vinv_b_ = v.partialPivLu().solve(lin.b.cast<std::complex<double>>());
+  // Check the modal route against a direct solve at two frequencies.
+  constexpr double kModalRouteRelTol = 1e-8;  // well-conditioned eigenvectors reproduce it to ~1e-12
+  for (double f : {7.0, 130.0}) {
+    const auto ref = directResponse(lin, f);
+    direct_ = false;
+    if ((operator()(f) - ref).norm() > kModalRouteRelTol * ref.norm()) {
+      direct_ = true;
+      break;
+    }
+  }
+}
+
+Eigen::Matrix<std::complex<double>, kDriveOutputs, 2> DriveFrequencyResponse::operator()(double f_hz) const {
+  if (direct_) return directResponse(lin_, f_hz);
+  const std::complex<double> iw(0.0, 2 * pi * f_hz);
+  Eigen::Matrix<std::complex<double>, 9, 2> x;
+  for (int k = 0; k < 9; ++k) x.row(k) = vinv_b_.row(k) / (iw - lambda_[k]);
+  return cv_ * x + d_.cast<std::complex<double>>();
+}
+
+}  // namespace wheelset

@@ -1,0 +1,173 @@
+#include "wheelset/drive_model.hpp"
+
+#include <Eigen/Eigenvalues>
+#include <cmath>
+#include <numbers>
+#include <sstream>
+
+#include "wheelset/validation.hpp"
+
+namespace wheelset {
+
+using std::numbers::pi;
+
+void DriveParameters::validate() const {
+  requirePositive("drive.speed", speed_m_s);
+  requirePositive("drive.rotor_inertia", rotor_inertia_kgm2);
+  requireNonNegative("drive.pinion_inertia", pinion_inertia_kgm2);
+  requirePositive("drive.coupling_frequency", coupling_frequency_hz);
+  if (coupling_stiffness_nm_rad) requirePositive("drive.coupling_stiffness", *coupling_stiffness_nm_rad);
+  requireFinite("drive.coupling_damping_degree", coupling_damping_degree);
+  require(coupling_damping_degree >= 0 && coupling_damping_degree < 1, "drive.coupling_damping_degree",
+          coupling_damping_degree, "0 <= drive.coupling_damping_degree < 1");
+  if (coupling_damping_nms_rad) requireNonNegative("drive.coupling_damping", *coupling_damping_nms_rad);
+  requirePositive("drive.wheelset_longitudinal_mass", wheelset_mass_kg);
+  requirePositive("drive.guidance_stiffness", guidance_stiffness_n_m);
+  requireFinite("drive.guidance_damping_degree", guidance_damping_degree);
+  require(guidance_damping_degree >= 0 && guidance_damping_degree < 1, "drive.guidance_damping_degree",
+          guidance_damping_degree, "0 <= drive.guidance_damping_degree < 1");
+  if (guidance_damping_ns_m) requireNonNegative("drive.guidance_damping", *guidance_damping_ns_m);
+}
+
+DriveParameters DriveParameters::fromTable(const ParameterTable& t) {
+  DriveParameters d;
+  d.speed_m_s = t.get("drive.nominal_speed", "m/s");
+  d.rotor_inertia_kgm2 = t.get("drive.rotor_inertia", "kg*m^2");
+  d.pinion_inertia_kgm2 = t.get("drive.pinion_inertia", "kg*m^2");
+  d.coupling_frequency_hz = t.get("drive.coupling_frequency", "Hz");
+  d.coupling_damping_degree = t.get("drive.coupling_damping_degree", "1");
+  d.wheelset_mass_kg = t.get("drive.wheelset_longitudinal_mass", "kg");
+  d.guidance_stiffness_n_m = t.get("drive.guidance_stiffness", "N/m");
+  d.guidance_damping_degree = t.get("drive.guidance_damping_degree", "1");
+  d.validate();
+  return d;
+}
+
+std::vector<double> couplingFrequencies(const TorsionModel& torsion, double jm, double i, double ka) {
+  const auto modes = torsion.modes(DriveModel::kElasticModes);
+  const int n = 1 + static_cast<int>(modes.size());
+  Eigen::MatrixXd k = Eigen::MatrixXd::Zero(n, n), m = Eigen::MatrixXd::Identity(n, n);
+  Eigen::VectorXd g(n);
+  g[0] = 1.0;
+  m(0, 0) = jm;
+  for (std::size_t q = 0; q < modes.size(); ++q) {
+    g[1 + static_cast<int>(q)] = -i * torsion.chain().modeState(modes[q], torsion.parameters().crown_position_m)[0];
+    k(1 + static_cast<int>(q), 1 + static_cast<int>(q)) = modes[q].omega_rad_s * modes[q].omega_rad_s;
+  }
+  k += ka * g * g.transpose();
+  Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> es(k, m, Eigen::EigenvaluesOnly);
+  std::vector<double> f;
+  const double scale = es.eigenvalues().cwiseAbs().maxCoeff();
+  for (int q = 0; q < n; ++q)
+    if (es.eigenvalues()[q] > 1e-10 * scale) f.push_back(std::sqrt(es.eigenvalues()[q]) / (2 * pi));
+  return f;
+}
+
+double calibrateCouplingStiffness(const TorsionModel& torsion, double jm, double i, double f_hz) {
+  requirePositive("drive.coupling_frequency", f_hz);
+  double lo = 1e2, hi = 1e10;  // N m/rad: far below and above any traction coupling
+  auto lowest = [&](double ka) { return couplingFrequencies(torsion, jm, i, ka).front(); };
+  require(lowest(hi) > f_hz, "drive.coupling_frequency", f_hz,
+          "drive.coupling_frequency < " + formatValue(lowest(hi)) + " Hz (the rigid-coupling limit)");
+  while (hi / lo > 1 + 1e-12) {
+    const double mid = std::sqrt(lo * hi);
+    (lowest(mid) < f_hz ? lo : hi) = mid;
+  }
+  return std::sqrt(lo * hi);
+}
+
+namespace {
+
+PolachCreepModel makeCreep(const WheelsetParameters& w, const PolachParameters& p, const ContactParameters& c) {
+  const HertzContact h = wheelRailContact(c, w.wheelRadius(), w.material, c.static_wheel_load_n);
+  return PolachCreepModel(p, CreepContact::fromHertz(h, w.material, c.static_wheel_load_n));
+}
+
+double pinionAtCrown(const DriveParameters& d, const MotorParameters& m) {
+  d.validate();
+  m.validate();
+  return m.gear_ratio * m.gear_ratio * d.pinion_inertia_kgm2;
+}
+
+}  // namespace
+
+DriveModel::DriveModel(const WheelsetParameters& w, const DriveParameters& d, const MotorParameters& m,
+                       const PolachParameters& creep, const ContactParameters& contact)
+    : w_(w),
+      d_(d),
+      contact_(contact),
+      motor_(m),
+      creep_(makeCreep(w, creep, contact)),
+      torsion_(w, pinionAtCrown(d, m)),
+      static_load_(contact.static_wheel_load_n),
+      radius_(w.wheelRadius()) {
+  const double i = m.gear_ratio;
+  const auto modes = torsion_.modes(kElasticModes);
+  for (int n = 0; n < 3; ++n) {
+    omega_[n] = modes[n].omega_rad_s;
+    zeta_[n] = modes[n].rigid ? 0.0 : w_.modal_damping_ratio;
+    phi_b_[n] = torsion_.chain().modeState(modes[n], w_.crown_position_m)[0];
+    phi_w_[0][n] = torsion_.chain().modeState(modes[n], w_.wheel1Position())[0];
+    phi_w_[1][n] = torsion_.chain().modeState(modes[n], w_.wheel2Position())[0];
+  }
+  k_a_ = d_.coupling_stiffness_nm_rad ? *d_.coupling_stiffness_nm_rad
+                                      : calibrateCouplingStiffness(torsion_, d_.rotor_inertia_kgm2, i, d_.coupling_frequency_hz);
+  const double jw = torsion_.totalInertia() / (i * i);
+  const double j_eff = d_.rotor_inertia_kgm2 * jw / (d_.rotor_inertia_kgm2 + jw);
+  c_a_ = d_.coupling_damping_nms_rad ? *d_.coupling_damping_nms_rad
+                                     : d_.coupling_damping_degree * 2.0 * std::sqrt(k_a_ * j_eff);
+  c_y_ = d_.guidance_damping_ns_m ? *d_.guidance_damping_ns_m
+                                  : d_.guidance_damping_degree * std::sqrt(2.0 * d_.guidance_stiffness_n_m * d_.wheelset_mass_kg);
+}
+
+DriveModel DriveModel::reference(RailCondition c, std::optional<double> mu_s, const DriveParameters* drive,
+                                 const WheelsetParameters* wheelset) {
+  const ParameterTable& t = ParameterTable::reference();
+  PolachParameters p = PolachParameters::fromTable(t, c);
+  if (mu_s) p = p.withStaticFriction(*mu_s);
+  return DriveModel(wheelset ? *wheelset : WheelsetParameters::fromTable(t), drive ? *drive : DriveParameters::fromTable(t),
+                    MotorParameters::fromTable(t), p, ContactParameters::fromTable(t));
+}
+
+DriveModel DriveModel::withDrive(const DriveParameters& d) const {
+  return DriveModel(w_, d, motor_.parameters(), creep_.parameters(), contact_);
+}
+
+double DriveModel::wheelTwist(const State<double>& y) const {
+  double out = 0.0;
+  const double q[3] = {0.0, y[kQ1], y[kQ2]};
+  for (int n = 1; n < 3; ++n) out += (phi_w_[0][n] - phi_w_[1][n]) * q[n];
+  return out;
+}
+
+double DriveModel::energy(const State<double>& y) const {
+  double e = 0.5 * d_.rotor_inertia_kgm2 * y[kRotorSpeed] * y[kRotorSpeed] + 0.5 * k_a_ * y[kTwist] * y[kTwist] +
+             0.5 * d_.wheelset_mass_kg * y[kReboundSpeed] * y[kReboundSpeed] +
+             d_.guidance_stiffness_n_m * y[kRebound] * y[kRebound];
+  const double q[3] = {0.0, y[kQ1], y[kQ2]};
+  for (int n = 0; n < 3; ++n) e += 0.5 * y[kV0 + n] * y[kV0 + n] + 0.5 * omega_[n] * omega_[n] * q[n] * q[n];
+  return e;
+}
+
+DriveModel::PowerBalance DriveModel::power(const State<double>& y, double q1, double q2) const {
+  const Outputs<double> o = outputs(y, q1, q2);
+  const double i = gearRatio();
+  const double twist_rate = y[kRotorSpeed] - i * (phi_b_[0] * y[kV0] + phi_b_[1] * y[kV1] + phi_b_[2] * y[kV2]);
+  PowerBalance p;
+  p.input_w = y[kRotorSpeed] * o.motor_torque_wheelset / i -
+              speed() * (o.friction1_n * o.creepage1 + o.friction2_n * o.creepage2);
+  p.dissipation_w = c_a_ * twist_rate * twist_rate + 2.0 * c_y_ * y[kReboundSpeed] * y[kReboundSpeed];
+  for (int n = 0; n < 3; ++n) p.dissipation_w += 2.0 * zeta_[n] * omega_[n] * y[kV0 + n] * y[kV0 + n];
+  return p;
+}
+
+std::string DriveModel::description() const {
+  std::ostringstream s;
+  s << "longitudinal drive: V = " << speed() << " m/s, R = " << radius_ << " m, k_a = " << k_a_
+    << " N m/rad, c_a = " << c_a_ << " N m s/rad, k_y = " << d_.guidance_stiffness_n_m << " N/m, c_y = " << c_y_
+    << " N s/m per box, mu_0 = " << creep_.parameters().max_friction << ", torsion modes 0/"
+    << omega_[1] / (2 * pi) << "/" << omega_[2] / (2 * pi) << " Hz (i^2 J_p at the crown)";
+  return s.str();
+}
+
+}  // namespace wheelset
