@@ -51,6 +51,7 @@ FreeMotionResult freeMotion(const DriveModel& m, const StationaryRegime& r, cons
   };
   out.stats = dormandPrince45(f, 0.0, y0, o.duration_s, o.integrator,
                               [&](double ta, const State& ya, const State& fa, double tb, const State& yb, const State& fb) {
+                                out.final_state = yb;
                                 while (next_out <= tb + 1e-12 * o.duration_s) {
                                   record(next_out, hermite(ta, ya, fa, tb, yb, fb, std::max(ta, next_out)));
                                   next_out += dt_out;

@@ -46,16 +46,19 @@ const DriveEigenmode* StabilityResult::mode(const std::string& kind) const {
 
 namespace {
 
-// Dominant participation of an eigenvector, by the kinetic energy of its velocity components
-// (the rigid-mode-only real mode is "rigid").
-std::string classify(const DriveModel& m, const Eigen::Matrix<std::complex<double>, 9, 1>& v) {
-  const double e[5] = {m.drive().rotor_inertia_kgm2 * std::norm(v[DriveModel::kRotorSpeed]),
-                       std::norm(v[DriveModel::kV0]), std::norm(v[DriveModel::kV1]), std::norm(v[DriveModel::kV2]),
+// Dominant participation of an eigenvector, by the kinetic energy of its velocity components.
+// The rotor and the rigid wheelset rotation form one oscillation against the coupling (the
+// "rotor-shaft" mode); without an imaginary part they are slip-like real modes.
+std::string classify(const DriveModel& m, const Eigen::Matrix<std::complex<double>, 9, 1>& v, bool oscillatory) {
+  const double rotor = m.drive().rotor_inertia_kgm2 * std::norm(v[DriveModel::kRotorSpeed]);
+  const double rigid = std::norm(v[DriveModel::kV0]);
+  const double e[4] = {rotor + rigid, std::norm(v[DriveModel::kV1]), std::norm(v[DriveModel::kV2]),
                        m.drive().wheelset_mass_kg * std::norm(v[DriveModel::kReboundSpeed])};
-  const char* names[5] = {"rotor", "rigid", "torsion 1", "torsion 2", "rebound"};
   int best = 0;
-  for (int k = 1; k < 5; ++k)
+  for (int k = 1; k < 4; ++k)
     if (e[k] > e[best]) best = k;
+  if (best == 0) return oscillatory ? "rotor-shaft" : (rotor > rigid ? "rotor" : "rigid");
+  const char* names[4] = {"", "torsion 1", "torsion 2", "rebound"};
   return names[best];
 }
 
@@ -74,8 +77,7 @@ StabilityResult linearStability(const DriveModel& m, const StationaryRegime& r, 
     mode.eigenvalue = l;
     mode.frequency_hz = l.imag() / (2 * pi);
     mode.damping_ratio = std::abs(l) > 0 ? -l.real() / std::abs(l) : 0.0;
-    // Velocity components of the eigenvector, scaled by lambda for the displacement-only ones.
-    mode.kind = classify(m, es.eigenvectors().col(k));
+    mode.kind = classify(m, es.eigenvectors().col(k), l.imag() > 0);
     out.max_real_part = std::max(out.max_real_part, l.real());
     if (std::abs(mode.damping_ratio) <= critical) any_critical = true;
     else if (l.real() > 0) any_unstable = true;

@@ -37,6 +37,7 @@ struct FreeMotionResult {
   std::vector<double> time_s, rebound_m, twist_rad, traction_n;  // dense output (deviations from x_0, ...)
   LimitCycle cycle;
   AdaptiveStats stats;
+  DriveModel::State<double> final_state;
 };
 FreeMotionResult freeMotion(const DriveModel& m, const StationaryRegime& r, const FreeMotionOptions& o = {});
 

@@ -35,7 +35,7 @@ struct DriveEigenmode {
   std::complex<double> eigenvalue;  // 1/s
   double frequency_hz = 0;          // |Im| / 2 pi
   double damping_ratio = 0;         // -Re / |lambda|
-  std::string kind;                 // dominant participation: rotor, torsion 1, torsion 2, rigid, rebound
+  std::string kind;  // dominant participation: rotor-shaft, torsion 1, torsion 2, rebound; real: rotor, rigid
 };
 
 struct StabilityResult {

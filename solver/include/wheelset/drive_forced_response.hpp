@@ -1,0 +1,60 @@
+#pragma once
+// Forced response of the drive to the vertical contact forces (MODEL.md §5, analysis 5): the
+// wheel loads Q_j(t) of §4 enter the creep forces (parametric excitation). Two routes:
+//  - time domain: the nonlinear model integrated by fixed-step RK4 (fixed so that the result is
+//    a smooth function of the design variables), wheel loads synthesised on the RK4 stage times;
+//    RMS and amplitude spectra of the outputs after the transient;
+//  - frequency domain: the model linearised about the stationary regime, output lines
+//    Z(f_n) = sum_j H_j(f_n) dQ_j(f_n) with the same load lines and phases,
+//    RMS^2 = 1/2 sum_n |Z(f_n)|^2. Fast enough for an optimiser's inner loop; it agrees with the
+//    time domain for small excitation.
+// Outputs: traction force variation (the force in the guidance), motor torque at the wheelset,
+// friction forces on wheel 1 and wheel 2.
+
+#include <array>
+#include <string>
+#include <vector>
+
+#include "wheelset/drive_linear.hpp"
+#include "wheelset/signal_analysis.hpp"
+#include "wheelset/vertical_interaction.hpp"
+
+namespace wheelset {
+
+struct ForcedResponseOptions {
+  double time_step_s = 5e-5;  // RK4 step, <= 1e-4 (20 steps per period at 500 Hz); loads at 2 / step
+  double transient_s = 4.0;   // discarded, rounded up to whole periods 1/df of the load lines
+  double record_s = 10.0;     // analysed, rounded up to whole periods 1/df
+  double load_scale = 1.0;    // multiplies the load variations (small-excitation checks), >= 0
+  void validate() const;
+};
+
+struct DriveChannel {
+  std::string name, unit;
+  double mean = 0;          // over the record
+  double rms = 0;           // RMS of the variation about the mean
+  AmplitudeSpectrum spectrum;
+  std::vector<double> series;  // the record, sampled at every RK4 step
+};
+
+struct ForcedResponse {
+  std::string method;
+  double sample_rate_hz = 0, transient_s = 0, record_s = 0;
+  std::array<DriveChannel, kDriveOutputs> channels;  // traction, motor torque, friction 1, friction 2
+};
+ForcedResponse forcedResponse(const DriveModel& m, const StationaryRegime& r, const VerticalSpectra& loads,
+                              const ForcedResponseOptions& o = {});
+
+struct LinearForcedResponse {
+  std::string method;
+  std::vector<double> frequency_hz;
+  std::array<std::vector<Complex>, kDriveOutputs> lines;
+  std::array<double, kDriveOutputs> rms{};
+};
+LinearForcedResponse linearForcedResponse(const DriveModel& m, const StationaryRegime& r, const VerticalSpectra& loads,
+                                          double load_scale = 1.0);
+/// The same with a precomputed frequency response (the optimiser's inner loop).
+LinearForcedResponse linearForcedResponse(const DriveFrequencyResponse& h, const VerticalSpectra& loads,
+                                          double load_scale = 1.0);
+
+}  // namespace wheelset

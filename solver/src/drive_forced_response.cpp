@@ -1,0 +1,109 @@
+#include "wheelset/drive_forced_response.hpp"
+
+#include <cmath>
+#include <sstream>
+
+#include "wheelset/integrators.hpp"
+#include "wheelset/validation.hpp"
+
+namespace wheelset {
+
+void ForcedResponseOptions::validate() const {
+  requirePositive("forced.time_step", time_step_s);
+  require(time_step_s <= 1e-4, "forced.time_step", time_step_s, "forced.time_step <= 1e-4 s (20 steps per 500 Hz period)");
+  requireNonNegative("forced.transient", transient_s);
+  requirePositive("forced.record", record_s);
+  requireNonNegative("forced.load_scale", load_scale);
+}
+
+namespace {
+
+// Whole periods of a line spectrum with spacing df (the lines are multiples of df).
+double wholePeriods(double t, double df) {
+  const double period = 1.0 / df;
+  return std::ceil(t / period - 1e-9) * period;
+}
+
+double lineSpacing(const VerticalSpectra& s) {
+  require(!s.frequency_hz.empty(), "loads.lines", 0.0, "at least one load line");
+  return s.frequency_hz.front();  // lines at n df, n = 1..N
+}
+
+}  // namespace
+
+ForcedResponse forcedResponse(const DriveModel& m, const StationaryRegime& r, const VerticalSpectra& loads,
+                              const ForcedResponseOptions& o) {
+  o.validate();
+  const double df = lineSpacing(loads);
+  ForcedResponse out;
+  out.transient_s = wholePeriods(o.transient_s, df);
+  out.record_s = wholePeriods(o.record_s, df);
+  const double h = o.time_step_s, q0 = m.staticLoad();
+  out.sample_rate_hz = 1.0 / h;
+  // Loads on the RK4 stage times t, t + h/2, t + h: sampled at 2/h.
+  const TimeGrid grid{2.0 / h, out.transient_s + out.record_s};
+  const ContactForceSeries q = contactForceSeries(loads, q0, grid);
+  auto load = [&](const std::vector<double>& series, double t) {
+    const std::size_t k = std::min(series.size() - 1, static_cast<std::size_t>(std::lround(t * grid.sample_rate_hz)));
+    return q0 + o.load_scale * (series[k] - q0);
+  };
+  using State = DriveModel::State<double>;
+  const auto f = [&](double t, const State& y) { return m.derivative<double>(y, load(q.wheel1_n, t), load(q.wheel2_n, t)); };
+  const long steps = std::lround((out.transient_s + out.record_s) / h);
+  const long first_recorded = std::lround(out.transient_s / h);
+  for (int c = 0; c < kDriveOutputs; ++c) {
+    out.channels[c].name = kDriveOutputNames[c];
+    out.channels[c].unit = kDriveOutputUnits[c];
+    out.channels[c].series.reserve(static_cast<std::size_t>(steps - first_recorded));
+  }
+  State y = r.state;
+  for (long k = 0; k < steps; ++k) {
+    const double t = k * h;
+    y = rk4Step(f, t, y, h);
+    if (k + 1 > first_recorded) {
+      const double t1 = (k + 1) * h;
+      const auto z = m.outputs<double>(y, load(q.wheel1_n, t1), load(q.wheel2_n, t1));
+      const double v[kDriveOutputs] = {z.traction_force_n, z.motor_torque_wheelset, z.friction1_n, z.friction2_n};
+      for (int c = 0; c < kDriveOutputs; ++c) out.channels[c].series.push_back(v[c]);
+    }
+  }
+  for (auto& c : out.channels) {
+    c.mean = mean(c.series);
+    c.rms = rmsVariation(c.series);
+    c.spectrum = amplitudeSpectrum(c.series, out.sample_rate_hz);
+  }
+  std::ostringstream d;
+  d << "time domain, nonlinear: RK4 with fixed step " << h << " s, loads synthesised at " << grid.sample_rate_hz
+    << " Hz, transient " << out.transient_s << " s discarded, record " << out.record_s << " s; load scale "
+    << o.load_scale;
+  out.method = d.str();
+  return out;
+}
+
+LinearForcedResponse linearForcedResponse(const DriveFrequencyResponse& h, const VerticalSpectra& loads, double scale) {
+  requireNonNegative("forced.load_scale", scale);
+  LinearForcedResponse out;
+  out.method = "frequency domain, linearised about the stationary regime; load scale " + formatValue(scale);
+  out.frequency_hz = loads.frequency_hz;
+  const auto& dq1 = loads.at(VerticalOutput::kContactForce, 0);
+  const auto& dq2 = loads.at(VerticalOutput::kContactForce, 1);
+  for (auto& l : out.lines) l.resize(loads.frequency_hz.size());
+  std::array<double, kDriveOutputs> sum{};
+  for (std::size_t n = 0; n < loads.frequency_hz.size(); ++n) {
+    const auto hn = h(loads.frequency_hz[n]);
+    for (int c = 0; c < kDriveOutputs; ++c) {
+      const Complex z = scale * (hn(c, 0) * dq1[n] + hn(c, 1) * dq2[n]);
+      out.lines[c][n] = z;
+      sum[c] += std::norm(z);
+    }
+  }
+  for (int c = 0; c < kDriveOutputs; ++c) out.rms[c] = std::sqrt(0.5 * sum[c]);
+  return out;
+}
+
+LinearForcedResponse linearForcedResponse(const DriveModel& m, const StationaryRegime& r, const VerticalSpectra& loads,
+                                          double scale) {
+  return linearForcedResponse(DriveFrequencyResponse(linearise(m, r)), loads, scale);
+}
+
+}  // namespace wheelset
