@@ -8,5 +8,8 @@ add_executable(wheelset
   vertical_common.cpp
   command_track.cpp
   command_frf.cpp
-  command_spectra.cpp)
+  command_spectra.cpp
+  drive_common.cpp
+  command_drive.cpp
+  command_forced.cpp)
 target_link_libraries(wheelset PRIVATE wheelset_solver nlohmann_json::nlohmann_json)

@@ -14,5 +14,11 @@ int runTrack(const std::vector<std::string>& args);       // rail receptance, bo
 int runFrf(const std::vector<std::string>& args);         // vertical wheelset-track FRFs
 int runSpectra(const std::vector<std::string>& args);     // response spectra for a roughness
 int runForces(const std::vector<std::string>& args);      // contact-force time series
+int runCreep(const std::vector<std::string>& args);       // Polach creep curve, adhesion limit
+int runStationary(const std::vector<std::string>& args);  // stationary regimes, nominal-torque speed
+int runStability(const std::vector<std::string>& args);   // eigenvalues of the linearised drive
+int runFreeMotion(const std::vector<std::string>& args);  // nonlinear free motion, limit cycle
+int runHopf(const std::vector<std::string>& args);        // Hopf diagram over a damping degree
+int runForced(const std::vector<std::string>& args);      // forced response at the adhesion limit
 
 }  // namespace wheelset::cli

@@ -1,6 +1,7 @@
 #include "common.hpp"
 
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 
 #include "wheelset/validation.hpp"
@@ -55,6 +56,14 @@ nlohmann::json receptanceJson(const ReceptanceTable& t, const std::string& unit)
     j["columns"][t.names[c]] = {{"amplitude", amp}, {"phase_rad", ph}};
   }
   return j;
+}
+
+std::string outputFile(const Args& a, const std::string& name) {
+  const std::filesystem::path dir = a.text("out-dir", ".");
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec) throw ValidationError("--out-dir", "'" + dir.string() + "'", "--out-dir can be created");
+  return (dir / name).string();
 }
 
 }  // namespace wheelset::cli

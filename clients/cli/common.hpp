@@ -22,6 +22,9 @@ nlohmann::json describeWheelset(const WheelsetParameters& p, const ParameterTabl
 void writeReceptanceCsv(const std::string& path, const ReceptanceTable& t, const std::string& unit);
 nlohmann::json receptanceJson(const ReceptanceTable& t, const std::string& unit);
 
+/// The path --out-dir DIR / name (default DIR: .), creating DIR.
+std::string outputFile(const Args& a, const std::string& name);
+
 /// Relative deviation in per cent.
 inline double deviationPercent(double value, double reference) { return 100.0 * (value - reference) / reference; }
 

@@ -8,6 +8,12 @@
 //   wheelset spectra     [--pads ...] [--speed M/S] [--roughness FILE] [--roughness-column NAME] [--df HZ]
 //                        [--fmax HZ] [--seed N] [--equal-phases] [--out-dir DIR]
 //   wheelset forces      (spectra options) [--duration S] [--sample-rate HZ]
+//   wheelset creep|stationary|stability|free-motion|hopf  [--condition dry|wet] [--mu-s MU] [--speed M/S |
+//                        --creepage-ratio K] [--coupling-damping Z] [--guidance-damping Z]
+//                        [--guidance-stiffness N/M] [--undamped] [--duration S] [--parameter coupling|guidance]
+//                        [--degrees LIST]
+//   wheelset forced      [--pads ...] [--condition] [--mu-s] [--method time|linear|both] [--duration S]
+//                        [--seed N] [--df HZ]
 // Exit codes: 0 success, 2 invalid input (message names the field and the rule), 1 internal error.
 
 #include <iostream>
@@ -30,6 +36,12 @@ const char* kUsage =
     "  frf         vertical wheelset-bogie-track FRFs per unit roughness (CSV), characteristic frequencies\n"
     "  spectra     response spectra and RMS for a rail roughness at a running speed (CSV)\n"
     "  forces      contact-force time series Q1(t), Q2(t) synthesised from the spectra (CSV)\n"
+    "  creep       Polach creep curve F(s), F(w) (CSV) and the adhesion limit\n"
+    "  stationary  stationary regimes of the drive, adhesion limit, nominal-torque speed against mu_s\n"
+    "  stability   eigenvalues of the linearised drive: frequencies, damping ratios, classification\n"
+    "  free-motion nonlinear free motion from a perturbed regime, limit-cycle detection (CSV)\n"
+    "  hopf        Hopf diagram: limit-cycle amplitude against the coupling or guidance damping degree\n"
+    "  forced      forced response at the adhesion limit to the rough-track contact forces\n"
     "common options: --params FILE (default: embedded reference set), --wear new|half-worn|worn,\n"
     "                --crown-position M (from the end next to wheel 1), --json\n";
 
@@ -45,6 +57,12 @@ int main(int argc, char** argv) {
       {"frf", wheelset::cli::runFrf},
       {"spectra", wheelset::cli::runSpectra},
       {"forces", wheelset::cli::runForces},
+      {"creep", wheelset::cli::runCreep},
+      {"stationary", wheelset::cli::runStationary},
+      {"stability", wheelset::cli::runStability},
+      {"free-motion", wheelset::cli::runFreeMotion},
+      {"hopf", wheelset::cli::runHopf},
+      {"forced", wheelset::cli::runForced},
   };
   if (argc < 2 || std::string(argv[1]) == "--help" || std::string(argv[1]) == "help") {
     std::cout << kUsage;

@@ -1,6 +1,5 @@
 #include "vertical_common.hpp"
 
-#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -67,11 +66,7 @@ nlohmann::json excitationJson(const Excitation& e) {
 }
 
 std::string outputPath(const Args& a, const std::string& stem, PadPreset pads) {
-  const std::filesystem::path dir = a.text("out-dir", ".");
-  std::error_code ec;
-  std::filesystem::create_directories(dir, ec);
-  if (ec) throw ValidationError("--out-dir", "'" + dir.string() + "'", "--out-dir can be created");
-  return (dir / (stem + "_" + std::string(toString(pads)) + ".csv")).string();
+  return outputFile(a, stem + "_" + std::string(toString(pads)) + ".csv");
 }
 
 }  // namespace wheelset::cli

@@ -25,8 +25,11 @@ double wholePeriods(double t, double df) {
 }
 
 double lineSpacing(const VerticalSpectra& s) {
-  require(!s.frequency_hz.empty(), "loads.lines", 0.0, "at least one load line");
-  return s.frequency_hz.front();  // lines at n df, n = 1..N
+  require(s.frequency_hz.size() >= 2, "loads.lines", static_cast<double>(s.frequency_hz.size()), "at least two load lines");
+  const double df = s.frequency_hz[1] - s.frequency_hz[0];
+  require(std::abs(s.frequency_hz[0] - df) <= 1e-9 * df, "loads.frequency_hz[0]", s.frequency_hz[0],
+          "load lines at n df, n = 1, 2, ... (whole periods of the record)");
+  return df;
 }
 
 }  // namespace
@@ -44,7 +47,8 @@ ForcedResponse forcedResponse(const DriveModel& m, const StationaryRegime& r, co
   const TimeGrid grid{2.0 / h, out.transient_s + out.record_s};
   const ContactForceSeries q = contactForceSeries(loads, q0, grid);
   auto load = [&](const std::vector<double>& series, double t) {
-    const std::size_t k = std::min(series.size() - 1, static_cast<std::size_t>(std::lround(t * grid.sample_rate_hz)));
+    // The synthesised record is periodic: the stage at its very end reads its first sample.
+    const std::size_t k = static_cast<std::size_t>(std::lround(t * grid.sample_rate_hz)) % series.size();
     return q0 + o.load_scale * (series[k] - q0);
   };
   using State = DriveModel::State<double>;
@@ -90,9 +94,9 @@ LinearForcedResponse linearForcedResponse(const DriveFrequencyResponse& h, const
   for (auto& l : out.lines) l.resize(loads.frequency_hz.size());
   std::array<double, kDriveOutputs> sum{};
   for (std::size_t n = 0; n < loads.frequency_hz.size(); ++n) {
-    const auto hn = h(loads.frequency_hz[n]);
+    const auto zn = h.response(loads.frequency_hz[n], dq1[n], dq2[n]);
     for (int c = 0; c < kDriveOutputs; ++c) {
-      const Complex z = scale * (hn(c, 0) * dq1[n] + hn(c, 1) * dq2[n]);
+      const Complex z = scale * zn[c];
       out.lines[c][n] = z;
       sum[c] += std::norm(z);
     }

@@ -1,6 +1,7 @@
 #include "wheelset/drive_free_motion.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <sstream>
 
@@ -58,22 +59,28 @@ FreeMotionResult freeMotion(const DriveModel& m, const StationaryRegime& r, cons
                                 }
                               });
 
-  // Limit cycle: compare the amplitudes of the last two sixths of the record.
-  const std::size_t n = out.time_s.size(), w = n / 6;
+  // Limit cycle: the growth rate of the amplitude over the last four of twelve windows.
+  constexpr int kWindows = 12, kFitted = 4;
+  const std::size_t n = out.time_s.size(), w = n / kWindows;
   LimitCycle& c = out.cycle;
-  const double x1 = amplitude(out.rebound_m, n - 2 * w, n - w), x2 = amplitude(out.rebound_m, n - w, n);
-  const double t1 = amplitude(out.twist_rad, n - 2 * w, n - w), t2 = amplitude(out.twist_rad, n - w, n);
-  c.rebound_amplitude_m = x2;
-  c.twist_amplitude_rad = t2;
+  std::array<double, kFitted> ax{}, at{};
+  for (int k = 0; k < kFitted; ++k) {
+    const std::size_t b = n - static_cast<std::size_t>(kFitted - k) * w;
+    ax[k] = amplitude(out.rebound_m, b, b + w);
+    at[k] = amplitude(out.twist_rad, b, b + w);
+  }
+  c.rebound_amplitude_m = ax.back();
+  c.twist_amplitude_rad = at.back();
   c.traction_amplitude_n = amplitude(out.traction_n, n - w, n);
   // Initial disturbance of each signal; below 1e-6 of it an oscillation has died out (what
-  // remains is round-off, whose window ratios mean nothing).
+  // remains is round-off, whose growth means nothing).
   constexpr double kDeadFraction = 1e-6;
-  const double x0 = std::abs(out.rebound_m.front()) + 1e-300;
+  const double x0 = std::max(std::abs(out.rebound_m.front()), 1e-300);
   const double tw0 = std::max(std::abs(out.twist_rad.front()), 1e-300);
-  const double ratio_x = x1 > 0 ? x2 / x1 : 0.0, ratio_t = t1 > 0 ? t2 / t1 : 0.0;
-  const bool torsion_dominates = t2 / tw0 >= x2 / x0;
-  c.window_amplitude_ratio = torsion_dominates ? ratio_t : ratio_x;
+  const bool torsion_dominates = at.back() / tw0 >= ax.back() / x0;
+  const auto& a = torsion_dominates ? at : ax;
+  const double span_s = static_cast<double>((kFitted - 1) * w) / o.output_rate_hz;
+  c.growth_rate_per_s = (a.front() > 0 && a.back() > 0) ? std::log(a.back() / a.front()) / span_s : -1e300;
   c.frequency_hz = dominantFrequency(slice(torsion_dominates ? out.twist_rad : out.rebound_m, n - w, n), o.output_rate_hz);
   // Which oscillation: by frequency, nearest the linear rebound or first torsion mode.
   const StabilityResult lin = linearStability(m, r);
@@ -83,13 +90,13 @@ FreeMotionResult freeMotion(const DriveModel& m, const StationaryRegime& r, cons
     c.mode = std::abs(c.frequency_hz - reb->frequency_hz) < std::abs(c.frequency_hz - tor->frequency_hz) ? "rebound" : "torsion";
   else
     c.mode = torsion_dominates ? "torsion" : "rebound";
-  constexpr double kSteadyBand = 0.03;  // window amplitudes within 3 %: a steady oscillation
-  if ((x2 < kDeadFraction * x0 && t2 < kDeadFraction * tw0) || c.window_amplitude_ratio < 1 - kSteadyBand)
-    c.state = "decays";
-  else if (c.window_amplitude_ratio > 1 + kSteadyBand)
-    c.state = "grows";
-  else
-    c.state = "limit cycle";
+  // Amplitude changing by less than 1 % per 2 s: a steady oscillation. Near a Hopf point the
+  // growth or decay is slower than that and needs a longer run (duration_s).
+  constexpr double kSteadyRate_per_s = 0.005;
+  const bool dead = ax.back() < kDeadFraction * x0 && at.back() < kDeadFraction * tw0;
+  if (dead || c.growth_rate_per_s < -kSteadyRate_per_s) c.state = "decays";
+  else if (c.growth_rate_per_s > kSteadyRate_per_s) c.state = "grows";
+  else c.state = "limit cycle";
   c.exists = c.state == "limit cycle";
   return out;
 }
@@ -139,7 +146,9 @@ HopfDiagram hopfDiagram(const DriveModel& base, HopfParameter param, const std::
       if (std::abs(g.creepage - s_target) < std::abs(r->creepage - s_target)) r = &g;
     HopfPoint pt;
     pt.damping_degree = z;
-    pt.max_real_part = linearStability(m, *r).max_real_part;
+    const StabilityResult st = linearStability(m, *r);
+    pt.max_real_part = st.max_real_part;
+    pt.critical_frequency_hz = st.max_real_part_frequency_hz;
     pt.cycle = freeMotion(m, *r, o).cycle;
     d.points.push_back(pt);
   }
@@ -148,6 +157,9 @@ HopfDiagram hopfDiagram(const DriveModel& base, HopfParameter param, const std::
     if ((a > 0) != (b > 0)) {
       d.hopf_point = d.points[k - 1].damping_degree +
                      (d.points[k].damping_degree - d.points[k - 1].damping_degree) * a / (a - b);
+      // The same complex pair on both sides: a Hopf bifurcation; a real eigenvalue: a fold.
+      const bool oscillatory = d.points[k - 1].critical_frequency_hz > 0 && d.points[k].critical_frequency_hz > 0;
+      d.crossing = oscillatory ? "Hopf" : "fold";
       break;
     }
   }

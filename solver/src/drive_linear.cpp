@@ -40,7 +40,7 @@ std::string_view toString(StabilityClass c) {
 
 const DriveEigenmode* StabilityResult::mode(const std::string& kind) const {
   for (const auto& m : modes)
-    if (m.kind == kind) return &m;
+    if (m.kind == kind && m.eigenvalue.imag() > 0) return &m;
   return nullptr;
 }
 
@@ -69,6 +69,9 @@ StabilityResult linearStability(const DriveModel& m, const StationaryRegime& r, 
   Eigen::EigenSolver<Eigen::Matrix<double, 9, 9>> es(lin.a);
   StabilityResult out;
   out.max_real_part = -1e300;
+  // "Zero real part": relative to the largest eigenvalue, so that a real eigenvalue passing
+  // through zero (a fold) is recognised too.
+  const double scale = es.eigenvalues().cwiseAbs().maxCoeff();
   bool any_unstable = false, any_critical = false;
   for (int k = 0; k < 9; ++k) {
     const std::complex<double> l = es.eigenvalues()[k];
@@ -78,8 +81,12 @@ StabilityResult linearStability(const DriveModel& m, const StationaryRegime& r, 
     mode.frequency_hz = l.imag() / (2 * pi);
     mode.damping_ratio = std::abs(l) > 0 ? -l.real() / std::abs(l) : 0.0;
     mode.kind = classify(m, es.eigenvectors().col(k), l.imag() > 0);
-    out.max_real_part = std::max(out.max_real_part, l.real());
-    if (std::abs(mode.damping_ratio) <= critical) any_critical = true;
+    if (l.real() > out.max_real_part) {
+      out.max_real_part = l.real();
+      out.max_real_part_frequency_hz = l.imag() / (2 * pi);
+    }
+    const double critical_real = l.imag() > 0 ? critical * std::abs(l) : critical * scale;
+    if (std::abs(l.real()) <= critical_real) any_critical = true;
     else if (l.real() > 0) any_unstable = true;
     out.modes.push_back(mode);
   }
@@ -127,6 +134,25 @@ Eigen::Matrix<std::complex<double>, kDriveOutputs, 2> DriveFrequencyResponse::op
   Eigen::Matrix<std::complex<double>, 9, 2> x;
   for (int k = 0; k < 9; ++k) x.row(k) = vinv_b_.row(k) / (iw - lambda_[k]);
   return cv_ * x + d_.cast<std::complex<double>>();
+}
+
+}  // namespace wheelset
+
+namespace wheelset {
+
+Eigen::Matrix<std::complex<double>, kDriveOutputs, 1> DriveFrequencyResponse::response(double f_hz,
+                                                                                       std::complex<double> dq1,
+                                                                                       std::complex<double> dq2) const {
+  if (direct_) return directResponse(lin_, f_hz) * Eigen::Vector2cd(dq1, dq2);
+  const double w = 2 * pi * f_hz;
+  Eigen::Matrix<std::complex<double>, 9, 1> x;
+  for (int k = 0; k < 9; ++k) {
+    // 1 / (i w - lambda) without the overhead of the general complex division.
+    const std::complex<double> z(-lambda_[k].real(), w - lambda_[k].imag());
+    const std::complex<double> inv = std::conj(z) / std::norm(z);
+    x[k] = (vinv_b_(k, 0) * dq1 + vinv_b_(k, 1) * dq2) * inv;
+  }
+  return cv_ * x + d_.cast<std::complex<double>>() * Eigen::Vector2cd(dq1, dq2);
 }
 
 }  // namespace wheelset

@@ -43,16 +43,33 @@ DriveParameters DriveParameters::fromTable(const ParameterTable& t) {
   return d;
 }
 
-std::vector<double> couplingFrequencies(const TorsionModel& torsion, double jm, double i, double ka) {
-  const auto modes = torsion.modes(DriveModel::kElasticModes);
-  const int n = 1 + static_cast<int>(modes.size());
+namespace {
+
+// Modal data of the wheelset seen by the coupling: frequencies and values at the crown.
+struct CrownModes {
+  std::vector<double> omega, at_crown;
+};
+
+CrownModes crownModes(const TorsionModel& torsion) {
+  CrownModes c;
+  for (const ChainMode& m : torsion.modes(DriveModel::kElasticModes)) {
+    c.omega.push_back(m.omega_rad_s);
+    c.at_crown.push_back(torsion.chain().modeState(m, torsion.parameters().crown_position_m)[0]);
+  }
+  return c;
+}
+
+// Rotor + coupling + modal wheelset, undamped and free: M = diag(J_m, 1, ...),
+// K = k_a g g^T + diag(0, omega_n^2), g = [1, -i phi_n(b)].
+std::vector<double> couplingFrequencies(const CrownModes& modes, double jm, double i, double ka) {
+  const int n = 1 + static_cast<int>(modes.omega.size());
   Eigen::MatrixXd k = Eigen::MatrixXd::Zero(n, n), m = Eigen::MatrixXd::Identity(n, n);
   Eigen::VectorXd g(n);
   g[0] = 1.0;
   m(0, 0) = jm;
-  for (std::size_t q = 0; q < modes.size(); ++q) {
-    g[1 + static_cast<int>(q)] = -i * torsion.chain().modeState(modes[q], torsion.parameters().crown_position_m)[0];
-    k(1 + static_cast<int>(q), 1 + static_cast<int>(q)) = modes[q].omega_rad_s * modes[q].omega_rad_s;
+  for (int q = 0; q + 1 < n; ++q) {
+    g[1 + q] = -i * modes.at_crown[static_cast<std::size_t>(q)];
+    k(1 + q, 1 + q) = modes.omega[static_cast<std::size_t>(q)] * modes.omega[static_cast<std::size_t>(q)];
   }
   k += ka * g * g.transpose();
   Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> es(k, m, Eigen::EigenvaluesOnly);
@@ -63,10 +80,17 @@ std::vector<double> couplingFrequencies(const TorsionModel& torsion, double jm, 
   return f;
 }
 
+}  // namespace
+
+std::vector<double> couplingFrequencies(const TorsionModel& torsion, double jm, double i, double ka) {
+  return couplingFrequencies(crownModes(torsion), jm, i, ka);
+}
+
 double calibrateCouplingStiffness(const TorsionModel& torsion, double jm, double i, double f_hz) {
   requirePositive("drive.coupling_frequency", f_hz);
+  const CrownModes modes = crownModes(torsion);
   double lo = 1e2, hi = 1e10;  // N m/rad: far below and above any traction coupling
-  auto lowest = [&](double ka) { return couplingFrequencies(torsion, jm, i, ka).front(); };
+  auto lowest = [&](double ka) { return couplingFrequencies(modes, jm, i, ka).front(); };
   require(lowest(hi) > f_hz, "drive.coupling_frequency", f_hz,
           "drive.coupling_frequency < " + formatValue(lowest(hi)) + " Hz (the rigid-coupling limit)");
   while (hi / lo > 1 + 1e-12) {
@@ -112,10 +136,12 @@ DriveModel::DriveModel(const WheelsetParameters& w, const DriveParameters& d, co
   }
   k_a_ = d_.coupling_stiffness_nm_rad ? *d_.coupling_stiffness_nm_rad
                                       : calibrateCouplingStiffness(torsion_, d_.rotor_inertia_kgm2, i, d_.coupling_frequency_hz);
-  const double jw = torsion_.totalInertia() / (i * i);
-  const double j_eff = d_.rotor_inertia_kgm2 * jw / (d_.rotor_inertia_kgm2 + jw);
-  c_a_ = d_.coupling_damping_nms_rad ? *d_.coupling_damping_nms_rad
-                                     : d_.coupling_damping_degree * 2.0 * std::sqrt(k_a_ * j_eff);
+  // Damping degree of the coupling referred to the rotor-against-wheelset mode it damps:
+  // zeta_a = c_a omega_c / (2 k_a), omega_c its undamped frequency (22.5 Hz when calibrated),
+  // i.e. zeta = c / (2 sqrt(k J_eff)) with J_eff = k_a / omega_c^2.
+  const double omega_c =
+      2 * pi * couplingFrequencies(torsion_, d_.rotor_inertia_kgm2, i, k_a_).front();
+  c_a_ = d_.coupling_damping_nms_rad ? *d_.coupling_damping_nms_rad : d_.coupling_damping_degree * 2.0 * k_a_ / omega_c;
   c_y_ = d_.guidance_damping_ns_m ? *d_.guidance_damping_ns_m
                                   : d_.guidance_damping_degree * std::sqrt(2.0 * d_.guidance_stiffness_n_m * d_.wheelset_mass_kg);
 }

@@ -77,7 +77,10 @@ StationaryRegime regimeAtCreepage(const DriveModel& m, double s) {
   g.rotor_speed_rad_s = i * g.wheel_speed_rad_s;
   g.friction_force_n = f;
   g.creep_slope_n = slope;
-  g.ascending = slope > 0;
+  // |dF/ds| within round-off of zero (relative to the linear Kalker slope): the adhesion limit.
+  constexpr double kAdhesionSlopeTol = 1e-8;
+  g.at_adhesion_limit = std::abs(slope) <= kAdhesionSlopeTol * m.creep().kalkerSlope(q0);
+  g.ascending = slope > 0 && !g.at_adhesion_limit;
   g.wheelset_torque_nm = 2 * r * f;
   g.motor_torque_nm = motorTorqueAtWheelset(m, s, v);
   g.residual_nm = g.motor_torque_nm - g.wheelset_torque_nm;
@@ -188,10 +191,17 @@ double staticFrictionForNominalAdhesionLimit(RailCondition c, const WheelsetPara
   const double cn = MotorParameters::fromTable(ParameterTable::reference()).nominal_wheelset_torque_nm;
   auto margin = [&](double mu) {
     const DriveModel m = DriveModel::reference(c, mu, nullptr, w);
-    const auto adh = m.creep().adhesionLimit(m.speed(), m.staticLoad());
-    // Speed at which the rotor turns at its nominal speed with the adhesion-limit creepage.
-    const double v = m.motor().synchronousSpeed() * (1 - m.motor().parameters().nominal_slip) * m.wheelRadius() /
-                     (m.gearRatio() * (1 + adh.creepage));
+    // Speed at which the rotor turns at its nominal speed with the adhesion-limit creepage
+    // of that speed: fixed point v = v_ideal / (1 + s_adh(v)).
+    const double v_ideal =
+        m.motor().synchronousSpeed() * (1 - m.motor().parameters().nominal_slip) * m.wheelRadius() / m.gearRatio();
+    double v = v_ideal;
+    for (int it = 0; it < 100; ++it) {
+      const double v_new = v_ideal / (1 + m.creep().adhesionLimit(v, m.staticLoad()).creepage);
+      const bool done = std::abs(v_new - v) < 1e-13 * v;
+      v = v_new;
+      if (done) break;
+    }
     return 2 * m.wheelRadius() * m.creep().adhesionLimit(v, m.staticLoad()).force_n - cn;
   };
   double lo = 0.02, hi = 1.0;

@@ -238,6 +238,7 @@ TEST(Hopf, CouplingDampingRemovesTheLimitCycleBeyondTheHopfPoint) {
   RecordProperty("hopf_point", std::to_string(h.hopf_point));
   for (std::size_t k = 1; k < h.points.size(); ++k)
     EXPECT_LT(h.points[k].max_real_part, h.points[k - 1].max_real_part);  // damping stabilises
+  EXPECT_EQ(h.crossing, "Hopf");
   EXPECT_GT(h.hopf_point, 0.005);
   EXPECT_LT(h.hopf_point, 0.03);
   EXPECT_TRUE(h.points[0].cycle.exists);

@@ -29,7 +29,7 @@ struct LimitCycle {
   double rebound_amplitude_m = 0;  // half peak-to-peak of x - x_0 in the last window
   double twist_amplitude_rad = 0;  // half peak-to-peak of the wheel-to-wheel twist
   double traction_amplitude_n = 0; // half peak-to-peak of the traction force
-  double window_amplitude_ratio = 0;  // last window / the one before (1: steady)
+  double growth_rate_per_s = 0;    // of the dominant amplitude over the last third of the record
 };
 
 struct FreeMotionResult {
@@ -55,6 +55,7 @@ EnergyBalance energyBalance(const DriveModel& m, const DriveModel::State<double>
 struct HopfPoint {
   double damping_degree = 0;
   double max_real_part = 0;  // of the linearised regime, 1/s
+  double critical_frequency_hz = 0;  // of that eigenvalue (0: real)
   LimitCycle cycle;
 };
 enum class HopfParameter { kCoupling, kGuidance };
@@ -67,6 +68,9 @@ struct HopfDiagram {
   double speed_m_s = 0;
   std::vector<HopfPoint> points;
   double hopf_point = -1;  // interpolated damping degree of the sign change; -1 if none in range
+  /// "Hopf" when a complex pair crosses (an oscillation is born), "fold" when a real
+  /// eigenvalue does, "" without a crossing.
+  std::string crossing;
 };
 HopfDiagram hopfDiagram(const DriveModel& base, HopfParameter p, const std::vector<double>& degrees,
                         double creepage_ratio, const FreeMotionOptions& o = {});

@@ -42,9 +42,11 @@ struct StabilityResult {
   std::vector<DriveEigenmode> modes;  // one per eigenvalue, conjugates merged (Im >= 0 kept)
   StabilityClass classification;
   double max_real_part = 0;           // 1/s
-  const DriveEigenmode* mode(const std::string& kind) const;  // first mode of that kind
+  double max_real_part_frequency_hz = 0;  // frequency of that eigenvalue (0: a real eigenvalue)
+  const DriveEigenmode* mode(const std::string& kind) const;  // first oscillatory mode of that kind
 };
-/// `critical_damping_ratio`: |damping ratio| at or below it counts as zero real part.
+/// `critical_damping_ratio`: |Re lambda| at or below it times |lambda| (oscillatory modes) or
+/// times the largest |lambda| (real modes) counts as zero real part.
 StabilityResult linearStability(const DriveModel& m, const StationaryRegime& r, double critical_damping_ratio = 1e-7);
 
 /// Frequency response of the outputs to the wheel loads, H(f) = C (i w I - A)^-1 B + D, by
@@ -55,6 +57,9 @@ class DriveFrequencyResponse {
   explicit DriveFrequencyResponse(const LinearDrive& lin);
   /// H at f (Hz): outputs x 2 (wheel 1, wheel 2 load).
   Eigen::Matrix<std::complex<double>, kDriveOutputs, 2> operator()(double f_hz) const;
+  /// H(f) [dq1, dq2]: the output lines for one pair of load lines, without forming H.
+  Eigen::Matrix<std::complex<double>, kDriveOutputs, 1> response(double f_hz, std::complex<double> dq1,
+                                                                 std::complex<double> dq2) const;
 
  private:
   Eigen::Matrix<std::complex<double>, kDriveOutputs, 9> cv_;

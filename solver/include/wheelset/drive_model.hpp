@@ -21,9 +21,12 @@
 //   v_n' = Phi_n(b) i T_a - R sum_j Phi_n(x_j) F_j - 2 zeta_n omega_n v_n - omega_n^2 q_n
 //   m_w x'' = F_1 + F_2 - 2 c_y x' - 2 k_y x,     traction force to the bogie T = 2 k_y x + 2 c_y x'
 //   s_j = (R theta'(x_j) - x') / V,   F_j = F_Polach(s_j, V, Q_j(t))
-// Damping degrees: zeta_a = c_a / (2 sqrt(k_a J_eff)) with J_eff the reduced inertia of the rotor
-// against the whole wheelset referred to the motor, J_m J_w' / (J_m + J_w'), J_w' = J_ws / i^2;
-// zeta_y = 2 c_y / (2 sqrt(2 k_y m_w)) for the two guidance elements in parallel.
+// Damping degrees (properties of the elements, referred to the motion each one governs):
+// zeta_a = c_a / (2 sqrt(k_a J_eff)) with J_eff = k_a / omega_c^2, omega_c the undamped
+// rotor-against-wheelset frequency (so zeta_a is that mode's damping ratio when nothing else
+// damps it); zeta_y = 2 c_y / (2 sqrt(2 k_y m_w)) for the two guidance elements in parallel.
+// The motor torque output is the electromagnetic torque i C_m referred to the wheelset (not the
+// shaft torque i T_a).
 // k_a: calibrated (unless given) so that the undamped rotor-against-wheelset frequency (motor
 // slope, creep slope and all damping zero) is `coupling_frequency_hz`.
 

@@ -23,6 +23,9 @@ struct StationaryRegime {
   double friction_force_n = 0;    // F per wheel
   double creep_slope_n = 0;       // dF/ds at s_0 (N per unit creepage)
   bool ascending = true;          // dF/ds > 0: stable branch of the creep curve
+  bool at_adhesion_limit = false; // dF/ds = 0 within round-off
+  /// "ascending", "descending" or "adhesion limit".
+  const char* branch() const { return at_adhesion_limit ? "adhesion limit" : ascending ? "ascending" : "descending"; }
   double efficiency = 1;          // 1 - s_0
   double residual_nm = 0;         // i C_m - 2 R F
   DriveModel::State<double> state = DriveModel::State<double>::Zero();  // the fixed point

@@ -1,0 +1,56 @@
+// Speed of the longitudinal drive analyses: the 30 s forced-response simulation (time domain),
+// the linearised frequency-domain RMS (the optimiser's inner loop, target < 1 ms), and the
+// pieces it is made of. Run: build/tests/bench_drive.
+
+#include <benchmark/benchmark.h>
+
+#include "wheelset/adhesion_limit_case.hpp"
+
+namespace {
+
+using namespace wheelset;
+
+const AdhesionLimitCase& referenceCase() {
+  static const AdhesionLimitCase c = adhesionLimitCase();  // rigid pads, df = 0.25 Hz, 4000 lines
+  return c;
+}
+
+void BM_ForcedResponseTimeDomain30s(benchmark::State& state) {
+  const auto& c = referenceCase();
+  ForcedResponseOptions o;
+  o.transient_s = 4.0;
+  o.record_s = 26.0;
+  for (auto _ : state) benchmark::DoNotOptimize(forcedResponse(c.model, c.regime, c.loads, o));
+  state.SetLabel("RK4 dt = 5e-5 s, 600000 steps, loads synthesised at 40 kHz, spectra of 4 outputs");
+}
+BENCHMARK(BM_ForcedResponseTimeDomain30s)->Unit(benchmark::kMillisecond);
+
+void BM_LinearisedRms(benchmark::State& state) {
+  const auto& c = referenceCase();
+  for (auto _ : state) benchmark::DoNotOptimize(linearForcedResponse(c.model, c.regime, c.loads));
+  state.SetLabel("linearise + eigen-decomposition + 4000 lines x 4 outputs");
+}
+BENCHMARK(BM_LinearisedRms)->Unit(benchmark::kMicrosecond);
+
+void BM_LinearisedRmsPrecomputedResponse(benchmark::State& state) {
+  const auto& c = referenceCase();
+  const DriveFrequencyResponse h(linearise(c.model, c.regime));
+  for (auto _ : state) benchmark::DoNotOptimize(linearForcedResponse(h, c.loads));
+  state.SetLabel("4000 lines x 4 outputs");
+}
+BENCHMARK(BM_LinearisedRmsPrecomputedResponse)->Unit(benchmark::kMicrosecond);
+
+void BM_DriveModelConstruction(benchmark::State& state) {
+  const auto& c = referenceCase();
+  for (auto _ : state) benchmark::DoNotOptimize(c.model.withDrive(c.model.drive()));
+  state.SetLabel("torsion modes + k_a calibration (a new design point)");
+}
+BENCHMARK(BM_DriveModelConstruction)->Unit(benchmark::kMicrosecond);
+
+void BM_StationaryRegimes(benchmark::State& state) {
+  const auto& c = referenceCase();
+  for (auto _ : state) benchmark::DoNotOptimize(stationaryRegimes(c.model));
+}
+BENCHMARK(BM_StationaryRegimes)->Unit(benchmark::kMicrosecond);
+
+}  // namespace
