@@ -2,7 +2,8 @@
 # Installs the Debian packages, builds, and runs the main job on the embedded reference data,
 # writing to out/: the wheelset's natural frequencies and receptances, the track receptances,
 # the vertical wheelset-track FRFs and response spectra for the reference roughness at 71.4 km/h,
-# and the synthesised contact forces Q1(t), Q2(t) (both pad presets).
+# the synthesised contact forces Q1(t), Q2(t) (both pad presets), the drive's stationary regimes
+# and stability, and its forced response at the adhesion limit (time domain and linearised).
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 build=${WHEELSET_BUILD_DIR:-$root/build}
@@ -19,4 +20,7 @@ cli="$build/clients/cli/wheelset"
 "$cli" frf --out-dir "$out"
 "$cli" spectra --out-dir "$out"
 "$cli" forces --duration 30 --out-dir "$out"
+"$cli" stationary --out-dir "$out"
+"$cli" stability --creepage-ratio 1
+"$cli" forced --method both --duration 30 --out-dir "$out"
 echo "main job: results in $out"

@@ -145,14 +145,15 @@ Eigen::Matrix<std::complex<double>, kDriveOutputs, 1> DriveFrequencyResponse::re
                                                                                        std::complex<double> dq2) const {
   if (direct_) return directResponse(lin_, f_hz) * Eigen::Vector2cd(dq1, dq2);
   const double w = 2 * pi * f_hz;
-  Eigen::Matrix<std::complex<double>, 9, 1> x;
+  Eigen::Matrix<std::complex<double>, kDriveOutputs, 1> z;
+  for (int c = 0; c < kDriveOutputs; ++c) z[c] = d_(c, 0) * dq1 + d_(c, 1) * dq2;
   for (int k = 0; k < 9; ++k) {
     // 1 / (i w - lambda) without the overhead of the general complex division.
-    const std::complex<double> z(-lambda_[k].real(), w - lambda_[k].imag());
-    const std::complex<double> inv = std::conj(z) / std::norm(z);
-    x[k] = (vinv_b_(k, 0) * dq1 + vinv_b_(k, 1) * dq2) * inv;
+    const double re = -lambda_[k].real(), im = w - lambda_[k].imag(), den = re * re + im * im;
+    const std::complex<double> xk = (vinv_b_(k, 0) * dq1 + vinv_b_(k, 1) * dq2) * std::complex<double>(re / den, -im / den);
+    for (int c = 0; c < kDriveOutputs; ++c) z[c] += cv_(c, k) * xk;
   }
-  return cv_ * x + d_.cast<std::complex<double>>() * Eigen::Vector2cd(dq1, dq2);
+  return z;
 }
 
 }  // namespace wheelset

@@ -73,13 +73,31 @@ class CliSmoke(unittest.TestCase):
         # lines on the FFT bins of the 2 s record: Parseval holds to round-off
         self.assertAlmostEqual(wheel["rms_variation_n"] / rms_spectrum, 1.0, places=6)
 
+    def test_drive_analyses_run_and_agree(self):
+        st = run_json("stationary", "--out-dir", self.dir)
+        self.assertEqual(st["regimes"][0]["branch"], "ascending")
+        self.assertLess(abs(st["regimes"][0]["torque_residual_nm"]), 1e-6)
+        stab = run_json("stability", "--creepage-ratio", "2", "--undamped")
+        self.assertEqual(stab["regimes"][-1]["stability"]["classification"], "unstable")
+        creep = run_json("creep", "--condition", "wet", "--out-dir", self.dir)
+        self.assertGreater(creep["adhesion_force_n"], 0)
+        forced = run_json("forced", "--pads", "rigid", "--method", "both", "--duration", "8", "--transient", "4",
+                          "--df", "0.5", "--out-dir", self.dir)
+        p = forced["presets"]["rigid"]
+        for name, lin in p["linear"]["rms"].items():
+            # full excitation: the nonlinearity changes the RMS by well under 1 %
+            self.assertAlmostEqual(p["time"]["rms"][name] / lin, 1.0, delta=0.01)
+
     def test_bad_input_names_the_field(self):
         for args, field in ((["modes", "--wear", "x"], "--wear"),
                             (["modes", "--crown-position", "nan"], "--crown-position"),
                             (["receptance", "--fmin", "-1"], "f_min"),
                             (["spectra", "--speed", "0"], "--speed"),
                             (["frf", "--pads", "soft"], "--pads"),
-                            (["modes", "--bogus", "1"], "option")):
+                            (["modes", "--bogus", "1"], "option"),
+                            (["stability", "--condition", "icy"], "--condition"),
+                            (["forced", "--method", "fast"], "--method"),
+                            (["hopf", "--degrees", "0,x"], "--degrees")):
             p = run(*args, expect=2)
             self.assertIn(field, p.stderr)
             self.assertIn("Violated constraint", p.stderr)
