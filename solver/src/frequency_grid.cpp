@@ -9,9 +9,9 @@ namespace wheelset {
 FrequencyGrid::FrequencyGrid(std::vector<double> f, const std::string& field) : f_(std::move(f)) {
   if (f_.empty()) throw ValidationError(field + ".size", "0", field + " has at least one point");
   for (std::size_t i = 0; i < f_.size(); ++i) {
-    const std::string name = field + "[" + std::to_string(i) + "]";
+    const std::string name = indexedField(field, i);
     requirePositive(name, f_[i]);
-    if (i > 0) requireLess(field + "[" + std::to_string(i - 1) + "]", f_[i - 1], name, f_[i]);
+    if (i > 0) requireLess(indexedField(field, i - 1), f_[i - 1], name, f_[i]);
   }
 }
 

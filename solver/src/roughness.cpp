@@ -14,17 +14,6 @@ extern const char* const kEmbeddedRoughnessCsv;  // generated at build time from
 
 using std::numbers::pi;
 
-namespace {
-// "name[i]". Built with append: g++ 12 warns falsely (-Wrestrict) on "lit" + std::string&&.
-std::string indexed(std::string_view name, std::size_t i) {
-  std::string s(name);
-  s += '[';
-  s += std::to_string(i);
-  s += ']';
-  return s;
-}
-}  // namespace
-
 // ---------------------------------------------------------------- RoughnessSpectrum
 
 void RoughnessSpectrum::validate() const {
@@ -33,14 +22,14 @@ void RoughnessSpectrum::validate() const {
           "roughness.level has as many entries as roughness.wavelength (" +
               std::to_string(wavelength_m.size()) + ")");
   for (std::size_t i = 0; i < wavelength_m.size(); ++i) {
-    requirePositive(indexed("roughness.wavelength", i), wavelength_m[i]);
-    requireFinite(indexed("roughness.level", i), level_db[i]);
+    requirePositive(indexedField("roughness.wavelength", i), wavelength_m[i]);
+    requireFinite(indexedField("roughness.level", i), level_db[i]);
   }
   if (wavelength_m.size() >= 2) {
     const bool decreasing = wavelength_m[1] < wavelength_m[0];
     for (std::size_t i = 1; i < wavelength_m.size(); ++i) {
       const bool ok = decreasing ? wavelength_m[i] < wavelength_m[i - 1] : wavelength_m[i] > wavelength_m[i - 1];
-      require(ok, indexed("roughness.wavelength", i), wavelength_m[i],
+      require(ok, indexedField("roughness.wavelength", i), wavelength_m[i],
               std::string("roughness.wavelength strictly ") + (decreasing ? "decreasing" : "increasing") +
                   " (previous " + formatValue(wavelength_m[i - 1]) + ")");
     }

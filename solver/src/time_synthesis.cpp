@@ -27,15 +27,6 @@ std::size_t largestPrimeFactor(std::size_t n) {
   return n > 1 ? n : largest;
 }
 
-// "name[i]". Built with append: g++ 12 warns falsely (-Wrestrict) on "lit" + std::string&&.
-std::string indexed(std::string_view name, std::size_t i) {
-  std::string s(name);
-  s += '[';
-  s += std::to_string(i);
-  s += ']';
-  return s;
-}
-
 // 2 pi * fractional part of (f t): keeps the phase argument small for long records.
 double cyclePhase(double f_hz, double t_s) {
   const double c = f_hz * t_s;
@@ -77,13 +68,13 @@ std::vector<double> synthesise(const std::vector<double>& f, const std::vector<C
   require(phase.size() == f.size(), "lines.phase", static_cast<double>(phase.size()),
           "as many phases as frequencies (" + std::to_string(f.size()) + ")");
   for (std::size_t i = 0; i < f.size(); ++i) {
-    requirePositive(indexed("lines.frequency", i), f[i]);
-    if (i > 0) requireLess(indexed("lines.frequency", i - 1), f[i - 1], indexed("lines.frequency", i), f[i]);
-    requireFinite(indexed("lines.amplitude", i) + ".real", z[i].real());
-    requireFinite(indexed("lines.amplitude", i) + ".imag", z[i].imag());
-    requireFinite(indexed("lines.phase", i), phase[i]);
+    requirePositive(indexedField("lines.frequency", i), f[i]);
+    if (i > 0) requireLess(indexedField("lines.frequency", i - 1), f[i - 1], indexedField("lines.frequency", i), f[i]);
+    requireFinite(indexedField("lines.amplitude", i) + ".real", z[i].real());
+    requireFinite(indexedField("lines.amplitude", i) + ".imag", z[i].imag());
+    requireFinite(indexedField("lines.phase", i), phase[i]);
   }
-  requireLess(indexed("lines.frequency", f.size() - 1), f.back(), "time.sample_rate / 2", fs / 2);
+  requireLess(indexedField("lines.frequency", f.size() - 1), f.back(), "time.sample_rate / 2", fs / 2);
   requireFinite("mean", mean);
 
   const bool on_bins = linesOnFftBins(f, grid);

@@ -20,6 +20,15 @@ std::string formatValue(double v) {
   return std::string(buf, res.ptr);
 }
 
+std::string indexedField(std::string_view name, std::size_t i) {
+  // Built with append: g++ 12 warns falsely (-Wrestrict) on "literal" + std::string&&.
+  std::string s(name);
+  s += '[';
+  s += std::to_string(i);
+  s += ']';
+  return s;
+}
+
 void require(bool ok, std::string_view field, double v, std::string_view rule) {
   if (!ok) throw ValidationError(std::string(field), formatValue(v), std::string(rule));
 }

@@ -24,6 +24,8 @@ class ValidationError : public std::invalid_argument {
 
 /// Formats a double exactly enough to be re-read (shortest round-trip form).
 std::string formatValue(double v);
+/// "name[i]", the field name of element i of a list.
+std::string indexedField(std::string_view name, std::size_t i);
 
 void requireFinite(std::string_view field, double v);
 void requirePositive(std::string_view field, double v);            // finite, > 0
