@@ -102,11 +102,11 @@ int runStationary(const std::vector<std::string>& argv) {
   std::printf("%s\nadhesion limit: creepage %.5f, %.1f N per wheel (%.0f N m at the wheelset)\n", m.description().c_str(),
               adh.creepage, adh.force_n, 2 * m.wheelRadius() * adh.force_n);
   for (const auto& r : j["regimes"])
-    std::printf("balanced regime: creepage %.6f (%s branch), torque %.1f N m, efficiency %.5f, residual %.2g N m\n",
+    std::printf("balanced regime: creepage %.6f [%s], torque %.1f N m, efficiency %.5f, residual %.2g N m\n",
                 r["creepage"].get<double>(), r["branch"].get<std::string>().c_str(), r["wheelset_torque_nm"].get<double>(),
                 r["efficiency"].get<double>(), r["torque_residual_nm"].get<double>());
   for (const auto& r : j["at_nominal_torque"])
-    std::printf("nominal torque transmitted at creepage %.6f (%s branch)\n", r["creepage"].get<double>(),
+    std::printf("nominal torque transmitted at creepage %.6f [%s]\n", r["creepage"].get<double>(),
                 r["branch"].get<std::string>().c_str());
   std::printf("nominal-torque speed against mu_s (dry, wet) -> %s\n", path.c_str());
   return 0;
@@ -126,7 +126,7 @@ int runStability(const std::vector<std::string>& argv) {
   }
   std::printf("%s\n", m.description().c_str());
   for (const auto& g : j["regimes"]) {
-    std::printf("regime at creepage %.6f (%s branch): %s\n", g["regime"]["creepage"].get<double>(),
+    std::printf("regime at creepage %.6f [%s]: %s\n", g["regime"]["creepage"].get<double>(),
                 g["regime"]["branch"].get<std::string>().c_str(), g["stability"]["classification"].get<std::string>().c_str());
     for (const auto& md : g["stability"]["modes"])
       std::printf("  %-12s %9.3f Hz  damping ratio %+.5f  (%.4g %+.4gi 1/s)\n", md["kind"].get<std::string>().c_str(),
@@ -177,7 +177,7 @@ int runFreeMotion(const std::vector<std::string>& argv) {
     std::cout << j.dump(2) << '\n';
     return 0;
   }
-  std::printf("free motion from the regime at creepage %.6f (%s branch), %s\n  %s: %s at %.2f Hz, twist %.4g rad, "
+  std::printf("free motion from the regime at creepage %.6f [%s], %s\n  %s: %s at %.2f Hz, twist %.4g rad, "
               "rebound %.4g m, traction %.4g N -> %s\n",
               r.creepage, r.branch(), f.integrator.c_str(), f.cycle.state.c_str(),
               f.cycle.mode.c_str(), f.cycle.frequency_hz, f.cycle.twist_amplitude_rad, f.cycle.rebound_amplitude_m,

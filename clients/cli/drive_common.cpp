@@ -6,7 +6,7 @@ namespace wheelset::cli {
 
 std::set<std::string> driveOptionNames() {
   return {"params", "wear", "crown-position", "condition", "mu-s", "speed", "coupling-damping", "guidance-damping",
-          "guidance-stiffness", "creepage-ratio", "out-dir"};
+          "guidance-stiffness", "creepage-ratio", "motor", "stator-resistance-ratio", "out-dir"};
 }
 
 std::set<std::string> driveFlagNames() { return {"json", "undamped"}; }
@@ -26,7 +26,18 @@ DriveModel driveModel(const Args& a, const ParameterTable& t) {
   }
   PolachParameters p = PolachParameters::fromTable(t, railCondition(a));
   if (a.has("mu-s")) p = p.withStaticFriction(a.number("mu-s", 0.0));
-  const DriveModel m(w, d, MotorParameters::fromTable(t), p, ContactParameters::fromTable(t));
+  DriveModel m(w, d, MotorParameters::fromTable(t), p, ContactParameters::fromTable(t));
+  const std::string motor = a.text("motor", "kloss");
+  if (motor != "kloss" && motor != "circuit") throw ValidationError("--motor", "'" + motor + "'", "--motor is kloss or circuit");
+  if (motor == "circuit") {
+    // The circuit that reproduces the Kloss data with R1 = 0, plus R1 = ratio X. The torque
+    // then depends on R1/X only (R2 and X scale together with U^2 / p).
+    auto c = EquivalentCircuitMotor::matchingKloss(m.motor(), 2, 1000.0);
+    c.stator_resistance_ohm = a.number("stator-resistance-ratio", 0.0) * c.leakage_reactance_ohm;
+    m = m.withMotorCircuit(c);
+  } else if (a.has("stator-resistance-ratio")) {
+    throw ValidationError("--stator-resistance-ratio", a.text("stator-resistance-ratio", ""), "goes with --motor circuit");
+  }
   if (!a.has("creepage-ratio")) return m;
   if (a.has("speed")) throw ValidationError("--speed", a.text("speed", ""), "--speed and --creepage-ratio exclude each other");
   d.speed_m_s = speedAtCreepageRatio(m, a.number("creepage-ratio", 1.0));

@@ -12,7 +12,8 @@
 namespace wheelset::cli {
 
 /// --params --wear --crown-position --condition --mu-s --speed --coupling-damping
-/// --guidance-damping --guidance-stiffness --creepage-ratio --out-dir
+/// --guidance-damping --guidance-stiffness --creepage-ratio --motor kloss|circuit
+/// --stator-resistance-ratio --out-dir
 std::set<std::string> driveOptionNames();
 /// --undamped (all structural damping zero) and --json.
 std::set<std::string> driveFlagNames();

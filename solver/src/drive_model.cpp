@@ -156,7 +156,40 @@ DriveModel DriveModel::reference(RailCondition c, std::optional<double> mu_s, co
 }
 
 DriveModel DriveModel::withDrive(const DriveParameters& d) const {
-  return DriveModel(w_, d, motor_.parameters(), creep_.parameters(), contact_);
+  DriveModel m(w_, d, motor_.parameters(), creep_.parameters(), contact_);
+  m.circuit_ = circuit_;
+  return m;
+}
+
+DriveModel DriveModel::withMotorCircuit(const EquivalentCircuitMotor& c) const {
+  c.validate();
+  DriveModel m = *this;
+  m.circuit_ = c;
+  return m;
+}
+
+double DriveModel::synchronousSpeed() const { return circuit_ ? circuit_->synchronousSpeed() : motor_.synchronousSpeed(); }
+
+double DriveModel::motorBreakdownSlip() const {
+  if (!circuit_) return motor_.breakdownSlip();
+  // dC/ds = 0 of C ~ R2 s / ((R1 s + R2)^2 + X^2 s^2): s_k = R2 / sqrt(R1^2 + X^2).
+  const double r1 = circuit_->stator_resistance_ohm, x = circuit_->leakage_reactance_ohm;
+  return circuit_->rotor_resistance_ohm / std::sqrt(r1 * r1 + x * x);
+}
+
+double DriveModel::nominalRotorSpeed() const {
+  const MotorParameters& p = motor_.parameters();
+  if (!circuit_) return motor_.synchronousSpeed() * (1 - p.nominal_slip);
+  // Bisection on the stable branch (slip between 0 and breakdown), where torque rises with slip.
+  const double target = p.nominal_wheelset_torque_nm / p.gear_ratio, ws = synchronousSpeed();
+  double lo = 0.0, hi = motorBreakdownSlip();
+  require(circuit_->torque(ws * (1 - hi)) > target, "motor.circuit", circuit_->stator_resistance_ohm,
+          "the equivalent circuit's breakdown torque exceeds the nominal torque");
+  while (hi - lo > 1e-15) {
+    const double mid = 0.5 * (lo + hi);
+    (circuit_->torque(ws * (1 - mid)) < target ? lo : hi) = mid;
+  }
+  return ws * (1 - 0.5 * (lo + hi));
 }
 
 double DriveModel::wheelTwist(const State<double>& y) const {
@@ -192,7 +225,9 @@ std::string DriveModel::description() const {
   s << "longitudinal drive: V = " << speed() << " m/s, R = " << radius_ << " m, k_a = " << k_a_
     << " N m/rad, c_a = " << c_a_ << " N m s/rad, k_y = " << d_.guidance_stiffness_n_m << " N/m, c_y = " << c_y_
     << " N s/m per box, mu_0 = " << creep_.parameters().max_friction << ", torsion modes 0/"
-    << omega_[1] / (2 * pi) << "/" << omega_[2] / (2 * pi) << " Hz (i^2 J_p at the crown)";
+    << omega_[1] / (2 * pi) << "/" << omega_[2] / (2 * pi) << " Hz (i^2 J_p at the crown), motor "
+    << (circuit_ ? "equivalent circuit, R1/X = " + formatValue(circuit_->stator_resistance_ohm / circuit_->leakage_reactance_ohm)
+                 : std::string("Kloss"));
   return s.str();
 }
 

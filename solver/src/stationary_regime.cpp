@@ -57,11 +57,11 @@ std::vector<double> roots(const std::function<std::pair<double, double>(double)>
 
 // Creepage at which the motor stops driving: the rotor reaches synchronous speed.
 double synchronousCreepage(const DriveModel& m) {
-  return m.motor().synchronousSpeed() * m.wheelRadius() / (m.gearRatio() * m.speed()) - 1.0;
+  return m.synchronousSpeed() * m.wheelRadius() / (m.gearRatio() * m.speed()) - 1.0;
 }
 
 double motorTorqueAtWheelset(const DriveModel& m, double s, double speed) {
-  return m.gearRatio() * m.motor().torque(m.gearRatio() * speed * (1.0 + s) / m.wheelRadius());
+  return m.gearRatio() * m.motorTorque(m.gearRatio() * speed * (1.0 + s) / m.wheelRadius());
 }
 
 }  // namespace
@@ -108,7 +108,7 @@ std::vector<StationaryRegime> stationaryRegimes(const DriveModel& m) {
   require(s_sync > kMinCreepage, "drive.speed", m.speed(),
           "the motor drives at this speed (rotor below synchronous speed at ideal rolling)");
   auto g = [&](double s) {
-    const D1 cm = m.gearRatio() * m.motor().torque(D1(m.gearRatio() * m.speed() / m.wheelRadius()) * (1.0 + variable(s)));
+    const D1 cm = m.gearRatio() * m.motorTorque(D1(m.gearRatio() * m.speed() / m.wheelRadius()) * (1.0 + variable(s)));
     const D1 f = m.creep().force(variable(s), m.speed(), D1(m.staticLoad()));
     const D1 r = cm - 2.0 * m.wheelRadius() * f;
     return std::pair{r.v, r.d[0]};
@@ -144,8 +144,8 @@ double speedAtCreepageRatio(const DriveModel& m, double kappa) {
   };
   // On the motor's stable branch (slip below breakdown) the motor torque falls with speed:
   // imbalance > 0 at the breakdown end, < 0 near synchronism.
-  const double v_sync = m.motor().synchronousSpeed() * r / m.gearRatio();
-  const double v_breakdown = v_sync * (1 - m.motor().breakdownSlip());
+  const double v_sync = m.synchronousSpeed() * r / m.gearRatio();
+  const double v_breakdown = v_sync * (1 - m.motorBreakdownSlip());
   const double s_guess = kappa * m.creep().adhesionLimit(v_breakdown, q0).creepage;
   double lo = v_breakdown / (1 + s_guess), hi = v_sync;
   require(imbalance(lo) > 0, "creepage_ratio", kappa,
@@ -160,7 +160,7 @@ double speedAtCreepageRatio(const DriveModel& m, double kappa) {
 NominalTorquePoint nominalTorqueSpeed(const DriveModel& m) {
   const MotorParameters& mp = m.motor().parameters();
   const double r = m.wheelRadius(), q0 = m.staticLoad();
-  const double rotor_nominal = m.motor().synchronousSpeed() * (1 - mp.nominal_slip);
+  const double rotor_nominal = m.nominalRotorSpeed();
   const double v_ideal = rotor_nominal * r / m.gearRatio();  // speed at ideal rolling
   NominalTorquePoint p;
   double v = v_ideal;
@@ -193,8 +193,7 @@ double staticFrictionForNominalAdhesionLimit(RailCondition c, const WheelsetPara
     const DriveModel m = DriveModel::reference(c, mu, nullptr, w);
     // Speed at which the rotor turns at its nominal speed with the adhesion-limit creepage
     // of that speed: fixed point v = v_ideal / (1 + s_adh(v)).
-    const double v_ideal =
-        m.motor().synchronousSpeed() * (1 - m.motor().parameters().nominal_slip) * m.wheelRadius() / m.gearRatio();
+    const double v_ideal = m.nominalRotorSpeed() * m.wheelRadius() / m.gearRatio();
     double v = v_ideal;
     for (int it = 0; it < 100; ++it) {
       const double v_new = v_ideal / (1 + m.creep().adhesionLimit(v, m.staticLoad()).creepage);

@@ -81,6 +81,20 @@ TEST(Stationary, NominalTorqueSpeedRisesWithTheStaticFriction) {
   EXPECT_FALSE(nominalTorqueSpeed(DriveModel::reference(RailCondition::kDry, 0.2)).achievable);
 }
 
+TEST(Stationary, EquivalentCircuitMotorGivesTheKlossRegimeWithoutStatorResistance) {
+  // Two routes to the motor torque: identical regimes for R1 = 0; a stator resistance lowers
+  // the motor's torque near synchronism, so the regime moves to a smaller creepage.
+  constexpr double kSameRegimeRelTol = 1e-9;  // Newton to 1e-14, torques equal to round-off
+  const DriveModel kloss = DriveModel::reference(RailCondition::kDry);
+  auto c = EquivalentCircuitMotor::matchingKloss(kloss.motor(), 2, 1000.0);
+  const DriveModel circuit = kloss.withMotorCircuit(c);
+  const double s_kloss = stationaryRegimes(kloss).front().creepage;
+  EXPECT_NEAR(stationaryRegimes(circuit).front().creepage / s_kloss, 1.0, kSameRegimeRelTol);
+  EXPECT_NEAR(circuit.nominalRotorSpeed() / kloss.nominalRotorSpeed(), 1.0, kSameRegimeRelTol);
+  c.stator_resistance_ohm = 0.3 * c.leakage_reactance_ohm;
+  EXPECT_LT(stationaryRegimes(kloss.withMotorCircuit(c)).front().creepage, s_kloss);
+}
+
 TEST(Linearisation, DualNumberJacobianMatchesFiniteDifferences) {
   // Central differences with relative step 1e-6: truncation ~1e-12, round-off ~1e-10 of the
   // entries' scale.

@@ -74,6 +74,19 @@ class DriveModel {
   /// The same model with other drive parameters (speed, damping, guidance): k_a is recalibrated
   /// unless given.
   DriveModel withDrive(const DriveParameters& d) const;
+  /// The same model with the motor's equivalent circuit instead of the Kloss characteristic.
+  DriveModel withMotorCircuit(const EquivalentCircuitMotor& c) const;
+
+  /// Motor torque at the motor shaft (N m) at rotor speed Omega: Kloss, or the equivalent circuit.
+  template <class T>
+  T motorTorque(const T& rotor_speed) const {
+    return circuit_ ? circuit_->torque(rotor_speed) : motor_.torque(rotor_speed);
+  }
+  double synchronousSpeed() const;    // rad/s at the motor shaft
+  double motorBreakdownSlip() const;  // slip of the motoring torque maximum
+  /// Rotor speed (rad/s) at which the motor develops the nominal torque, on its stable branch.
+  double nominalRotorSpeed() const;
+  bool usesEquivalentCircuit() const { return circuit_.has_value(); }
 
   /// Time derivative for wheel loads Q1, Q2 (N).
   template <class T>
@@ -127,6 +140,7 @@ class DriveModel {
   DriveParameters d_;
   ContactParameters contact_;
   KlossMotor motor_;
+  std::optional<EquivalentCircuitMotor> circuit_;
   PolachCreepModel creep_;
   TorsionModel torsion_;
   double static_load_, radius_;
@@ -149,7 +163,7 @@ DriveModel::State<T> DriveModel::derivative(const State<T>& y, const T& q1, cons
   const T crown_speed = phi_b_[0] * y[kV0] + phi_b_[1] * y[kV1] + phi_b_[2] * y[kV2];
   const T twist_rate = y[kRotorSpeed] - i * crown_speed;
   const T ta = k_a_ * y[kTwist] + c_a_ * twist_rate;
-  const T cm = motor_.torque(T(i * v / r + y[kRotorSpeed]));
+  const T cm = motorTorque(T(i * v / r + y[kRotorSpeed]));
   T wheel_speed[2];
   T f[2];
   for (int j = 0; j < 2; ++j) {
@@ -177,7 +191,7 @@ DriveModel::Outputs<T> DriveModel::outputs(const State<T>& y, const T& q1, const
   const double i = gearRatio(), v = speed(), r = radius_;
   Outputs<T> o;
   o.traction_force_n = 2.0 * d_.guidance_stiffness_n_m * y[kRebound] + 2.0 * c_y_ * y[kReboundSpeed];
-  o.motor_torque_wheelset = i * motor_.torque(T(i * v / r + y[kRotorSpeed]));
+  o.motor_torque_wheelset = i * motorTorque(T(i * v / r + y[kRotorSpeed]));
   T s[2];
   for (int j = 0; j < 2; ++j)
     s[j] = (r * (phi_w_[j][0] * y[kV0] + phi_w_[j][1] * y[kV1] + phi_w_[j][2] * y[kV2]) - y[kReboundSpeed]) / v;
