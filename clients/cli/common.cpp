@@ -4,12 +4,16 @@
 #include <filesystem>
 #include <fstream>
 
+#include "wheelset/parameter_file.hpp"
 #include "wheelset/validation.hpp"
 
 namespace wheelset::cli {
 
 ParameterTable loadTable(const Args& a) {
-  return a.has("params") ? ParameterTable::load(a.text("params", "")) : ParameterTable::reference();
+  if (!a.has("params")) return ParameterTable::reference();
+  ParameterTable t = ParameterTable::load(a.text("params", ""));
+  validateParameterFile(t);  // a misspelt or unknown key is an error, not ignored
+  return t;
 }
 
 WheelsetParameters loadWheelset(const Args& a, const ParameterTable& t) {

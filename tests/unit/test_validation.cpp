@@ -7,6 +7,7 @@
 #include <limits>
 
 #include "wheelset/frequency_grid.hpp"
+#include "wheelset/parameter_file.hpp"
 #include "wheelset/parameter_table.hpp"
 #include "wheelset/torsion_model.hpp"
 #include "wheelset/validation.hpp"
@@ -97,6 +98,14 @@ TEST(WearState, ParsesTheThreeStatesAndRejectsOthers) {
   expectRejected([] { parseWearState("medium", "--wear"); }, "--wear", "new, half-worn, worn");
 }
 
+// The reference set as text, rebuilt from the embedded table.
+std::string referenceSetText() {
+  std::string text = "key,value,unit,source,meaning\n";
+  for (const auto& [k, e] : ParameterTable::reference().entries())
+    text += k + "," + formatValue(e.value) + "," + e.unit + "," + e.source + "," + e.meaning + "\n";
+  return text;
+}
+
 const char* kGoodTable =
     "# comment\n"
     "key,value,unit,source,meaning\n"
@@ -131,6 +140,13 @@ TEST(ParameterTable, ReferenceSetLoadsAndCarriesProvenance) {
   const auto& t = ParameterTable::reference();
   for (const auto& [k, e] : t.entries()) EXPECT_FALSE(e.source.empty()) << k;
   EXPECT_NO_THROW(WheelsetParameters::fromTable(t));
+}
+
+TEST(ParameterFile, EveryKeyOfTheReferenceSetIsReadAndAnUnknownKeyIsRejected) {
+  EXPECT_NO_THROW(validateParameterFile(ParameterTable::reference()));
+  std::string text = referenceSetText();
+  text += "axle.lenght,2.784,m,user,a misspelt key\n";
+  expectRejected([&] { validateParameterFile(ParameterTable::parse(text, "user.csv")); }, "user.csv:", "every key");
 }
 
 TEST(FrequencyGrid, RejectsEmptyUnsortedNonPositiveAndNonFinite) {
