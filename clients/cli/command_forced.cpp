@@ -16,13 +16,14 @@ namespace {
 constexpr double kPublishedRigid[kDriveOutputs] = {1337.0, 351.0, 914.0, 800.0};
 constexpr double kPublishedElastic[kDriveOutputs] = {1445.0, 374.0, 755.0, 634.0};
 
-AdhesionLimitOptions caseOptions(const Args& a, PadPreset pads) {
+AdhesionLimitOptions caseOptions(const Args& a, const ParameterTable& t, PadPreset pads) {
   AdhesionLimitOptions o;
+  o.parameters = &t;
   o.pads = pads;
   o.condition = railCondition(a);
-  o.coupling_damping_degree = a.number("coupling-damping", o.coupling_damping_degree);
-  o.guidance_damping_degree = a.number("guidance-damping", o.guidance_damping_degree);
-  o.guidance_stiffness_n_m = a.number("guidance-stiffness", o.guidance_stiffness_n_m);
+  if (a.has("coupling-damping")) o.coupling_damping_degree = a.number("coupling-damping", 0.0);
+  if (a.has("guidance-damping")) o.guidance_damping_degree = a.number("guidance-damping", 0.0);
+  if (a.has("guidance-stiffness")) o.guidance_stiffness_n_m = a.number("guidance-stiffness", 0.0);
   if (a.has("crown-position")) o.crown_position_m = a.number("crown-position", 0.0);
   if (a.has("mu-s")) o.static_friction = a.number("mu-s", 0.0);
   const int seed = a.integer("seed", 1);
@@ -67,13 +68,13 @@ int runForced(const std::vector<std::string>& argv) {
                                 "guidance-damping", "guidance-stiffness", "pads", "seed", "df", "fmax", "method",
                                 "duration", "transient", "time-step", "out-dir"};
   const Args a(argv, opts, {"json", "equal-phases"});
-  if (a.has("params")) throw ValidationError("--params", a.text("params", ""), "forced runs on the embedded reference set");
+  const ParameterTable t = loadTable(a);
   const std::string method = a.text("method", "both");
   if (method != "time" && method != "linear" && method != "both")
     throw ValidationError("--method", "'" + method + "'", "--method is time, linear or both");
   nlohmann::json j;
   for (PadPreset pads : padPresets(a)) {
-    const AdhesionLimitCase c = adhesionLimitCase(caseOptions(a, pads));
+    const AdhesionLimitCase c = adhesionLimitCase(caseOptions(a, t, pads));
     const double* pub = pads == PadPreset::kRigid ? kPublishedRigid : kPublishedElastic;
     nlohmann::json p = {{"model", c.model.description()},
                         {"static_friction", c.static_friction},
@@ -98,7 +99,7 @@ int runForced(const std::vector<std::string>& argv) {
       requirePositive("--duration minus --transient", fo.record_s);
       const ForcedResponse tr = forcedResponse(c.model, c.regime, c.loads, fo);
       const std::string path = outputFile(a, "drive_spectra_time_" + stem + ".csv");
-      writeSpectra(path, nullptr, &tr, caseOptions(a, pads).max_frequency_hz);
+      writeSpectra(path, nullptr, &tr, caseOptions(a, t, pads).max_frequency_hz);
       p["time"] = {{"method", tr.method}, {"csv", path}};
       for (int k = 0; k < kDriveOutputs; ++k) {
         p["time"]["rms"][kDriveOutputNames[k]] = tr.channels[k].rms;

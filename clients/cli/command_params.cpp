@@ -1,7 +1,9 @@
+#include <cmath>
 #include <iostream>
 
 #include "commands.hpp"
 #include "common.hpp"
+#include "wheelset/validation.hpp"
 
 namespace wheelset::cli {
 
@@ -12,7 +14,11 @@ int runParams(const std::vector<std::string>& argv) {
   if (a.flag("json")) {
     nlohmann::json j = {{"parameter_file", t.origin()}};
     for (const auto& [k, e] : t.entries())
-      j["parameters"][k] = {{"value", e.value}, {"unit", e.unit}, {"source", e.source}, {"meaning", e.meaning}};
+      // JSON has no infinity: a non-finite value (the conical tread's radius) is written as text.
+      j["parameters"][k] = {{"value", std::isfinite(e.value) ? nlohmann::json(e.value) : nlohmann::json(formatValue(e.value))},
+                            {"unit", e.unit},
+                            {"source", e.source},
+                            {"meaning", e.meaning}};
     std::cout << j.dump(2) << '\n';
     return 0;
   }

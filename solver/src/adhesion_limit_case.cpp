@@ -6,26 +6,29 @@ namespace wheelset {
 
 namespace {
 
-DriveModel buildModel(const AdhesionLimitOptions& o, const WheelsetParameters& w, double mu_s) {
-  const ParameterTable& t = ParameterTable::reference();
+// The drive at the nominal speed with the options' damping and guidance.
+DriveModel baseModel(const AdhesionLimitOptions& o, const ParameterTable& t, const WheelsetParameters& w) {
   DriveParameters d = DriveParameters::fromTable(t);
-  d.coupling_damping_degree = o.coupling_damping_degree;
-  d.guidance_damping_degree = o.guidance_damping_degree;
-  d.guidance_stiffness_n_m = o.guidance_stiffness_n_m;
-  const DriveModel at_nominal_speed = DriveModel::reference(o.condition, mu_s, &d, &w);
-  d.speed_m_s = speedAtCreepageRatio(at_nominal_speed, 1.0);
-  return at_nominal_speed.withDrive(d);
+  d.coupling_damping_degree = o.coupling_damping_degree.value_or(d.coupling_damping_degree);
+  d.guidance_damping_degree = o.guidance_damping_degree.value_or(d.guidance_damping_degree);
+  d.guidance_stiffness_n_m = o.guidance_stiffness_n_m.value_or(d.guidance_stiffness_n_m);
+  return DriveModel(w, d, MotorParameters::fromTable(t), PolachParameters::fromTable(t, o.condition),
+                    ContactParameters::fromTable(t));
 }
 
 }  // namespace
 
 AdhesionLimitCase adhesionLimitCase(const AdhesionLimitOptions& o) {
-  const ParameterTable& t = ParameterTable::reference();
+  const ParameterTable& t = o.parameters ? *o.parameters : ParameterTable::reference();
   WheelsetParameters w = WheelsetParameters::fromTable(t);
   if (o.crown_position_m) w.crown_position_m = *o.crown_position_m;
   w.validate();
-  const double mu_s = o.static_friction ? *o.static_friction : staticFrictionForNominalAdhesionLimit(o.condition, &w);
-  DriveModel m = buildModel(o, w, mu_s);
+  const DriveModel base = baseModel(o, t, w);
+  const double mu_s = o.static_friction ? *o.static_friction : staticFrictionForNominalAdhesionLimit(base);
+  const DriveModel at_nominal_speed = base.withStaticFriction(mu_s);
+  DriveParameters d = at_nominal_speed.drive();
+  d.speed_m_s = speedAtCreepageRatio(at_nominal_speed, 1.0);
+  const DriveModel m = at_nominal_speed.withDrive(d);
   // The balanced regime nearest the adhesion limit.
   const auto regimes = stationaryRegimes(m);
   require(!regimes.empty(), "adhesion_limit", mu_s, "a stationary regime exists at the adhesion limit");

@@ -161,6 +161,12 @@ DriveModel DriveModel::withDrive(const DriveParameters& d) const {
   return m;
 }
 
+DriveModel DriveModel::withStaticFriction(double mu_s) const {
+  DriveModel m(w_, d_, motor_.parameters(), creep_.parameters().withStaticFriction(mu_s), contact_);
+  m.circuit_ = circuit_;
+  return m;
+}
+
 DriveModel DriveModel::withMotorCircuit(const EquivalentCircuitMotor& c) const {
   c.validate();
   DriveModel m = *this;

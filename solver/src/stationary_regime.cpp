@@ -186,14 +186,14 @@ NominalTorquePoint nominalTorqueSpeed(const DriveModel& m) {
   return p;
 }
 
-double staticFrictionForNominalAdhesionLimit(RailCondition c, const WheelsetParameters* w) {
+double staticFrictionForNominalAdhesionLimit(const DriveModel& base) {
   // Adhesion torque at the nominal-torque speed grows with mu_s: bisection on mu_s.
-  const double cn = MotorParameters::fromTable(ParameterTable::reference()).nominal_wheelset_torque_nm;
+  const double cn = base.motor().parameters().nominal_wheelset_torque_nm;
+  const double v_ideal = base.nominalRotorSpeed() * base.wheelRadius() / base.gearRatio();
   auto margin = [&](double mu) {
-    const DriveModel m = DriveModel::reference(c, mu, nullptr, w);
+    const DriveModel m = base.withStaticFriction(mu);
     // Speed at which the rotor turns at its nominal speed with the adhesion-limit creepage
     // of that speed: fixed point v = v_ideal / (1 + s_adh(v)).
-    const double v_ideal = m.nominalRotorSpeed() * m.wheelRadius() / m.gearRatio();
     double v = v_ideal;
     for (int it = 0; it < 100; ++it) {
       const double v_new = v_ideal / (1 + m.creep().adhesionLimit(v, m.staticLoad()).creepage);
@@ -210,6 +210,10 @@ double staticFrictionForNominalAdhesionLimit(RailCondition c, const WheelsetPara
     (margin(mid) > 0 ? hi : lo) = mid;
   }
   return 0.5 * (lo + hi);
+}
+
+double staticFrictionForNominalAdhesionLimit(RailCondition c, const WheelsetParameters* w) {
+  return staticFrictionForNominalAdhesionLimit(DriveModel::reference(c, std::nullopt, nullptr, w));
 }
 
 }  // namespace wheelset

@@ -88,6 +88,26 @@ class CliSmoke(unittest.TestCase):
             # full excitation: the nonlinearity changes the RMS by well under 1 %
             self.assertAlmostEqual(p["time"]["rms"][name] / lin, 1.0, delta=0.01)
 
+    def test_a_user_parameter_file_is_honoured(self):
+        # params --json round-trips to a parameter file; a changed value changes the result
+        params = run_json("params")["parameters"]
+        path = f"{self.dir}/user.csv"
+        with open(path, "w") as f:
+            f.write("key,value,unit,source,meaning\n")
+            for key, e in params.items():
+                value = 60e6 if key == "drive.guidance_stiffness" else e["value"]
+                f.write(f"{key},{value},{e['unit']},{e['source']},{e['meaning']}\n")
+        args = ("forced", "--pads", "rigid", "--method", "linear", "--df", "0.5", "--out-dir", self.dir)
+        stiff = run_json(*args, "--params", path)["presets"]["rigid"]["linear"]["rms"]["traction_force"]
+        flag = run_json(*args, "--guidance-stiffness", "60e6")["presets"]["rigid"]["linear"]["rms"]["traction_force"]
+        default = run_json(*args)["presets"]["rigid"]["linear"]["rms"]["traction_force"]
+        self.assertAlmostEqual(stiff / flag, 1.0, places=12)
+        self.assertGreater(abs(stiff / default - 1.0), 0.1)
+        with open(path, "a") as f:
+            f.write("drive.guidance_stifness,1,N/m,user,misspelt\n")
+        p = run("modes", "--params", path, expect=2)
+        self.assertIn("drive.guidance_stifness", p.stderr)
+
     def test_bad_input_names_the_field(self):
         for args, field in ((["modes", "--wear", "x"], "--wear"),
                             (["modes", "--crown-position", "nan"], "--crown-position"),

@@ -21,11 +21,13 @@ struct AdhesionLimitCase {
 };
 
 struct AdhesionLimitOptions {
+  const ParameterTable* parameters = nullptr;  // the parameter set; the embedded reference if null
   PadPreset pads = PadPreset::kRigid;
   RailCondition condition = RailCondition::kDry;
-  double coupling_damping_degree = 0.1;
-  double guidance_damping_degree = 0.1;
-  double guidance_stiffness_n_m = 20e6;       // k_y per box
+  // Drive parameters that override the parameter set's when given.
+  std::optional<double> coupling_damping_degree;
+  std::optional<double> guidance_damping_degree;
+  std::optional<double> guidance_stiffness_n_m;  // k_y per box
   std::optional<double> crown_position_m;     // b; reference if unset
   std::optional<double> static_friction;      // mu_s; the nominal-torque adhesion limit if unset
   std::uint64_t seed = 1;

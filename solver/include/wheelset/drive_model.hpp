@@ -74,6 +74,8 @@ class DriveModel {
   /// The same model with other drive parameters (speed, damping, guidance): k_a is recalibrated
   /// unless given.
   DriveModel withDrive(const DriveParameters& d) const;
+  /// The same model with static friction mu_s (Polach's mu_0 = mu_s).
+  DriveModel withStaticFriction(double mu_s) const;
   /// The same model with the motor's equivalent circuit instead of the Kloss characteristic.
   DriveModel withMotorCircuit(const EquivalentCircuitMotor& c) const;
 

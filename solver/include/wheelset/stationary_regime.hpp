@@ -59,9 +59,11 @@ struct NominalTorquePoint {
 };
 NominalTorquePoint nominalTorqueSpeed(const DriveModel& m);
 
-/// Static friction mu_s (mu_0) for which the adhesion limit transmits exactly the nominal
-/// torque at the speed where the motor develops it: the drive then works at the adhesion limit
-/// at its nominal point (the reference case of the forced response).
+/// Static friction mu_s (mu_0) for which the adhesion limit of the model transmits exactly the
+/// nominal torque at the speed where the motor develops it: the drive then works at the
+/// adhesion limit at its nominal point (the reference case of the forced response).
+double staticFrictionForNominalAdhesionLimit(const DriveModel& m);
+/// The same for the reference set (new wheels unless w is given) and a rail condition.
 double staticFrictionForNominalAdhesionLimit(RailCondition c, const WheelsetParameters* w = nullptr);
 
 }  // namespace wheelset
