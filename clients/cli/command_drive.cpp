@@ -56,6 +56,7 @@ int runCreep(const std::vector<std::string>& argv) {
                             {"condition", std::string(toString(railCondition(a)))},
                             {"kalker_c11", m.creep().contact().c11},
                             {"kalker_slope_n", m.creep().kalkerSlope(m.staticLoad())},
+                            {"adhesion_limit_found", adh.found},
                             {"adhesion_creepage", adh.creepage},
                             {"adhesion_force_n", adh.force_n},
                             {"adhesion_coefficient", adh.force_n / m.staticLoad()}};
@@ -63,9 +64,13 @@ int runCreep(const std::vector<std::string>& argv) {
     std::cout << j.dump(2) << '\n';
     return 0;
   }
-  std::printf("creep curve (%s): c11 = %.3f, adhesion limit s = %.5f, F = %.1f N (%.3f Q0) -> %s\n",
-              j["condition"].get<std::string>().c_str(), m.creep().contact().c11, adh.creepage, adh.force_n,
-              adh.force_n / m.staticLoad(), path.c_str());
+  if (adh.found)
+    std::printf("creep curve (%s): c11 = %.3f, adhesion limit s = %.5f, F = %.1f N (%.3f Q0) -> %s\n",
+                j["condition"].get<std::string>().c_str(), m.creep().contact().c11, adh.creepage, adh.force_n,
+                adh.force_n / m.staticLoad(), path.c_str());
+  else
+    std::printf("creep curve (%s): c11 = %.3f, no adhesion maximum up to creepage %.2f (F still rising) -> %s\n",
+                j["condition"].get<std::string>().c_str(), m.creep().contact().c11, adh.creepage, path.c_str());
   return 0;
 }
 
@@ -77,7 +82,7 @@ int runStationary(const std::vector<std::string>& argv) {
   j["regimes"] = nlohmann::json::array();
   for (const auto& r : stationaryRegimes(m)) j["regimes"].push_back(regimeJson(r));
   const auto adh = m.creep().adhesionLimit(m.speed(), m.staticLoad());
-  j["adhesion_limit"] = {{"creepage", adh.creepage}, {"force_n", adh.force_n},
+  j["adhesion_limit"] = {{"found", adh.found}, {"creepage", adh.creepage}, {"force_n", adh.force_n},
                          {"wheelset_torque_nm", 2 * m.wheelRadius() * adh.force_n}};
   j["at_nominal_torque"] = nlohmann::json::array();
   for (const auto& r : regimesAtTorque(m, published::kNominalWheelsetTorqueNm)) j["at_nominal_torque"].push_back(regimeJson(r));
@@ -88,8 +93,9 @@ int runStationary(const std::vector<std::string>& argv) {
   for (RailCondition c : {RailCondition::kDry, RailCondition::kWet})
     for (int k = 0; k <= 30; ++k) {
       const double mu = 0.25 + 0.01 * k;
-      PolachParameters p = PolachParameters::fromTable(t, c).withStaticFriction(mu);
-      const DriveModel mm(m.wheelset(), m.drive(), m.motor().parameters(), p, ContactParameters::fromTable(t));
+      DriveModel mm(m.wheelset(), m.drive(), m.motor().parameters(), PolachParameters::fromTable(t, c).withStaticFriction(mu),
+                    ContactParameters::fromTable(t));
+      if (m.usesEquivalentCircuit()) mm = mm.withMotorCircuit(*m.motorCircuit());
       const NominalTorquePoint n = nominalTorqueSpeed(mm);
       f << toString(c) << ',' << mu << ',' << n.achievable << ',' << n.speed_m_s << ',' << n.speed_m_s * 3.6 << ','
         << n.creepage << ',' << n.efficiency << ',' << n.adhesion_torque_nm << '\n';
@@ -99,8 +105,12 @@ int runStationary(const std::vector<std::string>& argv) {
     std::cout << j.dump(2) << '\n';
     return 0;
   }
-  std::printf("%s\nadhesion limit: creepage %.5f, %.1f N per wheel (%.0f N m at the wheelset)\n", m.description().c_str(),
-              adh.creepage, adh.force_n, 2 * m.wheelRadius() * adh.force_n);
+  std::printf("%s\n", m.description().c_str());
+  if (adh.found)
+    std::printf("adhesion limit: creepage %.5f, %.1f N per wheel (%.0f N m at the wheelset)\n", adh.creepage,
+                adh.force_n, 2 * m.wheelRadius() * adh.force_n);
+  else
+    std::printf("no adhesion maximum up to creepage %.2f at this speed\n", adh.creepage);
   for (const auto& r : j["regimes"])
     std::printf("balanced regime: creepage %.6f [%s], torque %.1f N m, efficiency %.5f, residual %.2g N m\n",
                 r["creepage"].get<double>(), r["branch"].get<std::string>().c_str(), r["wheelset_torque_nm"].get<double>(),
@@ -195,7 +205,12 @@ int runHopf(const std::vector<std::string>& argv) {
     throw ValidationError("--parameter", "'" + which + "'", "--parameter is coupling or guidance");
   const std::vector<double> degrees = parseList(a.text("degrees", "0,0.005,0.01,0.015,0.02,0.03,0.05"), "--degrees");
   const double kappa = a.number("creepage-ratio", 2.0);
-  const DriveModel base = driveModel(a, t);  // the diagram sets the speed for kappa itself
+  // The diagram sets the speed (for kappa) and the swept damping degree itself.
+  for (const char* o : {"speed", which == "coupling" ? "coupling-damping" : "guidance-damping"})
+    if (a.has(o)) throw ValidationError(std::string("--") + o, a.text(o, ""), "is set by the Hopf diagram itself");
+  DriveModel base = driveModel(a, t);
+  // Default static friction: the reference case's, whose adhesion limit carries the nominal torque.
+  if (!a.has("mu-s")) base = base.withStaticFriction(staticFrictionForNominalAdhesionLimit(base));
   const HopfDiagram h = hopfDiagram(base, which == "coupling" ? HopfParameter::kCoupling : HopfParameter::kGuidance,
                                     degrees, kappa, freeMotionOptions(a));
   const std::string path = outputFile(a, "hopf_" + which + ".csv");

@@ -24,7 +24,7 @@ AdhesionLimitOptions caseOptions(const Args& a, const ParameterTable& t, PadPres
   if (a.has("coupling-damping")) o.coupling_damping_degree = a.number("coupling-damping", 0.0);
   if (a.has("guidance-damping")) o.guidance_damping_degree = a.number("guidance-damping", 0.0);
   if (a.has("guidance-stiffness")) o.guidance_stiffness_n_m = a.number("guidance-stiffness", 0.0);
-  if (a.has("crown-position")) o.crown_position_m = a.number("crown-position", 0.0);
+  o.wheelset = loadWheelset(a, t);  // --wear, --crown-position
   if (a.has("mu-s")) o.static_friction = a.number("mu-s", 0.0);
   const int seed = a.integer("seed", 1);
   require(seed >= 0, "--seed", seed, "--seed >= 0");
@@ -72,6 +72,9 @@ int runForced(const std::vector<std::string>& argv) {
   const std::string method = a.text("method", "both");
   if (method != "time" && method != "linear" && method != "both")
     throw ValidationError("--method", "'" + method + "'", "--method is time, linear or both");
+  if (method == "linear")
+    for (const char* o : {"duration", "transient", "time-step"})
+      if (a.has(o)) throw ValidationError(std::string("--") + o, a.text(o, ""), "applies to --method time or both");
   nlohmann::json j;
   for (PadPreset pads : padPresets(a)) {
     const AdhesionLimitCase c = adhesionLimitCase(caseOptions(a, t, pads));

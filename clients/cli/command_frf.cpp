@@ -6,6 +6,7 @@
 #include "commands.hpp"
 #include "vertical_common.hpp"
 #include "wheelset/published.hpp"
+#include "wheelset/vertical_characteristics.hpp"
 #include "wheelset/validation.hpp"
 
 namespace wheelset::cli {

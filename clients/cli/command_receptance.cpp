@@ -21,6 +21,10 @@ int runReceptance(const std::vector<std::string>& argv) {
     throw ValidationError("--model", "'" + model + "'", "--model is torsion or bending");
   if (method != "modal" && method != "exact")
     throw ValidationError("--method", "'" + method + "'", "--method is modal or exact");
+  if (method == "exact" && a.has("modes"))
+    throw ValidationError("--modes", a.text("modes", ""), "applies to --method modal (exact uses all modes)");
+  if (method == "modal" && a.has("loss-factor"))
+    throw ValidationError("--loss-factor", a.text("loss-factor", ""), "applies to --method exact (modal uses zeta_t)");
   const int n = a.integer("modes", 2);
   require(n >= 0 && n <= 50, "--modes", n, "0 <= --modes <= 50");
   const int points = a.integer("points", 2000);

@@ -5,6 +5,7 @@
 
 #include "commands.hpp"
 #include "vertical_common.hpp"
+#include "wheelset/signal_analysis.hpp"
 #include "wheelset/validation.hpp"
 
 namespace wheelset::cli {
@@ -93,12 +94,8 @@ int runForces(const std::vector<std::string>& argv) {
       f << static_cast<double>(i) / grid.sample_rate_hz << ',' << q.wheel1_n[i] << ',' << q.wheel2_n[i] << '\n';
     nlohmann::json wheels = nlohmann::json::array();
     for (const auto* x : {&q.wheel1_n, &q.wheel2_n}) {
-      double mean = 0, var = 0;
-      for (double v : *x) mean += v;
-      mean /= static_cast<double>(x->size());
-      for (double v : *x) var += (v - mean) * (v - mean);
-      wheels.push_back({{"mean_n", mean},
-                        {"rms_variation_n", std::sqrt(var / static_cast<double>(x->size()))},
+      wheels.push_back({{"mean_n", mean(*x)},
+                        {"rms_variation_n", rmsVariation(*x)},
                         {"min_n", *std::min_element(x->begin(), x->end())},
                         {"max_n", *std::max_element(x->begin(), x->end())}});
     }

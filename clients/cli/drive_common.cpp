@@ -47,7 +47,7 @@ DriveModel driveModel(const Args& a, const ParameterTable& t) {
 StationaryRegime chosenRegime(const Args& a, const DriveModel& m) {
   const auto regimes = stationaryRegimes(m);
   if (regimes.empty()) throw ValidationError("--speed", formatValue(m.speed()), "a stationary regime exists at this speed");
-  const double target = a.number("creepage-ratio", 0.0) * m.creep().adhesionLimit(m.speed(), m.staticLoad()).creepage;
+  const double target = a.number("creepage-ratio", 0.0) * m.creep().requireAdhesionLimit(m.speed(), m.staticLoad()).creepage;
   const StationaryRegime* best = &regimes.front();
   for (const auto& r : regimes)
     if (std::abs(r.creepage - target) < std::abs(best->creepage - target)) best = &r;

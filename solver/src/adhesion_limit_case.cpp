@@ -20,8 +20,7 @@ DriveModel baseModel(const AdhesionLimitOptions& o, const ParameterTable& t, con
 
 AdhesionLimitCase adhesionLimitCase(const AdhesionLimitOptions& o) {
   const ParameterTable& t = o.parameters ? *o.parameters : ParameterTable::reference();
-  WheelsetParameters w = WheelsetParameters::fromTable(t);
-  if (o.crown_position_m) w.crown_position_m = *o.crown_position_m;
+  const WheelsetParameters w = o.wheelset ? *o.wheelset : WheelsetParameters::fromTable(t);
   w.validate();
   const DriveModel base = baseModel(o, t, w);
   const double mu_s = o.static_friction ? *o.static_friction : staticFrictionForNominalAdhesionLimit(base);
@@ -32,7 +31,7 @@ AdhesionLimitCase adhesionLimitCase(const AdhesionLimitOptions& o) {
   // The balanced regime nearest the adhesion limit.
   const auto regimes = stationaryRegimes(m);
   require(!regimes.empty(), "adhesion_limit", mu_s, "a stationary regime exists at the adhesion limit");
-  const double s_adh = m.creep().adhesionLimit(m.speed(), m.staticLoad()).creepage;
+  const double s_adh = m.creep().requireAdhesionLimit(m.speed(), m.staticLoad()).creepage;
   const StationaryRegime* r = &regimes.front();
   for (const auto& g : regimes)
     if (std::abs(g.creepage - s_adh) < std::abs(r->creepage - s_adh)) r = &g;

@@ -10,6 +10,7 @@
 #include "wheelset/bending_field.hpp"
 #include "wheelset/gauss_legendre.hpp"
 #include "wheelset/torsion_field.hpp"
+#include "wheelset/validation.hpp"
 
 namespace wheelset {
 
@@ -204,7 +205,9 @@ std::vector<ChainMode> ContinuumChain<Field>::modes(int n_elastic) const {
   };
   double hi = 2.0 * std::numbers::pi * 10.0;
   for (int it = 0; count(hi) < wanted; ++it) {
-    if (it > 60) throw std::runtime_error("ContinuumChain::modes: no upper bracket found");
+    if (it > 60)
+      throw ValidationError("modes", std::to_string(wanted),
+                            "the first modes lie below 6e19 rad/s (section and inertias within range)");
     hi *= 2.0;
   }
   std::vector<double> omegas;

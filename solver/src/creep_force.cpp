@@ -77,7 +77,17 @@ PolachCreepModel::AdhesionLimit PolachCreepModel::adhesionLimit(double speed, do
   AdhesionLimit out;
   out.creepage = s;
   out.force_n = force(out.creepage, speed, load);
+  // A maximum strictly inside: F falls again before s_max (1 % margin against the edge).
+  out.found = s < 0.99 * s_max && force(s_max, speed, load) < out.force_n;
   return out;
+}
+
+PolachCreepModel::AdhesionLimit PolachCreepModel::requireAdhesionLimit(double speed, double load) const {
+  const AdhesionLimit a = adhesionLimit(speed, load);
+  require(a.found, "speed", speed,
+          "the creep force has a maximum below creepage " + formatValue(kMaxCreepage) +
+              " at this speed (at low speed the friction hardly falls with slip velocity)");
+  return a;
 }
 
 }  // namespace wheelset

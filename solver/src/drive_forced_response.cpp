@@ -74,6 +74,7 @@ ForcedResponse forcedResponse(const DriveModel& m, const StationaryRegime& r, co
   for (auto& c : out.channels) {
     c.mean = mean(c.series);
     c.rms = rmsVariation(c.series);
+    requireFiniteResult(c.name, c.rms, "RMS of the time-domain response");
     c.spectrum = amplitudeSpectrum(c.series, out.sample_rate_hz);
   }
   std::ostringstream d;
@@ -101,7 +102,10 @@ LinearForcedResponse linearForcedResponse(const DriveFrequencyResponse& h, const
       sum[c] += std::norm(z);
     }
   }
-  for (int c = 0; c < kDriveOutputs; ++c) out.rms[c] = std::sqrt(0.5 * sum[c]);
+  for (int c = 0; c < kDriveOutputs; ++c) {
+    out.rms[c] = std::sqrt(0.5 * sum[c]);
+    requireFiniteResult(kDriveOutputNames[c], out.rms[c], "RMS of the linearised response");
+  }
   return out;
 }
 

@@ -29,6 +29,9 @@ FreeMotionResult freeMotion(const DriveModel& m, const StationaryRegime& r, cons
   requirePositive("free_motion.duration", o.duration_s);
   requireFinite("free_motion.perturbation", o.perturbation);
   requirePositive("free_motion.output_rate", o.output_rate_hz);
+  // The limit-cycle test fits the amplitude over 4 of 12 windows of at least 100 samples.
+  require(o.duration_s * o.output_rate_hz >= 1200, "free_motion.duration", o.duration_s,
+          "free_motion.duration * free_motion.output_rate >= 1200 samples");
   using State = DriveModel::State<double>;
   const double q0 = m.staticLoad();
   const auto f = [&](double, const State& y) { return m.derivative<double>(y, q0, q0); };
@@ -131,7 +134,7 @@ HopfDiagram hopfDiagram(const DriveModel& base, HopfParameter param, const std::
   d.parameter = param;
   d.creepage_ratio = kappa;
   d.speed_m_s = speedAtCreepageRatio(base, kappa);
-  const double s_target = kappa * base.creep().adhesionLimit(d.speed_m_s, base.staticLoad()).creepage;
+  const double s_target = kappa * base.creep().requireAdhesionLimit(d.speed_m_s, base.staticLoad()).creepage;
   for (double z : degrees) {
     DriveParameters dp = base.drive();
     dp.speed_m_s = d.speed_m_s;
@@ -157,9 +160,14 @@ HopfDiagram hopfDiagram(const DriveModel& base, HopfParameter param, const std::
     if ((a > 0) != (b > 0)) {
       d.hopf_point = d.points[k - 1].damping_degree +
                      (d.points[k].damping_degree - d.points[k - 1].damping_degree) * a / (a - b);
-      // The same complex pair on both sides: a Hopf bifurcation; a real eigenvalue: a fold.
-      const bool oscillatory = d.points[k - 1].critical_frequency_hz > 0 && d.points[k].critical_frequency_hz > 0;
-      d.crossing = oscillatory ? "Hopf" : "fold";
+      // A complex pair crossing (the same one: its frequency continuous within 10 % between the
+      // grid points) is a Hopf bifurcation; a real eigenvalue, a fold; otherwise the leading
+      // eigenvalue switched modes between the grid points and the grid is too coarse.
+      const double fa = d.points[k - 1].critical_frequency_hz, fb = d.points[k].critical_frequency_hz;
+      if (fa > 0 && fb > 0)
+        d.crossing = std::abs(fa - fb) <= 0.1 * std::max(fa, fb) ? "Hopf" : "mode switch";
+      else
+        d.crossing = (fa == 0 && fb == 0) ? "fold" : "mode switch";
       break;
     }
   }

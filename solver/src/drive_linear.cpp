@@ -136,10 +136,6 @@ Eigen::Matrix<std::complex<double>, kDriveOutputs, 2> DriveFrequencyResponse::op
   return cv_ * x + d_.cast<std::complex<double>>();
 }
 
-}  // namespace wheelset
-
-namespace wheelset {
-
 Eigen::Matrix<std::complex<double>, kDriveOutputs, 1> DriveFrequencyResponse::response(double f_hz,
                                                                                        std::complex<double> dq1,
                                                                                        std::complex<double> dq2) const {

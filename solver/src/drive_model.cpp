@@ -77,6 +77,8 @@ std::vector<double> couplingFrequencies(const CrownModes& modes, double jm, doub
   const double scale = es.eigenvalues().cwiseAbs().maxCoeff();
   for (int q = 0; q < n; ++q)
     if (es.eigenvalues()[q] > 1e-10 * scale) f.push_back(std::sqrt(es.eigenvalues()[q]) / (2 * pi));
+  require(!f.empty() && std::isfinite(f.front()), "drive.rotor_inertia", jm,
+          "rotor + coupling + wheelset have an elastic mode (inertias and stiffness within range)");
   return f;
 }
 

@@ -3,10 +3,17 @@
 #include <numbers>
 #include <stdexcept>
 
+#include "wheelset/validation.hpp"
+
 #include "wheelset/bending_field.hpp"
 #include "wheelset/torsion_field.hpp"
 
 namespace wheelset {
+
+void requireAxleFrequencyRange(const FrequencyGrid& grid) {
+  require(grid[grid.size() - 1] <= kMaxAxleFrequencyHz, "frequency_grid.max", grid[grid.size() - 1],
+          "frequency_grid.max <= 20000 Hz (range of the axle models)");
+}
 
 template <class Field>
 ReceptanceTable modalReceptance(const ContinuumChain<Field>& chain, const std::vector<ChainMode>& modes,
@@ -57,8 +64,11 @@ ReceptanceTable exactReceptance(const ContinuumChain<Field>& chain, double eta, 
   for (std::size_t i = 0; i < grid.size(); ++i) {
     const double w = 2.0 * std::numbers::pi * grid[i];
     const Eigen::VectorXcd u = chain.solve(w, eta, f);
-    for (std::size_t p = 0; p < probes.size(); ++p)
-      t.columns[p][i] = chain.template state<Complex>(u, w, Complex(1.0, eta), probes[p].x_m)[probes[p].component];
+    for (std::size_t p = 0; p < probes.size(); ++p) {
+      const Complex h = chain.template state<Complex>(u, w, Complex(1.0, eta), probes[p].x_m)[probes[p].component];
+      requireFiniteResult("receptance " + probes[p].name, std::abs(h), "at " + formatValue(grid[i]) + " Hz");
+      t.columns[p][i] = h;
+    }
   }
   return t;
 }

@@ -113,8 +113,10 @@ std::vector<StationaryRegime> stationaryRegimes(const DriveModel& m) {
     const D1 r = cm - 2.0 * m.wheelRadius() * f;
     return std::pair{r.v, r.d[0]};
   };
+  // Creepage up to synchronism, but not beyond the creep model's range.
+  const double s_max = std::min(s_sync * (1 - 1e-12), PolachCreepModel::kMaxCreepage);
   std::vector<StationaryRegime> out;
-  for (double s : roots(g, kMinCreepage, s_sync * (1 - 1e-12))) out.push_back(regimeAtCreepage(m, s));
+  for (double s : roots(g, kMinCreepage, s_max)) out.push_back(regimeAtCreepage(m, s));
   return out;
 }
 
@@ -124,9 +126,8 @@ std::vector<StationaryRegime> regimesAtTorque(const DriveModel& m, double torque
     const auto [f, d] = creep(m, s, m.staticLoad());
     return std::pair{2 * m.wheelRadius() * f - torque, 2 * m.wheelRadius() * d};
   };
-  constexpr double kMaxCreepage = 0.5;  // far beyond any traction regime
   std::vector<StationaryRegime> out;
-  for (double s : roots(g, kMinCreepage, kMaxCreepage)) {
+  for (double s : roots(g, kMinCreepage, PolachCreepModel::kMaxCreepage)) {
     StationaryRegime r = regimeAtCreepage(m, s);
     r.residual_nm = r.wheelset_torque_nm - torque;
     out.push_back(r);
@@ -139,14 +140,14 @@ double speedAtCreepageRatio(const DriveModel& m, double kappa) {
   const double r = m.wheelRadius(), q0 = m.staticLoad();
   // Balance at speed V: motor torque at kappa s_adh(V) minus the creep torque there.
   auto imbalance = [&](double v) {
-    const double s = kappa * m.creep().adhesionLimit(v, q0).creepage;
+    const double s = kappa * m.creep().requireAdhesionLimit(v, q0).creepage;
     return motorTorqueAtWheelset(m, s, v) - 2 * r * m.creep().force(s, v, q0);
   };
   // On the motor's stable branch (slip below breakdown) the motor torque falls with speed:
   // imbalance > 0 at the breakdown end, < 0 near synchronism.
   const double v_sync = m.synchronousSpeed() * r / m.gearRatio();
   const double v_breakdown = v_sync * (1 - m.motorBreakdownSlip());
-  const double s_guess = kappa * m.creep().adhesionLimit(v_breakdown, q0).creepage;
+  const double s_guess = kappa * m.creep().requireAdhesionLimit(v_breakdown, q0).creepage;
   double lo = v_breakdown / (1 + s_guess), hi = v_sync;
   require(imbalance(lo) > 0, "creepage_ratio", kappa,
           "the motor reaches this creepage below its breakdown torque (adhesion torque < i C_k)");
@@ -164,8 +165,9 @@ NominalTorquePoint nominalTorqueSpeed(const DriveModel& m) {
   const double v_ideal = rotor_nominal * r / m.gearRatio();  // speed at ideal rolling
   NominalTorquePoint p;
   double v = v_ideal;
-  for (int it = 0; it < 100; ++it) {
-    const auto adh = m.creep().adhesionLimit(v, q0);
+  bool converged = false;
+  for (int it = 0; it < 100 && !converged; ++it) {
+    const auto adh = m.creep().requireAdhesionLimit(v, q0);
     p.adhesion_torque_nm = 2 * r * adh.force_n;
     if (p.adhesion_torque_nm < mp.nominal_wheelset_torque_nm) return NominalTorquePoint{false, v, 0, 0, p.adhesion_torque_nm};
     // Ascending-branch creepage transmitting the nominal torque (bisection below the limit).
@@ -176,10 +178,11 @@ NominalTorquePoint nominalTorqueSpeed(const DriveModel& m) {
     }
     p.creepage = 0.5 * (lo + hi);
     const double v_new = v_ideal / (1 + p.creepage);
-    const bool done = std::abs(v_new - v) < 1e-12 * v;
+    converged = std::abs(v_new - v) < 1e-12 * v;
     v = v_new;
-    if (done) break;
   }
+  require(converged, "mu_s", m.creep().parameters().max_friction,
+          "the nominal-torque speed converges (fixed point v = v_ideal / (1 + s_0(v)))");
   p.achievable = true;
   p.speed_m_s = v;
   p.efficiency = 1 - p.creepage;
@@ -196,12 +199,12 @@ double staticFrictionForNominalAdhesionLimit(const DriveModel& base) {
     // of that speed: fixed point v = v_ideal / (1 + s_adh(v)).
     double v = v_ideal;
     for (int it = 0; it < 100; ++it) {
-      const double v_new = v_ideal / (1 + m.creep().adhesionLimit(v, m.staticLoad()).creepage);
+      const double v_new = v_ideal / (1 + m.creep().requireAdhesionLimit(v, m.staticLoad()).creepage);
       const bool done = std::abs(v_new - v) < 1e-13 * v;
       v = v_new;
       if (done) break;
     }
-    return 2 * m.wheelRadius() * m.creep().adhesionLimit(v, m.staticLoad()).force_n - cn;
+    return 2 * m.wheelRadius() * m.creep().requireAdhesionLimit(v, m.staticLoad()).force_n - cn;
   };
   double lo = 0.02, hi = 1.0;
   require(margin(hi) > 0, "nominal torque", cn, "the nominal torque is transmissible with mu_s <= 1");

@@ -41,6 +41,8 @@ void TimeGrid::validate() const {
   require(std::abs(n - std::round(n)) <= 1e-9 * n, "time.duration", duration_s,
           "time.sample_rate * time.duration is an integer number of samples");
   require(std::round(n) >= 2.0, "time.duration", duration_s, "at least 2 samples");
+  // 1e8 samples (0.8 GB per series) bounds the memory of one record on a 24 GiB machine.
+  require(n <= 1e8, "time.duration", duration_s, "time.sample_rate * time.duration <= 1e8 samples");
 }
 
 std::size_t TimeGrid::samples() const {

@@ -39,12 +39,14 @@ std::vector<Probe> TorsionModel::standardProbes() const {
 ReceptanceTable TorsionModel::modalReceptance(const FrequencyGrid& grid, int n_elastic,
                                               const std::vector<Probe>& probes) const {
   require(n_elastic >= 0, "modes", n_elastic, "modes >= 0");
+  requireAxleFrequencyRange(grid);
   return wheelset::modalReceptance(chain_, chain_.modes(n_elastic), p_.modal_damping_ratio, grid, crownTorque(), probes);
 }
 
 ReceptanceTable TorsionModel::exactReceptance(const FrequencyGrid& grid, double eta,
                                               const std::vector<Probe>& probes) const {
-  requireNonNegative("loss_factor", eta);
+  requireInClosedRange("loss_factor", eta, 0.0, kMaxStructuralLossFactor);
+  requireAxleFrequencyRange(grid);
   return wheelset::exactReceptance(chain_, eta, grid, crownTorque(), probes);
 }
 

@@ -33,6 +33,12 @@ void require(bool ok, std::string_view field, double v, std::string_view rule) {
   if (!ok) throw ValidationError(std::string(field), formatValue(v), std::string(rule));
 }
 
+void requireFiniteResult(std::string_view what, double value, std::string_view where) {
+  if (!std::isfinite(value))
+    throw ValidationError(std::string(what) + " " + std::string(where), formatValue(value),
+                          "the result is finite (inputs outside the model's numerical range?)");
+}
+
 void requireFinite(std::string_view field, double v) {
   require(std::isfinite(v), field, v, std::string(field) + " is finite");
 }

@@ -65,6 +65,7 @@ VerticalFrfPoint VerticalInteraction::frf(double omega) const {
   const Eigen::Matrix2cd system =
       v.wheels + (1.0 / contact_.stiffness_n_m + alpha) * Eigen::Matrix2cd::Identity();
   const Eigen::Matrix2cd dq = system.inverse();  // contact force per unit roughness, N/m
+  requireFiniteResult("contact force FRF", dq.cwiseAbs().sum(), "at " + formatValue(omega / (2 * pi)) + " Hz");
   VerticalFrfPoint p;
   p.by_output[static_cast<int>(VerticalOutput::kContactForce)] = dq;
   p.by_output[static_cast<int>(VerticalOutput::kRailDisplacement)] = alpha * dq;
@@ -124,32 +125,6 @@ ContactForceSeries contactForceSeries(const VerticalSpectra& s, double q0, const
   out.wheel1_n = synthesise(s.frequency_hz, s.at(VerticalOutput::kContactForce, 0), zero, q0, grid);
   out.wheel2_n = synthesise(s.frequency_hz, s.at(VerticalOutput::kContactForce, 1), zero, q0, grid);
   return out;
-}
-
-}  // namespace wheelset
-
-#include "wheelset/extremum.hpp"
-
-namespace wheelset {
-
-VerticalCharacteristics characteristics(const VerticalInteraction& m) {
-  // Response of wheel 1 to roughness r = (1, sign) on the two rails.
-  auto response = [&](VerticalOutput o, double sign) {
-    return [&m, o, sign](double f) {
-      const Eigen::Matrix2cd h = m.frf(2 * pi * f)[o];
-      return std::abs(h(0, 0) + sign * h(0, 1));
-    };
-  };
-  VerticalCharacteristics c;
-  c.bogie_bounce_hz = locateExtremum(response(VerticalOutput::kBogieAboveWheels, 1.0), 1.0, 10.0, true);
-  c.bogie_roll_hz = locateExtremum(response(VerticalOutput::kBogieAboveWheels, -1.0), 1.0, 10.0, true);
-  c.wheelset_on_track_hz = locateExtremum(response(VerticalOutput::kContactForce, 1.0), 15.0, 100.0, true);
-  // With heavy ballast damping |alpha_r| keeps falling above the anti-resonance, so the
-  // minimum is searched between the two cut-on peaks that frame it.
-  const TrackFrequencies tf = characteristicFrequencies(m.track());
-  c.rail_antiresonance_hz = findReceptanceExtremum(m.track(), tf.lower_cut_on_hz, tf.upper_cut_on_hz, false);
-  c.rail_antiresonance_closed_form_hz = tf.sleeper_antiresonance_hz;
-  return c;
 }
 
 }  // namespace wheelset

@@ -8,6 +8,7 @@
 #include <numbers>
 
 #include "wheelset/published.hpp"
+#include "wheelset/vertical_characteristics.hpp"
 #include "wheelset/validation.hpp"
 #include "wheelset/vertical_interaction.hpp"
 

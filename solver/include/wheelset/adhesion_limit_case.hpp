@@ -28,7 +28,7 @@ struct AdhesionLimitOptions {
   std::optional<double> coupling_damping_degree;
   std::optional<double> guidance_damping_degree;
   std::optional<double> guidance_stiffness_n_m;  // k_y per box
-  std::optional<double> crown_position_m;     // b; reference if unset
+  std::optional<WheelsetParameters> wheelset;  // wear state, crown position b, ...; the set's if unset
   std::optional<double> static_friction;      // mu_s; the nominal-torque adhesion limit if unset
   std::uint64_t seed = 1;
   bool equal_phases = false;

@@ -3,7 +3,9 @@
 // EI in N m^2, mu = rho A in kg/m. State y = [w, w', w'', w'''], two DOFs per node (w, psi = w').
 // The transfer matrix uses the Krylov–Duncan functions written as power series in
 // lambda = mu omega^2 / EI, which are entire in lambda: no conditioning loss as omega -> 0 and,
-// for real lambda > 0, all terms positive (no cancellation at any frequency).
+// for real lambda > 0, all terms positive (no cancellation). The models limit the frequency
+// to 20 kHz (kMaxAxleFrequencyHz), where beta L < 10 on the chain's segments; far above it
+// (beta L ~ 40) the segment matrices become singular in double precision.
 
 #include <Eigen/Core>
 #include <array>

@@ -75,13 +75,19 @@ class PolachCreepModel {
 
   /// Linear Kalker force per unit creepage at load Q: G a b c11 (N).
   double kalkerSlope(double load_n) const;
-  /// Creepage of the adhesion limit (the maximum of F over s > 0) at speed V and load Q, by
-  /// golden-section search on (0, s_max]; and the force there.
+  /// Creepage of the adhesion limit (the maximum of F over s > 0) at speed V and load Q, by a
+  /// logarithmic scan of [1e-5 s_max, s_max] and golden-section refinement; and the force there.
+  /// At low speed the friction hardly falls with slip velocity and F may keep rising up to
+  /// s_max: then `found` is false and the values are those at the end of the range.
   struct AdhesionLimit {
+    bool found = false;
     double creepage = 0;
     double force_n = 0;
   };
-  AdhesionLimit adhesionLimit(double speed_m_s, double load_n, double s_max = 0.2) const;
+  static constexpr double kMaxCreepage = 0.5;  // beyond it (wheel 1.5 x faster) no traction regime
+  AdhesionLimit adhesionLimit(double speed_m_s, double load_n, double s_max = kMaxCreepage) const;
+  /// The same, throwing ValidationError (naming the speed) when there is no maximum.
+  AdhesionLimit requireAdhesionLimit(double speed_m_s, double load_n) const;
 
  private:
   PolachParameters p_;

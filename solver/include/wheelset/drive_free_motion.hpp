@@ -69,7 +69,8 @@ struct HopfDiagram {
   std::vector<HopfPoint> points;
   double hopf_point = -1;  // interpolated damping degree of the sign change; -1 if none in range
   /// "Hopf" when a complex pair crosses (an oscillation is born), "fold" when a real
-  /// eigenvalue does, "" without a crossing.
+  /// eigenvalue does, "mode switch" when the leading eigenvalue changes between the two grid
+  /// points (refine the grid), "" without a crossing.
   std::string crossing;
 };
 HopfDiagram hopfDiagram(const DriveModel& base, HopfParameter p, const std::vector<double>& degrees,

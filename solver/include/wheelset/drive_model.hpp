@@ -89,6 +89,7 @@ class DriveModel {
   /// Rotor speed (rad/s) at which the motor develops the nominal torque, on its stable branch.
   double nominalRotorSpeed() const;
   bool usesEquivalentCircuit() const { return circuit_.has_value(); }
+  const std::optional<EquivalentCircuitMotor>& motorCircuit() const { return circuit_; }
 
   /// Time derivative for wheel loads Q1, Q2 (N).
   template <class T>

@@ -32,6 +32,14 @@ struct ReceptanceTable {
   std::vector<std::vector<Complex>> columns;  // columns[probe][frequency]
 };
 
+/// The beam and shaft models of the axle are meaningless far above a few kHz (no shear, no
+/// cross-section modes); 20 kHz also keeps the segments' transfer matrices well conditioned.
+inline constexpr double kMaxAxleFrequencyHz = 2e4;
+/// Hysteretic loss factors above 2 describe no structural material.
+inline constexpr double kMaxStructuralLossFactor = 2.0;
+/// Throws ValidationError when the grid reaches above kMaxAxleFrequencyHz.
+void requireAxleFrequencyRange(const FrequencyGrid& grid);
+
 /// Modal superposition with the given modes (rigid ones undamped, elastic ones with viscous
 /// modal damping ratio zeta): H = sum_n phi_n(out) phi_n(in) / (w_n^2 - w^2 + 2 i zeta w_n w).
 template <class Field>

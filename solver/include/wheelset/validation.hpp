@@ -33,6 +33,9 @@ void requireNonNegative(std::string_view field, double v);         // finite, >=
 void requireInOpenRange(std::string_view field, double v, double lo, double hi);    // lo < v < hi
 void requireInClosedRange(std::string_view field, double v, double lo, double hi);  // lo <= v <= hi
 void requireLess(std::string_view field, double v, std::string_view bound_name, double bound);
+/// A computed result must be finite: inputs inside their domains can still lie outside a model's
+/// numerical range. Throws ValidationError naming what was computed and where.
+void requireFiniteResult(std::string_view what, double value, std::string_view where);
 /// Generic rule: throws ValidationError(field, value, rule) when !ok.
 void require(bool ok, std::string_view field, double v, std::string_view rule);
 
