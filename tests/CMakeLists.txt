@@ -28,3 +28,8 @@ endforeach()
 # End-to-end: the command-line program on the embedded reference set.
 add_test(NAME e2e.cli_smoke COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/e2e/cli_smoke.py $<TARGET_FILE:wheelset>)
 set_tests_properties(e2e.cli_smoke PROPERTIES LABELS "e2e" TIMEOUT 300)
+
+# Regression: the figures the README quotes against their baselines (tests/regression).
+add_test(NAME regression.readme_figures
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/regression/check_figures.py $<TARGET_FILE:wheelset>)
+set_tests_properties(regression.readme_figures PROPERTIES LABELS "regression" TIMEOUT 600)

@@ -1,0 +1,90 @@
+#!/usr/bin/python3
+"""Regression check of the figures the README quotes, OpenFAST-style: each figure is computed
+by the `wheelset` program (the README's own commands) and compared with its baseline in
+reference_figures.json within a relative tolerance; NaN or a missing figure always fails.
+The baselines are this code's own results, kept on purpose: after an intended change, rerun
+with --update and commit the new file with the reason.
+
+Usage: check_figures.py PATH_TO_WHEELSET [--update]"""
+import json
+import math
+import os
+import subprocess
+import sys
+import tempfile
+
+# The computations are deterministic; 1e-6 leaves room for libm/compiler differences only.
+RELATIVE_TOLERANCE = 1e-6
+BASELINE = os.path.join(os.path.dirname(os.path.abspath(__file__)), "reference_figures.json")
+
+
+def run(cli, *args):
+    with tempfile.TemporaryDirectory() as d:
+        p = subprocess.run([cli, *args, "--json"] + (["--out-dir", d] if "--out-dir" not in args and
+                                                    args[0] not in ("modes",) else []),
+                           capture_output=True, text=True, timeout=600)
+    if p.returncode != 0:
+        raise SystemExit(f"{args}: exit {p.returncode}: {p.stderr}")
+    return json.loads(p.stdout)
+
+
+def figures(cli):
+    f = {}
+    modes = run(cli, "modes")
+    f["torsion_first_hz"] = modes["torsion"]["modes"][1]["frequency_hz"]
+    f["torsion_second_hz"] = modes["torsion"]["modes"][2]["frequency_hz"]
+    f["bending_symmetric_hz"] = modes["bending"]["modes"][2]["frequency_hz"]
+    f["bending_antisymmetric_hz"] = modes["bending"]["modes"][3]["frequency_hz"]
+    frf = run(cli, "frf", "--points", "50")
+    spectra = run(cli, "spectra")
+    forced = run(cli, "forced", "--method", "linear")
+    for pads in ("rigid", "elastic"):
+        p = frf["presets"][pads]
+        for k in ("bogie_bounce_hz", "bogie_roll_hz", "wheelset_on_track_hz", "rail_antiresonance_hz"):
+            f[f"{pads}_{k}"] = p[k]
+        rms = spectra["presets"][pads]["rms"]
+        f[f"{pads}_contact_force_rms_n"] = rms["contact_force_N"]
+        f[f"{pads}_axle_box_acceleration_rms"] = rms["axle_box_acceleration_m/s^2"]
+        for name, value in forced["presets"][pads]["linear"]["rms"].items():
+            f[f"{pads}_forced_{name}_rms"] = value
+    stab = run(cli, "stability", "--creepage-ratio", "1")
+    for m in stab["regimes"][0]["stability"]["modes"]:
+        if m["kind"] in ("rebound", "rotor-shaft"):
+            f[f"adhesion_limit_{m['kind']}_hz"] = m["frequency_hz"]
+    stationary = run(cli, "stationary")
+    f["nominal_speed_regime_creepage"] = stationary["regimes"][0]["creepage"]
+    f["hopf_point_coupling"] = run(cli, "hopf")["hopf_point"]
+    return f
+
+
+def flatten(value):
+    return value if isinstance(value, list) else [value]
+
+
+def main():
+    cli = sys.argv[1]
+    current = figures(cli)
+    if "--update" in sys.argv:
+        with open(BASELINE, "w") as out:
+            json.dump(current, out, indent=2, sort_keys=True)
+            out.write("\n")
+        print(f"baselines written to {BASELINE}")
+        return 0
+    with open(BASELINE) as inp:
+        baseline = json.load(inp)
+    passed = failed = 0
+    for key, expected in sorted(baseline.items()):
+        got = current.get(key)
+        ok = got is not None
+        if ok:
+            for e, g in zip(flatten(expected), flatten(got)):
+                ok &= isinstance(g, (int, float)) and math.isfinite(g) and abs(g - e) <= RELATIVE_TOLERANCE * abs(e)
+        print(f"{'ok  ' if ok else 'FAIL'} {key}: {got} (baseline {expected})")
+        passed += ok
+        failed += not ok
+    print(f"{passed} passed, {failed} failed")
+    return 1 if failed else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
