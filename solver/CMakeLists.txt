@@ -26,8 +26,6 @@ add_library(wheelset_solver ${WHEELSET_SOLVER_SOURCES} ${WHEELSET_EMBEDDED_CPP}
   ${WHEELSET_EMBEDDED_ROUGHNESS_CPP})
 target_include_directories(wheelset_solver PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(wheelset_solver PUBLIC Eigen3::Eigen)
-target_compile_definitions(wheelset_solver PUBLIC
-  WHEELSET_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
 # Complex multiply/divide without the C99 Annex G inf/NaN recovery calls (__muldc3): inputs
 # are validated finite, and the frequency-response loops are several times faster.
 target_compile_options(wheelset_solver PRIVATE -fcx-limited-range)
