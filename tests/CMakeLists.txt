@@ -17,6 +17,16 @@ foreach(src ${WHEELSET_UNIT_TESTS})
   gtest_discover_tests(${name} PROPERTIES LABELS "unit;${module}" DISCOVERY_TIMEOUT 60)
 endforeach()
 
+# Optimiser tests: tests/optimiser/test_<module>.cpp, labelled "optimiser;<module>".
+file(GLOB WHEELSET_OPTIMISER_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/optimiser/test_*.cpp)
+foreach(src ${WHEELSET_OPTIMISER_TESTS})
+  get_filename_component(name ${src} NAME_WE)
+  string(REGEX REPLACE "^test_" "" module ${name})
+  add_executable(optimiser_${name} ${src})
+  target_link_libraries(optimiser_${name} PRIVATE wheelset_test_support wheelset_optimiser)
+  gtest_discover_tests(optimiser_${name} PROPERTIES LABELS "optimiser;${module}" DISCOVERY_TIMEOUT 60)
+endforeach()
+
 # Benchmarks: built with the tests, run by hand (see README, Performance).
 file(GLOB WHEELSET_BENCHMARKS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/benchmarks/bench_*.cpp)
 foreach(src ${WHEELSET_BENCHMARKS})

@@ -1,0 +1,38 @@
+#include "wheelset/optimiser/parallel_for.hpp"
+
+#include <omp.h>
+
+#include <exception>
+
+#include "wheelset/validation.hpp"
+
+namespace wheelset::optimiser {
+
+int availableThreads() { return omp_get_num_procs(); }
+
+int resolveThreads(int requested) {
+  require(requested >= 0, "threads", requested, "threads >= 0 (0: all cores)");
+  return requested == 0 ? availableThreads() : requested;
+}
+
+std::vector<std::string> parallelFor(std::size_t count, int threads, const std::function<void(std::size_t)>& task) {
+  std::vector<std::string> errors(count);
+  const int n = resolveThreads(threads);
+  const long total = static_cast<long>(count);
+  // Each index writes only its own slot: no reduction across threads, so the results do not
+  // depend on the number of threads or the schedule.
+#pragma omp parallel for schedule(dynamic, 1) num_threads(n)
+  for (long k = 0; k < total; ++k) {
+    try {
+      task(static_cast<std::size_t>(k));
+    } catch (const std::exception& e) {
+      errors[static_cast<std::size_t>(k)] = e.what();
+      if (errors[static_cast<std::size_t>(k)].empty()) errors[static_cast<std::size_t>(k)] = "unknown error";
+    } catch (...) {
+      errors[static_cast<std::size_t>(k)] = "unknown error";
+    }
+  }
+  return errors;
+}
+
+}  // namespace wheelset::optimiser
