@@ -38,6 +38,8 @@ endforeach()
 # End-to-end: the command-line program on the embedded reference set.
 add_test(NAME e2e.cli_smoke COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/e2e/cli_smoke.py $<TARGET_FILE:wheelset>)
 set_tests_properties(e2e.cli_smoke PROPERTIES LABELS "e2e" TIMEOUT 300)
+add_test(NAME e2e.cli_validity COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/e2e/cli_validity.py $<TARGET_FILE:wheelset>)
+set_tests_properties(e2e.cli_validity PROPERTIES LABELS "e2e" TIMEOUT 300)
 
 # Regression: the figures the README quotes against their baselines (tests/regression).
 add_test(NAME regression.readme_figures

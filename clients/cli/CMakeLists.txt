@@ -2,6 +2,7 @@ add_executable(wheelset
   main.cpp
   args.cpp
   common.cpp
+  option_names.cpp
   command_params.cpp
   command_modes.cpp
   command_receptance.cpp

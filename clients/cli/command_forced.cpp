@@ -103,7 +103,11 @@ int runForced(const std::vector<std::string>& argv) {
       const ForcedResponse tr = forcedResponse(c.model, c.regime, c.loads, fo);
       const std::string path = outputFile(a, "drive_spectra_time_" + stem + ".csv");
       writeSpectra(path, nullptr, &tr, caseOptions(a, t, pads).max_frequency_hz);
-      p["time"] = {{"method", tr.method}, {"csv", path}};
+      p["time"] = {{"method", tr.method},
+                   {"csv", path},
+                   {"loss_of_contact_fraction", {tr.contact_loss[0].fraction, tr.contact_loss[1].fraction}},
+                   {"min_wheel_load_n", {tr.contact_loss[0].min_load_n, tr.contact_loss[1].min_load_n}}};
+      warnContactLoss(stem + " pads, time domain", tr.contact_loss[0].fraction, tr.contact_loss[1].fraction);
       for (int k = 0; k < kDriveOutputs; ++k) {
         p["time"]["rms"][kDriveOutputNames[k]] = tr.channels[k].rms;
         p["time"]["mean"][kDriveOutputNames[k]] = tr.channels[k].mean;

@@ -56,7 +56,13 @@ int runSpectra(const std::vector<std::string>& argv) {
     const VerticalSpectra s = responseSpectra(m, e.lines, e.phases);
     const std::string path = outputPath(a, "vertical_spectra", pads);
     writeSpectraCsv(path, s, e);
-    j["presets"][std::string(toString(pads))] = {{"csv", path}, {"model", m.description()}, {"rms", rmsJson(s)}};
+    // The linear model assumes permanent contact: say how often a Gaussian load would lose it.
+    const double q0 = m.staticWheelLoad();
+    const nlohmann::json loss = {gaussianContactLossFraction(q0, s.rms(VerticalOutput::kContactForce, 0)),
+                                 gaussianContactLossFraction(q0, s.rms(VerticalOutput::kContactForce, 1))};
+    j["presets"][std::string(toString(pads))] = {
+        {"csv", path}, {"model", m.description()}, {"rms", rmsJson(s)}, {"contact_loss_fraction_gaussian", loss}};
+    warnContactLoss(std::string(toString(pads)) + " pads (Gaussian estimate)", loss[0].get<double>(), loss[1].get<double>());
   }
   if (a.flag("json")) {
     std::cout << j.dump(2) << '\n';
@@ -93,12 +99,15 @@ int runForces(const std::vector<std::string>& argv) {
     for (std::size_t i = 0; i < q.wheel1_n.size(); ++i)
       f << static_cast<double>(i) / grid.sample_rate_hz << ',' << q.wheel1_n[i] << ',' << q.wheel2_n[i] << '\n';
     nlohmann::json wheels = nlohmann::json::array();
-    for (const auto* x : {&q.wheel1_n, &q.wheel2_n}) {
-      wheels.push_back({{"mean_n", mean(*x)},
-                        {"rms_variation_n", rmsVariation(*x)},
-                        {"min_n", *std::min_element(x->begin(), x->end())},
-                        {"max_n", *std::max_element(x->begin(), x->end())}});
+    for (int w = 0; w < 2; ++w) {
+      const std::vector<double>& x = w == 0 ? q.wheel1_n : q.wheel2_n;
+      wheels.push_back({{"mean_n", mean(x)},
+                        {"rms_variation_n", rmsVariation(x)},
+                        {"min_n", q.loss[w].min_load_n},
+                        {"max_n", *std::max_element(x.begin(), x.end())},
+                        {"loss_of_contact_fraction", q.loss[w].fraction}});
     }
+    warnContactLoss(std::string(toString(pads)) + " pads", q.loss[0].fraction, q.loss[1].fraction);
     j["presets"][std::string(toString(pads))] = {{"csv", path}, {"model", m.description()}, {"wheels", wheels}};
   }
   if (a.flag("json")) {

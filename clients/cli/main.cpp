@@ -22,6 +22,8 @@
 #include <vector>
 
 #include "commands.hpp"
+#include "option_names.hpp"
+#include "wheelset/scalar_root.hpp"
 #include "wheelset/validation.hpp"
 
 namespace {
@@ -76,8 +78,12 @@ int main(int argc, char** argv) {
   try {
     return it->second(std::vector<std::string>(argv + 2, argv + argc));
   } catch (const wheelset::ValidationError& e) {
-    std::cerr << "error: " << e.what() << '\n';
+    std::cerr << "error: " << wheelset::cli::withOptionName(e).what() << '\n';
     return 2;
+  } catch (const wheelset::ConvergenceError& e) {
+    // Valid input, but a numerical method failed: an internal error, reported as such.
+    std::cerr << "error: " << e.what() << '\n';
+    return 1;
   } catch (const std::exception& e) {
     std::cerr << "internal error: " << e.what() << '\n';
     return 1;

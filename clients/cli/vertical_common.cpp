@@ -1,5 +1,6 @@
 #include "vertical_common.hpp"
 
+#include <cstdio>
 #include <fstream>
 #include <sstream>
 
@@ -43,7 +44,6 @@ Excitation excitation(const Args& a) {
     ex.bands = RoughnessSpectrum::reference(column);
   }
   const double speed = a.number("speed", published::kNominalSpeedKmh / 3.6);
-  requirePositive("--speed", speed);
   const LineGrid grid{a.number("df", 0.2), a.number("fmax", 1000.0)};
   Excitation e;
   e.lines = roughnessLines(ex, speed, grid);
@@ -63,6 +63,14 @@ nlohmann::json excitationJson(const Excitation& e) {
           {"roughness_rms_m", std::sqrt(e.lines.variance())},
           {"seed", e.phase_options.seed},
           {"equal_phases", e.phase_options.equal_on_both_rails}};
+}
+
+void warnContactLoss(const std::string& what, double fraction1, double fraction2) {
+  if (fraction1 <= 0 && fraction2 <= 0) return;
+  std::fprintf(stderr,
+               "warning: %s: wheel-rail contact lost (Q <= 0) %.3g %% / %.3g %% of the time on wheel 1 / 2; the "
+               "linear vertical model assumes permanent contact, so these loads are beyond its validity\n",
+               what.c_str(), 100 * fraction1, 100 * fraction2);
 }
 
 std::string outputPath(const Args& a, const std::string& stem, PadPreset pads) {

@@ -29,6 +29,8 @@ Excitation excitation(const Args& a);
 nlohmann::json excitationJson(const Excitation& e);
 
 /// Output file for a pad preset: --out-dir DIR (default .) / <stem>_<pads>.csv.
+/// A warning on stderr when a wheel loses contact (fractions of the time, 0..1).
+void warnContactLoss(const std::string& what, double fraction1, double fraction2);
 std::string outputPath(const Args& a, const std::string& stem, PadPreset pads);
 
 }  // namespace wheelset::cli

@@ -9,6 +9,7 @@
 
 #include "wheelset/bending_field.hpp"
 #include "wheelset/gauss_legendre.hpp"
+#include "wheelset/scalar_root.hpp"
 #include "wheelset/torsion_field.hpp"
 #include "wheelset/validation.hpp"
 
@@ -17,6 +18,7 @@ namespace wheelset {
 namespace {
 constexpr double kNodeMergeTolerance_m = 1e-9;   // bodies this close share a node
 constexpr double kRootRelativeTolerance = 1e-13; // bisection stops at this relative width
+constexpr int kMaxRefinementIterations = 200;     // Illinois converges in ~10 steps; a cap, then an error
 constexpr int kQuadraturePoints = 12;            // per segment; segments are << a wavelength
 }  // namespace
 
@@ -242,7 +244,7 @@ std::vector<ChainMode> ContinuumChain<Field>::modes(int n_elastic) const {
     double f_lo = in_lo.det_sign, f_up = in_up.det_sign * std::exp(in_up.log_abs_det - in_lo.log_abs_det);
     const double log_ref = in_lo.log_abs_det;
     int side = 0;
-    for (int it = 0; it < 200 && up - lo > kRootRelativeTolerance * up; ++it) {
+    for (int it = 0; it < kMaxRefinementIterations && up - lo > kRootRelativeTolerance * up; ++it) {
       double w = (lo * f_up - up * f_lo) / (f_up - f_lo);
       if (!(w > lo && w < up)) w = 0.5 * (lo + up);
       const StiffnessInertia in_w = inertia(w);
@@ -263,6 +265,9 @@ std::vector<ChainMode> ContinuumChain<Field>::modes(int n_elastic) const {
         side = 1;
       }
     }
+    if (up - lo > kRootRelativeTolerance * up)
+      throw ConvergenceError("natural frequency of mode " + std::to_string(m) + " (Illinois on det K)",
+                             kRootRelativeTolerance, (up - lo) / up, kMaxRefinementIterations);
     omegas.push_back(0.5 * (lo + up));
   }
 

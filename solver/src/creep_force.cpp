@@ -2,8 +2,9 @@
 
 #include <cmath>
 
-#include "wheelset/extremum.hpp"
+#include "wheelset/dual.hpp"
 #include "wheelset/kalker.hpp"
+#include "wheelset/scalar_root.hpp"
 #include "wheelset/validation.hpp"
 
 namespace wheelset {
@@ -71,14 +72,31 @@ PolachCreepModel::AdhesionLimit PolachCreepModel::adhesionLimit(double speed, do
   requirePositive("speed", speed);
   requirePositive("load", load);
   requirePositive("s_max", s_max);
-  constexpr double kRelativeTolerance = 1e-10;  // creepage located to 1e-10 of s_max
-  const double s = locateExtremum([&](double x) { return force(x, speed, load); }, 1e-5 * s_max, s_max, true, 400,
-                                  kRelativeTolerance * s_max);
+  // The maximum is located as the root of the exact slope dF/ds (dual numbers), not by
+  // comparing values of F: F is flat at its maximum, so values locate it only to ~sqrt(eps)
+  // relative, while the slope crosses zero linearly and locates it to round-off.
+  using D1 = Dual<1>;
+  auto slope = [&](double s) { return force(D1::variable(s, 0), speed, D1(load)).d[0]; };
+  constexpr int kScanPoints = 400;              // logarithmic scan of [1e-5 s_max, s_max]
+  constexpr double kScanStart = 1e-5;           // far below any traction creepage
+  constexpr double kCreepageTolerance = 4e-16;  // relative: a few ulp of the creepage
+  const double ratio = std::pow(1.0 / kScanStart, 1.0 / (kScanPoints - 1));
+  double a = kScanStart * s_max, slope_a = slope(a);
   AdhesionLimit out;
-  out.creepage = s;
-  out.force_n = force(out.creepage, speed, load);
-  // A maximum strictly inside: F falls again before s_max (1 % margin against the edge).
-  out.found = s < 0.99 * s_max && force(s_max, speed, load) < out.force_n;
+  for (int k = 1; k < kScanPoints; ++k) {
+    const double b = k == kScanPoints - 1 ? s_max : a * ratio;
+    const double slope_b = slope(b);
+    if (slope_a > 0 && slope_b <= 0) {
+      out.found = true;
+      out.creepage = bracketedRoot(slope, a, b, kCreepageTolerance * b, "adhesion-limit creepage (dF/ds = 0)");
+      out.force_n = force(out.creepage, speed, load);
+      return out;
+    }
+    a = b, slope_a = slope_b;
+  }
+  // F still rises at s_max: no maximum in range (the end values are reported).
+  out.creepage = s_max;
+  out.force_n = force(s_max, speed, load);
   return out;
 }
 

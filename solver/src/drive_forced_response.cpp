@@ -41,7 +41,10 @@ ForcedResponse forcedResponse(const DriveModel& m, const StationaryRegime& r, co
   ForcedResponse out;
   out.transient_s = wholePeriods(o.transient_s, df);
   out.record_s = wholePeriods(o.record_s, df);
-  const double h = o.time_step_s, q0 = m.staticLoad();
+  // The step is rounded down to a whole number of steps per load period 1/df, so that the
+  // loads' period, the transient and the record are whole numbers of steps.
+  const double period = 1.0 / df;
+  const double h = period / std::ceil(period / o.time_step_s - 1e-9), q0 = m.staticLoad();
   out.sample_rate_hz = 1.0 / h;
   // Loads on the RK4 stage times t, t + h/2, t + h: sampled at 2/h.
   const TimeGrid grid{2.0 / h, out.transient_s + out.record_s};
@@ -70,6 +73,13 @@ ForcedResponse forcedResponse(const DriveModel& m, const StationaryRegime& r, co
       const double v[kDriveOutputs] = {z.traction_force_n, z.motor_torque_wheelset, z.friction1_n, z.friction2_n};
       for (int c = 0; c < kDriveOutputs; ++c) out.channels[c].series.push_back(v[c]);
     }
+  }
+  // Contact over the record (the loads at the step ends, as the outputs see them).
+  for (int j = 0; j < 2; ++j) {
+    std::vector<double> rec;
+    rec.reserve(static_cast<std::size_t>(steps - first_recorded));
+    for (long k = first_recorded + 1; k <= steps; ++k) rec.push_back(load(j == 0 ? q.wheel1_n : q.wheel2_n, k * h));
+    out.contact_loss[j] = contactLoss(rec);
   }
   for (auto& c : out.channels) {
     c.mean = mean(c.series);

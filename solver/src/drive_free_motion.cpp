@@ -130,6 +130,9 @@ EnergyBalance energyBalance(const DriveModel& m, const DriveModel::State<double>
 HopfDiagram hopfDiagram(const DriveModel& base, HopfParameter param, const std::vector<double>& degrees, double kappa,
                         const FreeMotionOptions& o) {
   require(!degrees.empty(), "hopf.degrees", 0.0, "at least one damping degree");
+  for (std::size_t k = 1; k < degrees.size(); ++k)
+    require(degrees[k] > degrees[k - 1], indexedField("hopf.degrees", k), degrees[k],
+            "hopf.degrees strictly increasing (the crossing is interpolated between neighbours)");
   HopfDiagram d;
   d.parameter = param;
   d.creepage_ratio = kappa;

@@ -1,5 +1,8 @@
 #include "wheelset/drive_linear.hpp"
 
+#include "wheelset/scalar_root.hpp"
+#include "wheelset/validation.hpp"
+
 #include <cmath>
 #include <numbers>
 
@@ -67,6 +70,11 @@ std::string classify(const DriveModel& m, const Eigen::Matrix<std::complex<doubl
 StabilityResult linearStability(const DriveModel& m, const StationaryRegime& r, double critical) {
   const LinearDrive lin = linearise(m, r);
   Eigen::EigenSolver<Eigen::Matrix<double, 9, 9>> es(lin.a);
+  if (es.info() != Eigen::Success) throw ConvergenceError("eigenvalues of the linearised drive (Eigen's QR iteration)");
+  for (int k = 0; k < 9; ++k) {
+    requireFiniteResult("eigenvalue " + std::to_string(k) + " real part", es.eigenvalues()[k].real(), "of the linearised drive");
+    requireFiniteResult("eigenvalue " + std::to_string(k) + " imaginary part", es.eigenvalues()[k].imag(), "of the linearised drive");
+  }
   StabilityResult out;
   out.max_real_part = -1e300;
   // "Zero real part": relative to the largest eigenvalue, so that a real eigenvalue passing

@@ -5,6 +5,7 @@
 #include <numbers>
 #include <sstream>
 
+#include "wheelset/scalar_root.hpp"
 #include "wheelset/validation.hpp"
 
 namespace wheelset {
@@ -12,7 +13,10 @@ namespace wheelset {
 using std::numbers::pi;
 
 void DriveParameters::validate() const {
-  requirePositive("drive.speed", speed_m_s);
+  requireFinite("drive.speed", speed_m_s);
+  require(speed_m_s >= kMinRunningSpeed_m_s, "drive.speed", speed_m_s,
+          "drive.speed >= " + formatValue(kMinRunningSpeed_m_s) +
+              " m/s (the creep model describes rolling: creepage = slip velocity / V is singular at standstill)");
   requirePositive("drive.rotor_inertia", rotor_inertia_kgm2);
   requireNonNegative("drive.pinion_inertia", pinion_inertia_kgm2);
   requirePositive("drive.coupling_frequency", coupling_frequency_hz);
@@ -95,11 +99,13 @@ double calibrateCouplingStiffness(const TorsionModel& torsion, double jm, double
   auto lowest = [&](double ka) { return couplingFrequencies(modes, jm, i, ka).front(); };
   require(lowest(hi) > f_hz, "drive.coupling_frequency", f_hz,
           "drive.coupling_frequency < " + formatValue(lowest(hi)) + " Hz (the rigid-coupling limit)");
-  while (hi / lo > 1 + 1e-12) {
-    const double mid = std::sqrt(lo * hi);
-    (lowest(mid) < f_hz ? lo : hi) = mid;
-  }
-  return std::sqrt(lo * hi);
+  require(lowest(lo) < f_hz, "drive.coupling_frequency", f_hz,
+          "drive.coupling_frequency > " + formatValue(lowest(lo)) + " Hz (the soft-coupling limit)");
+  // The frequency rises monotonically with k_a: a bracketed root in ln k_a, to 1e-12 relative.
+  constexpr double kLogStiffnessTol = 1e-12;
+  const double x = bracketedRoot([&](double ln_ka) { return lowest(std::exp(ln_ka)) - f_hz; }, std::log(lo),
+                                 std::log(hi), kLogStiffnessTol, "coupling stiffness calibration");
+  return std::exp(x);
 }
 
 namespace {

@@ -1,8 +1,10 @@
 #include "wheelset/extremum.hpp"
 
 #include <cmath>
+#include <limits>
 
 #include "wheelset/frequency_grid.hpp"
+#include "wheelset/scalar_root.hpp"
 #include "wheelset/validation.hpp"
 
 namespace wheelset {
@@ -28,7 +30,13 @@ double locateExtremum(const std::function<double(double)>& value, double lo, dou
   const double r = (std::sqrt(5.0) - 1.0) / 2.0;
   double x1 = b - r * (b - a), x2 = a + r * (b - a);
   double g1 = g(x1), g2 = g(x2);
-  while (b - a > tolerance) {
+  // Golden section shrinks the bracket by r per step: the steps needed are known in advance,
+  // and a tolerance below the round-off of the abscissa could never be met.
+  require(tolerance >= 4 * std::numeric_limits<double>::epsilon() * hi, "tolerance", tolerance,
+          "tolerance >= 4 ulp of the upper end (reachable in floating point)");
+  const int max_steps = 10 + static_cast<int>(std::ceil(std::log(tolerance / (b - a)) / std::log(r)));
+  for (int step = 0; b - a > tolerance; ++step) {
+    if (step > max_steps) throw ConvergenceError("golden-section extremum", tolerance, b - a, step);
     if (g1 < g2) {
       b = x2, x2 = x1, g2 = g1;
       x1 = b - r * (b - a), g1 = g(x1);

@@ -240,8 +240,26 @@ RoughnessExcitation RoughnessExcitation::reference() {
   return e;
 }
 
+RoughnessExcitation::SpeedRange RoughnessExcitation::validSpeedRange() const {
+  validate();
+  // Shortest wavelength the bands cover: the short-wave edge of the shortest band.
+  const double shortest = *std::min_element(bands.wavelength_m.begin(), bands.wavelength_m.end());
+  const double edge = std::pow(2.0, -1.0 / 6.0) * shortest;
+  return SpeedRange{edge * kHighestVerticalFrequency_hz, long_waves.max_wavelength_m * kLowestVerticalFrequency_hz};
+}
+
+void RoughnessExcitation::requireSpeedInRange(double speed_m_s, std::string_view field) const {
+  const SpeedRange r = validSpeedRange();
+  requireFinite(field, speed_m_s);
+  require(speed_m_s >= r.min_m_s && speed_m_s <= r.max_m_s, field, speed_m_s,
+          formatValue(r.min_m_s) + " m/s <= " + std::string(field) + " <= " + formatValue(r.max_m_s) +
+              " m/s (the roughness table's wavelengths cover " + formatValue(kLowestVerticalFrequency_hz) + " .. " +
+              formatValue(kHighestVerticalFrequency_hz) + " Hz at this speed)");
+}
+
 RoughnessLines roughnessLines(const RoughnessExcitation& e, double speed_m_s, const LineGrid& grid) {
   e.validate();
+  e.requireSpeedInRange(speed_m_s);
   RoughnessLines l = bandLines(e.bands, speed_m_s, grid, e.seam_wavelength_m);
   const RoughnessLines p = psdLines(e.long_waves, speed_m_s, grid, e.seam_wavelength_m);
   for (std::size_t n = 0; n < l.amplitude_m.size(); ++n) {

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "wheelset/dual.hpp"
+#include "wheelset/scalar_root.hpp"
 
 #include "wheelset/validation.hpp"
 
@@ -14,7 +15,9 @@ using D1 = Dual<1>;
 
 constexpr double kMinCreepage = 1e-7;   // scan start: far below any traction creepage
 constexpr int kScanPoints = 600;        // logarithmic scan points per decade range
-constexpr double kCreepageTol = 1e-14;  // Newton stops at this step in creepage
+constexpr double kCreepageTol = 1e-15;  // relative: a few ulp of the creepage
+constexpr double kSpeedTol = 1e-13;     // relative, for the speeds of the fixed points and bisections
+constexpr int kMaxFixedPointIterations = 50;  // the fixed points below contract by ~1e-2 a step
 
 D1 variable(double x) { return D1::variable(x, 0); }
 
@@ -24,31 +27,16 @@ std::pair<double, double> creep(const DriveModel& m, double s, double load) {
   return {f.v, f.d[0]};
 }
 
-// All roots of g on (lo, hi), g given with its derivative.
-std::vector<double> roots(const std::function<std::pair<double, double>(double)>& g, double lo, double hi) {
+// All roots of g on (lo, hi): sign changes on a logarithmic scan, each refined by Illinois
+// regula falsi to kCreepageTol relative (ConvergenceError otherwise).
+std::vector<double> roots(const std::function<double(double)>& g, double lo, double hi) {
   std::vector<double> out;
   const double ratio = std::pow(hi / lo, 1.0 / kScanPoints);
-  double a = lo, ga = g(a).first;
+  double a = lo, ga = g(a);
   for (int k = 1; k <= kScanPoints; ++k) {
     const double b = k == kScanPoints ? hi : lo * std::pow(ratio, k);
-    const double gb = g(b).first;
-    if ((ga > 0) != (gb > 0)) {
-      double l = a, h = b, x = 0.5 * (a + b);
-      const bool increasing = gb > ga;
-      for (int it = 0; it < 200; ++it) {
-        const auto [v, d] = g(x);
-        if ((v > 0) == increasing) h = x;
-        else l = x;
-        double next = x - v / d;
-        if (!(next > l && next < h)) next = 0.5 * (l + h);  // safeguard
-        if (std::abs(next - x) < kCreepageTol * std::max(1.0, x) || h - l < kCreepageTol) {
-          x = next;
-          break;
-        }
-        x = next;
-      }
-      out.push_back(x);
-    }
+    const double gb = g(b);
+    if ((ga > 0) != (gb > 0)) out.push_back(bracketedRoot(g, a, b, kCreepageTol * b, "stationary-regime creepage"));
     a = b;
     ga = gb;
   }
@@ -108,10 +96,7 @@ std::vector<StationaryRegime> stationaryRegimes(const DriveModel& m) {
   require(s_sync > kMinCreepage, "drive.speed", m.speed(),
           "the motor drives at this speed (rotor below synchronous speed at ideal rolling)");
   auto g = [&](double s) {
-    const D1 cm = m.gearRatio() * m.motorTorque(D1(m.gearRatio() * m.speed() / m.wheelRadius()) * (1.0 + variable(s)));
-    const D1 f = m.creep().force(variable(s), m.speed(), D1(m.staticLoad()));
-    const D1 r = cm - 2.0 * m.wheelRadius() * f;
-    return std::pair{r.v, r.d[0]};
+    return motorTorqueAtWheelset(m, s, m.speed()) - 2.0 * m.wheelRadius() * m.creep().force(s, m.speed(), m.staticLoad());
   };
   // Creepage up to synchronism, but not beyond the creep model's range.
   const double s_max = std::min(s_sync * (1 - 1e-12), PolachCreepModel::kMaxCreepage);
@@ -122,10 +107,7 @@ std::vector<StationaryRegime> stationaryRegimes(const DriveModel& m) {
 
 std::vector<StationaryRegime> regimesAtTorque(const DriveModel& m, double torque) {
   requirePositive("wheelset_torque", torque);
-  auto g = [&](double s) {
-    const auto [f, d] = creep(m, s, m.staticLoad());
-    return std::pair{2 * m.wheelRadius() * f - torque, 2 * m.wheelRadius() * d};
-  };
+  auto g = [&](double s) { return 2 * m.wheelRadius() * m.creep().force(s, m.speed(), m.staticLoad()) - torque; };
   std::vector<StationaryRegime> out;
   for (double s : roots(g, kMinCreepage, PolachCreepModel::kMaxCreepage)) {
     StationaryRegime r = regimeAtCreepage(m, s);
@@ -151,11 +133,7 @@ double speedAtCreepageRatio(const DriveModel& m, double kappa) {
   double lo = v_breakdown / (1 + s_guess), hi = v_sync;
   require(imbalance(lo) > 0, "creepage_ratio", kappa,
           "the motor reaches this creepage below its breakdown torque (adhesion torque < i C_k)");
-  while (hi - lo > 1e-12 * hi) {
-    const double mid = 0.5 * (lo + hi);
-    (imbalance(mid) > 0 ? lo : hi) = mid;
-  }
-  return 0.5 * (lo + hi);
+  return bracketedRoot(imbalance, lo, hi, kSpeedTol * hi, "speed at the creepage ratio");
 }
 
 NominalTorquePoint nominalTorqueSpeed(const DriveModel& m) {
@@ -164,25 +142,24 @@ NominalTorquePoint nominalTorqueSpeed(const DriveModel& m) {
   const double rotor_nominal = m.nominalRotorSpeed();
   const double v_ideal = rotor_nominal * r / m.gearRatio();  // speed at ideal rolling
   NominalTorquePoint p;
-  double v = v_ideal;
+  double v = v_ideal, change = 0;
   bool converged = false;
-  for (int it = 0; it < 100 && !converged; ++it) {
+  for (int it = 0; it < kMaxFixedPointIterations && !converged; ++it) {
     const auto adh = m.creep().requireAdhesionLimit(v, q0);
     p.adhesion_torque_nm = 2 * r * adh.force_n;
     if (p.adhesion_torque_nm < mp.nominal_wheelset_torque_nm) return NominalTorquePoint{false, v, 0, 0, p.adhesion_torque_nm};
-    // Ascending-branch creepage transmitting the nominal torque (bisection below the limit).
-    double lo = 0, hi = adh.creepage;
-    while (hi - lo > 1e-15) {
-      const double mid = 0.5 * (lo + hi);
-      (2 * r * m.creep().force(mid, v, q0) < mp.nominal_wheelset_torque_nm ? lo : hi) = mid;
-    }
-    p.creepage = 0.5 * (lo + hi);
+    // Ascending-branch creepage transmitting the nominal torque (below the limit F rises).
+    p.creepage = bracketedRoot(
+        [&](double s) { return 2 * r * m.creep().force(s, v, q0) - mp.nominal_wheelset_torque_nm; }, 0.0,
+        adh.creepage, kCreepageTol * adh.creepage, "nominal-torque creepage");
     const double v_new = v_ideal / (1 + p.creepage);
-    converged = std::abs(v_new - v) < 1e-12 * v;
+    change = std::abs(v_new - v) / v;
+    converged = change <= kSpeedTol;
     v = v_new;
   }
-  require(converged, "mu_s", m.creep().parameters().max_friction,
-          "the nominal-torque speed converges (fixed point v = v_ideal / (1 + s_0(v)))");
+  if (!converged)
+    throw ConvergenceError("nominal-torque speed (fixed point v = v_ideal / (1 + s_0(v)))", kSpeedTol, change,
+                           kMaxFixedPointIterations);
   p.achievable = true;
   p.speed_m_s = v;
   p.efficiency = 1 - p.creepage;
@@ -190,29 +167,31 @@ NominalTorquePoint nominalTorqueSpeed(const DriveModel& m) {
 }
 
 double staticFrictionForNominalAdhesionLimit(const DriveModel& base) {
-  // Adhesion torque at the nominal-torque speed grows with mu_s: bisection on mu_s.
+  // The adhesion torque at the nominal-torque speed grows with mu_s: a bracketed root on mu_s.
+  // Only the creep model depends on mu_s, so the drive model is not rebuilt per trial.
   const double cn = base.motor().parameters().nominal_wheelset_torque_nm;
   const double v_ideal = base.nominalRotorSpeed() * base.wheelRadius() / base.gearRatio();
+  const double q0 = base.staticLoad();
   auto margin = [&](double mu) {
-    const DriveModel m = base.withStaticFriction(mu);
-    // Speed at which the rotor turns at its nominal speed with the adhesion-limit creepage
-    // of that speed: fixed point v = v_ideal / (1 + s_adh(v)).
-    double v = v_ideal;
-    for (int it = 0; it < 100; ++it) {
-      const double v_new = v_ideal / (1 + m.creep().requireAdhesionLimit(v, m.staticLoad()).creepage);
-      const bool done = std::abs(v_new - v) < 1e-13 * v;
+    const PolachCreepModel creep(base.creep().parameters().withStaticFriction(mu), base.creep().contact());
+    // Speed at which the rotor turns at its nominal speed with the adhesion-limit creepage of
+    // that speed: the fixed point v = v_ideal / (1 + s_adh(v)), a contraction (s_adh varies
+    // slowly with v).
+    double v = v_ideal, change = 0;
+    for (int it = 0; it < kMaxFixedPointIterations; ++it) {
+      const auto adh = creep.requireAdhesionLimit(v, q0);
+      const double v_new = v_ideal / (1 + adh.creepage);
+      change = std::abs(v_new - v) / v;
       v = v_new;
-      if (done) break;
+      if (change <= kSpeedTol) return 2 * base.wheelRadius() * creep.requireAdhesionLimit(v, q0).force_n - cn;
     }
-    return 2 * m.wheelRadius() * m.creep().requireAdhesionLimit(v, m.staticLoad()).force_n - cn;
+    throw ConvergenceError("adhesion-limit speed at the nominal rotor speed (v = v_ideal / (1 + s_adh(v)))", kSpeedTol,
+                           change, kMaxFixedPointIterations);
   };
-  double lo = 0.02, hi = 1.0;
-  require(margin(hi) > 0, "nominal torque", cn, "the nominal torque is transmissible with mu_s <= 1");
-  while (hi - lo > 1e-10) {
-    const double mid = 0.5 * (lo + hi);
-    (margin(mid) > 0 ? hi : lo) = mid;
-  }
-  return 0.5 * (lo + hi);
+  constexpr double kMuLow = 0.02, kMuHigh = 1.0;  // the creep model's admissible range of mu_s
+  constexpr double kMuTol = 1e-12;                // absolute, far below any physical meaning
+  require(margin(kMuHigh) > 0, "nominal torque", cn, "the nominal torque is transmissible with mu_s <= 1");
+  return bracketedRoot(margin, kMuLow, kMuHigh, kMuTol, "static friction for the nominal adhesion limit");
 }
 
 double staticFrictionForNominalAdhesionLimit(RailCondition c, const WheelsetParameters* w) {

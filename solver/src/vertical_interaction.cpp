@@ -1,5 +1,7 @@
 #include "wheelset/vertical_interaction.hpp"
 
+#include <algorithm>
+
 #include <Eigen/Dense>
 #include <cmath>
 #include <numbers>
@@ -124,7 +126,24 @@ ContactForceSeries contactForceSeries(const VerticalSpectra& s, double q0, const
   out.grid = grid;
   out.wheel1_n = synthesise(s.frequency_hz, s.at(VerticalOutput::kContactForce, 0), zero, q0, grid);
   out.wheel2_n = synthesise(s.frequency_hz, s.at(VerticalOutput::kContactForce, 1), zero, q0, grid);
+  out.loss = {contactLoss(out.wheel1_n), contactLoss(out.wheel2_n)};
   return out;
+}
+
+ContactLoss contactLoss(const std::vector<double>& q) {
+  require(!q.empty(), "contact_loss.samples", 0.0, "at least one load sample");
+  ContactLoss l;
+  l.min_load_n = *std::min_element(q.begin(), q.end());
+  const auto lost = std::count_if(q.begin(), q.end(), [](double x) { return x <= 0.0; });
+  l.fraction = static_cast<double>(lost) / static_cast<double>(q.size());
+  return l;
+}
+
+double gaussianContactLossFraction(double q0, double sigma) {
+  requirePositive("static_wheel_load", q0);
+  requireNonNegative("contact_force_rms", sigma);
+  if (sigma == 0.0) return 0.0;
+  return 0.5 * std::erfc(q0 / (sigma * std::sqrt(2.0)));
 }
 
 }  // namespace wheelset

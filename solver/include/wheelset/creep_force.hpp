@@ -11,6 +11,7 @@
 #include <cmath>
 #include <string_view>
 
+#include "wheelset/dual.hpp"
 #include "wheelset/hertz_contact.hpp"
 #include "wheelset/parameter_table.hpp"
 
@@ -60,11 +61,13 @@ class PolachCreepModel {
            ((1.0 - p_.friction_limit_ratio) * exp(-p_.friction_decay_s_m * abs(slip_velocity)) + p_.friction_limit_ratio);
   }
 
-  /// Creep force (N) at creepage s, running speed V (m/s) and wheel load Q (N).
+  /// Creep force (N) at creepage s, running speed V (m/s) and wheel load Q (N). A wheel load
+  /// Q <= 0 means the wheel has lost contact: no creep force (the time-domain drive counts it).
   template <class T>
   T force(const T& creepage, double speed_m_s, const T& load_n) const {
     using std::atan;
     using std::pow;
+    if (valueOf(load_n) <= 0.0) return T(0.0);  // NaN still propagates: it is an error upstream
     const T mu = friction(T(creepage * speed_m_s));
     const T load_ratio = load_n / c_.reference_load_n;
     const T ab = c_.semi_axis_x_m * c_.semi_axis_y_m * pow(load_ratio, 2.0 / 3.0);  // a b ~ Q^(2/3)
@@ -76,7 +79,8 @@ class PolachCreepModel {
   /// Linear Kalker force per unit creepage at load Q: G a b c11 (N).
   double kalkerSlope(double load_n) const;
   /// Creepage of the adhesion limit (the maximum of F over s > 0) at speed V and load Q, by a
-  /// logarithmic scan of [1e-5 s_max, s_max] and golden-section refinement; and the force there.
+  /// logarithmic scan of the exact slope dF/ds on [1e-5 s_max, s_max] and Illinois refinement of
+  /// its first zero to a few ulp of the creepage; and the force there.
   /// At low speed the friction hardly falls with slip velocity and F may keep rising up to
   /// s_max: then `found` is false and the values are those at the end of the range.
   struct AdhesionLimit {

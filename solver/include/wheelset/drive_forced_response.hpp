@@ -22,7 +22,8 @@
 namespace wheelset {
 
 struct ForcedResponseOptions {
-  double time_step_s = 5e-5;  // RK4 step, <= 1e-4 (20 steps per period at 500 Hz); loads at 2 / step
+  double time_step_s = 5e-5;  // RK4 step, <= 1e-4 (20 steps per period at 500 Hz); loads at 2 / step;
+                              // rounded down to a whole number of steps per load period 1/df
   double transient_s = 4.0;   // discarded, rounded up to whole periods 1/df of the load lines
   double record_s = 10.0;     // analysed, rounded up to whole periods 1/df
   double load_scale = 1.0;    // multiplies the load variations (small-excitation checks), >= 0
@@ -41,6 +42,10 @@ struct ForcedResponse {
   std::string method;
   double sample_rate_hz = 0, transient_s = 0, record_s = 0;
   std::array<DriveChannel, kDriveOutputs> channels;  // traction, motor torque, friction 1, friction 2
+  /// Wheel loads over the record, per wheel: where Q <= 0 the wheel has lost contact and its
+  /// creep force is zero (the loads come from the linear vertical model, which does not know
+  /// it: a non-zero fraction means the excitation is beyond the models' permanent contact).
+  std::array<ContactLoss, 2> contact_loss;
 };
 ForcedResponse forcedResponse(const DriveModel& m, const StationaryRegime& r, const VerticalSpectra& loads,
                               const ForcedResponseOptions& o = {});

@@ -41,7 +41,10 @@
 namespace wheelset {
 
 struct DriveParameters {
-  double speed_m_s = 19.8333333333333;          // V > 0, running speed
+  double speed_m_s = 19.8333333333333;          // V >= kMinRunningSpeed_m_s, running speed
+  /// Lowest running speed the drive accepts (3.6 km/h): Polach's law is a law of rolling
+  /// contact, its creepage w/V is singular at standstill, and start-up is not modelled.
+  static constexpr double kMinRunningSpeed_m_s = 1.0;
   double rotor_inertia_kgm2 = 12.0;             // J_m > 0
   double pinion_inertia_kgm2 = 0.5;             // J_p >= 0
   double coupling_frequency_hz = 22.5;          // > 0, calibrates k_a when k_a is not given

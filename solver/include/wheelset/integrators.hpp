@@ -9,7 +9,10 @@
 #include <Eigen/Core>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
+
+#include "wheelset/scalar_root.hpp"
 
 namespace wheelset {
 
@@ -70,6 +73,8 @@ AdaptiveStats dormandPrince45(const System& f, double t0, State y, double t1, co
       const double scale = o.absolute_tolerance + o.relative_tolerance * std::max(std::abs(y[i]), std::abs(y_new[i]));
       norm = std::max(norm, std::abs(err[i]) / scale);
     }
+    // A non-finite trial (overflow in the model) is a rejected step, never an accepted one.
+    if (!std::isfinite(norm)) norm = std::numeric_limits<double>::infinity();
     if (norm <= 1.0) {
       observer(t, y, k1, t + h, y_new, k7);
       t += h;
@@ -81,7 +86,9 @@ AdaptiveStats dormandPrince45(const System& f, double t0, State y, double t1, co
     }
     const double factor = norm == 0.0 ? 5.0 : std::clamp(0.9 * std::pow(norm, -0.2), 0.2, 5.0);
     h = std::min(o.max_step_s, h * factor);
-    if (h < o.min_step_s) throw std::runtime_error("dormandPrince45: step size underflow");
+    if (h < o.min_step_s)
+      throw ConvergenceError("Dormand-Prince 5(4) step size at t = " + std::to_string(t) + " s (error control)",
+                             o.min_step_s, h, stats.accepted + stats.rejected);
   }
   return stats;
 }

@@ -107,7 +107,24 @@ struct RoughnessExcitation {
   /// The reference excitation (lema.md): CNOSSOS-EU class M for 2 m .. 0.8 mm, ERRI B176 low
   /// level for wavelengths longer than 2 m (to 50 m).
   static RoughnessExcitation reference();
+
+  /// Running speeds at which the excitation covers the vertical model's band of interest,
+  /// kLowestVerticalFrequency_hz .. kHighestVerticalFrequency_hz, with tabulated wavelengths:
+  /// V >= (shortest band edge) f_high, so the track's valid range is excited, and
+  /// V <= (longest PSD wavelength) f_low, so the bogie modes are (reference: 0.50 .. 100 m/s).
+  /// Outside it the lines leave the table and the responses would silently miss modes.
+  struct SpeedRange {
+    double min_m_s = 0, max_m_s = 0;
+  };
+  SpeedRange validSpeedRange() const;
+  /// ValidationError naming `field` when V lies outside validSpeedRange().
+  void requireSpeedInRange(double speed_m_s, std::string_view field = "speed") const;
 };
+/// Below the bogie bounce and roll (3.7 / 4.6 Hz), the vertical model's lowest modes.
+inline constexpr double kLowestVerticalFrequency_hz = 2.0;
+/// The track model's validity limit (MODEL.md §3: 600-700 Hz, no pinned-pinned mode).
+inline constexpr double kHighestVerticalFrequency_hz = 700.0;
+/// The combined lines at speed V; V must lie in e.validSpeedRange().
 RoughnessLines roughnessLines(const RoughnessExcitation& e, double speed_m_s, const LineGrid& grid);
 
 /// Random line phases. Draw: std::mt19937_64 seeded with `seed` (its output sequence is fixed

@@ -89,9 +89,21 @@ VerticalSpectra responseSpectra(const VerticalInteraction& model, const Roughnes
                                 const RailPhases& phases);
 
 /// Q_j(t) = Q0 + sum_n |dQ_jn| cos(2 pi f_n t + arg dQ_jn), sampled on `grid`.
+/// Loss of wheel-rail contact in a wheel-load series. The vertical model is linear and assumes
+/// permanent contact (the Hertz spring also pulls): Q <= 0 marks where that assumption fails.
+struct ContactLoss {
+  double min_load_n = 0;  // smallest Q in the series
+  double fraction = 0;    // fraction of the samples with Q <= 0
+};
+ContactLoss contactLoss(const std::vector<double>& load_n);
+/// Expected fraction of time with Q <= 0 for a Gaussian load of mean Q0 and RMS variation
+/// sigma (many lines of random phase): 0.5 erfc(Q0 / (sigma sqrt 2)).
+double gaussianContactLossFraction(double static_load_n, double rms_variation_n);
+
 struct ContactForceSeries {
   TimeGrid grid;
   std::vector<double> wheel1_n, wheel2_n;
+  std::array<ContactLoss, 2> loss;  // per wheel
 };
 ContactForceSeries contactForceSeries(const VerticalSpectra& spectra, double static_load_n, const TimeGrid& grid);
 
