@@ -20,12 +20,15 @@ add_custom_command(
   DEPENDS ${WHEELSET_ROUGHNESS_CSV} ${CMAKE_CURRENT_SOURCE_DIR}/embed_text.cmake
   COMMENT "Embedding the roughness spectra")
 
-# Every solver/src/*.cpp is part of the library (one file per submodel).
-file(GLOB WHEELSET_SOLVER_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+# Every solver/src/*.cpp is part of the library (one file per submodel); src/case/ holds the
+# analysis case (the description every front-end shares) and its evaluation.
+file(GLOB WHEELSET_SOLVER_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp
+     ${CMAKE_CURRENT_SOURCE_DIR}/src/case/*.cpp)
 add_library(wheelset_solver ${WHEELSET_SOLVER_SOURCES} ${WHEELSET_EMBEDDED_CPP}
   ${WHEELSET_EMBEDDED_ROUGHNESS_CPP})
 target_include_directories(wheelset_solver PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(wheelset_solver PUBLIC Eigen3::Eigen)
+# Eigen for the physics; nlohmann-json (header-only) for the analysis case's JSON form.
+target_link_libraries(wheelset_solver PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json)
 # Complex multiply/divide without the C99 Annex G inf/NaN recovery calls (__muldc3): inputs
 # are validated finite, and the frequency-response loops are several times faster.
 target_compile_options(wheelset_solver PRIVATE -fcx-limited-range)

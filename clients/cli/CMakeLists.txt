@@ -3,6 +3,7 @@ add_executable(wheelset
   args.cpp
   common.cpp
   option_names.cpp
+  case_options.cpp
   command_params.cpp
   command_modes.cpp
   command_receptance.cpp

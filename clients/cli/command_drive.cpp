@@ -38,11 +38,11 @@ std::vector<double> parseList(const std::string& text, const std::string& field)
 }  // namespace
 
 int runCreep(const std::vector<std::string>& argv) {
-  auto opts = driveOptionNames();
-  const Args a(argv, opts, driveFlagNames());
-  const ParameterTable t = loadTable(a);
-  const DriveModel m = driveModel(a, t);
-  const std::string path = outputFile(a, "creep_curve_" + std::string(toString(railCondition(a))) + ".csv");
+  const Args a(argv, driveOptionNames(), driveFlagNames());
+  const DriveSetup setup = driveSetup(a);
+  const DriveModel& m = setup.point.model;
+  const std::string condition(toString(setup.analysis_case.rail_condition));
+  const std::string path = outputFile(a, "creep_curve_" + condition + ".csv");
   std::ofstream f = openCsv(path);
   f << "# Polach creep force at Q0 = " << m.staticLoad() << " N, V = " << m.speed() << " m/s, mu_0 = "
     << m.creep().parameters().max_friction << "\ncreepage,slip_velocity_m_s,friction_coefficient,force_n\n";
@@ -53,7 +53,8 @@ int runCreep(const std::vector<std::string>& argv) {
   }
   const auto adh = m.creep().adhesionLimit(m.speed(), m.staticLoad());
   const nlohmann::json j = {{"csv", path},
-                            {"condition", std::string(toString(railCondition(a)))},
+                            {"case", setup.analysis_case.toJson()},
+                            {"condition", condition},
                             {"kalker_c11", m.creep().contact().c11},
                             {"kalker_slope_n", m.creep().kalkerSlope(m.staticLoad())},
                             {"adhesion_limit_found", adh.found},
@@ -76,9 +77,10 @@ int runCreep(const std::vector<std::string>& argv) {
 
 int runStationary(const std::vector<std::string>& argv) {
   const Args a(argv, driveOptionNames(), driveFlagNames());
-  const ParameterTable t = loadTable(a);
-  const DriveModel m = driveModel(a, t);
-  nlohmann::json j = {{"model", m.description()}};
+  const DriveSetup setup = driveSetup(a);
+  const DriveModel& m = setup.point.model;
+  const ParameterTable t = parameterTable(setup.analysis_case);
+  nlohmann::json j = {{"case", setup.analysis_case.toJson()}, {"model", m.description()}};
   j["regimes"] = nlohmann::json::array();
   for (const auto& r : stationaryRegimes(m)) j["regimes"].push_back(regimeJson(r));
   const auto adh = m.creep().adhesionLimit(m.speed(), m.staticLoad());
@@ -124,9 +126,9 @@ int runStationary(const std::vector<std::string>& argv) {
 
 int runStability(const std::vector<std::string>& argv) {
   const Args a(argv, driveOptionNames(), driveFlagNames());
-  const ParameterTable t = loadTable(a);
-  const DriveModel m = driveModel(a, t);
-  nlohmann::json j = {{"model", m.description()}};
+  const DriveSetup setup = driveSetup(a);
+  const DriveModel& m = setup.point.model;
+  nlohmann::json j = {{"case", setup.analysis_case.toJson()}, {"model", m.description()}};
   j["regimes"] = nlohmann::json::array();
   for (const auto& r : stationaryRegimes(m))
     j["regimes"].push_back({{"regime", regimeJson(r)}, {"stability", stabilityJson(linearStability(m, r))}});
@@ -171,16 +173,16 @@ int runFreeMotion(const std::vector<std::string>& argv) {
   auto opts = driveOptionNames();
   opts.insert({"duration", "perturbation"});
   const Args a(argv, opts, driveFlagNames());
-  const ParameterTable t = loadTable(a);
-  const DriveModel m = driveModel(a, t);
-  const StationaryRegime r = chosenRegime(a, m);
+  const DriveSetup setup = driveSetup(a);
+  const DriveModel& m = setup.point.model;
+  const StationaryRegime& r = setup.point.regime;
   const FreeMotionResult f = freeMotion(m, r, freeMotionOptions(a));
   const std::string path = outputFile(a, "free_motion.csv");
   std::ofstream csv = openCsv(path);
   csv << "# " << f.integrator << "\ntime_s,rebound_m,wheel_twist_rad,traction_force_n\n";
   for (std::size_t k = 0; k < f.time_s.size(); ++k)
     csv << f.time_s[k] << ',' << f.rebound_m[k] << ',' << f.twist_rad[k] << ',' << f.traction_n[k] << '\n';
-  const nlohmann::json j = {{"model", m.description()}, {"regime", regimeJson(r)}, {"integrator", f.integrator},
+  const nlohmann::json j = {{"case", setup.analysis_case.toJson()}, {"model", m.description()}, {"regime", regimeJson(r)}, {"integrator", f.integrator},
                             {"steps_accepted", f.stats.accepted}, {"steps_rejected", f.stats.rejected},
                             {"limit_cycle", cycleJson(f.cycle)}, {"csv", path}};
   if (a.flag("json")) {
@@ -199,16 +201,18 @@ int runHopf(const std::vector<std::string>& argv) {
   auto opts = driveOptionNames();
   opts.insert({"parameter", "degrees", "duration", "perturbation"});
   const Args a(argv, opts, driveFlagNames());
-  const ParameterTable t = loadTable(a);
   const std::string which = a.text("parameter", "coupling");
   if (which != "coupling" && which != "guidance")
     throw ValidationError("--parameter", "'" + which + "'", "--parameter is coupling or guidance");
   const std::vector<double> degrees = parseList(a.text("degrees", "0,0.005,0.01,0.015,0.02,0.03,0.05"), "--degrees");
   const double kappa = a.number("creepage-ratio", 2.0);
   // The diagram sets the speed (for kappa) and the swept damping degree itself.
-  for (const char* o : {"speed", which == "coupling" ? "coupling-damping" : "guidance-damping"})
+  for (const char* o : {"speed", "operating-point", which == "coupling" ? "coupling-damping" : "guidance-damping"})
     if (a.has(o)) throw ValidationError(std::string("--") + o, a.text(o, ""), "is set by the Hopf diagram itself");
-  DriveModel base = driveModel(a, t);
+  // The diagram finds its own speed for kappa: the case supplies the drive, not the point.
+  const AnalysisCase c = caseFromArgs(a, OperatingPointKind::kAdhesionLimit, /*forced_options=*/false);
+  const ParameterTable t = parameterTable(c);
+  DriveModel base = caseDriveBase(c, t, caseWheelset(c, t));
   // Default static friction: the reference case's, whose adhesion limit carries the nominal torque.
   if (!a.has("mu-s")) base = base.withStaticFriction(staticFrictionForNominalAdhesionLimit(base));
   const HopfDiagram h = hopfDiagram(base, which == "coupling" ? HopfParameter::kCoupling : HopfParameter::kGuidance,
@@ -225,7 +229,7 @@ int runHopf(const std::vector<std::string>& argv) {
     points.push_back({{"damping_degree", p.damping_degree}, {"max_real_part_per_s", p.max_real_part},
                       {"limit_cycle", cycleJson(p.cycle)}});
   }
-  const nlohmann::json j = {{"parameter", which}, {"creepage_ratio", kappa}, {"speed_m_s", h.speed_m_s},
+  const nlohmann::json j = {{"case", c.toJson()}, {"parameter", which}, {"creepage_ratio", kappa}, {"speed_m_s", h.speed_m_s},
                             {"hopf_point", h.hopf_point}, {"crossing", h.crossing}, {"points", points}, {"csv", path}};
   if (a.flag("json")) {
     std::cout << j.dump(2) << '\n';

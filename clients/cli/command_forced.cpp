@@ -5,35 +5,13 @@
 #include "commands.hpp"
 #include "drive_common.hpp"
 #include "vertical_common.hpp"
+#include "wheelset/case/case_evaluation.hpp"
+#include "wheelset/published.hpp"
 #include "wheelset/validation.hpp"
 
 namespace wheelset::cli {
 
 namespace {
-
-// Published RMS at the adhesion limit (MODEL.md §6), damping degrees 0.1: traction force,
-// motor torque, friction wheel 1, friction wheel 2.
-constexpr double kPublishedRigid[kDriveOutputs] = {1337.0, 351.0, 914.0, 800.0};
-constexpr double kPublishedElastic[kDriveOutputs] = {1445.0, 374.0, 755.0, 634.0};
-
-AdhesionLimitOptions caseOptions(const Args& a, const ParameterTable& t, PadPreset pads) {
-  AdhesionLimitOptions o;
-  o.parameters = &t;
-  o.pads = pads;
-  o.condition = railCondition(a);
-  if (a.has("coupling-damping")) o.coupling_damping_degree = a.number("coupling-damping", 0.0);
-  if (a.has("guidance-damping")) o.guidance_damping_degree = a.number("guidance-damping", 0.0);
-  if (a.has("guidance-stiffness")) o.guidance_stiffness_n_m = a.number("guidance-stiffness", 0.0);
-  o.wheelset = loadWheelset(a, t);  // --wear, --crown-position
-  if (a.has("mu-s")) o.static_friction = a.number("mu-s", 0.0);
-  const int seed = a.integer("seed", 1);
-  require(seed >= 0, "--seed", seed, "--seed >= 0");
-  o.seed = static_cast<std::uint64_t>(seed);
-  o.equal_phases = a.flag("equal-phases");
-  o.line_spacing_hz = a.number("df", o.line_spacing_hz);
-  o.max_frequency_hz = a.number("fmax", o.max_frequency_hz);
-  return o;
-}
 
 void writeSpectra(const std::string& path, const LinearForcedResponse* lin, const ForcedResponse* time, double f_max) {
   std::ofstream f(path);
@@ -64,45 +42,52 @@ void writeSpectra(const std::string& path, const LinearForcedResponse* lin, cons
 }  // namespace
 
 int runForced(const std::vector<std::string>& argv) {
-  std::set<std::string> opts = {"params", "wear", "crown-position", "condition", "mu-s", "coupling-damping",
-                                "guidance-damping", "guidance-stiffness", "pads", "seed", "df", "fmax", "method",
-                                "duration", "transient", "time-step", "out-dir"};
-  const Args a(argv, opts, {"json", "equal-phases"});
-  const ParameterTable t = loadTable(a);
+  std::set<std::string> opts = caseOptionNames();
+  opts.insert("method");
+  const Args a(argv, opts, caseFlagNames());
   const std::string method = a.text("method", "both");
   if (method != "time" && method != "linear" && method != "both")
     throw ValidationError("--method", "'" + method + "'", "--method is time, linear or both");
   if (method == "linear")
     for (const char* o : {"duration", "transient", "time-step"})
       if (a.has(o)) throw ValidationError(std::string("--") + o, a.text(o, ""), "applies to --method time or both");
+  AnalysisCase base = caseFromArgs(a, OperatingPointKind::kAdhesionLimit);
+  // --pads (default both); a --case file without --pads keeps its own preset.
+  const std::vector<PadPreset> presets = !a.has("pads") && a.has("case") ? std::vector<PadPreset>{base.pads} : padPresets(a);
+  std::vector<CaseOutput> outputs = {CaseOutput::kContactForceWheel1Rms, CaseOutput::kContactForceWheel2Rms};
+  if (method != "time")
+    outputs.insert(outputs.end(), {CaseOutput::kTractionForceRms, CaseOutput::kMotorTorqueRms,
+                                   CaseOutput::kFrictionWheel1Rms, CaseOutput::kFrictionWheel2Rms});
+  if (method != "linear")
+    outputs.insert(outputs.end(), {CaseOutput::kTractionForceRmsTime, CaseOutput::kMotorTorqueRmsTime,
+                                   CaseOutput::kFrictionWheel1RmsTime, CaseOutput::kFrictionWheel2RmsTime});
+  CaseEvaluator evaluator;
   nlohmann::json j;
-  for (PadPreset pads : padPresets(a)) {
-    const AdhesionLimitCase c = adhesionLimitCase(caseOptions(a, t, pads));
-    const double* pub = pads == PadPreset::kRigid ? kPublishedRigid : kPublishedElastic;
-    nlohmann::json p = {{"model", c.model.description()},
-                        {"static_friction", c.static_friction},
-                        {"speed_m_s", c.speed_m_s},
-                        {"speed_kmh", c.speed_m_s * 3.6},
-                        {"regime", regimeJson(c.regime)},
-                        {"contact_force_rms_n", {c.loads.rms(VerticalOutput::kContactForce, 0),
-                                                 c.loads.rms(VerticalOutput::kContactForce, 1)}}};
+  for (PadPreset pads : presets) {
+    AnalysisCase c = base;
+    c.pads = pads;
+    const CaseEvaluation e = evaluator.evaluate(c, outputs);
+    const bool reference_point = c.operating_point == OperatingPointKind::kAdhesionLimit && !c.static_friction;
+    nlohmann::json p = {{"case", c.toJson()},
+                        {"model", e.model},
+                        {"static_friction", e.static_friction},
+                        {"speed_m_s", e.speed_m_s},
+                        {"speed_kmh", e.speed_m_s * 3.6},
+                        {"regime", regimeJson(e.regime)},
+                        {"outputs", e.values},
+                        {"contact_force_rms_n", {e.values.at("contact_force_wheel1_rms_n"),
+                                                 e.values.at("contact_force_wheel2_rms_n")}}};
     const std::string stem = std::string(toString(pads));
-    if (method != "time") {
-      const LinearForcedResponse lin = linearForcedResponse(c.model, c.regime, c.loads);
+    if (e.linear) {
       const std::string path = outputFile(a, "drive_spectra_linear_" + stem + ".csv");
-      writeSpectra(path, &lin, nullptr, 0);
-      p["linear"] = {{"method", lin.method}, {"csv", path}};
-      for (int k = 0; k < kDriveOutputs; ++k) p["linear"]["rms"][kDriveOutputNames[k]] = lin.rms[k];
+      writeSpectra(path, &*e.linear, nullptr, 0);
+      p["linear"] = {{"method", e.linear->method}, {"csv", path}};
+      for (int k = 0; k < kDriveOutputs; ++k) p["linear"]["rms"][kDriveOutputNames[k]] = e.linear->rms[k];
     }
-    if (method != "linear") {
-      ForcedResponseOptions fo;
-      fo.time_step_s = a.number("time-step", fo.time_step_s);
-      fo.transient_s = a.number("transient", fo.transient_s);
-      fo.record_s = a.number("duration", 30.0) - fo.transient_s;
-      requirePositive("--duration minus --transient", fo.record_s);
-      const ForcedResponse tr = forcedResponse(c.model, c.regime, c.loads, fo);
+    if (e.time) {
+      const ForcedResponse& tr = *e.time;
       const std::string path = outputFile(a, "drive_spectra_time_" + stem + ".csv");
-      writeSpectra(path, nullptr, &tr, caseOptions(a, t, pads).max_frequency_hz);
+      writeSpectra(path, nullptr, &tr, c.max_frequency_hz);
       p["time"] = {{"method", tr.method},
                    {"csv", path},
                    {"loss_of_contact_fraction", {tr.contact_loss[0].fraction, tr.contact_loss[1].fraction}},
@@ -113,7 +98,11 @@ int runForced(const std::vector<std::string>& argv) {
         p["time"]["mean"][kDriveOutputNames[k]] = tr.channels[k].mean;
       }
     }
-    for (int k = 0; k < kDriveOutputs; ++k) p["published_rms"][kDriveOutputNames[k]] = pub[k];
+    // The published RMS belong to the thesis's case: the adhesion limit, damping degrees 0.1.
+    if (reference_point) {
+      const double* pub = pads == PadPreset::kRigid ? published::kForcedRmsRigidPads : published::kForcedRmsElasticPads;
+      for (int k = 0; k < kDriveOutputs; ++k) p["published_rms"][kDriveOutputNames[k]] = pub[k];
+    }
     j["presets"][stem] = p;
   }
   if (a.flag("json")) {
@@ -121,15 +110,18 @@ int runForced(const std::vector<std::string>& argv) {
     return 0;
   }
   for (const auto& [name, p] : j["presets"].items()) {
-    std::printf("%s pads: adhesion limit with mu_s = %.4f at %.2f km/h, creepage %.5f; contact-force RMS %.0f / %.0f N\n",
-                name.c_str(), p["static_friction"].get<double>(), p["speed_kmh"].get<double>(),
-                p["regime"]["creepage"].get<double>(), p["contact_force_rms_n"][0].get<double>(),
+    std::printf("%s pads: %s with mu_s = %.4f at %.2f km/h, creepage %.5f [%s]; contact-force RMS %.0f / %.0f N\n",
+                name.c_str(), p["case"]["operating_point"].get<std::string>().c_str(),
+                p["static_friction"].get<double>(), p["speed_kmh"].get<double>(), p["regime"]["creepage"].get<double>(),
+                p["regime"]["branch"].get<std::string>().c_str(), p["contact_force_rms_n"][0].get<double>(),
                 p["contact_force_rms_n"][1].get<double>());
     for (int k = 0; k < kDriveOutputs; ++k) {
       std::printf("  %-16s RMS", kDriveOutputNames[k]);
       if (p.contains("linear")) std::printf("  linear %9.1f", p["linear"]["rms"][kDriveOutputNames[k]].get<double>());
       if (p.contains("time")) std::printf("  time %9.1f", p["time"]["rms"][kDriveOutputNames[k]].get<double>());
-      std::printf("  published %7.1f %s\n", p["published_rms"][kDriveOutputNames[k]].get<double>(), kDriveOutputUnits[k]);
+      if (p.contains("published_rms"))
+        std::printf("  published %7.1f", p["published_rms"][kDriveOutputNames[k]].get<double>());
+      std::printf(" %s\n", kDriveOutputUnits[k]);
     }
   }
   return 0;

@@ -25,6 +25,21 @@ std::string optionForField(const std::string& field) {
       {"time.sample_rate", "--sample-rate"},
       {"axle.crown_position", "--crown-position"},
       {"loss_factor", "--loss-factor"},
+      {"case.crown_position_m", "--crown-position"},
+      {"case.static_friction", "--mu-s"},
+      {"case.coupling_damping_degree", "--coupling-damping"},
+      {"case.guidance_damping_degree", "--guidance-damping"},
+      {"case.guidance_stiffness_n_m", "--guidance-stiffness"},
+      {"case.speed_m_s", "--speed"},
+      {"case.creepage_ratio", "--creepage-ratio"},
+      {"case.line_spacing_hz", "--df"},
+      {"case.max_frequency_hz", "--fmax"},
+      {"case.duration_s", "--duration"},
+      {"case.transient_s", "--transient"},
+      {"case.time_step_s", "--time-step"},
+      {"case.roughness_level_offset_db", "--roughness-offset"},
+      {"case.stator_resistance_ratio", "--stator-resistance-ratio"},
+      {"case.elastic_modes", "--modes"},
   };
   // List elements keep their index: hopf.degrees[3] -> --degrees[3].
   const auto bracket = field.find('[');

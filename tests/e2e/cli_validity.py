@@ -26,7 +26,7 @@ def expect_rejected(args, option, rule_fragment):
         failures.append(f"{' '.join(args)}: error does not name {option!r} and {rule_fragment!r}: {r.stderr.strip()}")
 
 
-expect_rejected(["stability", "--speed", "1e-300"], "--speed", "drive.speed >= 1 m/s")
+expect_rejected(["stability", "--speed", "1e-300"], "--speed", "speed_m_s >= 1 m/s")
 expect_rejected(["stability", "--speed", "nan"], "--speed", "")
 expect_rejected(["spectra", "--speed", "1e-4"], "--speed", "roughness table")
 expect_rejected(["forces", "--speed", "300"], "--speed", "roughness table")

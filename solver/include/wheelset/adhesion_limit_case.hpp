@@ -20,15 +20,15 @@ struct AdhesionLimitCase {
   VerticalSpectra loads;
 };
 
+/// The reference set at the adhesion limit: a shorthand for an AnalysisCase with operating point
+/// adhesion-limit (case/analysis_case.hpp), which is what it builds.
 struct AdhesionLimitOptions {
-  const ParameterTable* parameters = nullptr;  // the parameter set; the embedded reference if null
   PadPreset pads = PadPreset::kRigid;
   RailCondition condition = RailCondition::kDry;
   // Drive parameters that override the parameter set's when given.
   std::optional<double> coupling_damping_degree;
   std::optional<double> guidance_damping_degree;
   std::optional<double> guidance_stiffness_n_m;  // k_y per box
-  std::optional<WheelsetParameters> wheelset;  // wear state, crown position b, ...; the set's if unset
   std::optional<double> static_friction;      // mu_s; the nominal-torque adhesion limit if unset
   std::uint64_t seed = 1;
   bool equal_phases = false;

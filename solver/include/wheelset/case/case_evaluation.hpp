@@ -1,0 +1,71 @@
+#pragma once
+// Named outputs of an analysis case and their evaluation. A case evaluates only what the
+// requested outputs need (no loads for a stability margin, no time integration for a
+// linearised RMS), and the evaluator reuses the vertical loads when only drive fields change
+// (the optimiser's inner loop varies guidance and coupling only).
+
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "wheelset/case/case_models.hpp"
+#include "wheelset/drive_linear.hpp"
+
+namespace wheelset {
+
+enum class CaseOutput {
+  // Forced response, linearised (frequency domain).
+  kTractionForceRms, kMotorTorqueRms, kFrictionWheel1Rms, kFrictionWheel2Rms,
+  // The same in the time domain (nonlinear, RK4).
+  kTractionForceRmsTime, kMotorTorqueRmsTime, kFrictionWheel1RmsTime, kFrictionWheel2RmsTime,
+  // Vertical response at the operating point's speed.
+  kContactForceWheel1Rms, kContactForceWheel2Rms, kAxleBoxAccelerationWheel1Rms, kAxleBoxAccelerationWheel2Rms,
+  // Linear stability of the regime: max Re(lambda), and the rebound and first-torsion frequencies.
+  kStabilityMargin, kReboundFrequency, kTorsionFrequency,
+  // The stationary regime and the operating point.
+  kStationaryCreepage, kEfficiency, kStaticFriction, kSpeed,
+};
+inline constexpr int kCaseOutputCount = 19;
+
+struct CaseOutputInfo {
+  CaseOutput output;
+  const char* name;  // JSON / CLI name, with the unit
+  const char* unit;
+  const char* meaning;
+};
+const std::vector<CaseOutputInfo>& caseOutputs();
+const CaseOutputInfo& info(CaseOutput o);
+/// By name; ValidationError naming `field` and listing the known names otherwise.
+CaseOutput parseCaseOutput(const std::string& name, const std::string& field = "output");
+
+/// The result of one case: the requested outputs by name, and what was found on the way.
+struct CaseEvaluation {
+  std::map<std::string, double> values;  // output name -> value (SI, see caseOutputs())
+  double static_friction = 0;
+  double speed_m_s = 0;
+  StationaryRegime regime;
+  std::optional<StabilityResult> stability;
+  std::optional<LinearForcedResponse> linear;
+  std::optional<ForcedResponse> time;
+  std::string model;                     // the drive model's description
+};
+
+/// Evaluates cases; keeps the vertical loads of the last case and reuses them when the next
+/// case differs only in fields the loads do not depend on (drive damping, guidance, motor at
+/// the same speed). One evaluator per thread: it is not thread-safe, and reuse never changes a
+/// result (the loads are a deterministic function of the fields compared).
+class CaseEvaluator {
+ public:
+  CaseEvaluation evaluate(const AnalysisCase& c, const std::vector<CaseOutput>& outputs);
+  /// How often the vertical loads were computed and reused (for tests and benchmarks).
+  int verticalComputations() const { return computed_; }
+  int verticalReuses() const { return reused_; }
+
+ private:
+  std::string loads_key_;
+  std::optional<VerticalSpectra> loads_;
+  int computed_ = 0, reused_ = 0;
+};
+
+}  // namespace wheelset

@@ -1,0 +1,127 @@
+#include "wheelset/case/case_evaluation.hpp"
+
+#include <algorithm>
+
+#include "wheelset/validation.hpp"
+
+namespace wheelset {
+
+const std::vector<CaseOutputInfo>& caseOutputs() {
+  using O = CaseOutput;
+  static const std::vector<CaseOutputInfo> t = {
+      {O::kTractionForceRms, "traction_force_rms_n", "N", "RMS of the traction-force variation, linearised"},
+      {O::kMotorTorqueRms, "motor_torque_rms_nm", "N*m", "RMS of the motor torque at the wheelset, linearised"},
+      {O::kFrictionWheel1Rms, "friction_wheel1_rms_n", "N", "RMS of the friction force, wheel 1, linearised"},
+      {O::kFrictionWheel2Rms, "friction_wheel2_rms_n", "N", "RMS of the friction force, wheel 2, linearised"},
+      {O::kTractionForceRmsTime, "traction_force_rms_time_n", "N", "the same, time domain"},
+      {O::kMotorTorqueRmsTime, "motor_torque_rms_time_nm", "N*m", "the same, time domain"},
+      {O::kFrictionWheel1RmsTime, "friction_wheel1_rms_time_n", "N", "the same, time domain"},
+      {O::kFrictionWheel2RmsTime, "friction_wheel2_rms_time_n", "N", "the same, time domain"},
+      {O::kContactForceWheel1Rms, "contact_force_wheel1_rms_n", "N", "RMS of the contact-force variation, wheel 1"},
+      {O::kContactForceWheel2Rms, "contact_force_wheel2_rms_n", "N", "RMS of the contact-force variation, wheel 2"},
+      {O::kAxleBoxAccelerationWheel1Rms, "axle_box_acceleration_wheel1_rms_m_s2", "m/s^2", "axle-box acceleration RMS, wheel 1"},
+      {O::kAxleBoxAccelerationWheel2Rms, "axle_box_acceleration_wheel2_rms_m_s2", "m/s^2", "axle-box acceleration RMS, wheel 2"},
+      {O::kStabilityMargin, "stability_margin_per_s", "1/s", "largest real part of the linearised drive's eigenvalues"},
+      {O::kReboundFrequency, "rebound_frequency_hz", "Hz", "damped frequency of the rebound mode"},
+      {O::kTorsionFrequency, "torsion_frequency_hz", "Hz", "damped frequency of the first torsion mode"},
+      {O::kStationaryCreepage, "stationary_creepage", "1", "creepage of the stationary regime"},
+      {O::kEfficiency, "efficiency", "1", "efficiency of the driving wheelset, 1 - s"},
+      {O::kStaticFriction, "static_friction", "1", "static friction mu_s in use"},
+      {O::kSpeed, "speed_m_s", "m/s", "running speed of the operating point"},
+  };
+  return t;
+}
+
+const CaseOutputInfo& info(CaseOutput o) { return caseOutputs()[static_cast<std::size_t>(o)]; }
+
+CaseOutput parseCaseOutput(const std::string& name, const std::string& field) {
+  std::string known;
+  for (const auto& i : caseOutputs()) {
+    if (name == i.name) return i.output;
+    known += (known.empty() ? "" : ", ") + std::string(i.name);
+  }
+  throw ValidationError(field, "'" + name + "'", field + " is one of " + known);
+}
+
+namespace {
+
+bool needs(const std::vector<CaseOutput>& outputs, CaseOutput lo, CaseOutput hi) {
+  return std::any_of(outputs.begin(), outputs.end(), [&](CaseOutput o) { return o >= lo && o <= hi; });
+}
+
+// The fields the vertical loads depend on, as text: equal keys give equal loads.
+std::string loadsKey(const AnalysisCase& c, double speed) {
+  nlohmann::json j = c.toJson();
+  for (const char* drive_only : {"coupling_damping_degree", "guidance_damping_degree", "guidance_stiffness_n_m", "motor",
+                                 "stator_resistance_ratio", "operating_point", "static_friction", "creepage_ratio",
+                                 "speed_m_s", "duration_s", "transient_s", "time_step_s", "rail_condition"})
+    j.erase(drive_only);
+  // Torsion modal damping off (drive_undamped) does not touch the vertical model either.
+  j.erase("drive_undamped");
+  j["resolved_speed_m_s"] = formatValue(speed);  // exact, shortest round-trip form
+  return j.dump();
+}
+
+}  // namespace
+
+CaseEvaluation CaseEvaluator::evaluate(const AnalysisCase& c, const std::vector<CaseOutput>& outputs) {
+  using O = CaseOutput;
+  c.validate();
+  const ParameterTable t = parameterTable(c);
+  const WheelsetParameters w = caseWheelset(c, t);
+  const OperatingPointResult op = resolveOperatingPoint(c, caseDriveBase(c, t, w));
+  CaseEvaluation e;
+  e.static_friction = op.static_friction;
+  e.speed_m_s = op.speed_m_s;
+  e.regime = op.regime;
+  e.model = op.model.description();
+  const bool need_loads = needs(outputs, O::kTractionForceRms, O::kAxleBoxAccelerationWheel2Rms);
+  if (need_loads) {
+    const std::string key = loadsKey(c, op.speed_m_s);
+    if (loads_ && key == loads_key_) {
+      ++reused_;
+    } else {
+      loads_ = caseLoads(c, caseVertical(c, t, w), op.speed_m_s);
+      loads_key_ = key;
+      ++computed_;
+    }
+  }
+  if (needs(outputs, O::kTractionForceRms, O::kFrictionWheel2Rms))
+    e.linear = linearForcedResponse(op.model, op.regime, *loads_);
+  if (needs(outputs, O::kTractionForceRmsTime, O::kFrictionWheel2RmsTime))
+    e.time = forcedResponse(op.model, op.regime, *loads_, caseTimeOptions(c));
+  if (needs(outputs, O::kStabilityMargin, O::kTorsionFrequency)) e.stability = linearStability(op.model, op.regime);
+  for (CaseOutput o : outputs) {
+    double v = 0;
+    switch (o) {
+      case O::kTractionForceRms: case O::kMotorTorqueRms: case O::kFrictionWheel1Rms: case O::kFrictionWheel2Rms:
+        v = e.linear->rms[static_cast<int>(o) - static_cast<int>(O::kTractionForceRms)];
+        break;
+      case O::kTractionForceRmsTime: case O::kMotorTorqueRmsTime: case O::kFrictionWheel1RmsTime:
+      case O::kFrictionWheel2RmsTime:
+        v = e.time->channels[static_cast<int>(o) - static_cast<int>(O::kTractionForceRmsTime)].rms;
+        break;
+      case O::kContactForceWheel1Rms: v = loads_->rms(VerticalOutput::kContactForce, 0); break;
+      case O::kContactForceWheel2Rms: v = loads_->rms(VerticalOutput::kContactForce, 1); break;
+      case O::kAxleBoxAccelerationWheel1Rms: v = loads_->rms(VerticalOutput::kAxleBoxAcceleration, 0); break;
+      case O::kAxleBoxAccelerationWheel2Rms: v = loads_->rms(VerticalOutput::kAxleBoxAcceleration, 1); break;
+      case O::kStabilityMargin: v = e.stability->max_real_part; break;
+      case O::kReboundFrequency:
+      case O::kTorsionFrequency: {
+        const DriveEigenmode* m = e.stability->mode(o == O::kReboundFrequency ? "rebound" : "torsion 1");
+        require(m != nullptr, info(o).name, 0.0, "the linearised drive has an oscillatory mode of this kind");
+        v = m->frequency_hz;
+        break;
+      }
+      case O::kStationaryCreepage: v = op.regime.creepage; break;
+      case O::kEfficiency: v = op.regime.efficiency; break;
+      case O::kStaticFriction: v = op.static_friction; break;
+      case O::kSpeed: v = op.speed_m_s; break;
+    }
+    requireFiniteResult(info(o).name, v, "of the case");
+    e.values[info(o).name] = v;
+  }
+  return e;
+}
+
+}  // namespace wheelset

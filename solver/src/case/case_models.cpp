@@ -1,0 +1,175 @@
+#include "wheelset/case/case_models.hpp"
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+#include "wheelset/parameter_file.hpp"
+#include "wheelset/validation.hpp"
+
+namespace wheelset {
+
+ParameterTable baseParameterTable(const AnalysisCase& c) {
+  if (c.parameter_file.empty()) return ParameterTable::reference();
+  ParameterTable t = ParameterTable::load(c.parameter_file);
+  validateParameterFile(t);  // a misspelt or unknown key is an error, not ignored
+  return t;
+}
+
+ParameterTable parameterTable(const AnalysisCase& c) {
+  ParameterTable t = baseParameterTable(c);
+  for (const auto& [key, value] : c.overrides) {
+    require(t.contains(key), "case.overrides." + key, value, "a key of the parameter set " + t.origin());
+    t = t.with(key, value);
+  }
+  return t;
+}
+
+WheelsetParameters caseWheelset(const AnalysisCase& c, const ParameterTable& t) {
+  WheelsetParameters w = WheelsetParameters::fromTable(t);
+  w.wear = c.wear;
+  if (c.crown_position_m) w.crown_position_m = *c.crown_position_m;
+  if (c.drive_undamped) w.modal_damping_ratio = 0.0;
+  w.validate();
+  return w;
+}
+
+DriveModel caseDriveBase(const AnalysisCase& c, const ParameterTable& t, const WheelsetParameters& w) {
+  DriveParameters d = DriveParameters::fromTable(t);
+  d.coupling_damping_degree = c.coupling_damping_degree.value_or(d.coupling_damping_degree);
+  d.guidance_damping_degree = c.guidance_damping_degree.value_or(d.guidance_damping_degree);
+  d.guidance_stiffness_n_m = c.guidance_stiffness_n_m.value_or(d.guidance_stiffness_n_m);
+  if (c.drive_undamped) d.coupling_damping_degree = d.guidance_damping_degree = 0.0;
+  PolachParameters p = PolachParameters::fromTable(t, c.rail_condition);
+  if (c.static_friction) p = p.withStaticFriction(*c.static_friction);
+  DriveModel m(w, d, MotorParameters::fromTable(t), p, ContactParameters::fromTable(t));
+  if (c.motor == MotorModel::kCircuit) {
+    // The circuit that reproduces the Kloss data with R1 = 0, plus R1 = ratio X. The torque
+    // depends on R1 / X only (R2 and X scale with U^2 / p): the pole pairs and phase voltage
+    // here are placeholders that cancel.
+    constexpr int kPolePairs = 2;
+    constexpr double kPhaseVoltage_v = 1000.0;
+    auto circuit = EquivalentCircuitMotor::matchingKloss(m.motor(), kPolePairs, kPhaseVoltage_v);
+    circuit.stator_resistance_ohm = c.stator_resistance_ratio * circuit.leakage_reactance_ohm;
+    m = m.withMotorCircuit(circuit);
+  }
+  return m;
+}
+
+namespace {
+
+// The balanced regime nearest a target creepage.
+StationaryRegime regimeNearest(const DriveModel& m, double target, const char* field, double value) {
+  const auto regimes = stationaryRegimes(m);
+  require(!regimes.empty(), field, value, "a stationary regime exists at this operating point");
+  const StationaryRegime* best = &regimes.front();
+  for (const auto& g : regimes)
+    if (std::abs(g.creepage - target) < std::abs(best->creepage - target)) best = &g;
+  return *best;
+}
+
+DriveModel atSpeed(const DriveModel& m, double v) {
+  DriveParameters d = m.drive();
+  d.speed_m_s = v;
+  return m.withDrive(d);
+}
+
+// The nominal-torque regimes' default static friction (the thesis's stable-branch cases).
+constexpr double kNominalTorqueDefaultMu = 0.55;
+
+}  // namespace
+
+OperatingPointResult resolveOperatingPoint(const AnalysisCase& c, const DriveModel& base) {
+  switch (c.operating_point) {
+    case OperatingPointKind::kAdhesionLimit: {
+      const double mu = c.static_friction ? *c.static_friction : staticFrictionForNominalAdhesionLimit(base);
+      const DriveModel at_mu = c.static_friction ? base : base.withStaticFriction(mu);
+      const DriveModel m = atSpeed(at_mu, speedAtCreepageRatio(at_mu, 1.0));
+      const double s_adh = m.creep().requireAdhesionLimit(m.speed(), m.staticLoad()).creepage;
+      return OperatingPointResult{mu, m.speed(), m, regimeNearest(m, s_adh, "case.operating_point", 1.0)};
+    }
+    case OperatingPointKind::kNominalTorque: {
+      const double mu = c.static_friction.value_or(kNominalTorqueDefaultMu);
+      const DriveModel at_mu = base.withStaticFriction(mu);
+      const NominalTorquePoint p = nominalTorqueSpeed(at_mu);
+      require(p.achievable, "case.static_friction", mu,
+              "the adhesion limit carries the nominal torque at this static friction (nominal-torque point)");
+      const DriveModel m = atSpeed(at_mu, p.speed_m_s);
+      return OperatingPointResult{mu, m.speed(), m, regimeNearest(m, p.creepage, "case.static_friction", mu)};
+    }
+    case OperatingPointKind::kCreepageRatio: {
+      const double kappa = *c.creepage_ratio;
+      const DriveModel m = atSpeed(base, speedAtCreepageRatio(base, kappa));
+      const double s_adh = m.creep().requireAdhesionLimit(m.speed(), m.staticLoad()).creepage;
+      return OperatingPointResult{m.creep().parameters().max_friction, m.speed(), m,
+                                  regimeNearest(m, kappa * s_adh, "case.creepage_ratio", kappa)};
+    }
+    case OperatingPointKind::kSpeed: {
+      const DriveModel m = atSpeed(base, *c.speed_m_s);
+      return OperatingPointResult{m.creep().parameters().max_friction, m.speed(), m,
+                                  regimeNearest(m, 0.0, "case.speed_m_s", *c.speed_m_s)};
+    }
+  }
+  throw ValidationError("case.operating_point", "?", "a known operating point");
+}
+
+VerticalInteraction caseVertical(const AnalysisCase& c, const ParameterTable& t, const WheelsetParameters& w) {
+  VerticalOptions o;
+  o.elastic_modes = c.elastic_modes;
+  o.damped = !c.vertical_undamped;
+  return VerticalInteraction(w, SuspensionParameters::fromTable(t), ContactParameters::fromTable(t),
+                             TrackParameters::fromTable(t, c.pads, c.track_damping), o);
+}
+
+RoughnessExcitation caseRoughness(const AnalysisCase& c) {
+  RoughnessExcitation e = RoughnessExcitation::reference();
+  if (c.roughness_file.empty()) {
+    e.bands = RoughnessSpectrum::reference(c.roughness_column);
+  } else {
+    std::ifstream f(c.roughness_file);
+    if (!f) throw ValidationError("case.roughness_file", "'" + c.roughness_file + "'", "a readable roughness table");
+    std::stringstream ss;
+    ss << f.rdbuf();
+    e.bands = RoughnessSpectrum::parseCsv(ss.str(), c.roughness_column, c.roughness_file);
+  }
+  return e;
+}
+
+CaseExcitation caseExcitation(const AnalysisCase& c, double speed_m_s) {
+  const RoughnessExcitation e = caseRoughness(c);
+  e.requireSpeedInRange(speed_m_s, "case.speed (the operating point's running speed)");
+  CaseExcitation x;
+  x.lines = roughnessLines(e, speed_m_s, LineGrid{c.line_spacing_hz, c.max_frequency_hz});
+  if (c.roughness_level_offset_db != 0.0) {
+    // A level offset of L dB scales every amplitude by 10^(L/20) (bands and long waves alike).
+    const double gain = std::pow(10.0, c.roughness_level_offset_db / 20.0);
+    for (double& a : x.lines.amplitude_m) a *= gain;
+    x.lines.provenance += "; level offset " + formatValue(c.roughness_level_offset_db) + " dB";
+  }
+  x.phases = drawPhases(x.lines.frequency_hz.size(), PhaseOptions{c.seed, c.equal_phases});
+  return x;
+}
+
+VerticalSpectra caseLoads(const AnalysisCase& c, const VerticalInteraction& vertical, double speed_m_s) {
+  const CaseExcitation x = caseExcitation(c, speed_m_s);
+  return responseSpectra(vertical, x.lines, x.phases);
+}
+
+ForcedResponseOptions caseTimeOptions(const AnalysisCase& c) {
+  ForcedResponseOptions o;
+  o.time_step_s = c.time_step_s;
+  o.transient_s = c.transient_s;
+  o.record_s = c.duration_s - c.transient_s;
+  return o;
+}
+
+CaseModels assembleCase(const AnalysisCase& c) {
+  c.validate();
+  ParameterTable t = parameterTable(c);
+  const WheelsetParameters w = caseWheelset(c, t);
+  const OperatingPointResult op = resolveOperatingPoint(c, caseDriveBase(c, t, w));
+  VerticalSpectra loads = caseLoads(c, caseVertical(c, t, w), op.speed_m_s);
+  return CaseModels{std::move(t), w, op.static_friction, op.speed_m_s, op.model, op.regime, std::move(loads)};
+}
+
+}  // namespace wheelset

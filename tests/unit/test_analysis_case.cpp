@@ -1,0 +1,168 @@
+// The analysis case: JSON round trip, field-naming validation, numeric fields by name, every
+// operating-point kind at its defining condition, and the evaluator (only what the outputs
+// need, vertical loads reused when only drive fields change, the same numbers as the models
+// assembled by hand).
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "wheelset/adhesion_limit_case.hpp"
+#include "wheelset/case/case_evaluation.hpp"
+#include "wheelset/validation.hpp"
+
+namespace wheelset {
+namespace {
+
+template <class F>
+std::string rejectedField(F&& f) {
+  try {
+    f();
+  } catch (const ValidationError& e) {
+    return e.field();
+  }
+  return "";
+}
+
+AnalysisCase quickCase() {
+  AnalysisCase c;
+  c.line_spacing_hz = 0.5;  // fewer load lines: these checks do not depend on the grid
+  return c;
+}
+
+TEST(AnalysisCase, JsonRoundTripKeepsEveryField) {
+  AnalysisCase c;
+  c.overrides["track.rigid.pad_stiffness"] = 1.2e9;
+  c.wear = WearState::kWorn;
+  c.crown_position_m = 1.0;
+  c.pads = PadPreset::kElastic;
+  c.track_damping = TrackDamping::kViscous;
+  c.roughness_level_offset_db = -3;
+  c.seed = 42;
+  c.guidance_stiffness_n_m = 3e7;
+  c.motor = MotorModel::kCircuit;
+  c.stator_resistance_ratio = 0.1;
+  c.operating_point = OperatingPointKind::kCreepageRatio;
+  c.creepage_ratio = 1.5;
+  const AnalysisCase back = AnalysisCase::fromJson(nlohmann::json::parse(c.toJson().dump()));
+  EXPECT_EQ(back.toJson(), c.toJson());
+  EXPECT_EQ(back.seed, 42u);
+  EXPECT_EQ(*back.creepage_ratio, 1.5);
+}
+
+TEST(AnalysisCase, BadInputNamesTheField) {
+  EXPECT_EQ(rejectedField([] { AnalysisCase::fromJson({{"padz", "rigid"}}); }), "case.padz");
+  EXPECT_EQ(rejectedField([] { AnalysisCase::fromJson({{"pads", "soft"}}); }), "case.pads");
+  EXPECT_EQ(rejectedField([] { AnalysisCase::fromJson({{"seed", -1}}); }), "case.seed");
+  EXPECT_EQ(rejectedField([] { AnalysisCase::fromJson({{"guidance_stiffness_n_m", "stiff"}}); }),
+            "case.guidance_stiffness_n_m");
+  AnalysisCase c;
+  c.operating_point = OperatingPointKind::kSpeed;
+  EXPECT_EQ(rejectedField([&] { c.validate(); }), "case.speed_m_s");  // speed missing
+  c.speed_m_s = 20.0;
+  c.creepage_ratio = 1.0;
+  EXPECT_EQ(rejectedField([&] { c.validate(); }), "case.creepage_ratio");  // does not apply
+  AnalysisCase d;
+  d.coupling_damping_degree = std::nan("");
+  EXPECT_EQ(rejectedField([&] { d.validate(); }), "case.coupling_damping_degree");
+  AnalysisCase e;
+  e.duration_s = 3.0;  // shorter than the 4 s transient
+  EXPECT_EQ(rejectedField([&] { e.validate(); }), "case.duration_s");
+  AnalysisCase f;
+  f.overrides["no.such_key"] = 1.0;
+  EXPECT_EQ(rejectedField([&] { parameterTable(f); }), "case.overrides.no.such_key");
+}
+
+TEST(AnalysisCase, NumericFieldsAndParameterKeysBySameName) {
+  AnalysisCase c;
+  c.set("guidance_stiffness_n_m", 4e7);
+  EXPECT_EQ(*c.guidance_stiffness_n_m, 4e7);
+  c.set("drive.rotor_inertia", 13.0);  // a parameter-file key becomes an override
+  EXPECT_EQ(c.overrides.at("drive.rotor_inertia"), 13.0);
+  EXPECT_EQ(c.get("drive.rotor_inertia"), 13.0);
+  // Unset optional fields read through to the parameter set.
+  EXPECT_EQ(c.get("coupling_damping_degree"), ParameterTable::reference().entry("drive.coupling_damping_degree").value);
+  EXPECT_EQ(rejectedField([&] { c.set("no_such_field", 1.0); }), "no_such_field");
+}
+
+TEST(AnalysisCase, EveryOperatingPointMeetsItsDefinition) {
+  CaseEvaluator ev;
+  const std::vector<CaseOutput> out = {CaseOutput::kStationaryCreepage, CaseOutput::kSpeed, CaseOutput::kStaticFriction};
+  // Creepage ratio: the regime sits at kappa times the adhesion-limit creepage.
+  AnalysisCase k = quickCase();
+  k.operating_point = OperatingPointKind::kCreepageRatio;
+  k.creepage_ratio = 1.5;
+  k.static_friction = 0.4;
+  const CaseEvaluation ek = ev.evaluate(k, out);
+  const DriveModel mk = DriveModel::reference(RailCondition::kDry, 0.4);
+  const double s_adh = mk.creep().requireAdhesionLimit(ek.speed_m_s, mk.staticLoad()).creepage;
+  constexpr double kRootRelTol = 1e-9;  // speed and creepage roots to ~1e-13; regimes balanced to 1e-15
+  EXPECT_NEAR(ek.regime.creepage / (1.5 * s_adh), 1.0, kRootRelTol);
+  EXPECT_FALSE(ek.regime.ascending);
+  // Nominal torque: the creep forces carry the nominal torque on the ascending branch.
+  AnalysisCase n = quickCase();
+  n.operating_point = OperatingPointKind::kNominalTorque;
+  const CaseEvaluation en = ev.evaluate(n, out);
+  EXPECT_EQ(en.static_friction, 0.55);
+  EXPECT_TRUE(en.regime.ascending);
+  EXPECT_NEAR(en.regime.wheelset_torque_nm / mk.motor().parameters().nominal_wheelset_torque_nm, 1.0, kRootRelTol);
+  // Speed: the given speed, lowest-creepage regime.
+  AnalysisCase v = quickCase();
+  v.operating_point = OperatingPointKind::kSpeed;
+  v.speed_m_s = 19.0;
+  EXPECT_EQ(ev.evaluate(v, out).speed_m_s, 19.0);
+}
+
+TEST(CaseEvaluator, SameNumbersAsTheModelsAssembledByHand) {
+  // The evaluator's linearised RMS against linearForcedResponse on assembleCase's models.
+  AnalysisCase c = quickCase();
+  CaseEvaluator ev;
+  const CaseEvaluation e = ev.evaluate(c, {CaseOutput::kTractionForceRms, CaseOutput::kContactForceWheel1Rms});
+  const CaseModels m = assembleCase(c);
+  const LinearForcedResponse lin = linearForcedResponse(m.model, m.regime, m.loads);
+  EXPECT_EQ(e.values.at("traction_force_rms_n"), lin.rms[0]);
+  EXPECT_EQ(e.values.at("contact_force_wheel1_rms_n"), m.loads.rms(VerticalOutput::kContactForce, 0));
+  // And the adhesion-limit shorthand builds the same case.
+  AdhesionLimitOptions ao;
+  ao.line_spacing_hz = 0.5;
+  const AdhesionLimitCase a = adhesionLimitCase(ao);
+  EXPECT_EQ(a.regime.creepage, e.regime.creepage);
+}
+
+TEST(CaseEvaluator, ComputesOnlyWhatTheOutputsNeedAndReusesTheLoads) {
+  CaseEvaluator ev;
+  AnalysisCase c = quickCase();
+  const CaseEvaluation s = ev.evaluate(c, {CaseOutput::kStabilityMargin});
+  EXPECT_FALSE(s.linear.has_value());
+  EXPECT_FALSE(s.time.has_value());
+  EXPECT_EQ(ev.verticalComputations(), 0);
+  const CaseEvaluation first = ev.evaluate(c, {CaseOutput::kTractionForceRms});
+  c.guidance_stiffness_n_m = 4e7;  // drive only: the loads are reused
+  c.coupling_damping_degree = 0.2;
+  const CaseEvaluation second = ev.evaluate(c, {CaseOutput::kTractionForceRms});
+  EXPECT_EQ(ev.verticalComputations(), 1);
+  EXPECT_EQ(ev.verticalReuses(), 1);
+  EXPECT_NE(first.values.at("traction_force_rms_n"), second.values.at("traction_force_rms_n"));
+  // Reuse changes nothing: a fresh evaluator gives the same bits.
+  CaseEvaluator fresh;
+  EXPECT_EQ(fresh.evaluate(c, {CaseOutput::kTractionForceRms}).values, second.values);
+  c.crown_position_m = 1.0;  // the wheelset changes: new loads
+  ev.evaluate(c, {CaseOutput::kTractionForceRms});
+  EXPECT_EQ(ev.verticalComputations(), 2);
+}
+
+TEST(CaseEvaluator, StiffGuidanceRaisesTheReboundFrequency) {
+  // Rebound ~ sqrt(2 k_y / m_w): four times the stiffness, about twice the frequency (the creep
+  // and damping terms shift it by a few per cent).
+  CaseEvaluator ev;
+  AnalysisCase c = quickCase();
+  c.guidance_stiffness_n_m = 15e6;
+  const double f1 = ev.evaluate(c, {CaseOutput::kReboundFrequency}).values.at("rebound_frequency_hz");
+  c.guidance_stiffness_n_m = 60e6;
+  const double f4 = ev.evaluate(c, {CaseOutput::kReboundFrequency}).values.at("rebound_frequency_hz");
+  constexpr double kSqrtLawTol = 0.05;  // creep slope and damping perturb the undamped law
+  EXPECT_NEAR(f4 / f1, 2.0, 2.0 * kSqrtLawTol);
+}
+
+}  // namespace
+}  // namespace wheelset
