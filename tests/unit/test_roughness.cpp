@@ -2,8 +2,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <numbers>
+#include <random>
 #include <unsupported/Eigen/FFT>
 
 #include "wheelset/roughness.hpp"
@@ -120,6 +122,35 @@ TEST(Roughness, ReferenceExcitationTakesEachLineFromOneSource) {
   }
   EXPECT_NE(all.provenance.find("ERRI"), std::string::npos);
   EXPECT_NE(all.provenance.find("CNOSSOS_M_dB"), std::string::npos);
+}
+
+TEST(Roughness, PhasesMatchGoldenValues) {
+  // Golden values, obtained once from this code (x86-64, g++ 12) for seed 42 and 20000 lines:
+  // they pin the mt19937_64 stream (fully specified by the standard) and our mapping of its
+  // 64-bit outputs to [-pi, pi) on every platform; rail 2 is drawn after all of rail 1's lines.
+  // A changed draw order, mapping or generator fails here, not only a changed seed.
+  // The mapping is exact up to -pi + 2 pi u, where a fused multiply-add may change the last
+  // bit: EXPECT_DOUBLE_EQ (4 ulp).
+  std::mt19937_64 standard;  // default seed 5489: the standard fixes its 10000th output
+  standard.discard(9999);
+  EXPECT_EQ(standard(), 9981545732273789042ULL);
+  EXPECT_DOUBLE_EQ(phaseFromBits(std::uint64_t{1} << 63), 0.0);
+  EXPECT_DOUBLE_EQ(phaseFromBits(0x0123456789abcdefULL), -3.1136673855578842);
+  const RailPhases a = drawPhases(20000, {42, false});
+  ASSERT_EQ(a.rail1_rad.size(), 20000u);
+  ASSERT_EQ(a.rail2_rad.size(), 20000u);
+  struct Golden {
+    std::size_t line;
+    double rail1, rail2;
+  };
+  for (const Golden& g : {Golden{0, 1.6031894957055357, -0.37474635222249031},
+                          Golden{1, 0.87356001110453274, -2.3028888777317906},
+                          Golden{2, 1.5842750206158476, -0.83365533895664656},
+                          Golden{9999, 0.089807751063570418, -2.6105626790464989},
+                          Golden{19999, -3.0738253552063739, 0.61793752094258192}}) {
+    EXPECT_DOUBLE_EQ(a.rail1_rad[g.line], g.rail1) << "rail 1, line " << g.line;
+    EXPECT_DOUBLE_EQ(a.rail2_rad[g.line], g.rail2) << "rail 2, line " << g.line;
+  }
 }
 
 TEST(Roughness, PhasesAreSeededPortableAndUniform) {
