@@ -5,7 +5,9 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
+#include <iostream>
 #include <numbers>
 
 #include "wheelset/adhesion_limit_case.hpp"
@@ -46,10 +48,43 @@ TEST(Stationary, RegimesBalanceTheTorqueAndAreFixedPoints) {
   const StationaryRegime& r = regimes[0];
   EXPECT_TRUE(r.ascending);
   EXPECT_LT(std::abs(r.residual_nm), kTorqueResidualTol_nm);
-  EXPECT_NEAR(r.efficiency, 1 - r.creepage, 1e-15);
   const auto dy = m.derivative<double>(r.state, m.staticLoad(), m.staticLoad());
   const double scale = r.wheel_speed_rad_s * 1e3;  // rad/s^2 scale of the accelerations
   for (int k = 0; k < DriveModel::kStates; ++k) EXPECT_LT(std::abs(dy[k]), kFixedPointRelTol * scale) << "state " << k;
+}
+
+// Power balance of a stationary regime, from the model's own state and outputs: the motor
+// delivers C_m w_m, the bogie receives T V (T the force in the guidance), the contacts
+// dissipate sum_j F_j w_j (w_j = s_j V the slip velocity). So the wheelset's efficiency is
+// T V / (C_m w_m) = 1 / (1 + s); MODEL.md's 1 - s is its first-order form (they differ by
+// s^2 / (1 + s)), which bounds what the reported efficiency may differ from the balance.
+struct PowerBalanceCheck {
+  double motor_w, vehicle_w, slip_w;
+};
+PowerBalanceCheck powerBalance(const DriveModel& m, const StationaryRegime& r) {
+  const double q0 = m.staticLoad(), v = m.speed(), i = m.gearRatio();
+  const auto o = m.outputs<double>(r.state, q0, q0);
+  const double rotor_speed = i * v / m.wheelRadius() + r.state[DriveModel::kRotorSpeed];
+  return {o.motor_torque_wheelset / i * rotor_speed, o.traction_force_n * v,
+          v * (o.friction1_n * o.creepage1 + o.friction2_n * o.creepage2)};
+}
+
+TEST(Stationary, EfficiencyIsThePowerBalance) {
+  // Torque residual <= 1e-6 N m against ~1e5 N m, and round-off: the balance closes to 1e-9.
+  constexpr double kPowerBalanceRelTol = 1e-9;
+  const DriveModel nominal = DriveModel::reference(RailCondition::kDry);
+  const DriveModel limit = atSpeed(nominal, speedAtCreepageRatio(nominal, 1.0));
+  const DriveModel beyond = atSpeed(nominal, speedAtCreepageRatio(nominal, 2.0));
+  for (const DriveModel* m : {&nominal, &limit, &beyond}) {
+    const StationaryRegime r = stationaryRegimes(*m).back();
+    const PowerBalanceCheck p = powerBalance(*m, r);
+    const double s = r.creepage, eta = p.vehicle_w / p.motor_w;
+    std::cout << "creepage " << s << ": motor " << p.motor_w << " W, vehicle " << p.vehicle_w << " W, slip "
+              << p.slip_w << " W, efficiency " << eta << " (reported " << r.efficiency << ")\n";
+    EXPECT_NEAR((p.motor_w - p.vehicle_w - p.slip_w) / p.motor_w, 0.0, kPowerBalanceRelTol) << s;
+    EXPECT_NEAR(eta * (1 + s), 1.0, kPowerBalanceRelTol) << s;
+    EXPECT_LE(std::abs(r.efficiency - eta), s * s) << s;  // first order in s
+  }
 }
 
 TEST(Stationary, PrescribedTorqueHasTwoRootsBelowTheAdhesionLimitAndNoneAbove) {
@@ -75,10 +110,40 @@ TEST(Stationary, NominalTorqueSpeedRisesWithTheStaticFriction) {
     ASSERT_TRUE(p.achievable) << mu;
     EXPECT_GT(p.speed_m_s, previous);
     EXPECT_LT(p.speed_m_s, published::kNominalSpeedKmh / 3.6);
-    EXPECT_NEAR(p.efficiency, 1 - p.creepage, 1e-15);
     previous = p.speed_m_s;
   }
   EXPECT_FALSE(nominalTorqueSpeed(DriveModel::reference(RailCondition::kDry, 0.2)).achievable);
+}
+
+TEST(Stationary, NominalTorquePointEfficiencyIsThePowerBalance) {
+  // At the nominal-torque point the rotor turns at its nominal speed w_n and the creep forces
+  // carry the nominal wheelset torque C_n: the motor delivers C_n w_n / i, the vehicle receives
+  // (C_n / R) V. Their ratio is 1 / (1 + s) (the fixed point v = v_ideal / (1 + s) is
+  // converged to 1e-12); the reported 1 - s agrees to first order in s.
+  constexpr double kFixedPointRelTol = 1e-10;
+  // The ascending-branch creepage is bisected to 1e-15 (absolute): torque to ~1e-12 relative.
+  constexpr double kTorqueRelTol = 1e-10;
+  for (double mu : {0.3, 0.55}) {
+    const DriveModel m = DriveModel::reference(RailCondition::kDry, mu);
+    const auto p = nominalTorqueSpeed(m);
+    ASSERT_TRUE(p.achievable) << mu;
+    const double cn = m.motor().parameters().nominal_wheelset_torque_nm, r = m.wheelRadius();
+    EXPECT_NEAR(2 * r * m.creep().force(p.creepage, p.speed_m_s, m.staticLoad()) / cn, 1.0, kTorqueRelTol);
+    const double motor_w = cn * m.nominalRotorSpeed() / m.gearRatio(), vehicle_w = cn / r * p.speed_m_s;
+    const double eta = vehicle_w / motor_w;
+    EXPECT_NEAR(eta * (1 + p.creepage), 1.0, kFixedPointRelTol) << mu;
+    EXPECT_LE(std::abs(p.efficiency - eta), p.creepage * p.creepage) << mu;
+  }
+}
+
+TEST(Stationary, NominalTorqueSpeedsQuotedInTheReadme) {
+  // README, drive reference results: 71.2 / 70.5 km/h at dry mu_s 0.55 / 0.30 (published
+  // 71.4 km/h). Pinned to half a unit of the quoted last digit.
+  constexpr double kQuotedSpeedTol_kmh = 0.05;
+  EXPECT_NEAR(nominalTorqueSpeed(DriveModel::reference(RailCondition::kDry, 0.55)).speed_m_s * 3.6, 71.2,
+              kQuotedSpeedTol_kmh);
+  EXPECT_NEAR(nominalTorqueSpeed(DriveModel::reference(RailCondition::kDry, 0.30)).speed_m_s * 3.6, 70.5,
+              kQuotedSpeedTol_kmh);
 }
 
 TEST(Stationary, EquivalentCircuitMotorGivesTheKlossRegimeWithoutStatorResistance) {
@@ -261,52 +326,152 @@ TEST(Hopf, CouplingDampingRemovesTheLimitCycleBeyondTheHopfPoint) {
   EXPECT_EQ(h.points[3].cycle.state, "decays");
 }
 
-TEST(ForcedResponse, LinearisedAndTimeDomainAgreeForSmallExcitation) {
-  // Load variations scaled to 1 %: the nonlinear terms are O(1e-2) of the linear ones squared
-  // away, measured 2e-5; whole periods of the lines make the RMS comparison exact otherwise.
-  constexpr double kSmallExcitationRelTol = 1e-3;
+TEST(AdhesionLimitCase, SitsAtTheAdhesionLimitCarryingTheNominalTorque) {
+  // The reference forced-response case by its definition: the regime lies on the adhesion
+  // limit, its creep forces carry the nominal wheelset torque and the rotor turns at its
+  // nominal speed. Then the README's figures (dry, mu_s = 0.2958, 70.12 km/h, creepage
+  // 1.82 %), pinned to half a unit of the last quoted digit.
+  // mu_s is bisected to 1e-10 and the fixed point of the speed converged to ~1e-10: the
+  // torque and the rotor speed then hold to ~1e-9 of their values.
+  constexpr double kDefinitionRelTol = 1e-8;
+  // Near the creep-force maximum F(s) is flat: the balanced creepage found by Newton and the
+  // maximum located by golden section agree to ~sqrt(round-off) (measured 8e-9).
+  constexpr double kAdhesionCreepageRelTol = 1e-7;
+  constexpr double kQuotedMuTol = 5e-5;          // "0.2958"
+  constexpr double kQuotedSpeedTol_kmh = 5e-3;   // "70.12 km/h"
+  constexpr double kQuotedCreepageTol_pct = 5e-3;  // "1.82 %"
   AdhesionLimitOptions ao;
-  ao.line_spacing_hz = 0.5;
+  ao.line_spacing_hz = 0.5;  // the loads do not enter these checks
   const AdhesionLimitCase c = adhesionLimitCase(ao);
-  constexpr double kScale = 0.01;
-  const LinearForcedResponse lin = linearForcedResponse(c.model, c.regime, c.loads, kScale);
+  const DriveModel& m = c.model;
+  const auto adh = m.creep().requireAdhesionLimit(m.speed(), m.staticLoad());
+  const double cn = m.motor().parameters().nominal_wheelset_torque_nm;
+  const auto precision = std::cout.precision(10);
+  std::cout << "adhesion-limit case: mu_s " << c.static_friction << ", " << c.speed_m_s * 3.6
+            << " km/h, creepage " << c.regime.creepage << " (maximum at " << adh.creepage << "), torque "
+            << c.regime.wheelset_torque_nm << " N m (nominal " << cn << "), rotor " << c.regime.rotor_speed_rad_s
+            << " rad/s (nominal " << m.nominalRotorSpeed() << ")\n";
+  std::cout.precision(precision);
+  EXPECT_NEAR(c.regime.creepage / adh.creepage, 1.0, kAdhesionCreepageRelTol);
+  EXPECT_NEAR(2 * m.wheelRadius() * adh.force_n / cn, 1.0, kDefinitionRelTol);
+  EXPECT_NEAR(c.regime.wheelset_torque_nm / cn, 1.0, kDefinitionRelTol);
+  EXPECT_NEAR(c.regime.rotor_speed_rad_s / m.nominalRotorSpeed(), 1.0, kDefinitionRelTol);
+  EXPECT_NEAR(c.static_friction, 0.2958, kQuotedMuTol);
+  EXPECT_NEAR(c.speed_m_s * 3.6, 70.12, kQuotedSpeedTol_kmh);
+  EXPECT_NEAR(100 * c.regime.creepage, 1.82, kQuotedCreepageTol_pct);
+}
+
+// Time domain against linearised on the reference forced-response case (rigid pads, lines
+// 0.25 Hz apart, 4 s transient and the 26 s record rounded up to 28 s: whole periods of every
+// line, so the RMS differ only by the nonlinearity and the RK4 error). ~1.3 s per run.
+std::array<double, kDriveOutputs> timeOverLinearRms(double scale) {
+  const AdhesionLimitCase c = adhesionLimitCase();
+  const LinearForcedResponse lin = linearForcedResponse(c.model, c.regime, c.loads, scale);
   ForcedResponseOptions fo;
-  fo.load_scale = kScale;
+  fo.load_scale = scale;
   fo.transient_s = 4.0;
-  fo.record_s = 4.0;
+  fo.record_s = 26.0;
   const ForcedResponse t = forcedResponse(c.model, c.regime, c.loads, fo);
-  for (int k = 0; k < kDriveOutputs; ++k)
-    EXPECT_NEAR(t.channels[k].rms / lin.rms[k], 1.0, kSmallExcitationRelTol) << kDriveOutputNames[k];
+  EXPECT_DOUBLE_EQ(t.record_s, 28.0);  // rounded up to whole 4 s periods
+  std::array<double, kDriveOutputs> ratio{};
+  const auto precision = std::cout.precision(4);
+  std::cout << "load scale " << scale << ": time / linearised RMS - 1:";
+  for (int k = 0; k < kDriveOutputs; ++k) {
+    ratio[k] = t.channels[k].rms / lin.rms[k];
+    std::cout << " " << kDriveOutputNames[k] << " " << ratio[k] - 1;
+  }
+  std::cout << "\n";
+  std::cout.precision(precision);
+  return ratio;
+}
+
+TEST(ForcedResponse, LinearisedAndTimeDomainAgreeForSmallExcitation) {
+  // Load variations scaled to 1 %: the nonlinear terms fall with the scale, measured 1.7e-5
+  // (traction force); the bound leaves a factor 3 for other platforms' round-off and small
+  // model changes, and lies 60 times below the full-excitation one.
+  constexpr double kSmallExcitationRelTol = 5e-5;
+  const auto ratio = timeOverLinearRms(0.01);
+  for (int k = 0; k < kDriveOutputs; ++k) EXPECT_NEAR(ratio[k], 1.0, kSmallExcitationRelTol) << kDriveOutputNames[k];
+}
+
+TEST(ForcedResponse, LinearisedAndTimeDomainAgreeAtFullExcitation) {
+  // The full reference excitation (contact-force RMS ~3 % of the wheel load): the nonlinearity
+  // of the creep force in the load and the creepage changes the RMS by at most 0.223 %
+  // (traction force; measured), the README's "within 0.3 %" is the bound asserted.
+  constexpr double kFullExcitationRelTol = 3e-3;
+  const auto ratio = timeOverLinearRms(1.0);
+  for (int k = 0; k < kDriveOutputs; ++k) EXPECT_NEAR(ratio[k], 1.0, kFullExcitationRelTol) << kDriveOutputNames[k];
+}
+
+TEST(ForcedResponse, FrictionAndTractionFollowTheLoadsInClosedFormAtTheAdhesionLimit) {
+  // At the adhesion limit dF/ds = 0: the linearised friction force of each wheel is
+  // (dF/dQ) dQ_j, whatever the drive does, and the rebound, no longer coupled to the torsion,
+  // is the mass m_w on the guidance (2 k_y, 2 c_y) driven by F_1 + F_2, so the traction force
+  // line is (2k_y + 2i w c_y) / (2k_y - m_w w^2 + 2i w c_y) (dF/dQ) (dQ_1 + dQ_2).
+  // dF/dQ by a central difference (relative step 1e-4: truncation ~1e-8, round-off ~1e-12);
+  // the residual dF/ds of the located limit (creepage to ~1e-10) adds < 1e-8.
+  constexpr double kClosedFormRelTol = 1e-6;
+  for (PadPreset pads : {PadPreset::kRigid, PadPreset::kElastic}) {
+    AdhesionLimitOptions ao;
+    ao.pads = pads;
+    const AdhesionLimitCase c = adhesionLimitCase(ao);
+    const DriveModel& m = c.model;
+    const double q0 = m.staticLoad(), dq = 1e-4 * q0, s0 = c.regime.creepage, v = m.speed();
+    const double dfdq = (m.creep().force(s0, v, q0 + dq) - m.creep().force(s0, v, q0 - dq)) / (2 * dq);
+    const double ky2 = 2 * m.drive().guidance_stiffness_n_m, cy2 = 2 * m.guidanceDamping();
+    const double mw = m.drive().wheelset_mass_kg;
+    double sum[3] = {0, 0, 0};
+    const auto& q1 = c.loads.at(VerticalOutput::kContactForce, 0);
+    const auto& q2 = c.loads.at(VerticalOutput::kContactForce, 1);
+    for (std::size_t n = 0; n < c.loads.frequency_hz.size(); ++n) {
+      const double w = 2 * pi * c.loads.frequency_hz[n];
+      const Complex rebound = Complex(ky2, w * cy2) / Complex(ky2 - mw * w * w, w * cy2);
+      sum[0] += std::norm(rebound * dfdq * (q1[n] + q2[n]));
+      sum[1] += std::norm(dfdq * q1[n]);
+      sum[2] += std::norm(dfdq * q2[n]);
+    }
+    const LinearForcedResponse lin = linearForcedResponse(m, c.regime, c.loads);
+    EXPECT_NEAR(lin.rms[0] / std::sqrt(0.5 * sum[0]), 1.0, kClosedFormRelTol) << toString(pads) << " traction";
+    EXPECT_NEAR(lin.rms[2] / std::sqrt(0.5 * sum[1]), 1.0, kClosedFormRelTol) << toString(pads) << " friction 1";
+    EXPECT_NEAR(lin.rms[3] / std::sqrt(0.5 * sum[2]), 1.0, kClosedFormRelTol) << toString(pads) << " friction 2";
+  }
 }
 
 TEST(ForcedResponse, RecordsTheAdhesionLimitRmsAgainstThePublishedValues) {
   // Published (rigid / elastic pads, damping degrees 0.1): traction force 1.337 / 1.445 kN,
-  // motor torque 0.351 / 0.374 kNm, friction 0.914 + 0.800 / 0.755 + 0.634 kN. Recorded; the
-  // orders of magnitude and the trends (elastic pads: more traction-force variation, wheel 1
-  // above wheel 2) are asserted.
-  constexpr double kOrderOfMagnitude = 2.0;
+  // motor torque 0.351 / 0.374 kNm, friction 0.914 + 0.800 / 0.755 + 0.634 kN. The values are
+  // recorded (and pinned by the regression test); the physics of the friction and traction
+  // lines is checked in closed form above. Asserted here: the gap to the published values
+  // stays what it is (measured: traction force -34 / -36 %, motor torque -23 / -27 %, friction
+  // -20 / -17 % rigid, -5 / +2 % elastic; the roughness spectrum and the track parameters are
+  // estimates, to be refined by the identification work), and the published trends: elastic
+  // pads raise the traction-force and motor-torque variation and lower the friction
+  // variation; wheel 1 above wheel 2.
+  constexpr double kDocumentedGap = 0.40;  // |ours / published - 1|, worst measured 0.36
   struct Published { PadPreset pads; double t, m, f1, f2; };
   const Published pub[] = {{PadPreset::kRigid, 1337, 351, 914, 800}, {PadPreset::kElastic, 1445, 374, 755, 634}};
-  double traction[2];
+  std::array<double, kDriveOutputs> rms[2];
   for (int k = 0; k < 2; ++k) {
     AdhesionLimitOptions ao;
     ao.pads = pub[k].pads;
     const AdhesionLimitCase c = adhesionLimitCase(ao);
     const LinearForcedResponse lin = linearForcedResponse(c.model, c.regime, c.loads);
-    const double ours[4] = {lin.rms[0], lin.rms[1], lin.rms[2], lin.rms[3]};
     const double theirs[4] = {pub[k].t, pub[k].m, pub[k].f1, pub[k].f2};
     std::cout << toString(pub[k].pads) << " pads (mu_s " << c.static_friction << ", " << c.speed_m_s * 3.6 << " km/h):";
     for (int o = 0; o < 4; ++o) {
-      std::cout << " " << kDriveOutputNames[o] << " " << ours[o] << " (" << theirs[o] << ")";
-      RecordProperty(std::string(toString(pub[k].pads)) + "_" + kDriveOutputNames[o], std::to_string(ours[o]));
-      EXPECT_GT(ours[o], theirs[o] / kOrderOfMagnitude);
-      EXPECT_LT(ours[o], theirs[o] * kOrderOfMagnitude);
+      std::cout << " " << kDriveOutputNames[o] << " " << lin.rms[o] << " (" << theirs[o] << ", "
+                << 100 * (lin.rms[o] / theirs[o] - 1) << " %)";
+      RecordProperty(std::string(toString(pub[k].pads)) + "_" + kDriveOutputNames[o], std::to_string(lin.rms[o]));
+      EXPECT_NEAR(lin.rms[o] / theirs[o], 1.0, kDocumentedGap) << kDriveOutputNames[o];
     }
     std::cout << "\n";
-    EXPECT_GT(ours[2], ours[3]);
-    traction[k] = ours[0];
+    EXPECT_GT(lin.rms[2], lin.rms[3]);  // wheel 1 (next to the crown) above wheel 2
+    rms[k] = lin.rms;
   }
-  EXPECT_LT(traction[0], traction[1]);
+  EXPECT_LT(rms[0][0], rms[1][0]);  // traction force: elastic pads raise it
+  EXPECT_LT(rms[0][1], rms[1][1]);  // motor torque: elastic pads raise it
+  EXPECT_GT(rms[0][2], rms[1][2]);  // friction, wheel 1: elastic pads lower it
+  EXPECT_GT(rms[0][3], rms[1][3]);  // friction, wheel 2: elastic pads lower it
 }
 
 TEST(DriveParameters, BadInputIsRejectedNamingTheField) {
