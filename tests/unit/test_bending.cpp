@@ -190,6 +190,23 @@ TEST(BendingModel, WearRaisesTheBendingFrequencies) {
   for (int n = 2; n <= 3; ++n) EXPECT_LT(fresh[n].frequencyHz(), worn[n].frequencyHz());
 }
 
+TEST(BendingModel, AxleBoxesLowerTheFrequenciesToTheQuotedValues) {
+  // Adding mass without stiffness lowers every natural frequency (Rayleigh's quotient). The
+  // README quotes, new wheels and reference crown, 69.59 / 153.43 Hz with the axle boxes
+  // (without: 72.99 / 154.11 Hz, pinned by the regression test); the exact values are checked
+  // against independent finite elements (FiniteElementsConvergeToTheExactFrequencies, with
+  // boxes) and pinned here to half a unit of the last quoted digit.
+  constexpr double kQuotedTolHz = 0.005;  // two decimals quoted
+  const auto bare = BendingModel(reference(), false).modes(2);
+  const BendingModel boxed(reference(), true);
+  const auto with = boxed.modes(2);
+  for (int n = 2; n <= 3; ++n) EXPECT_LT(with[n].frequencyHz(), bare[n].frequencyHz()) << n;
+  EXPECT_GT(boxed.symmetryIndex(with[2]), 0.9);
+  EXPECT_LT(boxed.symmetryIndex(with[3]), -0.9);
+  EXPECT_NEAR(with[2].frequencyHz(), 69.59, kQuotedTolHz);
+  EXPECT_NEAR(with[3].frequencyHz(), 153.43, kQuotedTolHz);
+}
+
 TEST(BendingModel, RecordsTheDeviationFromThePublishedBendingFrequencies) {
   // Not calibrated yet (lema.md): the uniform beam gives about 73 Hz and 154 Hz, -9 % and
   // -28 %. This test records the deviation and guards it against unintended model changes.

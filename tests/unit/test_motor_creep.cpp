@@ -140,6 +140,21 @@ TEST(Kalker, TableNodesInterpolationAndLimits) {
   EXPECT_THROW(kalkerC11(0.6, 1.0), ValidationError);
 }
 
+TEST(Kalker, ReferenceContactC11QuotedInTheReadme) {
+  // README: c11 = 4.92 for the reference a/b = 1.63 (nu = 0.3). Pinned to half a unit of the
+  // last quoted digit; the physics: it lies between the tabulated nu = 0.25 and 0.5 values at
+  // that a/b (c11 grows with nu), and the creep model uses the Hertz semi-axes of the contact.
+  constexpr double kQuotedTol = 0.005;  // two decimals quoted
+  const auto m = referenceCreep(RailCondition::kDry);
+  const CreepContact& c = m.contact();
+  const double a_over_b = c.semi_axis_x_m / c.semi_axis_y_m;
+  EXPECT_NEAR(a_over_b, 1.63, kQuotedTol);
+  EXPECT_NEAR(c.c11, 4.92, kQuotedTol);
+  EXPECT_NEAR(c.c11, kalkerC11(0.3, a_over_b), 1e-12);
+  EXPECT_GT(c.c11, kalkerC11(0.25, a_over_b));
+  EXPECT_LT(c.c11, kalkerC11(0.5, a_over_b));
+}
+
 TEST(DriveInputs, BadParametersAreRejectedNamingTheField) {
   PolachParameters p;
   p.slip_slope_reduction = 2.0;

@@ -1,6 +1,7 @@
 // Track (MODEL.md §3): closed forms against limits and an independent finite-element rail.
 #include <gtest/gtest.h>
 
+#include <Eigen/Eigenvalues>
 #include <Eigen/SparseCore>
 #include <Eigen/SparseLU>
 #include <cmath>
@@ -181,6 +182,39 @@ TEST(Track, CharacteristicFrequenciesOfTheReferencePresets) {
               150.0, kPublishedTolHz);
   EXPECT_NEAR(characteristicFrequencies(TrackParameters::reference(PadPreset::kRigid)).sleeper_antiresonance_hz,
               200.0, kPublishedTolHz);
+}
+
+TEST(Track, CutOnFrequenciesAreTheTwoMassEigenfrequenciesQuotedInTheReadme) {
+  // Independent route: the cut-on frequencies are where the rail, as a rigid mass m_r per metre
+  // on the pad s_p over the sleeper layer m_s on the ballast s_b, resonates: the eigenvalues
+  // of K = [[s_p, -s_p], [-s_p, s_p + s_b]] against M = diag(m_r, m_s) (Eigen's generalised
+  // solver). The README quotes them (elastic pads 81.3 / 273.7 Hz, rigid 81.9 / 404.4 Hz) and
+  // the anti-resonance (150.3 / 199.5 Hz): pinned to half a unit of the last quoted digit.
+  constexpr double kEigenRelTol = 1e-12;  // 2x2 eigenproblem, round-off only
+  constexpr double kQuotedTolHz = 0.05;   // one decimal quoted
+  struct Quoted {
+    PadPreset pads;
+    double lower, upper, anti;
+  };
+  for (const Quoted& q : {Quoted{PadPreset::kElastic, 81.3, 273.7, 150.3}, Quoted{PadPreset::kRigid, 81.9, 404.4, 199.5}}) {
+    const TrackParameters p = TrackParameters::reference(q.pads);
+    const TrackFrequencies f = characteristicFrequencies(p);
+    Eigen::Matrix2d k, m;
+    k << p.pad_stiffness_n_m2, -p.pad_stiffness_n_m2, -p.pad_stiffness_n_m2,
+        p.pad_stiffness_n_m2 + p.ballast_stiffness_n_m2;
+    m << p.rail_mass_per_length_kg_m, 0, 0, p.sleeper_mass_per_length_kg_m;
+    const Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::Matrix2d> es(k, m);
+    ASSERT_EQ(es.info(), Eigen::Success);
+    const double lower = std::sqrt(es.eigenvalues()[0]) / (2 * pi), upper = std::sqrt(es.eigenvalues()[1]) / (2 * pi);
+    EXPECT_NEAR(f.lower_cut_on_hz / lower, 1.0, kEigenRelTol) << toString(q.pads);
+    EXPECT_NEAR(f.upper_cut_on_hz / upper, 1.0, kEigenRelTol) << toString(q.pads);
+    // The anti-resonance: the sleeper layer alone between pad and ballast (rail held).
+    const double anti = std::sqrt((p.pad_stiffness_n_m2 + p.ballast_stiffness_n_m2) / p.sleeper_mass_per_length_kg_m) / (2 * pi);
+    EXPECT_NEAR(f.sleeper_antiresonance_hz / anti, 1.0, kEigenRelTol) << toString(q.pads);
+    EXPECT_NEAR(lower, q.lower, kQuotedTolHz) << toString(q.pads);
+    EXPECT_NEAR(upper, q.upper, kQuotedTolHz) << toString(q.pads);
+    EXPECT_NEAR(anti, q.anti, kQuotedTolHz) << toString(q.pads);
+  }
 }
 
 TEST(Track, LightlyDampedPeaksAndMinimumAtClosedFormFrequencies) {

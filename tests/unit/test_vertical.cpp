@@ -161,17 +161,93 @@ Excitation referenceExcitation(std::uint64_t seed, bool equal) {
   return e;
 }
 
-TEST(VerticalInteraction, ReferenceExcitationGivesAFewKilonewtonsRms) {
-  // lema.md: with the reference excitation the contact-force variation is a few kN RMS, a few
-  // per cent of the 100 kN static load, as in the thesis.
-  const auto e = referenceExcitation(1, false);
-  const auto s = responseSpectra(model(PadPreset::kRigid), e.lines, e.phases);
+// --- Independent estimate: a rigid wheelset under the bogie ---
+// The wheelset as one rigid body (axle, wheels, crown, axle boxes: mass, centre of mass x_g,
+// roll inertia about x_g), the bogie (M_b, J_b about mid-axle) on the two primary suspensions
+// (k_1 + i w c_1 at l/2 -+ s): a 4 x 4 dynamic stiffness assembled here from the parameters,
+// its receptance at the wheels A_w, then (I / k_H + A_w + alpha_r I) dQ = r with the Hertz
+// k_H and the rail receptance alpha_r (each checked on its own: test_contact, test_track).
+// Nothing of the modal vehicle model is used.
+Eigen::Matrix2cd rigidWheelsetReceptance(const WheelsetParameters& p, const SuspensionParameters& s, double w) {
+  const double mu = p.axleMassPerLength(), l = p.axle_length_m, mid = 0.5 * l;
+  struct B { double x, m, j; };
+  const B bodies[] = {{p.wheel1Position(), p.wheelMass(), p.wheelDiametralInertia()},
+                      {p.wheel2Position(), p.wheelMass(), p.wheelDiametralInertia()},
+                      {p.crown_position_m, p.crown_mass_kg, p.crownDiametralInertia()},
+                      {mid - p.axle_box_half_spacing_m, p.axle_box_mass_kg, 0.0},
+                      {mid + p.axle_box_half_spacing_m, p.axle_box_mass_kg, 0.0}};
+  double mass = mu * l, moment = mu * l * l / 2;
+  for (const B& b : bodies) {
+    mass += b.m;
+    moment += b.m * b.x;
+  }
+  const double xg = moment / mass;
+  double inertia = mu * (std::pow(l - xg, 3) + std::pow(xg, 3)) / 3;
+  for (const B& b : bodies) inertia += b.m * (b.x - xg) * (b.x - xg) + b.j;
+  // q = [z_w, theta_w (about x_g), z_b, theta_b (about mid-axle)], displacements down.
+  Eigen::Matrix4cd d = Eigen::Matrix4cd::Zero();
+  d(0, 0) = -w * w * mass;
+  d(1, 1) = -w * w * inertia;
+  d(2, 2) = -w * w * s.bogie_mass_kg;
+  d(3, 3) = -w * w * s.bogie_roll_inertia_kgm2;
+  const Complex k1(s.primary_stiffness_n_m, w * s.primary_damping_ns_m);
+  for (double sign : {-1.0, 1.0}) {
+    const double xb = mid + sign * p.axle_box_half_spacing_m;
+    // Suspension stretch = bogie point - wheelset point above the box.
+    const Eigen::Vector4d g(-1.0, -(xb - xg), 1.0, xb - mid);
+    d += k1 * (g * g.transpose()).cast<Complex>();
+  }
+  Eigen::Matrix<Complex, 4, 2> f = Eigen::Matrix<Complex, 4, 2>::Zero();
+  const double xw[2] = {p.wheel1Position(), p.wheel2Position()};
   for (int j = 0; j < 2; ++j) {
-    const double rms = s.rms(VerticalOutput::kContactForce, j);
-    std::cout << "wheel " << j + 1 << ": contact force RMS " << rms << " N, axle-box acceleration RMS "
-              << s.rms(VerticalOutput::kAxleBoxAcceleration, j) << " m/s^2\n";
-    EXPECT_GT(rms, 1e3);
-    EXPECT_LT(rms, 1e4);
+    f(0, j) = 1.0;
+    f(1, j) = xw[j] - xg;
+  }
+  const Eigen::Matrix<Complex, 4, 2> u = d.partialPivLu().solve(f);
+  return f.transpose() * u;
+}
+
+// Contact-force RMS at both wheels for the lines and phases, from the rigid-wheelset estimate.
+std::array<double, 2> rigidWheelsetContactForceRms(PadPreset pads, const RoughnessLines& lines, const RailPhases& ph) {
+  const WheelsetParameters w = WheelsetParameters::reference();
+  const SuspensionParameters s = SuspensionParameters::fromTable(ref());
+  const ContactParameters cp = ContactParameters::fromTable(ref());
+  const double k_h = wheelRailContact(cp, w.wheelRadius(), w.material, cp.static_wheel_load_n).stiffness_n_m;
+  const TrackParameters t = TrackParameters::reference(pads);
+  std::array<double, 2> sum{0.0, 0.0};
+  for (std::size_t n = 0; n < lines.frequency_hz.size(); ++n) {
+    const double om = 2 * pi * lines.frequency_hz[n];
+    const Eigen::Matrix2cd lhs = Eigen::Matrix2cd::Identity() * (1.0 / k_h + railReceptance(t, om)) +
+                                 rigidWheelsetReceptance(w, s, om);
+    const Eigen::Vector2cd r(lines.amplitude_m[n] * std::polar(1.0, ph.rail1_rad[n]),
+                             lines.amplitude_m[n] * std::polar(1.0, ph.rail2_rad[n]));
+    const Eigen::Vector2cd dq = lhs.partialPivLu().solve(r);
+    for (int j = 0; j < 2; ++j) sum[j] += std::norm(dq[j]);
+  }
+  return {std::sqrt(0.5 * sum[0]), std::sqrt(0.5 * sum[1])};
+}
+
+TEST(VerticalInteraction, ReferenceRmsAgreesWithTheRigidWheelsetEstimate) {
+  // Without elastic modes the model is the rigid wheelset under the bogie: the independent
+  // 4-DOF estimate must then give the same RMS to round-off.
+  constexpr double kRigidRouteRelTol = 1e-9;
+  // With the two elastic modes (69.6 / 153.4 Hz, above the 41-45 Hz wheelset-on-track
+  // resonance where most of the variance lies) the RMS moves off the rigid estimate by the
+  // wheelset's flexibility: measured 0.04-0.40 % on the four wheels; 1 % leaves a factor 2.5.
+  constexpr double kFlexibilityRelTol = 0.01;
+  const auto e = referenceExcitation(1, false);
+  for (PadPreset pads : {PadPreset::kRigid, PadPreset::kElastic}) {
+    const auto estimate = rigidWheelsetContactForceRms(pads, e.lines, e.phases);
+    const auto rigid = responseSpectra(model(pads, WheelsetParameters::reference(), {0, true}), e.lines, e.phases);
+    const auto full = responseSpectra(model(pads), e.lines, e.phases);
+    for (int j = 0; j < 2; ++j) {
+      const double rms = full.rms(VerticalOutput::kContactForce, j);
+      std::cout << toString(pads) << " pads, wheel " << j + 1 << ": contact force RMS " << rms
+                << " N (rigid wheelset " << rigid.rms(VerticalOutput::kContactForce, j) << " N, estimate " << estimate[j]
+                << " N), axle-box acceleration RMS " << full.rms(VerticalOutput::kAxleBoxAcceleration, j) << " m/s^2\n";
+      EXPECT_NEAR(rigid.rms(VerticalOutput::kContactForce, j) / estimate[j], 1.0, kRigidRouteRelTol) << j;
+      EXPECT_NEAR(rms / estimate[j], 1.0, kFlexibilityRelTol) << j;
+    }
   }
 }
 
