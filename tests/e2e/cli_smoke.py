@@ -4,6 +4,7 @@ reference set, prints valid JSON with --json, writes its CSV, and rejects bad in
 status 2 and a message naming the field. Usage: cli_smoke.py PATH_TO_WHEELSET"""
 import csv
 import json
+import math
 import subprocess
 import sys
 import tempfile
@@ -12,6 +13,15 @@ import unittest
 WHEELSET = sys.argv.pop(1) if len(sys.argv) > 1 else "build/clients/cli/wheelset"
 PUBLISHED_TORSION_HZ = (54.5, 494.6)
 PUBLISHED_REL_TOL = 0.01  # the reference set was fitted to the published torsion frequencies
+# Time domain against linearised at full excitation: at most 0.02 % measured on this 8 s case
+# with 0.5 Hz lines; the bound is the README's 0.3 %, which the unit test
+# ForcedResponse.LinearisedAndTimeDomainAgreeAtFullExcitation asserts on the 30 s reference
+# case (0.22 % measured there).
+FULL_EXCITATION_REL_TOL = 0.003
+
+
+def finite(x):
+    return isinstance(x, (int, float)) and not isinstance(x, bool) and math.isfinite(x)
 
 
 def run(*args, expect=0):
@@ -41,7 +51,9 @@ class CliSmoke(unittest.TestCase):
     def test_modes_reports_the_published_torsion_frequencies(self):
         j = run_json("modes")
         elastic = [m for m in j["torsion"]["modes"] if m["kind"] == "elastic"]
+        self.assertEqual(len(elastic), len(PUBLISHED_TORSION_HZ))  # --modes 2 by default
         for m, pub in zip(elastic, PUBLISHED_TORSION_HZ):
+            self.assertTrue(finite(m["frequency_hz"]))
             self.assertAlmostEqual(m["frequency_hz"] / pub, 1.0, delta=PUBLISHED_REL_TOL)
         self.assertEqual(len(j["bending"]["modes"]), 4)
 
@@ -51,6 +63,7 @@ class CliSmoke(unittest.TestCase):
         rows = csv_rows(out)
         self.assertEqual(len(rows), 301)  # header + points
         self.assertEqual(len(j["receptance"]["frequency_hz"]), 300)
+        self.assertTrue(all(finite(f) for f in j["receptance"]["frequency_hz"]))
         self.assertIn("sym_wheel1_amplitude_m_per_N", rows[0])
 
     def test_track_and_frf_report_both_pad_presets(self):
@@ -67,7 +80,11 @@ class CliSmoke(unittest.TestCase):
         s = run_json("spectra", "--pads", "rigid", "--df", "0.5", "--out-dir", self.dir)
         q = run_json("forces", "--pads", "rigid", "--df", "0.5", "--duration", "2", "--sample-rate", "4096",
                      "--out-dir", self.dir)
-        rms_spectrum = s["presets"]["rigid"]["rms"]["contact_force_N"][0]
+        rms_both = s["presets"]["rigid"]["rms"]["contact_force_N"]
+        self.assertEqual(len(rms_both), 2)
+        self.assertTrue(all(finite(r) and r > 0 for r in rms_both))
+        rms_spectrum = rms_both[0]
+        self.assertEqual(len(q["presets"]["rigid"]["wheels"]), 2)
         wheel = q["presets"]["rigid"]["wheels"][0]
         self.assertAlmostEqual(wheel["mean_n"] / 100e3, 1.0, places=9)
         # lines on the FFT bins of the 2 s record: Parseval holds to round-off
@@ -75,18 +92,27 @@ class CliSmoke(unittest.TestCase):
 
     def test_drive_analyses_run_and_agree(self):
         st = run_json("stationary", "--out-dir", self.dir)
+        self.assertEqual(len(st["regimes"]), 1)  # constant supply at V_n: one regime
         self.assertEqual(st["regimes"][0]["branch"], "ascending")
+        self.assertTrue(st["adhesion_limit"]["found"])
+        self.assertTrue(finite(st["adhesion_limit"]["creepage"]))
+        self.assertGreater(st["adhesion_limit"]["creepage"], st["regimes"][0]["creepage"])
         self.assertLess(abs(st["regimes"][0]["torque_residual_nm"]), 1e-6)
         stab = run_json("stability", "--creepage-ratio", "2", "--undamped")
         self.assertEqual(stab["regimes"][-1]["stability"]["classification"], "unstable")
         creep = run_json("creep", "--condition", "wet", "--out-dir", self.dir)
+        self.assertTrue(creep["adhesion_limit_found"])  # wet friction falls with slip: a maximum exists
+        self.assertTrue(finite(creep["adhesion_force_n"]))
         self.assertGreater(creep["adhesion_force_n"], 0)
         forced = run_json("forced", "--pads", "rigid", "--method", "both", "--duration", "8", "--transient", "4",
                           "--df", "0.5", "--out-dir", self.dir)
         p = forced["presets"]["rigid"]
+        self.assertEqual(sorted(p["linear"]["rms"]), sorted(p["time"]["rms"]))
+        self.assertEqual(len(p["linear"]["rms"]), 4)  # traction, motor torque, two friction forces
         for name, lin in p["linear"]["rms"].items():
-            # full excitation: the nonlinearity changes the RMS by well under 1 %
-            self.assertAlmostEqual(p["time"]["rms"][name] / lin, 1.0, delta=0.01)
+            self.assertTrue(finite(lin) and lin > 0, name)
+            self.assertTrue(finite(p["time"]["rms"][name]), name)
+            self.assertAlmostEqual(p["time"]["rms"][name] / lin, 1.0, delta=FULL_EXCITATION_REL_TOL)
 
     def test_a_user_parameter_file_is_honoured(self):
         # params --json round-trips to a parameter file; a changed value changes the result

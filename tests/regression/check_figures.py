@@ -1,7 +1,8 @@
 #!/usr/bin/python3
 """Regression check of the figures the README quotes, OpenFAST-style: each figure is computed
 by the `wheelset` program (the README's own commands) and compared with its baseline in
-reference_figures.json within a relative tolerance; NaN or a missing figure always fails.
+reference_figures.json within a relative tolerance; NaN, infinity, a missing figure, a list of
+another length or an empty one always fails, as does a computed figure with no baseline.
 The baselines are this code's own results, kept on purpose: after an intended change, rerun
 with --update and commit the new file with the reason.
 
@@ -61,10 +62,46 @@ def flatten(value):
     return value if isinstance(value, list) else [value]
 
 
+def is_number(x):
+    return isinstance(x, (int, float)) and not isinstance(x, bool) and math.isfinite(x)
+
+
+def matches(expected, got):
+    """A figure matches its baseline when both are finite numbers (or non-empty lists of them of
+    the same length) agreeing entry by entry within RELATIVE_TOLERANCE. NaN, infinities, text,
+    a missing, short or empty list all fail."""
+    e, g = flatten(expected), flatten(got)
+    if not e or len(e) != len(g):
+        return False
+    if not all(is_number(x) for x in e + g):
+        return False
+    return all(abs(y - x) <= RELATIVE_TOLERANCE * abs(x) for x, y in zip(e, g))
+
+
+def self_check():
+    """The comparison must be able to fail: short, empty, non-finite and wrong values."""
+    assert matches(1.0, 1.0) and matches([1.0, 2.0], [1.0, 2.0])
+    assert not matches([1.0, 2.0], [1.0])
+    assert not matches([1.0], [1.0, 2.0])
+    assert not matches([], [])
+    assert not matches(1.0, [])
+    assert not matches(1.0, None)
+    assert not matches(1.0, float("nan"))
+    assert not matches(1.0, float("inf"))
+    assert not matches(float("nan"), float("nan"))
+    assert not matches(1.0, "1.0")
+    assert not matches(1.0, True)
+    assert not matches(1.0, 1.0 + 2 * RELATIVE_TOLERANCE)
+
+
 def main():
+    self_check()
     cli = sys.argv[1]
     current = figures(cli)
     if "--update" in sys.argv:
+        bad = [k for k, v in current.items() if not matches(v, v)]
+        if bad:
+            raise SystemExit(f"not writing baselines: non-finite or empty figures {bad}")
         with open(BASELINE, "w") as out:
             json.dump(current, out, indent=2, sort_keys=True)
             out.write("\n")
@@ -75,13 +112,16 @@ def main():
     passed = failed = 0
     for key, expected in sorted(baseline.items()):
         got = current.get(key)
-        ok = got is not None
-        if ok:
-            for e, g in zip(flatten(expected), flatten(got)):
-                ok &= isinstance(g, (int, float)) and math.isfinite(g) and abs(g - e) <= RELATIVE_TOLERANCE * abs(e)
+        ok = matches(expected, got)
         print(f"{'ok  ' if ok else 'FAIL'} {key}: {got} (baseline {expected})")
         passed += ok
         failed += not ok
+    for key in sorted(set(current) - set(baseline)):
+        print(f"FAIL {key}: {current[key]} has no baseline (run with --update and commit the reason)")
+        failed += 1
+    if not baseline:
+        print("FAIL: the baseline file holds no figures")
+        failed += 1
     print(f"{passed} passed, {failed} failed")
     return 1 if failed else 0
 
