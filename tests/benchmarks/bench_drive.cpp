@@ -1,4 +1,6 @@
-// Speed of the longitudinal drive analyses: the 30 s forced-response simulation (time domain),
+// Speed of the longitudinal drive analyses: the "30 s" forced-response simulation (time domain:
+// 4 s transient + a 26 s record, which the solver rounds up to 28 s, whole 4 s periods of the
+// 0.25 Hz load lines; 32 s simulated, 640 000 RK4 steps of 5e-5 s),
 // the linearised frequency-domain RMS (the optimiser's inner loop, target < 1 ms), and the
 // pieces it is made of. Run: build/tests/bench_drive.
 
@@ -21,7 +23,7 @@ void BM_ForcedResponseTimeDomain30s(benchmark::State& state) {
   o.transient_s = 4.0;
   o.record_s = 26.0;
   for (auto _ : state) benchmark::DoNotOptimize(forcedResponse(c.model, c.regime, c.loads, o));
-  state.SetLabel("RK4 dt = 5e-5 s, 600000 steps, loads synthesised at 40 kHz, spectra of 4 outputs");
+  state.SetLabel("RK4 dt = 5e-5 s, 640000 steps (4 s + 28 s), loads synthesised at 40 kHz, spectra of 4 outputs");
 }
 BENCHMARK(BM_ForcedResponseTimeDomain30s)->Unit(benchmark::kMillisecond);
 
