@@ -5,9 +5,9 @@
 #include <numeric>
 #include <random>
 
-#include "nlp_detail.hpp"
+#include "wheelset/optimiser/latin_hypercube.hpp"
 
-namespace wheelset::optimiser::detail {
+namespace wheelset::optimiser {
 namespace {
 
 // The top 53 bits as a double in [0, 1): exact, no rounding up to 1.
@@ -35,4 +35,4 @@ std::vector<std::vector<double>> latinHypercube(std::size_t count, std::size_t d
   return points;
 }
 
-}  // namespace wheelset::optimiser::detail
+}  // namespace wheelset::optimiser

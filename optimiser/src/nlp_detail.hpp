@@ -2,6 +2,7 @@
 // Internal to the Ipopt layer: the model seen in variables scaled to [0, 1], with its cache and
 // finite-difference derivatives, and the multi-start sampling. Not installed, not public.
 
+#include "wheelset/optimiser/latin_hypercube.hpp"
 #include <chrono>
 #include <cstdint>
 #include <deque>
@@ -86,8 +87,6 @@ void fill(NlpStartResult& result, const Sample& sample, const NlpOptions& option
 /// if the model agrees there (evaluates, stays feasible, no worse than the tolerance); else u.
 std::vector<double> snapToBounds(const std::vector<double>& u, ScaledModel& model, const NlpOptions& options);
 
-/// `count` points of a Latin hypercube in [0, 1)^dims: each dimension's values fall one in each
-/// of `count` equal strata. std::mt19937_64 with our own mapping, so identical on every platform.
-std::vector<std::vector<double>> latinHypercube(std::size_t count, std::size_t dims, std::uint64_t seed);
+using wheelset::optimiser::latinHypercube;  // public: wheelset/optimiser/latin_hypercube.hpp
 
 }  // namespace wheelset::optimiser::detail

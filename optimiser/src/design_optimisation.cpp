@@ -1,0 +1,162 @@
+#include "wheelset/optimiser/design_optimisation.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "wheelset/case/case_models.hpp"
+#include "wheelset/validation.hpp"
+
+namespace wheelset::optimiser {
+
+CaseOutput timeDomainCounterpart(CaseOutput o) {
+  switch (o) {
+    case CaseOutput::kTractionForceRms: return CaseOutput::kTractionForceRmsTime;
+    case CaseOutput::kMotorTorqueRms: return CaseOutput::kMotorTorqueRmsTime;
+    case CaseOutput::kFrictionWheel1Rms: return CaseOutput::kFrictionWheel1RmsTime;
+    case CaseOutput::kFrictionWheel2Rms: return CaseOutput::kFrictionWheel2RmsTime;
+    default: return o;
+  }
+}
+
+void DesignProblem::validate() const {
+  require(!scenarios.empty(), "design.scenarios", 0.0, "at least one scenario");
+  require(!variables.empty(), "design.variables", 0.0, "at least one design variable");
+  for (std::size_t k = 0; k < scenarios.size(); ++k) {
+    scenarios[k].analysis_case.validate();
+    requireNonNegative(indexedField("design.scenarios", k) + ".weight", scenarios[k].weight);
+  }
+  for (std::size_t i = 0; i < variables.size(); ++i) {
+    const DesignVariable& v = variables[i];
+    const std::string f = indexedField("design.variables", i);
+    requireFinite(f + ".lower", v.lower);
+    requireFinite(f + ".upper", v.upper);
+    require(v.lower < v.upper, f + ".lower", v.lower, f + ".lower < " + f + ".upper (= " + formatValue(v.upper) + ")");
+    if (v.start) requireInClosedRange(f + ".start", *v.start, v.lower, v.upper);
+    AnalysisCase probe = scenarios.front().analysis_case;
+    probe.set(v.name, v.lower);  // a case field or a parameter key
+  }
+  for (std::size_t i = 0; i < constraints.size(); ++i) {
+    const std::string f = indexedField("design.constraints", i);
+    require(!(std::isnan(constraints[i].lower) || std::isnan(constraints[i].upper)), f, NAN, f + " bounds are not NaN");
+    require(constraints[i].lower <= constraints[i].upper, f + ".lower", constraints[i].lower, f + ".lower <= upper");
+  }
+}
+
+DesignProblem DesignProblem::reference() {
+  DesignProblem p;
+  Scenario s;
+  s.name = "adhesion limit, elastic pads";
+  s.analysis_case.pads = PadPreset::kElastic;
+  p.scenarios.push_back(s);
+  const double l = ParameterTable::reference().entry("axle.length").value;
+  p.variables = {{"guidance_stiffness_n_m", 5e6, 60e6, std::nullopt},
+                 {"coupling_damping_degree", 0.01, 0.5, std::nullopt},
+                 {"crown_position_m", l / 4, l / 2, std::nullopt}};
+  return p;
+}
+
+namespace {
+
+std::vector<CaseOutput> neededOutputs(const DesignProblem& p, CaseOutput objective) {
+  std::vector<CaseOutput> out = {objective};
+  for (const auto& c : p.constraints)
+    if (std::find(out.begin(), out.end(), c.output) == out.end()) out.push_back(c.output);
+  return out;
+}
+
+AnalysisCase atDesign(const AnalysisCase& base, const DesignProblem& p, const std::vector<double>& x) {
+  AnalysisCase c = base;
+  for (std::size_t i = 0; i < x.size(); ++i) c.set(p.variables[i].name, x[i]);
+  return c;
+}
+
+// Aggregated objective as the NLP reports it.
+double aggregate(const DesignProblem& p, const std::vector<double>& f) {
+  if (p.aggregation == Aggregation::kWorstCase) return *std::max_element(f.begin(), f.end());
+  double sw = 0, s = 0;
+  for (std::size_t k = 0; k < f.size(); ++k) sw += p.scenarios[k].weight, s += p.scenarios[k].weight * f[k];
+  return s / sw;
+}
+
+}  // namespace
+
+DesignResult optimiseDesign(const DesignProblem& p, const DesignOptions& o) {
+  p.validate();
+  const std::size_t ns = p.scenarios.size();
+  const std::vector<CaseOutput> outputs = neededOutputs(p, p.objective);
+  int case_evaluations = 0;
+  // Points x scenarios -> one batch of cases over the cores.
+  auto evaluate = [&](const std::vector<std::vector<double>>& points) {
+    std::vector<AnalysisCase> cases;
+    for (const auto& x : points)
+      for (const auto& s : p.scenarios) cases.push_back(atDesign(s.analysis_case, p, x));
+    const std::vector<CaseOutcome> r = evaluateBatch(cases, outputs, o.threads);
+    case_evaluations += static_cast<int>(cases.size());
+    std::vector<PointValues> out(points.size());
+    for (std::size_t k = 0; k < points.size(); ++k) {
+      PointValues& v = out[k];
+      v.ok = true;
+      for (std::size_t s = 0; s < ns; ++s) {
+        const CaseOutcome& c = r[k * ns + s];
+        if (!c.ok) {
+          v.ok = false;
+          v.error = p.scenarios[s].name + ": " + c.error;
+          break;
+        }
+        v.objectives.push_back(c.values.at(info(p.objective).name));
+        for (const auto& b : p.constraints) v.constraints.push_back(c.values.at(info(b.output).name));
+      }
+    }
+    return out;
+  };
+  NlpProblem nlp;
+  const AnalysisCase& first = p.scenarios.front().analysis_case;
+  for (const auto& v : p.variables) {
+    const double start = v.start ? *v.start : std::clamp(first.get(v.name), v.lower, v.upper);
+    nlp.variables.push_back({v.name, v.lower, v.upper, start});
+  }
+  for (std::size_t s = 0; s < ns; ++s)
+    for (const auto& b : p.constraints)
+      nlp.constraints.push_back({std::string(info(b.output).name) + " @ " + p.scenarios[s].name, b.lower, b.upper});
+  nlp.scenarios = ns;
+  nlp.aggregation = p.aggregation;
+  if (p.aggregation == Aggregation::kWeightedMean)
+    for (const auto& s : p.scenarios) nlp.weights.push_back(s.weight);
+  nlp.evaluate = evaluate;
+  const NlpResult r = minimise(nlp, o.nlp);
+
+  DesignResult out;
+  out.status = r.status;
+  out.message = r.message;
+  out.iterations = r.iterations;
+  out.history = r.history;
+  std::vector<double> x_ref;
+  for (const auto& v : nlp.variables) x_ref.push_back(v.start);
+  // The optimum and the reference design, each with the linearised and the time-domain value.
+  auto point = [&](const std::vector<double>& x) {
+    DesignPoint d;
+    for (std::size_t i = 0; i < x.size(); ++i) d.variables[p.variables[i].name] = x[i];
+    const CaseOutput time_output = timeDomainCounterpart(p.objective);
+    std::vector<AnalysisCase> cases;
+    for (const auto& s : p.scenarios) cases.push_back(atDesign(s.analysis_case, p, x));
+    std::vector<CaseOutput> wanted = {p.objective};
+    if (o.time_recheck && time_output != p.objective) wanted.push_back(time_output);
+    const auto res = evaluateBatch(cases, wanted, o.threads);
+    case_evaluations += static_cast<int>(cases.size());
+    std::vector<double> t;
+    for (std::size_t s = 0; s < ns; ++s) {
+      if (!res[s].ok) throw ValidationError("design.point", p.scenarios[s].name, "the design evaluates: " + res[s].error);
+      d.scenario_objectives.push_back(res[s].values.at(info(p.objective).name));
+      if (wanted.size() > 1) t.push_back(res[s].values.at(info(time_output).name));
+    }
+    d.objective = aggregate(p, d.scenario_objectives);
+    if (!t.empty()) d.objective_time = aggregate(p, t);
+    return d;
+  };
+  if (r.evaluated) out.optimum = point(r.x);
+  out.reference = point(x_ref);
+  out.evaluations = case_evaluations;
+  return out;
+}
+
+}  // namespace wheelset::optimiser
