@@ -216,6 +216,12 @@ IdentificationResult identify(const AnalysisCase& base, const std::vector<Measur
     if (ip.identifiable) r.fitted_case.set(p.name, ip.value);
     r.parameters.push_back(ip);
   }
+  std::string hidden;
+  for (const IdentifiedParameter& ip : r.parameters)
+    if (!ip.identifiable) hidden += (hidden.empty() ? "" : ", ") + ip.name;
+  if (!hidden.empty())
+    r.message += (r.message.empty() ? "" : "; ") + std::string("not identifiable (kept at the start in the fitted case, ") +
+                 "file and residual table): " + hidden;
   r.fitted_table = parameterTable(r.fitted_case);
   for (const IdentifiedParameter& ip : r.parameters) {
     if (!ip.identifiable) continue;
