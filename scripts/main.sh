@@ -3,7 +3,8 @@
 # writing to out/: the wheelset's natural frequencies and receptances, the track receptances,
 # the vertical wheelset-track FRFs and response spectra for the reference roughness at 71.4 km/h,
 # the synthesised contact forces Q1(t), Q2(t) (both pad presets), the drive's stationary regimes
-# and stability, and its forced response at the adhesion limit (time domain and linearised).
+# and stability, its forced response at the adhesion limit (time domain and linearised), and the
+# reference design optimisation (k_y, coupling damping, crown position; optimum vs reference).
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 build=${WHEELSET_BUILD_DIR:-$root/build}
@@ -23,4 +24,5 @@ cli="$build/clients/cli/wheelset"
 "$cli" stationary --out-dir "$out"
 "$cli" stability --creepage-ratio 1
 "$cli" forced --method both --duration 30 --out-dir "$out"
+"$cli" optimise --out "$out/optimise.json"
 echo "main job: results in $out"
