@@ -32,14 +32,18 @@ file(GLOB WHEELSET_BENCHMARKS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/benc
 foreach(src ${WHEELSET_BENCHMARKS})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
-  target_link_libraries(${name} PRIVATE wheelset_solver benchmark::benchmark_main)
+  target_link_libraries(${name} PRIVATE wheelset_solver wheelset_optimiser benchmark::benchmark_main)
 endforeach()
 
 # End-to-end: the command-line program on the embedded reference set.
 add_test(NAME e2e.cli_smoke COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/e2e/cli_smoke.py $<TARGET_FILE:wheelset>)
 set_tests_properties(e2e.cli_smoke PROPERTIES LABELS "e2e" TIMEOUT 300)
+add_test(NAME e2e.cli_optimise COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/e2e/cli_optimise.py $<TARGET_FILE:wheelset>)
+set_tests_properties(e2e.cli_optimise PROPERTIES LABELS "e2e" TIMEOUT 600)
 add_test(NAME e2e.cli_validity COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/e2e/cli_validity.py $<TARGET_FILE:wheelset>)
 set_tests_properties(e2e.cli_validity PROPERTIES LABELS "e2e" TIMEOUT 300)
+add_test(NAME e2e.cli_identify COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/e2e/cli_identify.py $<TARGET_FILE:wheelset>)
+set_tests_properties(e2e.cli_identify PROPERTIES LABELS "e2e" TIMEOUT 120)
 
 # Regression: the figures the README quotes against their baselines (tests/regression).
 add_test(NAME regression.readme_figures

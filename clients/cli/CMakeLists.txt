@@ -3,7 +3,6 @@ add_executable(wheelset
   args.cpp
   common.cpp
   option_names.cpp
-  case_options.cpp
   command_params.cpp
   command_modes.cpp
   command_receptance.cpp
@@ -13,5 +12,12 @@ add_executable(wheelset
   command_spectra.cpp
   drive_common.cpp
   command_drive.cpp
-  command_forced.cpp)
-target_link_libraries(wheelset PRIVATE wheelset_solver nlohmann_json::nlohmann_json)
+  command_forced.cpp
+  case_options.cpp
+  progress_line.cpp
+  design_options.cpp
+  command_optimise.cpp
+  command_study.cpp
+  command_help.cpp
+  command_identify.cpp)
+target_link_libraries(wheelset PRIVATE wheelset_solver wheelset_optimiser nlohmann_json::nlohmann_json)

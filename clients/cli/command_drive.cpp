@@ -5,6 +5,7 @@
 
 #include "commands.hpp"
 #include "drive_common.hpp"
+#include "wheelset/optimiser/hopf_study.hpp"
 #include "wheelset/published.hpp"
 #include "wheelset/validation.hpp"
 
@@ -199,7 +200,7 @@ int runFreeMotion(const std::vector<std::string>& argv) {
 
 int runHopf(const std::vector<std::string>& argv) {
   auto opts = driveOptionNames();
-  opts.insert({"parameter", "degrees", "duration", "perturbation"});
+  opts.insert({"parameter", "degrees", "duration", "perturbation", "threads"});
   const Args a(argv, opts, driveFlagNames());
   const std::string which = a.text("parameter", "coupling");
   if (which != "coupling" && which != "guidance")
@@ -215,8 +216,10 @@ int runHopf(const std::vector<std::string>& argv) {
   DriveModel base = caseDriveBase(c, t, caseWheelset(c, t));
   // Default static friction: the reference case's, whose adhesion limit carries the nominal torque.
   if (!a.has("mu-s")) base = base.withStaticFriction(staticFrictionForNominalAdhesionLimit(base));
-  const HopfDiagram h = hopfDiagram(base, which == "coupling" ? HopfParameter::kCoupling : HopfParameter::kGuidance,
-                                    degrees, kappa, freeMotionOptions(a));
+  // The points are independent: spread over the cores (--threads, default all).
+  const HopfDiagram h = optimiser::hopfDiagramParallel(
+      base, which == "coupling" ? HopfParameter::kCoupling : HopfParameter::kGuidance, degrees, kappa,
+      freeMotionOptions(a), a.integer("threads", 0));
   const std::string path = outputFile(a, "hopf_" + which + ".csv");
   std::ofstream csv = openCsv(path);
   csv << "damping_degree,max_real_part_per_s,state,mode,frequency_hz,twist_amplitude_rad,rebound_amplitude_m,"

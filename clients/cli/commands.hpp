@@ -19,6 +19,10 @@ int runStationary(const std::vector<std::string>& args);  // stationary regimes,
 int runStability(const std::vector<std::string>& args);   // eigenvalues of the linearised drive
 int runFreeMotion(const std::vector<std::string>& args);  // nonlinear free motion, limit cycle
 int runHopf(const std::vector<std::string>& args);        // Hopf diagram over a damping degree
-int runForced(const std::vector<std::string>& args);      // forced response at the adhesion limit
+int runForced(const std::vector<std::string>& args);      // forced response at an operating point
+int runOptimise(const std::vector<std::string>& args);    // design optimisation (Ipopt)
+int runStudy(const std::vector<std::string>& args);       // design study: grid or Latin hypercube
+int runIdentify(const std::vector<std::string>& args);    // identification from measurement files (Ceres)
+std::string identifyUsage();                              // `identify --help` text
 
 }  // namespace wheelset::cli

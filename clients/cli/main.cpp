@@ -22,6 +22,7 @@
 #include <vector>
 
 #include "commands.hpp"
+#include "command_help.hpp"
 #include "option_names.hpp"
 #include "wheelset/scalar_root.hpp"
 #include "wheelset/validation.hpp"
@@ -43,7 +44,10 @@ const char* kUsage =
     "  stability   eigenvalues of the linearised drive: frequencies, damping ratios, classification\n"
     "  free-motion nonlinear free motion from a perturbed regime, limit-cycle detection (CSV)\n"
     "  hopf        Hopf diagram: limit-cycle amplitude against the coupling or guidance damping degree\n"
-    "  forced      forced response at the adhesion limit to the rough-track contact forces\n"
+    "  forced      forced response at an operating point to the rough-track contact forces\n"
+    "  optimise    design optimisation: guidance stiffness, coupling damping, crown position (Ipopt)\n"
+    "  study       design study: grid or Latin hypercube over case fields, any outputs (parallel)\n"
+    "  identify    fit parameters to measurement files (receptances, frequencies, axle-box RMS; Ceres)\n"
     "common options: --params FILE (default: embedded reference set), --wear new|half-worn|worn,\n"
     "                --crown-position M (from the end next to wheel 1), --json\n";
 
@@ -65,6 +69,9 @@ int main(int argc, char** argv) {
       {"free-motion", wheelset::cli::runFreeMotion},
       {"hopf", wheelset::cli::runHopf},
       {"forced", wheelset::cli::runForced},
+      {"optimise", wheelset::cli::runOptimise},
+      {"study", wheelset::cli::runStudy},
+      {"identify", wheelset::cli::runIdentify},
   };
   if (argc < 2 || std::string(argv[1]) == "--help" || std::string(argv[1]) == "help") {
     std::cout << kUsage;
@@ -75,8 +82,14 @@ int main(int argc, char** argv) {
     std::cerr << "error: unknown command '" << argv[1] << "'\n" << kUsage;
     return 2;
   }
+  const std::vector<std::string> args(argv + 2, argv + argc);
+  for (const auto& x : args)
+    if (x == "--help" || x == "-h") {
+      std::cout << wheelset::cli::commandHelp(it->first);
+      return 0;
+    }
   try {
-    return it->second(std::vector<std::string>(argv + 2, argv + argc));
+    return it->second(args);
   } catch (const wheelset::ValidationError& e) {
     std::cerr << "error: " << wheelset::cli::withOptionName(e).what() << '\n';
     return 2;

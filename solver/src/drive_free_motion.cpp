@@ -127,37 +127,41 @@ EnergyBalance energyBalance(const DriveModel& m, const DriveModel::State<double>
   return e;
 }
 
-HopfDiagram hopfDiagram(const DriveModel& base, HopfParameter param, const std::vector<double>& degrees, double kappa,
-                        const FreeMotionOptions& o) {
+void requireHopfDegrees(const std::vector<double>& degrees) {
   require(!degrees.empty(), "hopf.degrees", 0.0, "at least one damping degree");
   for (std::size_t k = 1; k < degrees.size(); ++k)
     require(degrees[k] > degrees[k - 1], indexedField("hopf.degrees", k), degrees[k],
             "hopf.degrees strictly increasing (the crossing is interpolated between neighbours)");
-  HopfDiagram d;
-  d.parameter = param;
-  d.creepage_ratio = kappa;
-  d.speed_m_s = speedAtCreepageRatio(base, kappa);
-  const double s_target = kappa * base.creep().requireAdhesionLimit(d.speed_m_s, base.staticLoad()).creepage;
-  for (double z : degrees) {
-    DriveParameters dp = base.drive();
-    dp.speed_m_s = d.speed_m_s;
-    (param == HopfParameter::kCoupling ? dp.coupling_damping_degree : dp.guidance_damping_degree) = z;
-    dp.coupling_damping_nms_rad.reset();
-    dp.guidance_damping_ns_m.reset();
-    const DriveModel m = base.withDrive(dp);
-    const auto regimes = stationaryRegimes(m);
-    require(!regimes.empty(), "hopf.creepage_ratio", kappa, "a stationary regime exists at this creepage ratio");
-    const StationaryRegime* r = &regimes.front();
-    for (const auto& g : regimes)
-      if (std::abs(g.creepage - s_target) < std::abs(r->creepage - s_target)) r = &g;
-    HopfPoint pt;
-    pt.damping_degree = z;
-    const StabilityResult st = linearStability(m, *r);
-    pt.max_real_part = st.max_real_part;
-    pt.critical_frequency_hz = st.max_real_part_frequency_hz;
-    pt.cycle = freeMotion(m, *r, o).cycle;
-    d.points.push_back(pt);
-  }
+}
+
+double hopfSpeed(const DriveModel& base, double kappa) { return speedAtCreepageRatio(base, kappa); }
+
+HopfPoint hopfPoint(const DriveModel& base, HopfParameter param, double z, double kappa, double speed,
+                    const FreeMotionOptions& o) {
+  const double s_target = kappa * base.creep().requireAdhesionLimit(speed, base.staticLoad()).creepage;
+  DriveParameters dp = base.drive();
+  dp.speed_m_s = speed;
+  (param == HopfParameter::kCoupling ? dp.coupling_damping_degree : dp.guidance_damping_degree) = z;
+  dp.coupling_damping_nms_rad.reset();
+  dp.guidance_damping_ns_m.reset();
+  const DriveModel m = base.withDrive(dp);
+  const auto regimes = stationaryRegimes(m);
+  require(!regimes.empty(), "hopf.creepage_ratio", kappa, "a stationary regime exists at this creepage ratio");
+  const StationaryRegime* r = &regimes.front();
+  for (const auto& g : regimes)
+    if (std::abs(g.creepage - s_target) < std::abs(r->creepage - s_target)) r = &g;
+  HopfPoint pt;
+  pt.damping_degree = z;
+  const StabilityResult st = linearStability(m, *r);
+  pt.max_real_part = st.max_real_part;
+  pt.critical_frequency_hz = st.max_real_part_frequency_hz;
+  pt.cycle = freeMotion(m, *r, o).cycle;
+  return pt;
+}
+
+void locateHopfCrossing(HopfDiagram& d) {
+  d.hopf_point = -1;
+  d.crossing.clear();
   for (std::size_t k = 1; k < d.points.size(); ++k) {
     const double a = d.points[k - 1].max_real_part, b = d.points[k].max_real_part;
     if ((a > 0) != (b > 0)) {
@@ -171,9 +175,20 @@ HopfDiagram hopfDiagram(const DriveModel& base, HopfParameter param, const std::
         d.crossing = std::abs(fa - fb) <= 0.1 * std::max(fa, fb) ? "Hopf" : "mode switch";
       else
         d.crossing = (fa == 0 && fb == 0) ? "fold" : "mode switch";
-      break;
+      return;
     }
   }
+}
+
+HopfDiagram hopfDiagram(const DriveModel& base, HopfParameter param, const std::vector<double>& degrees, double kappa,
+                        const FreeMotionOptions& o) {
+  requireHopfDegrees(degrees);
+  HopfDiagram d;
+  d.parameter = param;
+  d.creepage_ratio = kappa;
+  d.speed_m_s = hopfSpeed(base, kappa);
+  for (double z : degrees) d.points.push_back(hopfPoint(base, param, z, kappa, d.speed_m_s, o));
+  locateHopfCrossing(d);
   return d;
 }
 

@@ -76,4 +76,14 @@ struct HopfDiagram {
 HopfDiagram hopfDiagram(const DriveModel& base, HopfParameter p, const std::vector<double>& degrees,
                         double creepage_ratio, const FreeMotionOptions& o = {});
 
+/// The pieces of the diagram, so that the points can be evaluated independently (in parallel,
+/// optimiser/hopf_study.hpp): the diagram's speed, one point, and the crossing of a swept grid.
+double hopfSpeed(const DriveModel& base, double creepage_ratio);
+HopfPoint hopfPoint(const DriveModel& base, HopfParameter p, double degree, double creepage_ratio, double speed_m_s,
+                    const FreeMotionOptions& o = {});
+/// Sets hopf_point and crossing from d.points (increasing degrees).
+void locateHopfCrossing(HopfDiagram& d);
+/// ValidationError unless the degrees are non-empty and strictly increasing.
+void requireHopfDegrees(const std::vector<double>& degrees);
+
 }  // namespace wheelset

@@ -1,0 +1,67 @@
+#include "command_help.hpp"
+
+#include <map>
+
+#include "commands.hpp"
+
+namespace wheelset::cli {
+
+namespace {
+
+const char* kCaseOptions =
+    "case options (drive commands, forced, optimise, study):\n"
+    "  --case FILE            an analysis case as JSON (the \"case\" of any result); options override it\n"
+    "  --params FILE          parameter file (every key; default: the embedded reference set)\n"
+    "  --set KEY=V[,KEY=V]    override parameter-file keys or numeric case fields\n"
+    "  --wear new|half-worn|worn   --crown-position M   --condition dry|wet   --mu-s MU\n"
+    "  --operating-point adhesion-limit|nominal-torque|creepage-ratio|speed\n"
+    "  --speed M/S | --creepage-ratio K   (each implies its operating point)\n"
+    "  --coupling-damping Z  --guidance-damping Z  --guidance-stiffness N/M  --undamped\n"
+    "  --motor kloss|circuit  --stator-resistance-ratio R\n";
+const char* kExcitationOptions =
+    "excitation and time-domain options (forced, optimise, study):\n"
+    "  --pads rigid|elastic   --damping hysteretic|viscous   --modes N\n"
+    "  --roughness FILE  --roughness-column NAME  --roughness-offset DB  --seed N  --equal-phases\n"
+    "  --df HZ  --fmax HZ  --duration S  --transient S  --time-step S\n";
+
+}  // namespace
+
+std::string commandHelp(const std::string& command) {
+  static const std::map<std::string, std::string> kHelp = {
+      {"params", "wheelset params [--params FILE] [--json]\n  the parameter set with units and provenance\n"},
+      {"modes", "wheelset modes [--wear W] [--crown-position M] [--modes N] [--axle-boxes] [--json]\n"
+                "  exact torsion and bending natural frequencies\n"},
+      {"receptance", "wheelset receptance [--model torsion|bending] [--method modal|exact] [--fmin HZ] [--fmax HZ]\n"
+                     "  [--points N] [--modes N] [--loss-factor ETA] [--out FILE.csv] [--json]\n"},
+      {"track", "wheelset track [--pads rigid|elastic|both] [--damping hysteretic|viscous] [--out-dir DIR] [--json]\n"},
+      {"frf", "wheelset frf [--pads ...] [--damping ...] [--undamped] [--fmin] [--fmax] [--points] [--out-dir DIR]\n"},
+      {"spectra", "wheelset spectra [--pads ...] [--speed M/S] [--roughness FILE] [--roughness-column NAME]\n"
+                  "  [--df HZ] [--fmax HZ] [--seed N] [--equal-phases] [--out-dir DIR] [--json]\n"},
+      {"forces", "wheelset forces (spectra options) [--duration S] [--sample-rate HZ]\n"
+                 "  contact-force series Q1(t), Q2(t); loss of contact (Q <= 0) is reported\n"},
+      {"creep", std::string("wheelset creep [case options] [--json]\n  Polach creep curve and adhesion limit\n") + kCaseOptions},
+      {"stationary", std::string("wheelset stationary [case options] [--json]\n") + kCaseOptions},
+      {"stability", std::string("wheelset stability [case options] [--json]\n") + kCaseOptions},
+      {"free-motion", std::string("wheelset free-motion [case options] [--duration S] [--perturbation P] [--json]\n") +
+                          kCaseOptions},
+      {"hopf", std::string("wheelset hopf [case options] [--parameter coupling|guidance] [--degrees LIST]\n"
+                           "  [--creepage-ratio K (default 2)] [--duration S] [--threads N] [--json]\n") + kCaseOptions},
+      {"forced", std::string("wheelset forced [case options] [excitation options] [--method time|linear|both]\n"
+                             "  [--out-dir DIR] [--json]   (default: the adhesion-limit reference case, both pads)\n") +
+                     kCaseOptions + kExcitationOptions},
+      {"optimise", std::string("wheelset optimise [case options] [--variable NAME=LO:HI ...] [--objective OUTPUT]\n"
+                               "  [--scenario FIELD=V;FIELD=V ...] [--aggregate mean|worst] [--constraint OUTPUT<=V ...]\n"
+                               "  [--starts N] [--seed-starts N] [--threads N] [--max-iterations N] [--no-time-check] [--out FILE.json] [--json]\n"
+                               "  default: k_y in [5, 60] MN/m, zeta_a in [0.01, 0.5], b in [l/4, l/2] at the\n"
+                               "  adhesion-limit reference case with elastic pads; objective traction_force_rms_n\n") +
+                       kCaseOptions + kExcitationOptions},
+      {"study", std::string("wheelset study [case options] --variable NAME=LO:HI[:LEVELS] ... [--outputs A,B,...]\n"
+                            "  [--design grid|lhs] [--samples N] [--seed-samples N] [--threads N] [--out-dir DIR] [--json]\n") +
+                    kCaseOptions + kExcitationOptions},
+  };
+  if (command == "identify") return identifyUsage() + kCaseOptions;
+  const auto it = kHelp.find(command);
+  return it == kHelp.end() ? "no help for " + command + "\n" : it->second;
+}
+
+}  // namespace wheelset::cli

@@ -1,0 +1,125 @@
+// wheelset optimise: design optimisation of the drive (Ipopt), thin front-end over
+// wheelset/optimiser/design_optimisation.hpp.
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+
+#include "case_options.hpp"
+#include "commands.hpp"
+#include "common.hpp"
+#include "design_options.hpp"
+#include "progress_line.hpp"
+#include "wheelset/optimiser/parallel_for.hpp"
+#include "wheelset/validation.hpp"
+
+namespace wheelset::cli {
+
+namespace {
+
+nlohmann::json pointJson(const optimiser::DesignPoint& d) {
+  return {{"variables", d.variables},
+          {"objective", {{"linear", d.objective}, {"time", std::isnan(d.objective_time) ? nlohmann::json(nullptr)
+                                                                                       : nlohmann::json(d.objective_time)}}},
+          {"scenario_objectives", d.scenario_objectives}};
+}
+
+}  // namespace
+
+int runOptimise(const std::vector<std::string>& argv) {
+  std::set<std::string> opts = caseOptionNames();
+  opts.insert({"variable", "objective", "scenario", "aggregate", "constraint", "starts", "seed-starts", "threads",
+               "max-iterations", "tolerance", "pads", "out"});
+  std::set<std::string> flags = caseFlagNames();
+  flags.insert("no-time-check");
+  const Args a(argv, opts, flags, {"variable", "scenario", "constraint"});
+  // The base case: the reference study's (adhesion limit, elastic pads) unless a case is given.
+  AnalysisCase base = caseFromArgs(a, OperatingPointKind::kAdhesionLimit);
+  if (!a.has("case")) base.pads = PadPreset::kElastic;
+  if (a.has("pads")) base.pads = parsePadPreset(a.text("pads", ""), "--pads");
+  optimiser::DesignProblem p = optimiser::DesignProblem::reference();
+  p.scenarios.front().analysis_case = base;
+  p.scenarios.front().name = std::string(toString(base.operating_point)) + ", " + std::string(toString(base.pads)) + " pads";
+  if (!a.values("variable").empty()) {
+    p.variables.clear();
+    for (const auto& text : a.values("variable")) {
+      const optimiser::StudyVariable v = parseVariable(text);
+      p.variables.push_back({v.name, v.lower, v.upper, std::nullopt});
+    }
+  }
+  if (!a.values("scenario").empty()) {
+    p.scenarios.clear();
+    for (const auto& text : a.values("scenario")) p.scenarios.push_back(parseScenario(text, base));
+  }
+  p.objective = parseCaseOutput(a.text("objective", "traction_force_rms_n"), "--objective");
+  const std::string agg = a.text("aggregate", "mean");
+  if (agg != "mean" && agg != "worst") throw ValidationError("--aggregate", "'" + agg + "'", "--aggregate is mean or worst");
+  p.aggregation = agg == "mean" ? optimiser::Aggregation::kWeightedMean : optimiser::Aggregation::kWorstCase;
+  for (const auto& text : a.values("constraint")) p.constraints.push_back(parseConstraint(text));
+  optimiser::DesignOptions o;
+  o.threads = a.integer("threads", 0);
+  o.time_recheck = !a.flag("no-time-check");
+  o.nlp.starts = a.integer("starts", 1);
+  o.nlp.seed = static_cast<std::uint64_t>(a.integer("seed-starts", 1));
+  o.nlp.max_iterations = a.integer("max-iterations", o.nlp.max_iterations);
+  o.nlp.tolerance = a.number("tolerance", o.nlp.tolerance);
+  ProgressLine line("optimise");
+  double best = std::numeric_limits<double>::infinity();
+  o.nlp.progress = [&](const optimiser::NlpProgress& g) {
+    best = std::min(best, g.objective);
+    char buf[256];
+    std::snprintf(buf, sizeof buf, "start %d iteration %d, objective %.6g, best %.6g, %d evaluations (%.0f/s)",
+                  g.start, g.iteration, g.objective, best, g.evaluations, g.evaluations_per_second);
+    line.update(buf);
+    return true;
+  };
+  const optimiser::DesignResult r = optimiser::optimiseDesign(p, o);
+  line.finish();
+  nlohmann::json history = nlohmann::json::array();
+  for (const auto& g : r.history)
+    history.push_back({{"start", g.start}, {"iteration", g.iteration}, {"objective", g.objective},
+                       {"evaluations", g.evaluations}, {"x", g.x}});
+  nlohmann::json scenarios = nlohmann::json::array();
+  for (const auto& s : p.scenarios)
+    scenarios.push_back({{"name", s.name}, {"weight", s.weight}, {"case", s.analysis_case.toJson()}});
+  const nlohmann::json opt = pointJson(r.optimum), ref = pointJson(r.reference);
+  nlohmann::json j = {{"status", std::string(optimiser::toString(r.status))},
+                      {"message", r.message},
+                      {"objective_output", info(p.objective).name},
+                      {"aggregation", agg},
+                      {"variables", opt["variables"]},
+                      {"objective", opt["objective"]},
+                      {"scenario_objectives", opt["scenario_objectives"]},
+                      {"reference", ref},
+                      {"evaluations", r.evaluations},
+                      {"iterations", r.iterations},
+                      {"wall_time_s", line.elapsedSeconds()},
+                      {"threads", optimiser::resolveThreads(o.threads)},
+                      {"scenarios", scenarios},
+                      {"history", history}};
+  if (a.has("out")) {
+    // The JSON document also to a file, so that a run can print the table and keep the result.
+    std::ofstream f(a.text("out", ""));
+    if (!f) throw ValidationError("--out", "'" + a.text("out", "") + "'", "--out is a writable file");
+    f << j.dump(2) << '\n';
+  }
+  if (a.flag("json")) {
+    std::cout << j.dump(2) << '\n';
+  } else {
+    std::printf("optimise %s (%s over %zu scenario(s)): %s after %d iterations, %d case evaluations, %.2f s\n",
+                info(p.objective).name, agg.c_str(), p.scenarios.size(), optimiser::toString(r.status).data(),
+                r.iterations, r.evaluations, line.elapsedSeconds());
+    std::printf("  %-28s %14s %14s\n", "", "optimum", "reference");
+    for (const auto& v : p.variables)
+      std::printf("  %-28s %14.6g %14.6g\n", v.name.c_str(), r.optimum.variables.at(v.name),
+                  r.reference.variables.at(v.name));
+    std::printf("  %-28s %14.6g %14.6g\n", (std::string(info(p.objective).name) + " linear").c_str(),
+                r.optimum.objective, r.reference.objective);
+    if (!std::isnan(r.optimum.objective_time))
+      std::printf("  %-28s %14.6g %14.6g\n", (std::string(info(p.objective).name) + " time").c_str(),
+                  r.optimum.objective_time, r.reference.objective_time);
+  }
+  const bool ok = r.status == optimiser::NlpStatus::kSolved || r.status == optimiser::NlpStatus::kAcceptable;
+  return ok ? 0 : 3;
+}
+
+}  // namespace wheelset::cli
