@@ -24,7 +24,8 @@ add_custom_command(
   COMMENT "Generating C++ code for wheelset/v1/wheelset.proto")
 
 add_library(wheelset_proto ${WHEELSET_PROTO_GEN})
-target_include_directories(wheelset_proto PUBLIC ${WHEELSET_PROTO_CPP_DIR})
+# SYSTEM: the generated headers are not ours to keep warning-free.
+target_include_directories(wheelset_proto SYSTEM PUBLIC ${WHEELSET_PROTO_CPP_DIR})
 target_link_libraries(wheelset_proto PUBLIC protobuf::libprotobuf gRPC::grpc++ Threads::Threads)
 # Generated code is not ours: no -Werror (nor the pedantic warnings) on it.
 set_source_files_properties(${WHEELSET_PROTO_GEN} PROPERTIES COMPILE_OPTIONS "-Wno-error;-w")

@@ -1,0 +1,76 @@
+#include "executor.hpp"
+
+#include <stdexcept>
+
+namespace wheelset::server {
+
+Executor::Executor(int workers, int capacity) : capacity_(capacity) {
+  if (workers < 1) throw std::invalid_argument("executor: workers >= 1");
+  if (capacity < 0) throw std::invalid_argument("executor: capacity >= 0");
+  for (int i = 0; i < workers; ++i) threads_.emplace_back([this] { work(); });
+}
+
+Executor::~Executor() { shutdown(); }
+
+bool Executor::trySubmit(std::function<void()> task) { return submit(std::move(task), false); }
+bool Executor::forceSubmit(std::function<void()> task) { return submit(std::move(task), true); }
+
+bool Executor::submit(std::function<void()> task, bool force) {
+  {
+    std::lock_guard lock(mutex_);
+    if (stopping_) return false;
+    if (!force && queue_.size() >= static_cast<std::size_t>(capacity_)) return false;
+    queue_.push_back(std::move(task));
+  }
+  cv_.notify_one();
+  return true;
+}
+
+std::size_t Executor::shutdown() {
+  std::size_t dropped = 0;
+  {
+    std::lock_guard lock(mutex_);
+    if (!stopping_) {
+      stopping_ = true;
+      dropped = queue_.size();
+      queue_.clear();
+    }
+  }
+  cv_.notify_all();
+  for (auto& t : threads_)
+    if (t.joinable()) t.join();
+  return dropped;
+}
+
+std::size_t Executor::queued() const {
+  std::lock_guard lock(mutex_);
+  return queue_.size();
+}
+
+std::size_t Executor::running() const {
+  std::lock_guard lock(mutex_);
+  return running_;
+}
+
+void Executor::work() {
+  for (;;) {
+    std::function<void()> task;
+    {
+      std::unique_lock lock(mutex_);
+      cv_.wait(lock, [this] { return stopping_ || !queue_.empty(); });
+      if (stopping_ && queue_.empty()) return;
+      task = std::move(queue_.front());
+      queue_.pop_front();
+      ++running_;
+    }
+    try {
+      task();
+    } catch (...) {
+      // A task reports its own failures (the job manager records them); nothing escapes a worker.
+    }
+    std::lock_guard lock(mutex_);
+    --running_;
+  }
+}
+
+}  // namespace wheelset::server

@@ -1,0 +1,49 @@
+#pragma once
+// A bounded executor: N worker threads and a queue of at most `capacity` waiting tasks. Jobs
+// run here, never on RPC threads. trySubmit refuses a task when the queue is full (the service
+// answers RESOURCE_EXHAUSTED); force-submitted tasks (jobs re-queued after a restart, already
+// accepted) may exceed the capacity.
+
+#include <condition_variable>
+#include <cstddef>
+#include <deque>
+#include <functional>
+#include <mutex>
+#include <thread>
+#include <vector>
+
+namespace wheelset::server {
+
+class Executor {
+ public:
+  Executor(int workers, int capacity);
+  ~Executor();  // shutdown()
+  Executor(const Executor&) = delete;
+  Executor& operator=(const Executor&) = delete;
+
+  /// false: the queue is full (or the executor is shut down); the task is not kept.
+  bool trySubmit(std::function<void()> task);
+  /// Queues regardless of the capacity (false only after shutdown).
+  bool forceSubmit(std::function<void()> task);
+  /// Stops accepting tasks, drops the waiting ones (returns how many), waits for the running ones.
+  std::size_t shutdown();
+
+  std::size_t queued() const;
+  std::size_t running() const;
+  int workers() const { return static_cast<int>(threads_.size()); }
+  int capacity() const { return capacity_; }
+
+ private:
+  bool submit(std::function<void()> task, bool force);
+  void work();
+
+  const int capacity_;
+  mutable std::mutex mutex_;
+  std::condition_variable cv_;
+  std::deque<std::function<void()>> queue_;
+  std::size_t running_ = 0;
+  bool stopping_ = false;
+  std::vector<std::thread> threads_;
+};
+
+}  // namespace wheelset::server

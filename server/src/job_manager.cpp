@@ -1,0 +1,322 @@
+#include "job_manager.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+#include <thread>
+
+#include "evaluation.hpp"
+#include "log.hpp"
+#include "rpc_error.hpp"
+#include "translate.hpp"
+#include "wheelset/scalar_root.hpp"
+#include "wheelset/validation.hpp"
+
+namespace wheelset::server {
+
+namespace {
+
+std::string newJobId() {
+  static std::mutex m;
+  static std::mt19937_64 rng{std::random_device{}()};
+  std::lock_guard lock(m);
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "job-%016llx", static_cast<unsigned long long>(rng()));
+  return buf;
+}
+
+// Cases per chunk of a study: cancellation is checked between chunks.
+int studyChunk() { return std::max(4, 2 * static_cast<int>(std::thread::hardware_concurrency())); }
+
+// What a running job sees: cancellation and a sink for its progress events.
+struct JobContext {
+  std::function<bool()> cancelled;
+  std::function<void(v1::JobEvent)> progress;
+  int threads = 0;
+};
+
+void fillCaseResult(v1::CaseResult* out, const Evaluated& e) {
+  out->set_ok(e.ok);
+  out->set_error(e.error);
+  for (const auto& [k, v] : e.values) (*out->mutable_values())[k] = v;
+  out->set_case_json(e.case_json);
+  out->set_cached(e.cached);
+}
+
+v1::JobResult runStudy(JobStore& store, const v1::StartStudyRequest& r, const JobContext& ctx) {
+  optimiser::StudySpec spec = toStudySpec(r);
+  const auto points = optimiser::studyPoints(spec);
+  v1::JobResult result;
+  auto* study = result.mutable_study();
+  const std::size_t chunk = static_cast<std::size_t>(studyChunk());
+  for (std::size_t begin = 0; begin < points.size(); begin += chunk) {
+    if (ctx.cancelled()) break;
+    const std::size_t end = std::min(points.size(), begin + chunk);
+    std::vector<AnalysisCase> cases(end - begin, spec.base);
+    for (std::size_t k = begin; k < end; ++k)
+      for (std::size_t i = 0; i < spec.variables.size(); ++i) cases[k - begin].set(spec.variables[i].name, points[k][i]);
+    const auto evaluated = evaluateMany(store, cases, spec.outputs, ctx.threads);
+    for (std::size_t k = begin; k < end; ++k) {
+      auto* row = study->add_rows();
+      for (double x : points[k]) row->add_inputs(x);
+      fillCaseResult(row->mutable_result(), evaluated[k - begin]);
+      if (!evaluated[k - begin].ok) study->set_failed(study->failed() + 1);
+    }
+    v1::JobEvent e;
+    e.set_evaluations_done(static_cast<std::int64_t>(end));
+    e.set_evaluations_total(static_cast<std::int64_t>(points.size()));
+    ctx.progress(e);
+  }
+  return result;
+}
+
+v1::JobResult runOptimisation(const v1::StartOptimisationRequest& r, const JobContext& ctx) {
+  const optimiser::DesignProblem problem = toDesignProblem(r);
+  optimiser::DesignOptions options = toDesignOptions(r);
+  options.threads = ctx.threads;
+  double best = std::numeric_limits<double>::infinity();
+  std::map<std::string, double> best_point;
+  options.nlp.progress = [&](const optimiser::NlpProgress& p) {
+    v1::JobEvent e;
+    e.set_iteration(p.iteration);
+    e.set_start(p.start);
+    e.set_objective(p.objective);
+    e.set_infeasibility(p.infeasibility);
+    e.set_evaluations_done(p.evaluations);
+    std::map<std::string, double> point;
+    for (std::size_t i = 0; i < p.x.size() && i < problem.variables.size(); ++i) point[problem.variables[i].name] = p.x[i];
+    for (const auto& [k, v] : point) (*e.mutable_current_point())[k] = v;
+    if (p.infeasibility <= options.nlp.constraint_tolerance && p.objective < best) {
+      best = p.objective;
+      best_point = point;
+    }
+    for (const auto& [k, v] : best_point) (*e.mutable_best_point())[k] = v;
+    e.set_best_objective(best_point.empty() ? std::nan("") : best);
+    ctx.progress(e);
+    return !ctx.cancelled();
+  };
+  const optimiser::DesignResult d = optimiser::optimiseDesign(problem, options);
+  v1::JobResult result;
+  auto* o = result.mutable_optimisation();
+  o->set_status(std::string(optimiser::toString(d.status)));
+  o->set_message(d.message);
+  fill(o->mutable_optimum(), d.optimum);
+  fill(o->mutable_reference(), d.reference);
+  o->set_iterations(d.iterations);
+  o->set_evaluations(d.evaluations);
+  return result;
+}
+
+v1::JobResult runForced(JobStore& store, const v1::StartForcedRequest& r, const JobContext& ctx) {
+  const ForcedSpec spec = toForcedSpec(r);
+  v1::JobResult result;
+  if (ctx.cancelled()) return result;
+  const Evaluated e = evaluateOne(store, spec.analysis_case, spec.outputs);
+  auto* f = result.mutable_forced();
+  for (const auto& [k, v] : e.values) (*f->mutable_values())[k] = v;
+  f->set_static_friction(e.static_friction);
+  f->set_speed_m_s(e.speed_m_s);
+  f->set_case_json(e.case_json);
+  v1::JobEvent ev;
+  ev.set_evaluations_done(1);
+  ev.set_evaluations_total(1);
+  ctx.progress(ev);
+  return result;
+}
+
+const char* stateName(v1::JobState s) { return v1::JobState_Name(s).c_str(); }
+
+}  // namespace
+
+JobManager::JobManager(JobStore& store, const JobManagerOptions& options)
+    : store_(store), options_(options), executor_(options.workers, options.queue_capacity) {}
+
+JobManager::~JobManager() { shutdown(); }
+
+void JobManager::notify() {
+  {
+    std::lock_guard lock(mutex_);
+    ++generation_;
+  }
+  cv_.notify_all();
+}
+
+void JobManager::logTransition(const std::string& job_id, v1::JobState state, const std::string& message) {
+  logLine({{"event", "job"}, {"job_id", job_id}, {"state", stateName(state)}, {"message", message}});
+}
+
+std::vector<std::string> JobManager::recover() {
+  const auto interrupted = store_.interruptRunning("the server stopped while the job ran; RerunJob re-runs it");
+  for (const auto& id : interrupted) logTransition(id, v1::JOB_STATE_INTERRUPTED, "found running at start-up");
+  for (const auto& id : store_.queuedJobs()) {
+    executor_.forceSubmit([this, id] { run(id); });
+    logTransition(id, v1::JOB_STATE_QUEUED, "queued again at start-up");
+  }
+  return interrupted;
+}
+
+v1::Job JobManager::start(const v1::JobRequest& request, const std::string& rerun_of) {
+  if (stopping_) throw RpcError(grpc::StatusCode::UNAVAILABLE, "the server is shutting down");
+  validateJobRequest(request);
+  v1::Job job;
+  job.set_job_id(newJobId());
+  job.set_kind(jobKind(request));
+  job.set_state(v1::JOB_STATE_QUEUED);
+  *job.mutable_request() = request;
+  job.set_created_unix_ms(nowUnixMs());
+  job.set_rerun_of(rerun_of);
+  job.set_model_version(modelVersion());
+  job = store_.insert(job);
+  const std::string id = job.job_id();
+  if (!executor_.trySubmit([this, id] { run(id); })) {
+    store_.erase(id);
+    throw RpcError(grpc::StatusCode::RESOURCE_EXHAUSTED,
+                   "the job queue is full (" + std::to_string(executor_.capacity()) + " jobs waiting); retry later");
+  }
+  logTransition(id, v1::JOB_STATE_QUEUED, rerun_of.empty() ? "accepted" : "accepted, re-run of " + rerun_of);
+  notify();
+  return job;
+}
+
+v1::Job JobManager::get(const std::string& job_id, bool with_payload) {
+  auto j = store_.get(job_id, with_payload);
+  if (!j) throw RpcError(grpc::StatusCode::NOT_FOUND, "no job '" + job_id + "'");
+  return *j;
+}
+
+v1::Job JobManager::cancel(const std::string& job_id) {
+  v1::Job j = get(job_id, false);
+  if (isTerminal(j.state()))
+    throw RpcError(grpc::StatusCode::FAILED_PRECONDITION,
+                   "job " + job_id + " is already " + v1::JobState_Name(j.state()) + "; only a queued or running job can be cancelled");
+  auto flag = [&] {
+    std::lock_guard lock(mutex_);
+    auto it = running_.find(job_id);
+    if (it == running_.end()) return false;
+    it->second->cancel = true;
+    return true;
+  };
+  bool flagged = flag();
+  if (store_.transition(job_id, {v1::JOB_STATE_QUEUED}, v1::JOB_STATE_CANCELLED, "cancelled before it started")) {
+    logTransition(job_id, v1::JOB_STATE_CANCELLED, "cancelled before it started");
+    notify();
+  } else {
+    flagged = flag() || flagged;  // it may have started between the two looks
+    std::unique_lock lock(mutex_);
+    cv_.wait_for(lock, kCancelWait, [&] { return running_.find(job_id) == running_.end(); });
+  }
+  (void)flagged;
+  return get(job_id);
+}
+
+v1::Job JobManager::rerun(const std::string& job_id) {
+  v1::Job j = get(job_id);
+  if (!isTerminal(j.state()))
+    throw RpcError(grpc::StatusCode::FAILED_PRECONDITION,
+                   "job " + job_id + " is " + v1::JobState_Name(j.state()) + "; only a finished job can be re-run");
+  return start(j.request(), job_id);
+}
+
+std::vector<v1::JobEvent> JobManager::waitEvents(const std::string& job_id, std::int64_t after,
+                                                 std::chrono::milliseconds timeout, bool* finished) {
+  *finished = false;
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  for (;;) {
+    std::uint64_t seen;
+    {
+      std::lock_guard lock(mutex_);
+      seen = generation_;
+    }
+    const v1::Job j = get(job_id, false);
+    auto events = store_.events(job_id, after);
+    const bool final_state = isTerminal(j.state());
+    if (final_state && (events.empty() ? after >= j.last_sequence() : events.back().sequence() >= j.last_sequence()))
+      *finished = true;
+    if (!events.empty() || *finished) return events;
+    std::unique_lock lock(mutex_);
+    if (!cv_.wait_until(lock, deadline, [&] { return generation_ != seen; })) return {};
+  }
+}
+
+void JobManager::run(const std::string& job_id) {
+  if (stopping_) return;  // stays QUEUED in the store: the next start queues it again
+  auto flags = std::make_shared<Flags>();
+  {
+    std::lock_guard lock(mutex_);
+    running_[job_id] = flags;
+  }
+  auto done = [&] {
+    {
+      std::lock_guard lock(mutex_);
+      running_.erase(job_id);
+      ++generation_;
+    }
+    cv_.notify_all();
+  };
+  if (!store_.transition(job_id, {v1::JOB_STATE_QUEUED}, v1::JOB_STATE_RUNNING, "running")) {
+    done();  // cancelled while queued
+    return;
+  }
+  logTransition(job_id, v1::JOB_STATE_RUNNING, "running");
+  notify();
+  JobContext ctx;
+  ctx.threads = options_.threads_per_job;
+  ctx.cancelled = [&] { return flags->cancel.load() || flags->interrupt.load(); };
+  ctx.progress = [&](v1::JobEvent e) {
+    store_.appendEvent(job_id, std::move(e));
+    notify();
+  };
+  v1::JobState final_state = v1::JOB_STATE_SUCCEEDED;
+  std::string message = "succeeded", error;
+  v1::JobResult result;
+  bool has_result = false;
+  try {
+    const v1::Job job = get(job_id);
+    const auto& r = job.request();
+    switch (r.kind_case()) {
+      case v1::JobRequest::kStudy: result = runStudy(store_, r.study(), ctx); break;
+      case v1::JobRequest::kOptimisation: result = runOptimisation(r.optimisation(), ctx); break;
+      case v1::JobRequest::kForced: result = runForced(store_, r.forced(), ctx); break;
+      default: throw std::runtime_error("the stored request has no kind");
+    }
+    has_result = result.kind_case() != v1::JobResult::KIND_NOT_SET;
+  } catch (const ValidationError& e) {
+    final_state = v1::JOB_STATE_FAILED;
+    error = e.what();
+  } catch (const ConvergenceError& e) {
+    final_state = v1::JOB_STATE_FAILED;
+    error = std::string("did not converge: ") + e.what();
+  } catch (const std::exception& e) {
+    final_state = v1::JOB_STATE_FAILED;
+    error = e.what();
+  }
+  if (final_state == v1::JOB_STATE_SUCCEEDED && flags->interrupt) {
+    final_state = v1::JOB_STATE_INTERRUPTED;
+    error = "the server shut down while the job ran; RerunJob re-runs it";
+  } else if (final_state == v1::JOB_STATE_SUCCEEDED && flags->cancel) {
+    final_state = v1::JOB_STATE_CANCELLED;
+    error = "cancelled while running (the result holds what was done)";
+  }
+  if (final_state != v1::JOB_STATE_SUCCEEDED) message = error;
+  try {
+    store_.transition(job_id, {v1::JOB_STATE_RUNNING}, final_state, message, error.empty() ? nullptr : &error,
+                      has_result ? &result : nullptr);
+    logTransition(job_id, final_state, message);
+  } catch (const std::exception& e) {
+    logLine({{"event", "job"}, {"job_id", job_id}, {"error", std::string("cannot record the outcome: ") + e.what()}});
+  }
+  done();
+}
+
+void JobManager::shutdown() {
+  if (stopping_.exchange(true)) return;
+  {
+    std::lock_guard lock(mutex_);
+    for (auto& [id, f] : running_) f->interrupt = true;
+  }
+  const std::size_t left = executor_.shutdown();
+  logLine({{"event", "jobs_stopped"}, {"queued_kept", left}});
+  notify();
+}
+
+}  // namespace wheelset::server

@@ -1,0 +1,82 @@
+#pragma once
+// Jobs: accepted into the store, queued on the bounded executor, run there (never on an RPC
+// thread), their progress appended to the store as events, watched through it. Cancellation
+// reaches the solvers: the optimiser's progress callback returns false (Ipopt stops at its next
+// iteration); a study stops between chunks of cases; a forced response (one case, no hook in
+// the library) stops before it starts only.
+
+#include <atomic>
+#include <chrono>
+#include <condition_variable>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <vector>
+
+#include "executor.hpp"
+#include "job_store.hpp"
+
+namespace wheelset::server {
+
+struct JobManagerOptions {
+  int workers = 2;          // concurrent jobs (Ipopt solves are serialised by the optimiser)
+  int queue_capacity = 16;  // jobs waiting for a worker; RESOURCE_EXHAUSTED beyond
+  int threads_per_job = 0;  // OpenMP threads inside a job, 0 = all cores
+};
+
+class JobManager {
+ public:
+  JobManager(JobStore& store, const JobManagerOptions& options);
+  ~JobManager();  // shutdown()
+  JobManager(const JobManager&) = delete;
+  JobManager& operator=(const JobManager&) = delete;
+
+  /// After a restart: running jobs become INTERRUPTED, queued ones are queued again.
+  /// Returns the ids interrupted.
+  std::vector<std::string> recover();
+
+  /// Validates (ValidationError naming the field), stores and queues a job; RpcError
+  /// RESOURCE_EXHAUSTED when the queue is full (the job is then not kept), UNAVAILABLE when
+  /// shutting down.
+  v1::Job start(const v1::JobRequest& request, const std::string& rerun_of = "");
+  /// NOT_FOUND for an unknown id.
+  v1::Job get(const std::string& job_id, bool with_payload = true);
+  /// NOT_FOUND, FAILED_PRECONDITION for a finished job. Waits up to kCancelWait for a running
+  /// job to stop, and returns the job as it then is.
+  v1::Job cancel(const std::string& job_id);
+  /// A new job from a finished job's request; FAILED_PRECONDITION if it is queued or running.
+  v1::Job rerun(const std::string& job_id);
+
+  /// Events after `after`, waiting up to `timeout` for one when there is none yet. `finished`
+  /// says that the job is in a final state and every event up to it has been returned.
+  std::vector<v1::JobEvent> waitEvents(const std::string& job_id, std::int64_t after, std::chrono::milliseconds timeout,
+                                       bool* finished);
+
+  /// Stops accepting jobs, interrupts the running ones (they end INTERRUPTED; the queued ones
+  /// stay QUEUED in the store for the next start) and waits for the workers.
+  void shutdown();
+  bool stopping() const { return stopping_; }
+
+  static constexpr std::chrono::milliseconds kCancelWait{2000};
+
+ private:
+  struct Flags {
+    std::atomic<bool> cancel{false};
+    std::atomic<bool> interrupt{false};
+  };
+  void run(const std::string& job_id);
+  void notify();
+  void logTransition(const std::string& job_id, v1::JobState state, const std::string& message);
+
+  JobStore& store_;
+  JobManagerOptions options_;
+  std::mutex mutex_;
+  std::condition_variable cv_;
+  std::uint64_t generation_ = 0;  // bumped on every event written
+  std::map<std::string, std::shared_ptr<Flags>> running_;
+  std::atomic<bool> stopping_{false};
+  Executor executor_;  // last: its workers stop before the rest is destroyed
+};
+
+}  // namespace wheelset::server

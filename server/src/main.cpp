@@ -1,0 +1,158 @@
+// wheelset-server: the gRPC service (wheelset.v1) with its job store. See server/README.md.
+#include <grpcpp/ext/proto_server_reflection_plugin.h>
+#include <grpcpp/grpcpp.h>
+#include <grpcpp/health_check_service_interface.h>
+
+#include <csignal>
+#include <cstdlib>
+#include <iostream>
+#include <memory>
+#include <string>
+#include <thread>
+
+#include "job_manager.hpp"
+#include "job_store.hpp"
+#include "log.hpp"
+#include "service.hpp"
+#include "translate.hpp"
+
+namespace {
+
+using namespace wheelset::server;
+
+// Largest request accepted (a BatchEvaluate of kMaxBatchCases cases with overrides fits).
+constexpr int kMaxReceiveMessageBytes = 16 * 1024 * 1024;
+// After SIGTERM: in-flight calls get this long to finish before they are cancelled.
+constexpr auto kShutdownGrace = std::chrono::seconds(5);
+constexpr const char* kServiceName = "wheelset.v1.WheelsetService";
+
+const char* kUsage =
+    "usage: wheelset-server --store FILE [--listen HOST:PORT] [--workers N] [--queue N] [--token T]\n"
+    "\n"
+    "  --store FILE      SQLite job store (created if absent; WAL mode); required\n"
+    "  --listen ADDR     listen address (default 127.0.0.1:50051, loopback; port 0 picks a free\n"
+    "                    port, logged as {\"event\":\"listening\",\"port\":N})\n"
+    "  --workers N       jobs run at once (default 2; Ipopt solves are serialised regardless)\n"
+    "  --queue N         jobs waiting for a worker before RESOURCE_EXHAUSTED (default 16)\n"
+    "  --threads N       OpenMP threads per job and per BatchEvaluate (default 0 = all cores)\n"
+    "  --token T         require metadata 'authorization: Bearer T' on every call (also from the\n"
+    "                    environment variable WHEELSET_SERVER_TOKEN)\n"
+    "  --help            this text\n"
+    "\n"
+    "Logs one JSON line per RPC and per job transition on stderr. SIGTERM or SIGINT: health\n"
+    "NOT_SERVING, running jobs interrupted (re-runnable), in-flight calls drained, exit 0.\n";
+
+int usageError(const std::string& message) {
+  std::cerr << "wheelset-server: " << message << "\n\n" << kUsage;
+  return 2;
+}
+
+bool parseInt(const std::string& text, int lo, int hi, int* out) {
+  try {
+    std::size_t used = 0;
+    const long v = std::stol(text, &used);
+    if (used != text.size() || v < lo || v > hi) return false;
+    *out = static_cast<int>(v);
+    return true;
+  } catch (...) {
+    return false;
+  }
+}
+
+bool isLoopback(const std::string& address) {
+  return address.rfind("127.", 0) == 0 || address.rfind("localhost:", 0) == 0 || address.rfind("[::1]:", 0) == 0 ||
+         address.rfind("unix:", 0) == 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::string listen = "127.0.0.1:50051", store_path, token;
+  if (const char* t = std::getenv("WHEELSET_SERVER_TOKEN")) token = t;
+  JobManagerOptions job_options;
+  int threads = 0;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    auto value = [&](std::string* out) {
+      if (i + 1 >= argc) return false;
+      *out = argv[++i];
+      return true;
+    };
+    std::string v;
+    if (a == "--help" || a == "-h") {
+      std::cout << kUsage;
+      return 0;
+    } else if (a == "--listen") {
+      if (!value(&listen) || listen.empty()) return usageError("--listen needs HOST:PORT");
+    } else if (a == "--store") {
+      if (!value(&store_path) || store_path.empty()) return usageError("--store needs a file");
+    } else if (a == "--token") {
+      if (!value(&token) || token.empty()) return usageError("--token needs a non-empty value");
+    } else if (a == "--workers") {
+      if (!value(&v) || !parseInt(v, 1, 64, &job_options.workers)) return usageError("--workers is 1..64, got '" + v + "'");
+    } else if (a == "--queue") {
+      if (!value(&v) || !parseInt(v, 0, 100000, &job_options.queue_capacity))
+        return usageError("--queue is 0..100000, got '" + v + "'");
+    } else if (a == "--threads") {
+      if (!value(&v) || !parseInt(v, 0, 1024, &threads)) return usageError("--threads is 0..1024, got '" + v + "'");
+    } else {
+      return usageError("unknown option '" + a + "'");
+    }
+  }
+  if (store_path.empty()) return usageError("--store FILE is required");
+  job_options.threads_per_job = threads;
+
+  // Signals are taken by one thread (sigwait); every other thread inherits the blocked mask.
+  sigset_t signals;
+  sigemptyset(&signals);
+  sigaddset(&signals, SIGTERM);
+  sigaddset(&signals, SIGINT);
+  pthread_sigmask(SIG_BLOCK, &signals, nullptr);
+
+  std::unique_ptr<JobStore> store;
+  try {
+    store = std::make_unique<JobStore>(store_path);
+  } catch (const std::exception& e) {
+    std::cerr << "wheelset-server: " << e.what() << "\n";
+    return 1;
+  }
+  JobManager jobs(*store, job_options);
+  const auto interrupted = jobs.recover();
+  WheelsetService service(*store, jobs, ServiceOptions{token, threads});
+
+  grpc::EnableDefaultHealthCheckService(true);
+  grpc::reflection::InitProtoReflectionServerBuilderPlugin();
+  grpc::ServerBuilder builder;
+  int port = 0;
+  builder.AddListeningPort(listen, grpc::InsecureServerCredentials(), &port);
+  builder.SetMaxReceiveMessageSize(kMaxReceiveMessageBytes);
+  builder.RegisterService(&service);
+  std::unique_ptr<grpc::Server> server = builder.BuildAndStart();
+  if (!server || port == 0) {
+    logLine({{"event", "error"}, {"message", "cannot listen on " + listen}});
+    return 1;
+  }
+  auto* health = server->GetHealthCheckService();
+  health->SetServingStatus(true);
+  health->SetServingStatus(kServiceName, true);
+  logLine({{"event", "listening"}, {"address", listen}, {"port", port}, {"store", store_path},
+           {"model_version", modelVersion()}, {"workers", job_options.workers}, {"queue", job_options.queue_capacity},
+           {"token", !token.empty()}, {"interrupted_at_start", interrupted}});
+  if (!isLoopback(listen) && token.empty())
+    logLine({{"event", "warning"}, {"message", "listening beyond loopback without --token"}});
+
+  std::thread signal_thread([&] {
+    int sig = 0;
+    sigwait(&signals, &sig);
+    logLine({{"event", "shutdown"}, {"signal", sig == SIGTERM ? "SIGTERM" : "SIGINT"}});
+    health->SetServingStatus(false);
+    health->SetServingStatus(kServiceName, false);
+    service.beginShutdown();
+    jobs.shutdown();  // running jobs interrupted (they stop at their next iteration), workers joined
+    server->Shutdown(std::chrono::system_clock::now() + kShutdownGrace);
+  });
+  server->Wait();
+  signal_thread.join();
+  logLine({{"event", "stopped"}});
+  return 0;
+}

@@ -1,0 +1,242 @@
+#include "service.hpp"
+
+#include <chrono>
+
+#include "evaluation.hpp"
+#include "log.hpp"
+#include "rpc_error.hpp"
+#include "translate.hpp"
+#include "wheelset/scalar_root.hpp"
+#include "wheelset/validation.hpp"
+
+namespace wheelset::server {
+
+namespace {
+
+const char* codeName(grpc::StatusCode c) {
+  switch (c) {
+    case grpc::StatusCode::OK: return "OK";
+    case grpc::StatusCode::CANCELLED: return "CANCELLED";
+    case grpc::StatusCode::UNKNOWN: return "UNKNOWN";
+    case grpc::StatusCode::INVALID_ARGUMENT: return "INVALID_ARGUMENT";
+    case grpc::StatusCode::DEADLINE_EXCEEDED: return "DEADLINE_EXCEEDED";
+    case grpc::StatusCode::NOT_FOUND: return "NOT_FOUND";
+    case grpc::StatusCode::ALREADY_EXISTS: return "ALREADY_EXISTS";
+    case grpc::StatusCode::PERMISSION_DENIED: return "PERMISSION_DENIED";
+    case grpc::StatusCode::RESOURCE_EXHAUSTED: return "RESOURCE_EXHAUSTED";
+    case grpc::StatusCode::FAILED_PRECONDITION: return "FAILED_PRECONDITION";
+    case grpc::StatusCode::ABORTED: return "ABORTED";
+    case grpc::StatusCode::OUT_OF_RANGE: return "OUT_OF_RANGE";
+    case grpc::StatusCode::UNIMPLEMENTED: return "UNIMPLEMENTED";
+    case grpc::StatusCode::INTERNAL: return "INTERNAL";
+    case grpc::StatusCode::UNAVAILABLE: return "UNAVAILABLE";
+    case grpc::StatusCode::DATA_LOSS: return "DATA_LOSS";
+    case grpc::StatusCode::UNAUTHENTICATED: return "UNAUTHENTICATED";
+    default: return "?";
+  }
+}
+
+// DEADLINE_EXCEEDED when the call's deadline has passed or the client has gone.
+void checkDeadline(grpc::ServerContext* ctx, const char* when) {
+  if (ctx->IsCancelled() || std::chrono::system_clock::now() >= ctx->deadline())
+    throw RpcError(grpc::StatusCode::DEADLINE_EXCEEDED, std::string("the call's deadline passed ") + when);
+}
+
+}  // namespace
+
+grpc::Status statusOfCurrentException() {
+  try {
+    throw;
+  } catch (const RpcError& e) {
+    return e.status();
+  } catch (const ValidationError& e) {
+    return grpc::Status(grpc::StatusCode::INVALID_ARGUMENT, e.what());
+  } catch (const ConvergenceError& e) {
+    return grpc::Status(grpc::StatusCode::OUT_OF_RANGE, std::string("the model could not solve this case: ") + e.what());
+  } catch (const std::exception& e) {
+    return grpc::Status(grpc::StatusCode::INTERNAL, e.what());
+  } catch (...) {
+    return grpc::Status(grpc::StatusCode::INTERNAL, "unknown error");
+  }
+}
+
+WheelsetService::WheelsetService(JobStore& store, JobManager& jobs, ServiceOptions options)
+    : store_(store), jobs_(jobs), options_(std::move(options)) {}
+
+template <typename F>
+grpc::Status WheelsetService::handle(grpc::ServerContext* ctx, const char* rpc, nlohmann::json detail, F&& body) {
+  const auto t0 = std::chrono::steady_clock::now();
+  grpc::Status status;
+  try {
+    if (!options_.token.empty()) {
+      const auto& md = ctx->client_metadata();
+      auto it = md.find("authorization");
+      const std::string expected = "Bearer " + options_.token;
+      if (it == md.end() || std::string(it->second.data(), it->second.size()) != expected)
+        throw RpcError(grpc::StatusCode::UNAUTHENTICATED, "metadata 'authorization: Bearer <token>' is required");
+    }
+    body(detail);
+  } catch (...) {
+    status = statusOfCurrentException();
+  }
+  const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  nlohmann::json line = {{"event", "rpc"}, {"rpc", rpc}, {"peer", ctx->peer()}, {"code", codeName(status.error_code())},
+                         {"duration_ms", std::round(ms * 1000) / 1000}};
+  if (!status.ok()) line["message"] = status.error_message();
+  if (detail.is_object())
+    for (auto& [k, v] : detail.items()) line[k] = v;
+  logLine(std::move(line));
+  return status;
+}
+
+grpc::Status WheelsetService::Evaluate(grpc::ServerContext* ctx, const v1::EvaluateRequest* req, v1::EvaluateResponse* res) {
+  return handle(ctx, "Evaluate", {}, [&](nlohmann::json& detail) {
+    const AnalysisCase c = toCase(req->case_());
+    const auto outputs = toOutputs(req->outputs());
+    checkDeadline(ctx, "before the evaluation");
+    const Evaluated e = evaluateOne(store_, c, outputs);
+    checkDeadline(ctx, "during the evaluation");
+    for (const auto& [k, v] : e.values) (*res->mutable_values())[k] = v;
+    res->set_static_friction(e.static_friction);
+    res->set_speed_m_s(e.speed_m_s);
+    res->set_case_json(e.case_json);
+    res->set_model_version(modelVersion());
+    res->set_cached(e.cached);
+    detail["cached"] = e.cached;
+  });
+}
+
+grpc::Status WheelsetService::BatchEvaluate(grpc::ServerContext* ctx, const v1::BatchEvaluateRequest* req,
+                                            v1::BatchEvaluateResponse* res) {
+  return handle(ctx, "BatchEvaluate", {{"cases", req->cases_size()}}, [&](nlohmann::json& detail) {
+    require(req->cases_size() >= 1 && req->cases_size() <= kMaxBatchCases, "cases", req->cases_size(),
+            "1 <= number of cases <= " + std::to_string(kMaxBatchCases));
+    std::vector<AnalysisCase> cases;
+    cases.reserve(static_cast<std::size_t>(req->cases_size()));
+    for (int i = 0; i < req->cases_size(); ++i)
+      cases.push_back(toCase(req->cases(i), {}, indexedField("cases", static_cast<std::size_t>(i))));
+    const auto outputs = toOutputs(req->outputs());
+    checkDeadline(ctx, "before the evaluation");
+    const auto results = evaluateMany(store_, cases, outputs, options_.threads_per_call);
+    checkDeadline(ctx, "during the evaluation");
+    int failed = 0, cached = 0;
+    for (const auto& e : results) {
+      auto* r = res->add_results();
+      r->set_ok(e.ok);
+      r->set_error(e.error);
+      for (const auto& [k, v] : e.values) (*r->mutable_values())[k] = v;
+      r->set_case_json(e.case_json);
+      r->set_cached(e.cached);
+      failed += e.ok ? 0 : 1;
+      cached += e.cached ? 1 : 0;
+    }
+    res->set_failed(failed);
+    res->set_model_version(modelVersion());
+    detail["failed"] = failed;
+    detail["cached"] = cached;
+  });
+}
+
+grpc::Status WheelsetService::GetModelInfo(grpc::ServerContext* ctx, const v1::GetModelInfoRequest*,
+                                           v1::GetModelInfoResponse* res) {
+  return handle(ctx, "GetModelInfo", {}, [&](nlohmann::json&) {
+    res->set_model_version(modelVersion());
+    for (const auto& o : caseOutputs()) {
+      auto* i = res->add_outputs();
+      i->set_name(o.name);
+      i->set_unit(o.unit);
+      i->set_meaning(o.meaning);
+    }
+    for (const auto& f : AnalysisCase::numericFields()) res->add_numeric_case_fields(f);
+    res->set_default_case_json(AnalysisCase{}.toJson().dump());
+    res->set_server_version(WHEELSET_SERVER_VERSION);
+  });
+}
+
+grpc::Status WheelsetService::startJob(grpc::ServerContext* ctx, const char* rpc, const v1::JobRequest& r,
+                                       v1::StartJobResponse* res) {
+  return handle(ctx, rpc, {}, [&](nlohmann::json& detail) {
+    if (draining_) throw RpcError(grpc::StatusCode::UNAVAILABLE, "the server is shutting down");
+    *res->mutable_job() = jobs_.start(r);
+    detail["job_id"] = res->job().job_id();
+  });
+}
+
+grpc::Status WheelsetService::StartStudy(grpc::ServerContext* ctx, const v1::StartStudyRequest* req, v1::StartJobResponse* res) {
+  v1::JobRequest r;
+  *r.mutable_study() = *req;
+  return startJob(ctx, "StartStudy", r, res);
+}
+
+grpc::Status WheelsetService::StartOptimisation(grpc::ServerContext* ctx, const v1::StartOptimisationRequest* req,
+                                                v1::StartJobResponse* res) {
+  v1::JobRequest r;
+  *r.mutable_optimisation() = *req;
+  return startJob(ctx, "StartOptimisation", r, res);
+}
+
+grpc::Status WheelsetService::StartForced(grpc::ServerContext* ctx, const v1::StartForcedRequest* req, v1::StartJobResponse* res) {
+  v1::JobRequest r;
+  *r.mutable_forced() = *req;
+  return startJob(ctx, "StartForced", r, res);
+}
+
+grpc::Status WheelsetService::GetJob(grpc::ServerContext* ctx, const v1::GetJobRequest* req, v1::GetJobResponse* res) {
+  return handle(ctx, "GetJob", {{"job_id", req->job_id()}}, [&](nlohmann::json&) { *res->mutable_job() = jobs_.get(req->job_id()); });
+}
+
+grpc::Status WheelsetService::ListJobs(grpc::ServerContext* ctx, const v1::ListJobsRequest* req, v1::ListJobsResponse* res) {
+  return handle(ctx, "ListJobs", {}, [&](nlohmann::json& detail) {
+    const int size = req->page_size() == 0 ? kDefaultPageSize : req->page_size();
+    require(size >= 1 && size <= kMaxPageSize, "page_size", req->page_size(),
+            "0 (default " + std::to_string(kDefaultPageSize) + ") or 1 <= page_size <= " + std::to_string(kMaxPageSize));
+    require(v1::JobState_IsValid(req->state()), "state", req->state(), "state is a known JobState");
+    auto page = store_.list(req->state(), size, req->page_token(), !req->summary_only());
+    for (auto& j : page.jobs) *res->add_jobs() = std::move(j);
+    res->set_next_page_token(page.next_page_token);
+    detail["jobs"] = res->jobs_size();
+  });
+}
+
+grpc::Status WheelsetService::CancelJob(grpc::ServerContext* ctx, const v1::CancelJobRequest* req, v1::CancelJobResponse* res) {
+  return handle(ctx, "CancelJob", {{"job_id", req->job_id()}}, [&](nlohmann::json& detail) {
+    *res->mutable_job() = jobs_.cancel(req->job_id());
+    detail["state"] = v1::JobState_Name(res->job().state());
+  });
+}
+
+grpc::Status WheelsetService::RerunJob(grpc::ServerContext* ctx, const v1::RerunJobRequest* req, v1::StartJobResponse* res) {
+  return handle(ctx, "RerunJob", {{"rerun_of", req->job_id()}}, [&](nlohmann::json& detail) {
+    if (draining_) throw RpcError(grpc::StatusCode::UNAVAILABLE, "the server is shutting down");
+    *res->mutable_job() = jobs_.rerun(req->job_id());
+    detail["job_id"] = res->job().job_id();
+  });
+}
+
+grpc::Status WheelsetService::WatchJob(grpc::ServerContext* ctx, const v1::WatchJobRequest* req,
+                                       grpc::ServerWriter<v1::JobEvent>* writer) {
+  return handle(ctx, "WatchJob", {{"job_id", req->job_id()}, {"after_sequence", req->after_sequence()}},
+                [&](nlohmann::json& detail) {
+    require(req->after_sequence() >= 0, "after_sequence", static_cast<double>(req->after_sequence()), "after_sequence >= 0");
+    std::int64_t after = req->after_sequence();
+    (void)jobs_.get(req->job_id(), false);  // NOT_FOUND before streaming anything
+    int sent = 0;
+    for (;;) {
+      if (ctx->IsCancelled()) throw RpcError(grpc::StatusCode::CANCELLED, "the watcher went away");
+      if (draining_ || jobs_.stopping())
+        throw RpcError(grpc::StatusCode::UNAVAILABLE,
+                       "the server is shutting down; reconnect and resume after sequence " + std::to_string(after));
+      bool finished = false;
+      const auto events = jobs_.waitEvents(req->job_id(), after, kWatchPoll, &finished);
+      for (const auto& e : events) {
+        if (!writer->Write(e)) throw RpcError(grpc::StatusCode::CANCELLED, "the watcher went away");
+        after = e.sequence();
+        ++sent;
+      }
+      detail["events_sent"] = sent;
+      if (finished) return;
+    }
+  });
+}
+
+}  // namespace wheelset::server

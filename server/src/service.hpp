@@ -1,0 +1,65 @@
+#pragma once
+// The gRPC service: a thin translation between wheelset.v1 and the library (translate.hpp,
+// evaluation.hpp) and the job manager. Synchronous API; WatchJob is a synchronous
+// server-streaming handler (it holds one server thread per watcher while it streams).
+
+#include <nlohmann/json.hpp>
+
+#include <atomic>
+#include <string>
+
+#include "job_manager.hpp"
+#include "job_store.hpp"
+#include "wheelset/v1/wheelset.grpc.pb.h"
+
+namespace wheelset::server {
+
+struct ServiceOptions {
+  std::string token;  // "" = no authentication; else metadata "authorization: Bearer <token>"
+  int threads_per_call = 0;  // OpenMP threads of a BatchEvaluate, 0 = all cores
+};
+
+class WheelsetService final : public v1::WheelsetService::Service {
+ public:
+  WheelsetService(JobStore& store, JobManager& jobs, ServiceOptions options);
+
+  /// Shutting down: new jobs are refused and watchers are told to reconnect (UNAVAILABLE).
+  void beginShutdown() { draining_ = true; }
+
+  grpc::Status Evaluate(grpc::ServerContext* ctx, const v1::EvaluateRequest* req, v1::EvaluateResponse* res) override;
+  grpc::Status BatchEvaluate(grpc::ServerContext* ctx, const v1::BatchEvaluateRequest* req,
+                             v1::BatchEvaluateResponse* res) override;
+  grpc::Status GetModelInfo(grpc::ServerContext* ctx, const v1::GetModelInfoRequest* req,
+                            v1::GetModelInfoResponse* res) override;
+  grpc::Status StartStudy(grpc::ServerContext* ctx, const v1::StartStudyRequest* req, v1::StartJobResponse* res) override;
+  grpc::Status StartOptimisation(grpc::ServerContext* ctx, const v1::StartOptimisationRequest* req,
+                                 v1::StartJobResponse* res) override;
+  grpc::Status StartForced(grpc::ServerContext* ctx, const v1::StartForcedRequest* req, v1::StartJobResponse* res) override;
+  grpc::Status GetJob(grpc::ServerContext* ctx, const v1::GetJobRequest* req, v1::GetJobResponse* res) override;
+  grpc::Status ListJobs(grpc::ServerContext* ctx, const v1::ListJobsRequest* req, v1::ListJobsResponse* res) override;
+  grpc::Status CancelJob(grpc::ServerContext* ctx, const v1::CancelJobRequest* req, v1::CancelJobResponse* res) override;
+  grpc::Status WatchJob(grpc::ServerContext* ctx, const v1::WatchJobRequest* req,
+                        grpc::ServerWriter<v1::JobEvent>* writer) override;
+  grpc::Status RerunJob(grpc::ServerContext* ctx, const v1::RerunJobRequest* req, v1::StartJobResponse* res) override;
+
+  /// How long a watcher waits for new events before it checks the call and the server again.
+  static constexpr std::chrono::milliseconds kWatchPoll{250};
+  static constexpr int kDefaultPageSize = 50;
+  static constexpr int kMaxPageSize = 500;
+
+ private:
+  template <typename F>
+  grpc::Status handle(grpc::ServerContext* ctx, const char* rpc, nlohmann::json detail, F&& body);
+  grpc::Status startJob(grpc::ServerContext* ctx, const char* rpc, const v1::JobRequest& r, v1::StartJobResponse* res);
+
+  JobStore& store_;
+  JobManager& jobs_;
+  ServiceOptions options_;
+  std::atomic<bool> draining_{false};
+};
+
+/// Maps the library's exceptions to a status (ValidationError: INVALID_ARGUMENT, ConvergenceError:
+/// OUT_OF_RANGE, RpcError: its code, anything else: INTERNAL). Call inside a catch block.
+grpc::Status statusOfCurrentException();
+
+}  // namespace wheelset::server
