@@ -1,0 +1,159 @@
+// The job store (server/src/job_store.hpp): jobs, their requests, events and results survive a
+// reopen (a restart), running jobs become INTERRUPTED at start-up, queued ones are found again,
+// transitions are guarded by the state, pages and the evaluation cache.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <filesystem>
+#include <memory>
+#include <string>
+
+#include "job_store.hpp"
+
+namespace ws = wheelset::server;
+namespace v1 = wheelset::v1;
+
+namespace {
+
+class JobStoreTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    path_ = (std::filesystem::temp_directory_path() /
+             ("wheelset_store_" + std::to_string(::getpid()) + "_" +
+              ::testing::UnitTest::GetInstance()->current_test_info()->name() + ".db"))
+                .string();
+    removeFiles();
+  }
+  void TearDown() override { removeFiles(); }
+  void removeFiles() {
+    for (const char* suffix : {"", "-wal", "-shm"}) std::filesystem::remove(path_ + suffix);
+  }
+  v1::Job newJob(const std::string& id) {
+    v1::Job j;
+    j.set_job_id(id);
+    j.set_kind(v1::JOB_KIND_FORCED);
+    j.set_state(v1::JOB_STATE_QUEUED);
+    j.mutable_request()->mutable_forced()->mutable_case_()->set_line_spacing_hz(0.5);
+    j.mutable_request()->mutable_forced()->add_outputs("traction_force_rms_time_n");
+    j.set_created_unix_ms(ws::nowUnixMs());
+    j.set_model_version("test-model");
+    return j;
+  }
+  std::string path_;
+};
+
+TEST_F(JobStoreTest, JobsRequestsEventsAndResultsSurviveAReopen) {
+  {
+    ws::JobStore store(path_);
+    const v1::Job inserted = store.insert(newJob("job-a"));
+    EXPECT_EQ(inserted.last_sequence(), 1);  // "accepted"
+    ASSERT_TRUE(store.transition("job-a", {v1::JOB_STATE_QUEUED}, v1::JOB_STATE_RUNNING, "running"));
+    v1::JobEvent e;
+    e.set_iteration(3);
+    e.set_objective(579.5);
+    (*e.mutable_best_point())["guidance_stiffness_n_m"] = 5e6;
+    EXPECT_EQ(store.appendEvent("job-a", e).sequence(), 3);
+    v1::JobResult r;
+    (*r.mutable_forced()->mutable_values())["traction_force_rms_time_n"] = 1234.5;
+    ASSERT_TRUE(store.transition("job-a", {v1::JOB_STATE_RUNNING}, v1::JOB_STATE_SUCCEEDED, "succeeded", nullptr, &r));
+  }
+  ws::JobStore store(path_);  // the "restart"
+  const auto j = store.get("job-a");
+  ASSERT_TRUE(j.has_value());
+  EXPECT_EQ(j->state(), v1::JOB_STATE_SUCCEEDED);
+  EXPECT_EQ(j->kind(), v1::JOB_KIND_FORCED);
+  EXPECT_EQ(j->request().forced().case_().line_spacing_hz(), 0.5);
+  EXPECT_EQ(j->result().forced().values().at("traction_force_rms_time_n"), 1234.5);
+  EXPECT_EQ(j->last_sequence(), 4);
+  EXPECT_GT(j->started_unix_ms(), 0);
+  EXPECT_GE(j->finished_unix_ms(), j->started_unix_ms());
+  const auto events = store.events("job-a", 0);
+  ASSERT_EQ(events.size(), 4u);
+  for (std::size_t i = 0; i < events.size(); ++i) EXPECT_EQ(events[i].sequence(), static_cast<std::int64_t>(i + 1));
+  EXPECT_EQ(events[0].state(), v1::JOB_STATE_QUEUED);
+  EXPECT_EQ(events[2].iteration(), 3);
+  EXPECT_EQ(events[2].state(), v1::JOB_STATE_RUNNING);  // a progress event carries the current state
+  EXPECT_EQ(events[2].best_point().at("guidance_stiffness_n_m"), 5e6);
+  EXPECT_EQ(events[3].state(), v1::JOB_STATE_SUCCEEDED);
+  // Resuming after a sequence number gives the rest only.
+  const auto rest = store.events("job-a", 2);
+  ASSERT_EQ(rest.size(), 2u);
+  EXPECT_EQ(rest.front().sequence(), 3);
+}
+
+TEST_F(JobStoreTest, RunningJobsBecomeInterruptedAtStartupAndQueuedOnesAreFoundAgain) {
+  {
+    ws::JobStore store(path_);
+    store.insert(newJob("job-running"));
+    store.insert(newJob("job-queued"));
+    store.insert(newJob("job-done"));
+    ASSERT_TRUE(store.transition("job-running", {v1::JOB_STATE_QUEUED}, v1::JOB_STATE_RUNNING, "running"));
+    ASSERT_TRUE(store.transition("job-done", {v1::JOB_STATE_QUEUED}, v1::JOB_STATE_CANCELLED, "cancelled"));
+  }  // the process "dies" with job-running running
+  ws::JobStore store(path_);
+  const auto interrupted = store.interruptRunning("the server stopped");
+  ASSERT_EQ(interrupted.size(), 1u);
+  EXPECT_EQ(interrupted[0], "job-running");
+  const auto j = store.get("job-running");
+  EXPECT_EQ(j->state(), v1::JOB_STATE_INTERRUPTED);
+  EXPECT_EQ(j->error_message(), "the server stopped");
+  EXPECT_TRUE(ws::isTerminal(j->state()));
+  EXPECT_EQ(store.events("job-running", 0).back().state(), v1::JOB_STATE_INTERRUPTED);
+  // Its request is intact, so it can be re-run.
+  EXPECT_EQ(j->request().forced().outputs(0), "traction_force_rms_time_n");
+  const auto queued = store.queuedJobs();
+  ASSERT_EQ(queued.size(), 1u);
+  EXPECT_EQ(queued[0], "job-queued");
+  EXPECT_EQ(store.get("job-done")->state(), v1::JOB_STATE_CANCELLED);
+  EXPECT_TRUE(store.interruptRunning("again").empty());  // idempotent
+}
+
+TEST_F(JobStoreTest, TransitionsAreGuardedByTheCurrentState) {
+  ws::JobStore store(path_);
+  store.insert(newJob("job-a"));
+  EXPECT_FALSE(store.transition("job-a", {v1::JOB_STATE_RUNNING}, v1::JOB_STATE_SUCCEEDED, "no"));
+  EXPECT_EQ(store.get("job-a")->state(), v1::JOB_STATE_QUEUED);
+  EXPECT_EQ(store.get("job-a")->last_sequence(), 1);  // nothing appended by a refused transition
+  EXPECT_TRUE(store.transition("job-a", {v1::JOB_STATE_QUEUED}, v1::JOB_STATE_CANCELLED, "yes"));
+  EXPECT_FALSE(store.get("job-b").has_value());
+}
+
+TEST_F(JobStoreTest, ListsNewestFirstByStateInPages) {
+  ws::JobStore store(path_);
+  for (int i = 0; i < 5; ++i) store.insert(newJob("job-" + std::to_string(i)));
+  ASSERT_TRUE(store.transition("job-1", {v1::JOB_STATE_QUEUED}, v1::JOB_STATE_CANCELLED, "c"));
+  auto p1 = store.list(v1::JOB_STATE_UNSPECIFIED, 2, "", false);
+  ASSERT_EQ(p1.jobs.size(), 2u);
+  EXPECT_EQ(p1.jobs[0].job_id(), "job-4");
+  EXPECT_EQ(p1.jobs[1].job_id(), "job-3");
+  EXPECT_FALSE(p1.jobs[0].has_request());  // summary
+  auto p2 = store.list(v1::JOB_STATE_UNSPECIFIED, 2, p1.next_page_token, true);
+  ASSERT_EQ(p2.jobs.size(), 2u);
+  EXPECT_EQ(p2.jobs[0].job_id(), "job-2");
+  EXPECT_TRUE(p2.jobs[0].has_request());
+  auto p3 = store.list(v1::JOB_STATE_UNSPECIFIED, 2, p2.next_page_token, false);
+  ASSERT_EQ(p3.jobs.size(), 1u);
+  EXPECT_TRUE(p3.next_page_token.empty());
+  auto cancelled = store.list(v1::JOB_STATE_CANCELLED, 50, "", false);
+  ASSERT_EQ(cancelled.jobs.size(), 1u);
+  EXPECT_EQ(cancelled.jobs[0].job_id(), "job-1");
+}
+
+TEST_F(JobStoreTest, EvaluationCacheIsKeyedByModelCaseAndOutputsAndSurvivesAReopen) {
+  {
+    ws::JobStore store(path_);
+    store.storeValues("m1", R"({"seed":1})", "a,b", {{"a", 1.0 / 3.0}, {"b", -2.5e-300}});
+  }
+  ws::JobStore store(path_);
+  const auto hit = store.cachedValues("m1", R"({"seed":1})", "a,b");
+  ASSERT_TRUE(hit.has_value());
+  EXPECT_EQ(hit->at("a"), 1.0 / 3.0);  // 17 digits: exact
+  EXPECT_EQ(hit->at("b"), -2.5e-300);
+  EXPECT_FALSE(store.cachedValues("m2", R"({"seed":1})", "a,b").has_value());  // another model version
+  EXPECT_FALSE(store.cachedValues("m1", R"({"seed":2})", "a,b").has_value());  // another case
+  EXPECT_FALSE(store.cachedValues("m1", R"({"seed":1})", "a").has_value());    // other outputs
+  EXPECT_NE(ws::JobStore::cacheKey("m1", "ab", "c"), ws::JobStore::cacheKey("m1", "a", "bc"));
+}
+
+}  // namespace

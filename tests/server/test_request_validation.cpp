@@ -1,0 +1,188 @@
+// Validation at the boundary (server/src/translate.hpp, job_manager.hpp, service.hpp): a bad
+// field of a request is an INVALID_ARGUMENT naming the field as the proto message does, its
+// value and the rule; a full job queue is RESOURCE_EXHAUSTED and the refused job is not kept;
+// unknown jobs NOT_FOUND, finished ones FAILED_PRECONDITION.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <filesystem>
+#include <string>
+
+#include "job_manager.hpp"
+#include "log.hpp"
+#include "rpc_error.hpp"
+#include "service.hpp"
+#include "translate.hpp"
+
+namespace ws = wheelset::server;
+namespace v1 = wheelset::v1;
+using wheelset::ValidationError;
+
+namespace {
+
+// The status the service would answer for what `f` throws.
+template <typename F>
+grpc::Status statusOf(F&& f) {
+  try {
+    f();
+  } catch (...) {
+    return ws::statusOfCurrentException();
+  }
+  return grpc::Status::OK;
+}
+
+void expectInvalid(const grpc::Status& s, const std::string& field, const std::string& value) {
+  EXPECT_EQ(s.error_code(), grpc::StatusCode::INVALID_ARGUMENT) << s.error_message();
+  EXPECT_NE(s.error_message().find(field + " = " + value), std::string::npos) << s.error_message();
+  EXPECT_NE(s.error_message().find("Violated constraint"), std::string::npos) << s.error_message();
+}
+
+TEST(RequestValidation, ABadCaseFieldIsInvalidArgumentNamingTheFieldValueAndRule) {
+  v1::AnalysisCase c;
+  c.set_line_spacing_hz(-0.5);
+  expectInvalid(statusOf([&] { ws::toCase(c); }), "case.line_spacing_hz", "-0.5");
+  v1::AnalysisCase nan_case;
+  nan_case.set_guidance_stiffness_n_m(std::nan(""));
+  expectInvalid(statusOf([&] { ws::toCase(nan_case); }), "case.guidance_stiffness_n_m", "nan");
+  v1::AnalysisCase inf_case;
+  inf_case.set_coupling_damping_degree(INFINITY);
+  expectInvalid(statusOf([&] { ws::toCase(inf_case); }), "case.coupling_damping_degree", "inf");
+  // A field that does not apply to the operating point.
+  v1::AnalysisCase speed;
+  speed.set_speed_m_s(20);
+  expectInvalid(statusOf([&] { ws::toCase(speed); }), "case.speed_m_s", "20");
+  // An unknown enum value (proto3 enums are open) and an unknown override key.
+  v1::AnalysisCase bad_enum;
+  bad_enum.set_pads(static_cast<v1::Pads>(7));
+  expectInvalid(statusOf([&] { ws::toCase(bad_enum); }), "case.pads", "7");
+  v1::AnalysisCase bad_key;
+  (*bad_key.mutable_overrides())["drive.no_such_key"] = 1.0;
+  const auto s = statusOf([&] { ws::toCase(bad_key); });
+  EXPECT_EQ(s.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+  EXPECT_NE(s.error_message().find("drive.no_such_key"), std::string::npos) << s.error_message();
+}
+
+TEST(RequestValidation, TheFieldIsNamedByItsPlaceInTheRequest) {
+  v1::AnalysisCase c;
+  c.set_elastic_modes(11);
+  expectInvalid(statusOf([&] { ws::toCase(c, {}, "cases[2]"); }), "cases[2].elastic_modes", "11");
+  v1::StartOptimisationRequest r;
+  r.mutable_reference_case_changes()->set_max_frequency_hz(0.1);
+  r.mutable_reference_case_changes()->set_line_spacing_hz(0.5);
+  expectInvalid(statusOf([&] { ws::toDesignProblem(r); }), "reference_case_changes.max_frequency_hz", "0.1");
+  v1::StartStudyRequest st;
+  st.add_outputs("traction_force_rms_n");
+  auto* v = st.add_variables();
+  v->set_name("no_such_field");
+  v->set_lower(1);
+  v->set_upper(2);
+  const auto s = statusOf([&] { ws::toStudySpec(st); });
+  EXPECT_EQ(s.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+  EXPECT_NE(s.error_message().find("variables[0].name = 'no_such_field'"), std::string::npos) << s.error_message();
+}
+
+TEST(RequestValidation, OutputsAreKnownNonEmptyAndUnique) {
+  google::protobuf::RepeatedPtrField<std::string> outputs;
+  expectInvalid(statusOf([&] { ws::toOutputs(outputs); }), "outputs", "0");
+  *outputs.Add() = "traction_force_rms_n";
+  *outputs.Add() = "no_such_output";
+  expectInvalid(statusOf([&] { ws::toOutputs(outputs); }), "outputs[1]", "'no_such_output'");
+  outputs[1] = "traction_force_rms_n";
+  expectInvalid(statusOf([&] { ws::toOutputs(outputs); }), "outputs[1]", "'traction_force_rms_n'");
+  outputs.RemoveLast();
+  EXPECT_TRUE(statusOf([&] { ws::toOutputs(outputs); }).ok());
+}
+
+TEST(RequestValidation, OptimisationBoundsAndOptionsAreChecked) {
+  v1::StartOptimisationRequest r;
+  auto* v = r.add_variables();
+  v->set_name("guidance_stiffness_n_m");
+  v->set_lower(6e7);
+  v->set_upper(5e6);  // lower > upper
+  EXPECT_EQ(statusOf([&] { ws::toDesignProblem(r); }).error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+  v1::StartOptimisationRequest o;
+  o.set_max_iterations(-1);
+  EXPECT_EQ(statusOf([&] { ws::toDesignOptions(o); }).error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+  v1::StartOptimisationRequest c;
+  c.add_constraints()->set_output("stability_margin_per_s");  // neither bound
+  expectInvalid(statusOf([&] { ws::toDesignProblem(c); }), "constraints[0]", "0");
+  // The reference problem with changes is valid.
+  v1::StartOptimisationRequest ok;
+  ok.mutable_reference_case_changes()->set_line_spacing_hz(0.5);
+  EXPECT_TRUE(statusOf([&] { ws::toDesignProblem(ok); }).ok());
+}
+
+class JobManagerTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    ws::setLogEnabled(false);
+    path_ = (std::filesystem::temp_directory_path() /
+             ("wheelset_jobs_" + std::to_string(::getpid()) + "_" +
+              ::testing::UnitTest::GetInstance()->current_test_info()->name() + ".db"))
+                .string();
+    removeFiles();
+  }
+  void TearDown() override { removeFiles(); }
+  void removeFiles() {
+    for (const char* suffix : {"", "-wal", "-shm"}) std::filesystem::remove(path_ + suffix);
+  }
+  // A short forced response (2 s after a 1 s transient, coarse lines): about 0.1 s.
+  static v1::JobRequest forced() {
+    v1::JobRequest r;
+    auto* c = r.mutable_forced()->mutable_case_();
+    c->set_line_spacing_hz(0.5);
+    c->set_duration_s(3);
+    c->set_transient_s(1);
+    return r;
+  }
+  std::string path_;
+};
+
+TEST_F(JobManagerTest, AFullQueueIsResourceExhaustedAndTheRefusedJobIsNotKept) {
+  ws::JobStore store(path_);
+  ws::JobManager jobs(store, ws::JobManagerOptions{1, 1, 1});
+  // One worker and one waiting place: among three quick submissions at least one is refused
+  // (the worker may or may not have taken the first yet).
+  int refused = 0, accepted = 0;
+  for (int i = 0; i < 3; ++i) {
+    const auto s = statusOf([&] { jobs.start(forced()); });
+    if (s.ok()) ++accepted;
+    else {
+      EXPECT_EQ(s.error_code(), grpc::StatusCode::RESOURCE_EXHAUSTED) << s.error_message();
+      ++refused;
+    }
+  }
+  EXPECT_GE(refused, 1);
+  EXPECT_GE(accepted, 1);
+  EXPECT_EQ(store.list(v1::JOB_STATE_UNSPECIFIED, 50, "", false).jobs.size(), static_cast<std::size_t>(accepted));
+}
+
+TEST_F(JobManagerTest, JobsRunCancelAndRerunWithTheRightCodes) {
+  ws::JobStore store(path_);
+  ws::JobManager jobs(store, ws::JobManagerOptions{1, 4, 1});
+  EXPECT_EQ(statusOf([&] { jobs.get("job-none"); }).error_code(), grpc::StatusCode::NOT_FOUND);
+  EXPECT_EQ(statusOf([&] { jobs.cancel("job-none"); }).error_code(), grpc::StatusCode::NOT_FOUND);
+  v1::JobRequest bad = forced();
+  bad.mutable_forced()->mutable_case_()->set_time_step_s(1e-3);
+  expectInvalid(statusOf([&] { jobs.start(bad); }), "case.time_step_s", "0.001");
+  const v1::Job j = jobs.start(forced());
+  // Watch it to the end.
+  std::int64_t after = 0;
+  bool finished = false;
+  for (int polls = 0; !finished && polls < 400; ++polls)
+    for (const auto& e : jobs.waitEvents(j.job_id(), after, std::chrono::milliseconds(100), &finished)) {
+      EXPECT_EQ(e.sequence(), after + 1);
+      after = e.sequence();
+    }
+  ASSERT_TRUE(finished);
+  const v1::Job done = jobs.get(j.job_id());
+  ASSERT_EQ(done.state(), v1::JOB_STATE_SUCCEEDED) << done.error_message();
+  EXPECT_GT(done.result().forced().values().at("traction_force_rms_time_n"), 0.0);
+  EXPECT_EQ(statusOf([&] { jobs.cancel(j.job_id()); }).error_code(), grpc::StatusCode::FAILED_PRECONDITION);
+  const v1::Job again = jobs.rerun(j.job_id());
+  EXPECT_EQ(again.rerun_of(), j.job_id());
+  EXPECT_NE(again.job_id(), j.job_id());
+}
+
+}  // namespace
