@@ -115,6 +115,14 @@ void residualsOf(const Measurement& m, const std::vector<Complex>& model, std::v
     r.push_back((std::log(v) - std::log(a.rms_m_s2)) / a.sigma_rel);
     row("axle_box_wheel" + std::to_string(a.wheel) + "_rms_m_s2", nan, a.speed_m_s, a.rms_m_s2, v, r.back());
   }
+  for (std::size_t i = 0; i < m.outputs.size(); ++i) {
+    const OutputTarget& o = m.outputs[i];
+    const double v = model[i].real();
+    const std::string q = o.output + " (" + std::string(toString(o.pads)) + " pads)";
+    require(v > 0, m.origin + ":" + std::to_string(o.line) + " " + q, v, "the model's output is > 0 (fitted on a log scale)");
+    r.push_back((std::log(v) - std::log(o.value)) / o.sigma_rel);
+    row(q, nan, nan, o.value, v, r.back());
+  }
 }
 
 std::vector<double> allResiduals(const AnalysisCase& c, const std::vector<Measurement>& data,
@@ -133,6 +141,7 @@ std::vector<std::string> residualNames(const std::vector<Measurement>& data) {
     }
     for (const FrequencyTarget& f : m.frequencies) names.push_back(m.origin + ":" + std::to_string(f.line) + " " + f.quantity);
     for (const AccelerationTarget& a : m.accelerations) names.push_back(m.origin + ":" + std::to_string(a.line) + " rms");
+    for (const OutputTarget& o : m.outputs) names.push_back(m.origin + ":" + std::to_string(o.line) + " " + o.output);
   }
   return names;
 }

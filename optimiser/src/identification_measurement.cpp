@@ -8,6 +8,7 @@
 #include <set>
 #include <sstream>
 
+#include "wheelset/case/case_evaluation.hpp"
 #include "wheelset/optimiser/identification.hpp"
 #include "wheelset/validation.hpp"
 
@@ -73,7 +74,7 @@ const std::vector<std::string>& measurementKindNames() {
   static const std::vector<std::string> names = {
       "rail",         "rail-elastic",       "rail-rigid",         "torsion-wheel1",      "torsion-wheel2",
       "torsion-crown", "bending-sym-wheel1", "bending-sym-wheel2", "bending-anti-wheel1", "bending-anti-wheel2",
-      "frequencies",  "axle-box"};
+      "frequencies",  "axle-box",           "outputs"};
   return names;
 }
 
@@ -99,6 +100,9 @@ MeasurementSpec parseMeasurementKind(const std::string& kind, const std::string&
   } else if (kind == "axle-box") {
     s.kind = MeasurementKind::kAxleBoxAcceleration;
     return s;
+  } else if (kind == "outputs") {
+    s.kind = MeasurementKind::kCaseOutputs;
+    return s;
   }
   throw ValidationError(field, "'" + kind + "'", "the kind is one of " + joined(measurementKindNames()));
 }
@@ -117,7 +121,7 @@ const std::vector<std::string>& naturalFrequencyQuantities() {
 }
 
 std::size_t Measurement::residualCount() const {
-  return frf.size() * (has_phase ? 2 : 1) + frequencies.size() + accelerations.size();
+  return frf.size() * (has_phase ? 2 : 1) + frequencies.size() + accelerations.size() + outputs.size();
 }
 
 FreeParameter parseFreeParameter(const std::string& text, const std::string& field) {
@@ -153,6 +157,7 @@ Measurement parseMeasurement(std::string_view text, const std::string& kind, con
   std::vector<std::string> header;
   std::map<std::string, std::size_t> col;
   std::set<std::string> quantities_seen;
+  std::set<std::pair<std::string, PadPreset>> outputs_seen;
   int line_no = 0;
   for (std::string raw; std::getline(in, raw);) {
     ++line_no;
@@ -176,6 +181,8 @@ Measurement parseMeasurement(std::string_view text, const std::string& kind, con
           if (c.torsion == torsion) allowed.push_back(c.name);
       } else if (m.spec.kind == MeasurementKind::kNaturalFrequencies) {
         allowed = {"quantity", "value_hz", "sigma_hz"};
+      } else if (m.spec.kind == MeasurementKind::kCaseOutputs) {
+        allowed = {"output", "pads", "value", "sigma_rel"};
       } else {
         allowed = {"speed_m_s", "wheel", "acceleration_rms_m_s2", "sigma_rel"};
       }
@@ -213,6 +220,8 @@ Measurement parseMeasurement(std::string_view text, const std::string& kind, con
           throw ValidationError(where + " header", "'" + line + "'", "sigma_phase_rad needs a phase_rad column");
       } else if (m.spec.kind == MeasurementKind::kNaturalFrequencies) {
         for (const char* c : {"quantity", "value_hz", "sigma_hz"}) requireColumn(c, c);
+      } else if (m.spec.kind == MeasurementKind::kCaseOutputs) {
+        for (const char* c : {"output", "pads", "value"}) requireColumn(c, c);
       } else {
         for (const char* c : {"speed_m_s", "wheel", "acceleration_rms_m_s2"}) requireColumn(c, c);
       }
@@ -258,6 +267,19 @@ Measurement parseMeasurement(std::string_view text, const std::string& kind, con
       f.sigma_hz = number("sigma_hz");
       requireCell(f.sigma_hz > 0, where, "sigma_hz", f.sigma_hz, "sigma_hz > 0");
       m.frequencies.push_back(f);
+    } else if (m.spec.kind == MeasurementKind::kCaseOutputs) {
+      OutputTarget o;
+      o.line = line_no;
+      o.output = cells[col.at("output")];
+      parseCaseOutput(o.output, where + " output");  // ValidationError listing the names
+      o.pads = parsePadPreset(cells[col.at("pads")], where + " pads");
+      if (!outputs_seen.insert({o.output, o.pads}).second)
+        throw ValidationError(where + " output", "'" + o.output + "'", "each output appears once per pads preset");
+      o.value = number("value");
+      requireCell(o.value > 0, where, "value", o.value, "value > 0 (fitted on a log scale)");
+      o.sigma_rel = col.count("sigma_rel") ? number("sigma_rel") : default_sigma_rel;
+      requireCell(o.sigma_rel > 0, where, "sigma_rel", o.sigma_rel, "sigma_rel > 0");
+      m.outputs.push_back(o);
     } else {
       AccelerationTarget a;
       a.line = line_no;

@@ -178,6 +178,24 @@ std::vector<Complex> accelerationPrediction(const AnalysisCase& c, const Measure
   return out;
 }
 
+// One evaluation per pads preset of the rows, on the case itself. The evaluator is per thread
+// (it is not thread-safe) and kept between points: it reuses the vertical loads when only drive
+// fields change (the damping degrees), which never changes a result (case_evaluation.hpp).
+std::vector<Complex> outputPrediction(const AnalysisCase& c, const Measurement& m) {
+  thread_local CaseEvaluator evaluator;
+  std::map<PadPreset, std::vector<CaseOutput>> wanted;
+  for (const OutputTarget& o : m.outputs) wanted[o.pads].push_back(parseCaseOutput(o.output));
+  std::map<PadPreset, CaseEvaluation> by_pads;
+  for (const auto& [pads, outputs] : wanted) {
+    AnalysisCase at = c;
+    at.pads = pads;
+    by_pads.emplace(pads, evaluator.evaluate(at, outputs));
+  }
+  std::vector<Complex> out;
+  for (const OutputTarget& o : m.outputs) out.emplace_back(by_pads.at(o.pads).values.at(o.output), 0.0);
+  return out;
+}
+
 }  // namespace
 
 std::vector<Complex> predict(const AnalysisCase& c, const Measurement& m) {
@@ -197,6 +215,7 @@ std::vector<Complex> predict(const AnalysisCase& c, const Measurement& m) {
       return frequencyPrediction(c, t, caseWheelset(c, t), m);
     }
     case MeasurementKind::kAxleBoxAcceleration: return accelerationPrediction(c, m);
+    case MeasurementKind::kCaseOutputs: return outputPrediction(c, m);
   }
   return {};
 }

@@ -214,6 +214,45 @@ TEST(Identification, AxleBoxRmsGivesTheRoughnessOffset) {
   EXPECT_EQ(r.fitted_case.roughness_level_offset_db, param(r, "roughness_level_offset_db").value);
 }
 
+TEST(Identification, CaseOutputsGiveTheRoughnessOffsetAndGuidanceDamping) {
+  // Noise-free forced-response RMS at the adhesion-limit reference case, both pad presets: the
+  // offset scales every output alike (10^(offset/20)), the guidance damping shapes the traction
+  // force and motor torque near the rebound frequency, so both are determined.
+  constexpr double kTrueOffset = -2.5;        // dB
+  constexpr double kTrueGuidanceDamping = 0.2;  // the reference 0.1 is the start
+  // Noise-free data are fitted to the solver's convergence: 1e-4 dB and 1e-4 relative are far
+  // below any measurement's resolution.
+  constexpr double kOffsetTolDb = 1e-4;
+  constexpr double kDampingRelTol = 1e-4;
+  AnalysisCase base;
+  base.line_spacing_hz = 1.0;  // coarse lines keep the test fast; the fit does not depend on them
+  AnalysisCase truth = base;
+  truth.roughness_level_offset_db = kTrueOffset;
+  truth.guidance_damping_degree = kTrueGuidanceDamping;
+  const std::vector<std::string> outputs = {"traction_force_rms_n", "motor_torque_rms_nm", "friction_wheel1_rms_n"};
+  std::string shape_csv = "output,pads,value\n";
+  for (const char* pads : {"rigid", "elastic"})
+    for (const std::string& o : outputs) shape_csv += o + "," + pads + ",1\n";
+  const Measurement shape = parseMeasurement(shape_csv, "outputs", "shape.csv");
+  ASSERT_EQ(shape.residualCount(), 6u);
+  const std::vector<Complex> v = predict(truth, shape);
+  std::string csv = "# forced-response RMS\noutput,pads,value,sigma_rel\n";
+  for (std::size_t i = 0; i < shape.outputs.size(); ++i)
+    csv += shape.outputs[i].output + "," + std::string(toString(shape.outputs[i].pads)) + "," + formatValue(v[i].real()) + ",0.05\n";
+  const Measurement m = parseMeasurement(csv, "outputs", "outputs.csv");
+  EXPECT_EQ(m.description, "forced-response RMS");
+  const IdentificationResult r =
+      identify(base, {m}, {{"roughness_level_offset_db", {}, {}, {}}, {"guidance_damping_degree", {}, {}, {}}}, {});
+  ASSERT_EQ(r.status, FitStatus::kConverged) << r.message;
+  EXPECT_NEAR(param(r, "roughness_level_offset_db").value, kTrueOffset, kOffsetTolDb);
+  EXPECT_NEAR(param(r, "guidance_damping_degree").value, kTrueGuidanceDamping, kDampingRelTol * kTrueGuidanceDamping);
+  EXPECT_TRUE(param(r, "guidance_damping_degree").identifiable);
+  ASSERT_EQ(r.residuals.size(), 6u);
+  EXPECT_EQ(r.residuals[0].quantity, "traction_force_rms_n (rigid pads)");
+  // The damping degree is a parameter-file key through its case field.
+  EXPECT_EQ(r.fitted_sources.at("drive.guidance_damping_degree"), "fit");
+}
+
 TEST(Identification, FittedParameterFileReadsBackWithProvenanceFit) {
   const Measurement m = synthetic("rail-elastic", "mobility_m_per_n_s", truthCase(), 20, 600, 30, false, 5);
   const IdentificationResult r = identify(elasticCase(), {m}, {{kPad, {}, {}, {}}, {kEta, {}, {}, {}}}, {});
@@ -268,6 +307,11 @@ TEST(Identification, BadMeasurementFilesAreRejectedNamingFileLineAndColumn) {
   expectRejected("quantity,value_hz,sigma_hz\nbending_3,80,1\n", "frequencies", "bad.csv:2 quantity", "bending_3");
   expectRejected("quantity,value_hz,sigma_hz\nbending_1,80,1\nbending_1,81,1\n", "frequencies", "bad.csv:3 quantity", "once");
   expectRejected("speed_m_s,wheel,acceleration_rms_m_s2\n18,3,2\n", "axle-box", "bad.csv:2 wheel", "1 or 2");
+  expectRejected("output,pads,value\nno_such_output,rigid,1\n", "outputs", "bad.csv:2 output", "traction_force_rms_n");
+  expectRejected("output,pads,value\ntraction_force_rms_n,soft,1\n", "outputs", "bad.csv:2 pads", "soft");
+  expectRejected("output,pads,value\ntraction_force_rms_n,rigid,0\n", "outputs", "bad.csv:2 value", "> 0");
+  expectRejected("output,pads,value\ntraction_force_rms_n,rigid,1\ntraction_force_rms_n,rigid,2\n", "outputs",
+                 "bad.csv:3 output", "once");
   expectRejected("# only a comment\n", "rail", "bad.csv", "header");
   expectRejected(head, "rail", "bad.csv", "row");
   EXPECT_THROW(parseMeasurement(head + "10,1\n", "hammer", "bad.csv"), ValidationError);

@@ -23,8 +23,12 @@
 //   Axle-box acceleration RMS (kind axle-box): header speed_m_s,wheel,acceleration_rms_m_s2 and
 //     optionally sigma_rel; wheel is 1 or 2. The model is the case at operating point `speed`
 //     with that running speed (roughness excitation of the case, incl. roughness_level_offset_db).
+//   Named case outputs (kind outputs): header output,pads,value and optionally sigma_rel; output is
+//     a CaseOutput name (caseOutputs(), e.g. traction_force_rms_n), pads elastic or rigid, value > 0
+//     in the output's unit. Each row is evaluated by a CaseEvaluator on the case itself (its
+//     operating point, excitation and damping) with that pads preset; fitted on a log scale.
 //
-// Residuals (weighted, dimensionless): magnitudes on a log scale, (ln|model| - ln|meas|)/sigma_rel;
+// Residuals (weighted, dimensionless): magnitudes and RMS/outputs on a log scale, (ln|model| - ln|meas|)/sigma_rel;
 // phases as the wrapped difference (model - meas, in (-pi, pi]) / sigma_phase; natural
 // frequencies (model - meas) / sigma_hz.
 //
@@ -39,6 +43,8 @@
 //        wheelset without axle boxes, rigid + c.elastic_modes elastic modes (BendingModel).
 //   frequencies                      see naturalFrequencyQuantities().
 //   axle-box                         CaseEvaluator output axle_box_acceleration_wheel<j>_rms_m_s2.
+//   outputs                          CaseEvaluator outputs of the case with the row's pads (one
+//        evaluation per preset, all of its rows together; one evaluator per thread, reused).
 //
 // Parallelism: the points of one Jacobian batch are spread with parallelFor (options.threads,
 // 0 = all cores), one point per slot, so results do not depend on the thread count. A point whose
@@ -59,7 +65,9 @@
 
 namespace wheelset::optimiser {
 
-enum class MeasurementKind { kRailReceptance, kTorsionReceptance, kBendingReceptance, kNaturalFrequencies, kAxleBoxAcceleration };
+enum class MeasurementKind {
+  kRailReceptance, kTorsionReceptance, kBendingReceptance, kNaturalFrequencies, kAxleBoxAcceleration, kCaseOutputs
+};
 
 /// The quantity of a frequency-response file: H = receptance X/F, mobility i w H, accelerance -w^2 H.
 enum class FrfQuantity { kReceptance, kMobility, kAccelerance };
@@ -73,7 +81,7 @@ struct MeasurementSpec {
 };
 /// rail, rail-elastic, rail-rigid, torsion-wheel1, torsion-wheel2, torsion-crown,
 /// bending-sym-wheel1, bending-sym-wheel2, bending-anti-wheel1, bending-anti-wheel2,
-/// frequencies, axle-box.
+/// frequencies, axle-box, outputs.
 const std::vector<std::string>& measurementKindNames();
 /// ValidationError naming `field` and listing the kinds otherwise.
 MeasurementSpec parseMeasurementKind(const std::string& kind, const std::string& field = "measurement kind");
@@ -112,6 +120,13 @@ struct AccelerationTarget {
   double rms_m_s2 = 0, sigma_rel = 0;
   int line = 0;
 };
+/// One row of an outputs file: a named case output with a pads preset.
+struct OutputTarget {
+  std::string output;  // a CaseOutput name, e.g. "traction_force_rms_n"
+  PadPreset pads = PadPreset::kRigid;
+  double value = 0, sigma_rel = 0;
+  int line = 0;
+};
 
 /// One parsed measurement file.
 struct Measurement {
@@ -125,8 +140,9 @@ struct Measurement {
   std::vector<FrfPoint> frf;
   std::vector<FrequencyTarget> frequencies;
   std::vector<AccelerationTarget> accelerations;
+  std::vector<OutputTarget> outputs;
   /// Weighted residuals this measurement contributes (magnitude [+ phase] per FRF point, one per
-  /// frequency or RMS row).
+  /// frequency, RMS or output row).
   std::size_t residualCount() const;
 };
 
@@ -182,7 +198,8 @@ struct IdentifiedParameter {
 /// One row of the residual table, at the fitted case.
 struct ResidualRow {
   std::string measurement;  // kind:file
-  std::string quantity;     // e.g. "ln|mobility_m_per_n_s|", "phase_rad", "torsion_1", "axle_box_wheel1_rms"
+  std::string quantity;     // e.g. "ln|mobility_m_per_n_s|", "phase_rad", "torsion_1", "axle_box_wheel1_rms",
+                            // "traction_force_rms_n (rigid pads)"
   double frequency_hz = 0;  // FRF rows: the frequency; frequency rows: the measured value; RMS: NaN
   double speed_m_s = 0;     // axle-box rows; NaN otherwise
   double measured = 0;      // in the file's unit (magnitude, phase, Hz, m/s^2)
