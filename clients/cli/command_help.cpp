@@ -60,6 +60,7 @@ std::string commandHelp(const std::string& command) {
                     kCaseOptions + kExcitationOptions},
   };
   if (command == "identify") return identifyUsage() + kCaseOptions;
+  if (command == "calibrate") return calibrateUsage();
   const auto it = kHelp.find(command);
   return it == kHelp.end() ? "no help for " + command + "\n" : it->second;
 }

@@ -6,6 +6,7 @@
 
 #include "case_options.hpp"
 #include "commands.hpp"
+#include "identification_output.hpp"
 #include "progress_line.hpp"
 #include "wheelset/optimiser/identification.hpp"
 #include "wheelset/validation.hpp"
@@ -23,7 +24,7 @@ const char* kIdentifyUsage =
     "Fits the free parameters (parameter-file keys or numeric case fields; positive ones in log space,\n"
     "default bounds a decade either side of the case's value) to the measurements, by Ceres.\n"
     "KIND: rail (the case's --pads), rail-elastic, rail-rigid, torsion-wheel1|wheel2|crown,\n"
-    "      bending-sym-wheel1|wheel2, bending-anti-wheel1|wheel2, frequencies, axle-box.\n"
+    "      bending-sym-wheel1|wheel2, bending-anti-wheel1|wheel2, frequencies, axle-box, outputs.\n"
     "FILE: CSV with '#' comment lines and a header naming each column's quantity and unit:\n"
     "  responses    frequency_hz,<magnitude>[,phase_rad][,sigma_rel][,sigma_phase_rad], <magnitude> one of\n"
     "               receptance_m_per_n, mobility_m_per_n_s, accelerance_m_per_n_s2 (torsion: _rad_per_n_m,\n"
@@ -33,6 +34,8 @@ const char* kIdentifyUsage =
     "               rail_antiresonance, sleeper_antiresonance, rail_cut_on_lower|upper with an optional\n"
     "               _elastic|_rigid suffix)\n"
     "  axle-box     speed_m_s,wheel,acceleration_rms_m_s2[,sigma_rel]\n"
+    "  outputs      output,pads,value[,sigma_rel]: a named case output (e.g. traction_force_rms_n) of the\n"
+    "               case with pads elastic|rigid, fitted as ln(value)\n"
     "--out writes the fitted parameter file (fitted keys with provenance 'fit'); --residuals the\n"
     "residual table. Progress on stderr; --json prints parameters {key: {value, std, identifiable}},\n"
     "correlation, residuals, cost, case and status on stdout.\n";
@@ -44,8 +47,6 @@ optimiser::RobustLoss parseLoss(const std::string& s) {
   if (s == "cauchy") return RobustLoss::kCauchy;
   throw ValidationError("--loss", "'" + s + "'", "--loss is none, huber or cauchy");
 }
-
-nlohmann::json number(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
 
 }  // namespace
 
@@ -86,18 +87,10 @@ int runIdentify(const std::vector<std::string>& argv) {
   if (free.empty()) throw ValidationError("--free", "(missing)", "at least one --free KEY[=LO:HI]");
 
   ProgressLine progress("identify");
-  auto line = [&progress](int iteration, double cost, int evaluations) {
-    const double s = progress.elapsedSeconds();
-    return "iteration " + std::to_string(iteration) + "  cost " + formatValue(cost) + "  evaluations " +
-           std::to_string(evaluations) + "  (" + std::to_string(static_cast<int>(s > 0 ? evaluations / s : 0)) +
-           " evaluations/s)";
-  };
-  o.progress = [&progress, &line](const optimiser::FitProgress& p) {
-    progress.update(line(p.iteration, p.cost, p.evaluations));
-    return true;
-  };
+  o.progress = fitProgressCallback(progress, "");
   const optimiser::IdentificationResult r = optimiser::identify(base, data, free, o);
-  progress.update(line(r.iterations, r.cost, r.evaluations) + "  " + std::string(toString(r.status)), true);
+  progress.update(fitProgressText(progress, "", r.iterations, r.cost, r.evaluations) + "  " + std::string(toString(r.status)),
+                  true);
   progress.finish();
 
   if (a.has("out")) {
@@ -112,52 +105,15 @@ int runIdentify(const std::vector<std::string>& argv) {
   if (a.has("residuals")) optimiser::writeResidualTable(a.text("residuals", ""), r);
 
   if (a.flag("json")) {
-    nlohmann::json params = nlohmann::json::object();
-    nlohmann::json names = nlohmann::json::array();
-    for (const auto& p : r.parameters) {
-      names.push_back(p.name);
-      params[p.name] = {{"value", p.value},         {"std", number(p.std_dev)}, {"identifiable", p.identifiable},
-                        {"start", p.start},         {"lower", number(p.lower)}, {"upper", number(p.upper)},
-                        {"log_scale", p.log_scale}, {"at_bound", p.at_bound}};
-    }
-    nlohmann::json corr = nlohmann::json::array();
-    for (Eigen::Index i = 0; i < r.correlation.rows(); ++i) {
-      nlohmann::json row = nlohmann::json::array();
-      for (Eigen::Index k = 0; k < r.correlation.cols(); ++k) row.push_back(number(r.correlation(i, k)));
-      corr.push_back(row);
-    }
-    nlohmann::json res = nlohmann::json::array();
-    for (const auto& row : r.residuals)
-      res.push_back({{"measurement", row.measurement}, {"quantity", row.quantity}, {"frequency_hz", number(row.frequency_hz)},
-                     {"speed_m_s", number(row.speed_m_s)}, {"measured", row.measured}, {"model", row.model},
-                     {"residual", row.residual}});
     nlohmann::json meas = nlohmann::json::array();
     for (const auto& m : data)
       meas.push_back({{"kind", m.kind}, {"file", m.origin}, {"description", m.description}, {"residuals", m.residualCount()}});
-    nlohmann::json j = {{"status", toString(r.status)},
-                        {"message", r.message},
-                        {"parameters", params},
-                        {"correlation", {{"names", names}, {"matrix", corr}}},
-                        {"residuals", res},
-                        {"cost", r.cost},
-                        {"initial_cost", number(r.initial_cost)},
-                        {"cost_history", r.cost_history},
-                        {"iterations", r.iterations},
-                        {"evaluations", r.evaluations},
-                        {"seconds", r.seconds},
-                        {"singular_values", r.singular_values},
-                        {"derived", r.derived},
-                        {"measurements", meas},
-                        {"case", r.fitted_case.toJson()},
-                        {"out", a.has("out") ? nlohmann::json(a.text("out", "")) : nlohmann::json(nullptr)}};
+    nlohmann::json j = identificationJson(r);
+    j["measurements"] = meas;
+    j["out"] = a.has("out") ? nlohmann::json(a.text("out", "")) : nlohmann::json(nullptr);
     std::cout << j.dump(2) << '\n';
   } else {
-    std::cout << "identification: " << toString(r.status) << (r.message.empty() ? "" : " (" + r.message + ")") << ", cost "
-              << r.initial_cost << " -> " << r.cost << ", " << r.iterations << " iterations, " << r.evaluations
-              << " evaluations, " << r.seconds << " s\n";
-    for (const auto& p : r.parameters)
-      std::cout << "  " << p.name << " = " << p.value << " +- " << p.std_dev
-                << (p.identifiable ? "" : "  (not identifiable)") << (p.at_bound ? "  (at a bound)" : "") << '\n';
+    printIdentificationSummary(std::cout, r);
   }
   return r.status == optimiser::FitStatus::kConverged || r.status == optimiser::FitStatus::kMaxIterations ? 0 : 1;
 }

@@ -14,6 +14,7 @@
 //                        [--degrees LIST]
 //   wheelset forced      [--pads ...] [--condition] [--mu-s] [--method time|linear|both] [--duration S]
 //                        [--seed N] [--df HZ]
+//   wheelset calibrate   [--out-dir DIR] [--stage 1|all] [--threads N] [--json]
 // Exit codes: 0 success, 2 invalid input (message names the field and the rule), 1 internal error.
 
 #include <iostream>
@@ -48,6 +49,7 @@ const char* kUsage =
     "  optimise    design optimisation: guidance stiffness, coupling damping, crown position (Ipopt)\n"
     "  study       design study: grid or Latin hypercube over case fields, any outputs (parallel)\n"
     "  identify    fit parameters to measurement files (receptances, frequencies, axle-box RMS; Ceres)\n"
+    "  calibrate   fit the reference set's estimates to the thesis's published figures (lema_calibrated.csv)\n"
     "common options: --params FILE (default: embedded reference set), --wear new|half-worn|worn,\n"
     "                --crown-position M (from the end next to wheel 1), --json\n";
 
@@ -72,6 +74,7 @@ int main(int argc, char** argv) {
       {"optimise", wheelset::cli::runOptimise},
       {"study", wheelset::cli::runStudy},
       {"identify", wheelset::cli::runIdentify},
+      {"calibrate", wheelset::cli::runCalibrate},
   };
   if (argc < 2 || std::string(argv[1]) == "--help" || std::string(argv[1]) == "help") {
     std::cout << kUsage;
