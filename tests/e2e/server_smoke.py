@@ -12,10 +12,12 @@ sequence numbers and a better optimum than the reference; bad requests rejected 
 codes (INVALID_ARGUMENT naming the field, NOT_FOUND, FAILED_PRECONDITION, RESOURCE_EXHAUSTED,
 DEADLINE_EXCEEDED); then the server killed with SIGKILL mid-job and restarted on the same
 store: no accepted job is lost, the running one is INTERRUPTED, the queued one runs, and the
-interrupted one is re-run (then cancelled while running); finally SIGTERM stops it cleanly.
+interrupted one is re-run (then cancelled while running); SIGTERM stops it cleanly; --help and
+a bad option; a server started with --token refuses a call without it (UNAUTHENTICATED).
 """
 import json
 import os
+import shutil
 import signal
 import subprocess
 import sys
@@ -69,10 +71,10 @@ def expect_code(code, what, fn):
 
 
 class Server:
-    def __init__(self, store, log):
+    def __init__(self, store, log, extra=()):
         offset = os.path.getsize(log) if os.path.exists(log) else 0  # earlier runs' lines
         self.proc = subprocess.Popen([SERVER, "--listen", "127.0.0.1:0", "--store", store,
-                                      "--workers", "1", "--queue", "2"],
+                                      "--workers", "1", "--queue", "2", *extra],
                                      stdout=subprocess.DEVNULL, stderr=open(log, "ab"))
         self.port = None
         deadline = time.monotonic() + STARTUP_TIMEOUT_S
@@ -275,11 +277,30 @@ def main():
     srv.proc.send_signal(signal.SIGTERM)
     rc = srv.proc.wait(timeout=SHUTDOWN_TIMEOUT_S)
     check(rc == 0, f"SIGTERM: exit status 0 ({rc})")
+    # Command line: --help, a bad option; a shared token.
+    h = subprocess.run([SERVER, "--help"], capture_output=True, text=True, timeout=SHUTDOWN_TIMEOUT_S)
+    check(h.returncode == 0 and "--store FILE" in h.stdout, "--help: usage, exit 0")
+    h = subprocess.run([SERVER, "--store", store, "--workers", "0"], capture_output=True, text=True,
+                       timeout=SHUTDOWN_TIMEOUT_S)
+    check(h.returncode == 2 and "--workers" in h.stderr, "--workers 0: exit 2 naming the option")
+    token = "smoke-test-token"
+    tsrv = Server(os.path.join(work, "token.db"), log, extra=("--token", token))
+    expect_code(grpc.StatusCode.UNAUTHENTICATED, "--token: a call without the token",
+                lambda: tsrv.stub.GetModelInfo(pb.GetModelInfoRequest(), timeout=RPC_TIMEOUT_S))
+    ok = tsrv.stub.GetModelInfo(pb.GetModelInfoRequest(), timeout=RPC_TIMEOUT_S,
+                                metadata=(("authorization", "Bearer " + token),))
+    check(ok.model_version == info.model_version, "--token: a call with 'authorization: Bearer <token>'")
+    tsrv.close_channel()
+    tsrv.proc.send_signal(signal.SIGTERM)
+    check(tsrv.proc.wait(timeout=SHUTDOWN_TIMEOUT_S) == 0, "token server: SIGTERM exit 0")
+
     rpc_lines = [ln for ln in open(log).read().splitlines() if '"event":"rpc"' in ln]
     check(len(rpc_lines) > 20, f"one JSON log line per RPC ({len(rpc_lines)})")
     elapsed = time.monotonic() - t0
     check(elapsed < TOTAL_BUDGET_S, f"within {TOTAL_BUDGET_S:.0f} s ({elapsed:.1f} s)")
     print(f"{len(failures)} failures")
+    if not failures:
+        shutil.rmtree(work, ignore_errors=True)  # kept for a look when something failed
     return 1 if failures else 0
 
 
