@@ -25,8 +25,17 @@ std::string newJobId() {
   return buf;
 }
 
-// Cases per chunk of a study: cancellation is checked between chunks.
-int studyChunk() { return std::max(4, 2 * static_cast<int>(std::thread::hardware_concurrency())); }
+// Cases per chunk of a study: cancellation (and shutdown) is checked between chunks. Linearised
+// cases take milliseconds: 2 per core keeps the per-chunk overhead (each chunk starts its
+// evaluators afresh) small. A time-domain case takes about a second: one per core, so that a
+// cancel waits for one case at most.
+std::size_t studyChunk(const std::vector<CaseOutput>& outputs, int threads) {
+  const int cores = threads > 0 ? threads : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+  const bool time_domain = std::any_of(outputs.begin(), outputs.end(), [](CaseOutput o) {
+    return o >= CaseOutput::kTractionForceRmsTime && o <= CaseOutput::kFrictionWheel2RmsTime;  // contiguous
+  });
+  return static_cast<std::size_t>(time_domain ? cores : std::max(4, 2 * cores));
+}
 
 // What a running job sees: cancellation and a sink for its progress events.
 struct JobContext {
@@ -48,7 +57,7 @@ v1::JobResult runStudy(JobStore& store, const v1::StartStudyRequest& r, const Jo
   const auto points = optimiser::studyPoints(spec);
   v1::JobResult result;
   auto* study = result.mutable_study();
-  const std::size_t chunk = static_cast<std::size_t>(studyChunk());
+  const std::size_t chunk = studyChunk(spec.outputs, ctx.threads);
   for (std::size_t begin = 0; begin < points.size(); begin += chunk) {
     if (ctx.cancelled()) break;
     const std::size_t end = std::min(points.size(), begin + chunk);
