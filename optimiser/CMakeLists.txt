@@ -5,10 +5,21 @@ find_package(OpenMP REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
 
-file(GLOB WHEELSET_OPTIMISER_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
-add_library(wheelset_optimiser ${WHEELSET_OPTIMISER_SOURCES})
-target_include_directories(wheelset_optimiser PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+# Parallel evaluation, studies and Hopf sweeps need neither Ceres nor Ipopt: their own library,
+# so that an MPI program can use them without Ipopt's MUMPS and its dummy MPI symbols.
+set(WHEELSET_EVALUATION_SOURCES
+    ${CMAKE_CURRENT_SOURCE_DIR}/src/parallel_for.cpp
+    ${CMAKE_CURRENT_SOURCE_DIR}/src/batch_evaluation.cpp
+    ${CMAKE_CURRENT_SOURCE_DIR}/src/design_study.cpp
+    ${CMAKE_CURRENT_SOURCE_DIR}/src/latin_hypercube.cpp
+    ${CMAKE_CURRENT_SOURCE_DIR}/src/hopf_study.cpp)
+add_library(wheelset_evaluation ${WHEELSET_EVALUATION_SOURCES})
+target_include_directories(wheelset_evaluation PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 # Eigen must not start threads of its own: parallelism is ours, over independent slots.
-target_compile_definitions(wheelset_optimiser PUBLIC EIGEN_DONT_PARALLELIZE)
-target_link_libraries(wheelset_optimiser PUBLIC wheelset_solver OpenMP::OpenMP_CXX
-                      PRIVATE Ceres::ceres PkgConfig::IPOPT)
+target_compile_definitions(wheelset_evaluation PUBLIC EIGEN_DONT_PARALLELIZE)
+target_link_libraries(wheelset_evaluation PUBLIC wheelset_solver OpenMP::OpenMP_CXX)
+
+file(GLOB WHEELSET_OPTIMISER_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+list(REMOVE_ITEM WHEELSET_OPTIMISER_SOURCES ${WHEELSET_EVALUATION_SOURCES})
+add_library(wheelset_optimiser ${WHEELSET_OPTIMISER_SOURCES})
+target_link_libraries(wheelset_optimiser PUBLIC wheelset_evaluation PRIVATE Ceres::ceres PkgConfig::IPOPT)

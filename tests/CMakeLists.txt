@@ -27,6 +27,17 @@ foreach(src ${WHEELSET_OPTIMISER_TESTS})
   gtest_discover_tests(optimiser_${name} PROPERTIES LABELS "optimiser;${module}" DISCOVERY_TIMEOUT 60)
 endforeach()
 
+# Server tests: tests/server/test_<module>.cpp against the server's core library (no network),
+# labelled "server;<module>".
+file(GLOB WHEELSET_SERVER_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/server/test_*.cpp)
+foreach(src ${WHEELSET_SERVER_TESTS})
+  get_filename_component(name ${src} NAME_WE)
+  string(REGEX REPLACE "^test_" "" module ${name})
+  add_executable(server_${name} ${src})
+  target_link_libraries(server_${name} PRIVATE wheelset_test_support wheelset_server_core)
+  gtest_discover_tests(server_${name} PROPERTIES LABELS "server;${module}" DISCOVERY_TIMEOUT 60)
+endforeach()
+
 # Benchmarks: built with the tests, run by hand (see README, Performance).
 file(GLOB WHEELSET_BENCHMARKS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/benchmarks/bench_*.cpp)
 foreach(src ${WHEELSET_BENCHMARKS})
@@ -40,10 +51,21 @@ add_test(NAME e2e.cli_smoke COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}
 set_tests_properties(e2e.cli_smoke PROPERTIES LABELS "e2e" TIMEOUT 300)
 add_test(NAME e2e.cli_optimise COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/e2e/cli_optimise.py $<TARGET_FILE:wheelset>)
 set_tests_properties(e2e.cli_optimise PROPERTIES LABELS "e2e" TIMEOUT 600)
+add_test(NAME e2e.mpi_study COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/e2e/mpi_study.py
+         $<TARGET_FILE:wheelset> $<TARGET_FILE:wheelset-mpi-study>)
+set_tests_properties(e2e.mpi_study PROPERTIES LABELS "e2e;mpi" TIMEOUT 600)
 add_test(NAME e2e.cli_validity COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/e2e/cli_validity.py $<TARGET_FILE:wheelset>)
 set_tests_properties(e2e.cli_validity PROPERTIES LABELS "e2e" TIMEOUT 300)
 add_test(NAME e2e.cli_identify COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/e2e/cli_identify.py $<TARGET_FILE:wheelset>)
 set_tests_properties(e2e.cli_identify PROPERTIES LABELS "e2e" TIMEOUT 120)
+add_test(NAME e2e.cli_calibrate COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/e2e/cli_calibrate.py $<TARGET_FILE:wheelset>)
+set_tests_properties(e2e.cli_calibrate PROPERTIES LABELS "e2e" TIMEOUT 120)
+
+# End-to-end: the gRPC server with a fresh store, through the generated Python stubs.
+add_test(NAME e2e.server_smoke
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/e2e/server_smoke.py $<TARGET_FILE:wheelset-server>
+                 ${WHEELSET_PROTO_PYTHON_DIR})
+set_tests_properties(e2e.server_smoke PROPERTIES LABELS "e2e;server" TIMEOUT 120)
 
 # Regression: the figures the README quotes against their baselines (tests/regression).
 add_test(NAME regression.readme_figures

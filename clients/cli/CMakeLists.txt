@@ -1,8 +1,18 @@
-add_executable(wheelset
-  main.cpp
+# The option parsing and the case / study front-end pieces, shared by the `wheelset` program and
+# the MPI study program (clients/mpi): no Ceres or Ipopt in it.
+add_library(wheelset_cli_common STATIC
   args.cpp
   common.cpp
   option_names.cpp
+  case_options.cpp
+  design_options.cpp
+  study_options.cpp
+  progress_line.cpp)
+target_include_directories(wheelset_cli_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(wheelset_cli_common PUBLIC wheelset_evaluation nlohmann_json::nlohmann_json)
+
+add_executable(wheelset
+  main.cpp
   command_params.cpp
   command_modes.cpp
   command_receptance.cpp
@@ -13,11 +23,10 @@ add_executable(wheelset
   drive_common.cpp
   command_drive.cpp
   command_forced.cpp
-  case_options.cpp
-  progress_line.cpp
-  design_options.cpp
   command_optimise.cpp
   command_study.cpp
   command_help.cpp
-  command_identify.cpp)
-target_link_libraries(wheelset PRIVATE wheelset_solver wheelset_optimiser nlohmann_json::nlohmann_json)
+  command_identify.cpp
+  identification_output.cpp
+  command_calibrate.cpp)
+target_link_libraries(wheelset PRIVATE wheelset_cli_common wheelset_optimiser)
