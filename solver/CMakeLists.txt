@@ -32,3 +32,6 @@ target_link_libraries(wheelset_solver PUBLIC Eigen3::Eigen nlohmann_json::nlohma
 # Complex multiply/divide without the C99 Annex G inf/NaN recovery calls (__muldc3): inputs
 # are validated finite, and the frequency-response loops are several times faster.
 target_compile_options(wheelset_solver PRIVATE -fcx-limited-range)
+# The rail receptance's line loop (track.cpp) vectorises only when sqrt need not set errno: its
+# arguments are >= 0 by construction and errno is never read.
+set_source_files_properties(src/track.cpp PROPERTIES COMPILE_OPTIONS -fno-math-errno)

@@ -2,6 +2,8 @@
 
 #include <charconv>
 #include <cmath>
+#include <string>
+#include <utility>
 
 namespace wheelset {
 
@@ -29,8 +31,16 @@ std::string indexedField(std::string_view name, std::size_t i) {
   return s;
 }
 
+// Every check below tests its condition first and builds the message only on failure: the
+// frequency loops validate on every call, and a passing check must not allocate.
+namespace {
+[[noreturn]] void fail(std::string_view field, double v, std::string rule) {
+  throw ValidationError(std::string(field), formatValue(v), std::move(rule));
+}
+}  // namespace
+
 void require(bool ok, std::string_view field, double v, std::string_view rule) {
-  if (!ok) throw ValidationError(std::string(field), formatValue(v), std::string(rule));
+  if (!ok) fail(field, v, std::string(rule));
 }
 
 void requireFiniteResult(std::string_view what, double value, std::string_view where) {
@@ -40,35 +50,33 @@ void requireFiniteResult(std::string_view what, double value, std::string_view w
 }
 
 void requireFinite(std::string_view field, double v) {
-  require(std::isfinite(v), field, v, std::string(field) + " is finite");
+  if (!std::isfinite(v)) fail(field, v, std::string(field) + " is finite");
 }
 
 void requirePositive(std::string_view field, double v) {
   requireFinite(field, v);
-  require(v > 0.0, field, v, std::string(field) + " > 0");
+  if (!(v > 0.0)) fail(field, v, std::string(field) + " > 0");
 }
 
 void requireNonNegative(std::string_view field, double v) {
   requireFinite(field, v);
-  require(v >= 0.0, field, v, std::string(field) + " >= 0");
+  if (!(v >= 0.0)) fail(field, v, std::string(field) + " >= 0");
 }
 
 void requireInOpenRange(std::string_view field, double v, double lo, double hi) {
   requireFinite(field, v);
-  require(v > lo && v < hi, field, v,
-          formatValue(lo) + " < " + std::string(field) + " < " + formatValue(hi));
+  if (!(v > lo && v < hi)) fail(field, v, formatValue(lo) + " < " + std::string(field) + " < " + formatValue(hi));
 }
 
 void requireInClosedRange(std::string_view field, double v, double lo, double hi) {
   requireFinite(field, v);
-  require(v >= lo && v <= hi, field, v,
-          formatValue(lo) + " <= " + std::string(field) + " <= " + formatValue(hi));
+  if (!(v >= lo && v <= hi)) fail(field, v, formatValue(lo) + " <= " + std::string(field) + " <= " + formatValue(hi));
 }
 
 void requireLess(std::string_view field, double v, std::string_view bound_name, double bound) {
   requireFinite(field, v);
-  require(v < bound, field, v,
-          std::string(field) + " < " + std::string(bound_name) + " (= " + formatValue(bound) + ")");
+  if (!(v < bound))
+    fail(field, v, std::string(field) + " < " + std::string(bound_name) + " (= " + formatValue(bound) + ")");
 }
 
 }  // namespace wheelset

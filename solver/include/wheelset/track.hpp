@@ -97,8 +97,22 @@ Complex foundationStiffness(const TrackParameters& p, double omega_rad_s);
 /// At an undamped resonance (k = 0) the result is infinite; at the undamped sleeper
 /// anti-resonance (s_f infinite) it is 0. omega >= 0 required.
 Complex railReceptance(const TrackParameters& p, double omega_rad_s);
-/// The same at every grid frequency (Hz).
+/// The same at every grid frequency (Hz): the parameters are validated once per grid, and the
+/// lines are evaluated in vectorised blocks (the same arithmetic, hence the same values, as the
+/// scalar call).
 std::vector<Complex> railReceptance(const TrackParameters& p, const FrequencyGrid& grid);
+
+/// The rail receptance of one track, validated once on construction: calls check only omega
+/// (finite, >= 0). For frequency loops that evaluate one line at a time (the vertical model).
+class RailReceptanceFunction {
+ public:
+  explicit RailReceptanceFunction(const TrackParameters& p);
+  Complex operator()(double omega_rad_s) const;
+  const TrackParameters& parameters() const { return p_; }
+
+ private:
+  TrackParameters p_;
+};
 
 /// Characteristic frequencies of the track, Hz (closed forms, damping ignored).
 struct TrackFrequencies {
