@@ -48,6 +48,7 @@ VerticalInteraction::VerticalInteraction(const WheelsetParameters& w, const Susp
                                          const ContactParameters& c, const TrackParameters& t, VerticalOptions o)
     : contact_params_(c),
       track_(undampedIfAsked(t, o.damped)),
+      rail_(track_),
       options_(o),
       vehicle_(w, s, o.elastic_modes, o.damped),
       contact_(wheelRailContact(c, w.wheelRadius(), w.material, c.static_wheel_load_n)) {}
@@ -63,11 +64,13 @@ VerticalFrfPoint VerticalInteraction::frf(double omega) const {
   requireFinite("omega", omega);
   require(omega > 0, "omega", omega, "omega > 0 (the free vehicle has rigid modes)");
   const VehicleReceptance v = vehicle_.receptance(omega);
-  const Complex alpha = railReceptance(track_, omega);
+  const Complex alpha = rail_(omega);
   const Eigen::Matrix2cd system =
       v.wheels + (1.0 / contact_.stiffness_n_m + alpha) * Eigen::Matrix2cd::Identity();
   const Eigen::Matrix2cd dq = system.inverse();  // contact force per unit roughness, N/m
-  requireFiniteResult("contact force FRF", dq.cwiseAbs().sum(), "at " + formatValue(omega / (2 * pi)) + " Hz");
+  // The message (with its allocation) only on failure: this runs once per frequency line.
+  if (!dq.allFinite())
+    requireFiniteResult("contact force FRF", dq.cwiseAbs().sum(), "at " + formatValue(omega / (2 * pi)) + " Hz");
   VerticalFrfPoint p;
   p.by_output[static_cast<int>(VerticalOutput::kContactForce)] = dq;
   p.by_output[static_cast<int>(VerticalOutput::kRailDisplacement)] = alpha * dq;

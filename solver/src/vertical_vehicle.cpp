@@ -2,6 +2,7 @@
 
 #include <Eigen/Dense>
 #include <cmath>
+#include <utility>
 #include <numbers>
 
 #include "wheelset/validation.hpp"
@@ -69,15 +70,109 @@ VerticalVehicle::VerticalVehicle(const WheelsetParameters& w, const SuspensionPa
   }
 }
 
-VehicleReceptance VerticalVehicle::receptance(double omega) const {
-  const Eigen::MatrixXcd z = stiffness_.cast<Complex>() + Complex(0, omega) * damping_.cast<Complex>() -
-                             (omega * omega) * mass_.cast<Complex>();
-  const Eigen::MatrixXcd x = z.partialPivLu().solve(at_wheels_.cast<Complex>());
+namespace {
+
+// Up to this many degrees of freedom (4 elastic wheelset modes) the dynamic stiffness and its
+// LU live on the stack: a frequency line then allocates nothing.
+constexpr int kStackDofs = 8;
+using StackMatrix = Eigen::Matrix<Complex, Eigen::Dynamic, Eigen::Dynamic, Eigen::ColMajor, kStackDofs, kStackDofs>;
+using StackLoads = Eigen::Matrix<Complex, Eigen::Dynamic, 2, Eigen::ColMajor, kStackDofs, 2>;
+
+// Z(omega) = K + i omega C - omega^2 M solved for unit forces at the wheels, projected on the
+// three output sets.
+template <class Matrix, class Loads>
+VehicleReceptance solveModal(const Eigen::MatrixXd& k, const Eigen::MatrixXd& c, const Eigen::MatrixXd& m,
+                             const Eigen::MatrixXd& at_wheels, const Eigen::MatrixXd& at_boxes,
+                             const Eigen::MatrixXd& above, double omega) {
+  const Eigen::Index n = k.rows();
+  Matrix z(n, n);
+  for (Eigen::Index j = 0; j < n; ++j)
+    for (Eigen::Index i = 0; i < n; ++i) z(i, j) = Complex(k(i, j) - omega * omega * m(i, j), omega * c(i, j));
+  const Loads x = z.partialPivLu().solve(Loads(at_wheels.cast<Complex>()));
+  // The projections written out: real (n x 2) times complex (n x 2), no temporaries.
   VehicleReceptance r;
-  r.wheels = at_wheels_.transpose().cast<Complex>() * x;
-  r.axle_boxes = at_boxes_.transpose().cast<Complex>() * x;
-  r.bogie_above_wheels = bogie_above_wheels_.transpose().cast<Complex>() * x;
+  r.wheels.setZero();
+  r.axle_boxes.setZero();
+  r.bogie_above_wheels.setZero();
+  for (int a = 0; a < 2; ++a)
+    for (int b = 0; b < 2; ++b)
+      for (Eigen::Index i = 0; i < n; ++i) {
+        r.wheels(a, b) += at_wheels(i, a) * x(i, b);
+        r.axle_boxes(a, b) += at_boxes(i, a) * x(i, b);
+        r.bogie_above_wheels(a, b) += above(i, a) * x(i, b);
+      }
   return r;
+}
+
+// |re| + |im|: LAPACK's pivot score (izamax, zgetrf), free of the hypot that |z| costs (the
+// generic LU's pivot search spent a third of a frequency line in it).
+inline double cabs1(const Complex& z) { return std::abs(z.real()) + std::abs(z.imag()); }
+
+// Z(omega) x = unit forces at the wheels for the default model size: Gaussian elimination with
+// partial pivoting (by cabs1) on both right-hand sides at once, then back substitution. A zero
+// pivot (an undamped resonance of the free vehicle) gives non-finite values, which the
+// interaction's finite-result check reports.
+template <int N>
+VehicleReceptance solveFixed(const Eigen::MatrixXd& k, const Eigen::MatrixXd& c, const Eigen::MatrixXd& m,
+                             const Eigen::MatrixXd& at_wheels, const Eigen::MatrixXd& at_boxes,
+                             const Eigen::MatrixXd& above, double omega) {
+  Complex a[N][N], b[N][2];
+  for (int i = 0; i < N; ++i) {
+    for (int j = 0; j < N; ++j) a[i][j] = Complex(k(i, j) - omega * omega * m(i, j), omega * c(i, j));
+    b[i][0] = at_wheels(i, 0);
+    b[i][1] = at_wheels(i, 1);
+  }
+  for (int q = 0; q < N; ++q) {
+    int p = q;
+    double best = cabs1(a[q][q]);
+    for (int i = q + 1; i < N; ++i)
+      if (const double score = cabs1(a[i][q]); score > best) best = score, p = i;
+    if (p != q) {
+      for (int j = q; j < N; ++j) std::swap(a[q][j], a[p][j]);
+      std::swap(b[q][0], b[p][0]);
+      std::swap(b[q][1], b[p][1]);
+    }
+    const Complex inv_pivot = 1.0 / a[q][q];
+    for (int i = q + 1; i < N; ++i) {
+      const Complex l = a[i][q] * inv_pivot;
+      for (int j = q + 1; j < N; ++j) a[i][j] -= l * a[q][j];
+      b[i][0] -= l * b[q][0];
+      b[i][1] -= l * b[q][1];
+    }
+  }
+  for (int q = N - 1; q >= 0; --q)
+    for (int col = 0; col < 2; ++col) {
+      Complex sum = b[q][col];
+      for (int j = q + 1; j < N; ++j) sum -= a[q][j] * b[j][col];
+      b[q][col] = sum / a[q][q];
+    }
+  VehicleReceptance r;
+  r.wheels.setZero();
+  r.axle_boxes.setZero();
+  r.bogie_above_wheels.setZero();
+  for (int u = 0; u < 2; ++u)
+    for (int v = 0; v < 2; ++v)
+      for (int i = 0; i < N; ++i) {
+        r.wheels(u, v) += at_wheels(i, u) * b[i][v];
+        r.axle_boxes(u, v) += at_boxes(i, u) * b[i][v];
+        r.bogie_above_wheels(u, v) += above(i, u) * b[i][v];
+      }
+  return r;
+}
+
+}  // namespace
+
+VehicleReceptance VerticalVehicle::receptance(double omega) const {
+  // The default model (2 rigid + 2 elastic wheelset modes, bogie bounce and roll): fixed size,
+  // so that the elimination's loops unroll.
+  constexpr int kDefaultDofs = 6;
+  if (stiffness_.rows() == kDefaultDofs)
+    return solveFixed<kDefaultDofs>(stiffness_, damping_, mass_, at_wheels_, at_boxes_, bogie_above_wheels_, omega);
+  if (stiffness_.rows() <= kStackDofs)
+    return solveModal<StackMatrix, StackLoads>(stiffness_, damping_, mass_, at_wheels_, at_boxes_,
+                                               bogie_above_wheels_, omega);
+  return solveModal<Eigen::MatrixXcd, Eigen::MatrixX2cd>(stiffness_, damping_, mass_, at_wheels_, at_boxes_,
+                                                         bogie_above_wheels_, omega);
 }
 
 VehicleReceptance VerticalVehicle::exactReceptance(double omega) const {

@@ -69,6 +69,7 @@ class VerticalInteraction {
  private:
   ContactParameters contact_params_;
   TrackParameters track_;
+  RailReceptanceFunction rail_;  // track_ validated once, evaluated per line
   VerticalOptions options_;
   VerticalVehicle vehicle_;
   HertzContact contact_;
