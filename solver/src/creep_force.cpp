@@ -63,6 +63,16 @@ PolachCreepModel::PolachCreepModel(const PolachParameters& p, const CreepContact
   requirePositive("creep.c11", c_.c11);
 }
 
+PolachCreepModel::LoadTerms PolachCreepModel::loadTerms(double load_n) const {
+  LoadTerms q;
+  q.load_n = load_n;
+  if (load_n <= 0.0) return q;  // no contact: force() returns 0 (a NaN load goes on and stays NaN)
+  const double ab = c_.semi_axis_x_m * c_.semi_axis_y_m * std::pow(load_n / c_.reference_load_n, 2.0 / 3.0);
+  q.force_per_friction_n = 2.0 * load_n / M_PI;
+  q.eps_per_creepage_mu = (M_PI * c_.shear_modulus_pa * c_.c11) * ab / (4.0 * load_n);
+  return q;
+}
+
 double PolachCreepModel::kalkerSlope(double load_n) const {
   const double r = load_n / c_.reference_load_n;
   return c_.shear_modulus_pa * c_.semi_axis_x_m * c_.semi_axis_y_m * std::cbrt(r * r) * c_.c11;

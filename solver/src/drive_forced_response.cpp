@@ -1,6 +1,8 @@
 #include "wheelset/drive_forced_response.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <sstream>
 
 #include "wheelset/integrators.hpp"
@@ -10,7 +12,7 @@ namespace wheelset {
 
 void ForcedResponseOptions::validate() const {
   requirePositive("forced.time_step", time_step_s);
-  require(time_step_s <= 1e-4, "forced.time_step", time_step_s, "forced.time_step <= 1e-4 s (20 steps per 500 Hz period)");
+  require(time_step_s <= kMaxTimeStep_s, "forced.time_step", time_step_s, "forced.time_step <= 2.5e-4 s (4 steps per period of a 1000 Hz load line)");
   requireNonNegative("forced.transient", transient_s);
   requirePositive("forced.record", record_s);
   requireNonNegative("forced.load_scale", load_scale);
@@ -46,16 +48,30 @@ ForcedResponse forcedResponse(const DriveModel& m, const StationaryRegime& r, co
   const double period = 1.0 / df;
   const double h = period / std::ceil(period / o.time_step_s - 1e-9), q0 = m.staticLoad();
   out.sample_rate_hz = 1.0 / h;
-  // Loads on the RK4 stage times t, t + h/2, t + h: sampled at 2/h.
-  const TimeGrid grid{2.0 / h, out.transient_s + out.record_s};
+  // Loads on the RK4 stage times t, t + h/2, t + h: sampled at 2/h. They repeat every load
+  // period 1/df (the lines are multiples of df), so one period is synthesised and read
+  // cyclically; per sample, the creep force's load terms (Q^(2/3) and the rest) are computed
+  // once here instead of in every right-hand side.
+  const TimeGrid grid{2.0 / h, period};
   const ContactForceSeries q = contactForceSeries(loads, q0, grid);
-  auto load = [&](const std::vector<double>& series, double t) {
-    // The synthesised record is periodic: the stage at its very end reads its first sample.
-    const std::size_t k = static_cast<std::size_t>(std::lround(t * grid.sample_rate_hz)) % series.size();
-    return q0 + o.load_scale * (series[k] - q0);
-  };
+  const std::size_t samples = q.wheel1_n.size();
+  std::vector<double> load[2] = {std::vector<double>(samples), std::vector<double>(samples)};
+  std::vector<PolachCreepModel::LoadTerms> terms[2] = {std::vector<PolachCreepModel::LoadTerms>(samples),
+                                                       std::vector<PolachCreepModel::LoadTerms>(samples)};
+  for (int j = 0; j < 2; ++j) {
+    const std::vector<double>& series = j == 0 ? q.wheel1_n : q.wheel2_n;
+    for (std::size_t k = 0; k < samples; ++k) {
+      load[j][k] = q0 + o.load_scale * (series[k] - q0);
+      terms[j][k] = m.creep().loadTerms(load[j][k]);
+    }
+  }
+  // Sample of time t on the stage grid (t = n h / 2), wrapped into the period.
+  auto sample = [&](double t) { return static_cast<std::size_t>(std::lround(t * grid.sample_rate_hz)) % samples; };
   using State = DriveModel::State<double>;
-  const auto f = [&](double t, const State& y) { return m.derivative<double>(y, load(q.wheel1_n, t), load(q.wheel2_n, t)); };
+  const auto f = [&](double t, const State& y) {
+    const std::size_t k = sample(t);
+    return m.derivative(y, terms[0][k], terms[1][k]);
+  };
   const long steps = std::lround((out.transient_s + out.record_s) / h);
   const long first_recorded = std::lround(out.transient_s / h);
   for (int c = 0; c < kDriveOutputs; ++c) {
@@ -64,32 +80,42 @@ ForcedResponse forcedResponse(const DriveModel& m, const StationaryRegime& r, co
     out.channels[c].series.reserve(static_cast<std::size_t>(steps - first_recorded));
   }
   State y = r.state;
+  DriveModel::Outputs<double> z{};
+  // First same as last: the evaluation at a step's end gives both its outputs and the next
+  // step's first stage.
+  State k1 = m.derivative(y, terms[0][0], terms[1][0], &z);
   for (long k = 0; k < steps; ++k) {
     const double t = k * h;
-    y = rk4Step(f, t, y, h);
+    y = rk4StepFromSlope(f, t, y, k1, h);
+    const std::size_t end = sample((k + 1) * h);
+    k1 = m.derivative(y, terms[0][end], terms[1][end], &z);
     if (k + 1 > first_recorded) {
-      const double t1 = (k + 1) * h;
-      const auto z = m.outputs<double>(y, load(q.wheel1_n, t1), load(q.wheel2_n, t1));
       const double v[kDriveOutputs] = {z.traction_force_n, z.motor_torque_wheelset, z.friction1_n, z.friction2_n};
       for (int c = 0; c < kDriveOutputs; ++c) out.channels[c].series.push_back(v[c]);
     }
   }
   // Contact over the record (the loads at the step ends, as the outputs see them).
+  // Counted in place: a copy of the record per wheel would cost more than the count.
   for (int j = 0; j < 2; ++j) {
-    std::vector<double> rec;
-    rec.reserve(static_cast<std::size_t>(steps - first_recorded));
-    for (long k = first_recorded + 1; k <= steps; ++k) rec.push_back(load(j == 0 ? q.wheel1_n : q.wheel2_n, k * h));
-    out.contact_loss[j] = contactLoss(rec);
+    ContactLoss& l = out.contact_loss[j];
+    l.min_load_n = std::numeric_limits<double>::infinity();
+    long lost = 0;
+    for (long k = first_recorded + 1; k <= steps; ++k) {
+      const double qk = load[j][sample(k * h)];
+      l.min_load_n = std::min(l.min_load_n, qk);
+      lost += qk <= 0.0 ? 1 : 0;
+    }
+    l.fraction = static_cast<double>(lost) / static_cast<double>(steps - first_recorded);
   }
   for (auto& c : out.channels) {
     c.mean = mean(c.series);
     c.rms = rmsVariation(c.series);
     requireFiniteResult(c.name, c.rms, "RMS of the time-domain response");
-    c.spectrum = amplitudeSpectrum(c.series, out.sample_rate_hz);
+    c.spectrum = amplitudeSpectrum(c.series, out.sample_rate_hz);  // one FFT plan for the four (cached)
   }
   std::ostringstream d;
   d << "time domain, nonlinear: RK4 with fixed step " << h << " s, loads synthesised at " << grid.sample_rate_hz
-    << " Hz, transient " << out.transient_s << " s discarded, record " << out.record_s << " s; load scale "
+    << " Hz (one load period, read cyclically), transient " << out.transient_s << " s discarded, record " << out.record_s << " s; load scale "
     << o.load_scale;
   out.method = d.str();
   return out;

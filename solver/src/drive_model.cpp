@@ -144,14 +144,24 @@ DriveModel::DriveModel(const WheelsetParameters& w, const DriveParameters& d, co
   }
   k_a_ = d_.coupling_stiffness_nm_rad ? *d_.coupling_stiffness_nm_rad
                                       : calibrateCouplingStiffness(torsion_, d_.rotor_inertia_kgm2, i, d_.coupling_frequency_hz);
+  coupling_omega_ = 2 * pi * couplingFrequencies(torsion_, d_.rotor_inertia_kgm2, i, k_a_).front();
+  setDampingCoefficients();
+}
+
+void DriveModel::setDampingCoefficients() {
   // Damping degree of the coupling referred to the rotor-against-wheelset mode it damps:
   // zeta_a = c_a omega_c / (2 k_a), omega_c its undamped frequency (22.5 Hz when calibrated),
   // i.e. zeta = c / (2 sqrt(k J_eff)) with J_eff = k_a / omega_c^2.
-  const double omega_c =
-      2 * pi * couplingFrequencies(torsion_, d_.rotor_inertia_kgm2, i, k_a_).front();
-  c_a_ = d_.coupling_damping_nms_rad ? *d_.coupling_damping_nms_rad : d_.coupling_damping_degree * 2.0 * k_a_ / omega_c;
+  c_a_ = d_.coupling_damping_nms_rad ? *d_.coupling_damping_nms_rad
+                                     : d_.coupling_damping_degree * 2.0 * k_a_ / coupling_omega_;
   c_y_ = d_.guidance_damping_ns_m ? *d_.guidance_damping_ns_m
                                   : d_.guidance_damping_degree * std::sqrt(2.0 * d_.guidance_stiffness_n_m * d_.wheelset_mass_kg);
+}
+
+DriveModel::State<double> DriveModel::derivative(const State<double>& y, const PolachCreepModel::LoadTerms& q1,
+                                                 const PolachCreepModel::LoadTerms& q2, Outputs<double>* out) const {
+  const double v = speed();
+  return derivativeWith<double>(y, [&](int j, double s) { return creep_.force(s, v, j == 0 ? q1 : q2); }, out);
 }
 
 DriveModel DriveModel::reference(RailCondition c, std::optional<double> mu_s, const DriveParameters* drive,
@@ -164,14 +174,30 @@ DriveModel DriveModel::reference(RailCondition c, std::optional<double> mu_s, co
 }
 
 DriveModel DriveModel::withDrive(const DriveParameters& d) const {
+  // The torsion modes depend on the pinion inertia (i^2 J_p at the crown), k_a and omega_c on
+  // those and on the rotor inertia and the coupling's frequency or stiffness. When none of
+  // them changes (speed, damping or guidance only: the operating point's search and the
+  // optimiser's inner loop), they are kept: solving them again would give the same values.
+  const bool same_chain = d.pinion_inertia_kgm2 == d_.pinion_inertia_kgm2 &&
+                          d.rotor_inertia_kgm2 == d_.rotor_inertia_kgm2 &&
+                          d.coupling_frequency_hz == d_.coupling_frequency_hz &&
+                          d.coupling_stiffness_nm_rad == d_.coupling_stiffness_nm_rad;
+  if (same_chain) {
+    d.validate();
+    DriveModel m = *this;
+    m.d_ = d;
+    m.setDampingCoefficients();
+    return m;
+  }
   DriveModel m(w_, d, motor_.parameters(), creep_.parameters(), contact_);
   m.circuit_ = circuit_;
   return m;
 }
 
 DriveModel DriveModel::withStaticFriction(double mu_s) const {
-  DriveModel m(w_, d_, motor_.parameters(), creep_.parameters().withStaticFriction(mu_s), contact_);
-  m.circuit_ = circuit_;
+  // Only the creep law changes: the torsion modes, k_a and the Hertz contact are kept.
+  DriveModel m = *this;
+  m.creep_ = PolachCreepModel(creep_.parameters().withStaticFriction(mu_s), creep_.contact());
   return m;
 }
 

@@ -9,6 +9,24 @@
 
 namespace wheelset {
 
+namespace {
+
+// An FFT object keeps its plans (twiddle factors, a cos/sin per point) between calls: building
+// them costs about as much as the transform. One object per thread, holding the plans of the
+// last length only (a new length starts a fresh object, so the cache cannot grow without
+// bound); the spectra of the channels of one record share a length.
+Eigen::FFT<double>& cachedFft(std::size_t n) {
+  thread_local Eigen::FFT<double> fft;
+  thread_local std::size_t planned = 0;
+  if (n != planned) {
+    fft = Eigen::FFT<double>();
+    planned = n;
+  }
+  return fft;
+}
+
+}  // namespace
+
 double mean(const std::vector<double>& x) {
   double s = 0;
   for (double v : x) s += v;
@@ -25,15 +43,18 @@ double rmsVariation(const std::vector<double>& x) {
 AmplitudeSpectrum amplitudeSpectrum(const std::vector<double>& x, double fs) {
   requirePositive("sample_rate", fs);
   require(x.size() >= 2, "signal.samples", static_cast<double>(x.size()), "at least 2 samples");
-  Eigen::FFT<double> fft;
   std::vector<std::complex<double>> spec;
-  fft.fwd(spec, x);
+  cachedFft(x.size()).fwd(spec, x);
   const std::size_t n = x.size();
   AmplitudeSpectrum a;
+  a.frequency_hz.resize(n / 2 + 1);
+  a.amplitude.resize(n / 2 + 1);
   for (std::size_t k = 0; k <= n / 2; ++k) {
-    a.frequency_hz.push_back(static_cast<double>(k) * fs / static_cast<double>(n));
+    a.frequency_hz[k] = static_cast<double>(k) * fs / static_cast<double>(n);
     const double scale = (k == 0 || 2 * k == n) ? 1.0 : 2.0;
-    a.amplitude.push_back(scale * std::abs(spec[k]) / static_cast<double>(n));
+    // |X| as sqrt(re^2 + im^2) rather than hypot: the bins are far from overflow, and hypot's
+    // scaling costs more than the rest of the loop.
+    a.amplitude[k] = scale * std::sqrt(std::norm(spec[k])) / static_cast<double>(n);
   }
   return a;
 }

@@ -1,6 +1,8 @@
 #include "wheelset/stationary_regime.hpp"
 
 #include <cmath>
+#include <utility>
+#include <vector>
 
 #include "wheelset/dual.hpp"
 #include "wheelset/scalar_root.hpp"
@@ -117,8 +119,46 @@ std::vector<StationaryRegime> regimesAtTorque(const DriveModel& m, double torque
   return out;
 }
 
-double speedAtCreepageRatio(const DriveModel& m, double kappa) {
-  requirePositive("creepage_ratio", kappa);
+namespace {
+
+// The operating-point searches below are nested root finds over the creep law (hundreds of
+// adhesion limits, ~1 ms each search) whose inputs do not change when an optimiser varies a
+// design variable they do not read (the crown position, the damping, the guidance). Each keeps
+// its last answer per thread, keyed on every input it reads, compared exactly: a hit returns
+// the value the search would compute, bit for bit.
+using SearchKey = std::vector<double>;
+
+void appendCreep(SearchKey& k, const PolachCreepModel& c) {
+  const PolachParameters& p = c.parameters();
+  const CreepContact& q = c.contact();
+  k.insert(k.end(), {p.initial_slope_reduction, p.slip_slope_reduction, p.max_friction, p.friction_limit_ratio,
+                     p.friction_decay_s_m, q.shear_modulus_pa, q.reference_load_n, q.semi_axis_x_m, q.semi_axis_y_m,
+                     q.c11});
+}
+
+// What motorTorqueAtWheelset, synchronousSpeed, motorBreakdownSlip and nominalRotorSpeed read.
+void appendMotor(SearchKey& k, const DriveModel& m) {
+  const MotorParameters& p = m.motor().parameters();
+  k.insert(k.end(), {p.nominal_wheelset_torque_nm, p.gear_ratio, p.breakdown_torque_ratio, p.nominal_slip,
+                     p.nominal_speed_m_s, p.reference_wheel_radius_m, m.synchronousSpeed(), m.motorBreakdownSlip()});
+  if (const auto& c = m.motorCircuit()) {
+    k.insert(k.end(), {1.0, static_cast<double>(c->pole_pairs), c->phase_voltage_v, c->supply_frequency_hz,
+                       c->stator_resistance_ohm, c->rotor_resistance_ohm, c->leakage_reactance_ohm});
+  } else {
+    k.push_back(0.0);
+  }
+}
+
+template <class Search>
+double memoised(SearchKey& last_key, double& last_value, SearchKey key, const Search& search) {
+  if (!last_key.empty() && key == last_key) return last_value;
+  const double v = search();  // a throw leaves the previous entry in place
+  last_key = std::move(key);
+  last_value = v;
+  return v;
+}
+
+double searchSpeedAtCreepageRatio(const DriveModel& m, double kappa) {
   const double r = m.wheelRadius(), q0 = m.staticLoad();
   // Balance at speed V: motor torque at kappa s_adh(V) minus the creep torque there.
   auto imbalance = [&](double v) {
@@ -134,6 +174,18 @@ double speedAtCreepageRatio(const DriveModel& m, double kappa) {
   require(imbalance(lo) > 0, "creepage_ratio", kappa,
           "the motor reaches this creepage below its breakdown torque (adhesion torque < i C_k)");
   return bracketedRoot(imbalance, lo, hi, kSpeedTol * hi, "speed at the creepage ratio");
+}
+
+}  // namespace
+
+double speedAtCreepageRatio(const DriveModel& m, double kappa) {
+  requirePositive("creepage_ratio", kappa);
+  SearchKey key = {kappa, m.wheelRadius(), m.staticLoad()};
+  appendCreep(key, m.creep());
+  appendMotor(key, m);
+  thread_local SearchKey last_key;
+  thread_local double last_value = 0;
+  return memoised(last_key, last_value, std::move(key), [&] { return searchSpeedAtCreepageRatio(m, kappa); });
 }
 
 NominalTorquePoint nominalTorqueSpeed(const DriveModel& m) {
@@ -166,7 +218,9 @@ NominalTorquePoint nominalTorqueSpeed(const DriveModel& m) {
   return p;
 }
 
-double staticFrictionForNominalAdhesionLimit(const DriveModel& base) {
+namespace {
+
+double searchStaticFrictionForNominalAdhesionLimit(const DriveModel& base) {
   // The adhesion torque at the nominal-torque speed grows with mu_s: a bracketed root on mu_s.
   // Only the creep model depends on mu_s, so the drive model is not rebuilt per trial.
   const double cn = base.motor().parameters().nominal_wheelset_torque_nm;
@@ -192,6 +246,18 @@ double staticFrictionForNominalAdhesionLimit(const DriveModel& base) {
   constexpr double kMuTol = 1e-12;                // absolute, far below any physical meaning
   require(margin(kMuHigh) > 0, "nominal torque", cn, "the nominal torque is transmissible with mu_s <= 1");
   return bracketedRoot(margin, kMuLow, kMuHigh, kMuTol, "static friction for the nominal adhesion limit");
+}
+
+}  // namespace
+
+double staticFrictionForNominalAdhesionLimit(const DriveModel& base) {
+  SearchKey key = {base.wheelRadius(), base.staticLoad(), base.nominalRotorSpeed()};
+  appendCreep(key, base.creep());
+  appendMotor(key, base);
+  thread_local SearchKey last_key;
+  thread_local double last_value = 0;
+  return memoised(last_key, last_value, std::move(key),
+                  [&] { return searchStaticFrictionForNominalAdhesionLimit(base); });
 }
 
 double staticFrictionForNominalAdhesionLimit(RailCondition c, const WheelsetParameters* w) {

@@ -1,7 +1,7 @@
 // Speed of the longitudinal drive analyses: the "30 s" forced-response simulation (time domain:
 // 4 s transient + a 26 s record, which the solver rounds up to 28 s, whole 4 s periods of the
-// 0.25 Hz load lines; 32 s simulated, 640 000 RK4 steps of 5e-5 s),
-// the linearised frequency-domain RMS (the optimiser's inner loop, target < 1 ms), and the
+// 0.25 Hz load lines; 32 s simulated: 128 000 RK4 steps at the default 2.5e-4 s, 640 000 at the
+// former 5e-5 s), the linearised frequency-domain RMS (the optimiser's inner loop), and the
 // pieces it is made of. Run: build/tests/bench_drive.
 
 #include <benchmark/benchmark.h>
@@ -22,10 +22,12 @@ void BM_ForcedResponseTimeDomain30s(benchmark::State& state) {
   ForcedResponseOptions o;
   o.transient_s = 4.0;
   o.record_s = 26.0;
+  if (state.range(0) == 1) o.time_step_s = 5e-5;
   for (auto _ : state) benchmark::DoNotOptimize(forcedResponse(c.model, c.regime, c.loads, o));
-  state.SetLabel("RK4 dt = 5e-5 s, 640000 steps (4 s + 28 s), loads synthesised at 40 kHz, spectra of 4 outputs");
+  state.SetLabel(state.range(0) == 1 ? "RK4 dt = 5e-5 s (former default), 640000 steps, spectra of 4 outputs"
+                                     : "RK4 dt = 2.5e-4 s (default), 128000 steps (4 s + 28 s), spectra of 4 outputs");
 }
-BENCHMARK(BM_ForcedResponseTimeDomain30s)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ForcedResponseTimeDomain30s)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
 void BM_LinearisedRms(benchmark::State& state) {
   const auto& c = referenceCase();

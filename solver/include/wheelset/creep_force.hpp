@@ -76,6 +76,25 @@ class PolachCreepModel {
     return (2.0 * load_n * mu / M_PI) * (ka_eps / (1.0 + ka_eps * ka_eps) + atan(T(p_.slip_slope_reduction * eps)));
   }
 
+  /// The factors of force() that depend on the wheel load only, for evaluating many creepages
+  /// at one load: the time-domain forced response computes them once per load sample, not on
+  /// every right-hand side (the Q^(2/3) power alone cost more than the rest of the force).
+  struct LoadTerms {
+    double load_n = 0;                  // Q; <= 0: the wheel has lost contact, no force
+    double force_per_friction_n = 0;    // 2 Q / pi
+    double eps_per_creepage_mu = 0;     // pi G c11 a b(Q) / (4 Q): eps = this s / mu
+  };
+  LoadTerms loadTerms(double load_n) const;
+  /// force(creepage, speed, Q) from the load's terms: the same formula, factored (equal to
+  /// round-off; test_motor_creep compares them).
+  double force(double creepage, double speed_m_s, const LoadTerms& q) const {
+    if (q.load_n <= 0.0) return 0.0;
+    const double mu = friction(creepage * speed_m_s);
+    const double eps = q.eps_per_creepage_mu * creepage / mu;
+    const double ka_eps = p_.initial_slope_reduction * eps;
+    return q.force_per_friction_n * mu * (ka_eps / (1.0 + ka_eps * ka_eps) + std::atan(p_.slip_slope_reduction * eps));
+  }
+
   /// Linear Kalker force per unit creepage at load Q: G a b c11 (N).
   double kalkerSlope(double load_n) const;
   /// Creepage of the adhesion limit (the maximum of F over s > 0) at speed V and load Q, by a

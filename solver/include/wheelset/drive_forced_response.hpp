@@ -22,11 +22,18 @@
 namespace wheelset {
 
 struct ForcedResponseOptions {
-  double time_step_s = 5e-5;  // RK4 step, <= 1e-4 (20 steps per period at 500 Hz); loads at 2 / step;
-                              // rounded down to a whole number of steps per load period 1/df
+  // RK4 step, chosen by accuracy (test_forced_step): on the reference case every output's RMS
+  // is within 2e-7 of a step 8 times finer (5e-5 s, the former default, gives the same RMS to
+  // 1e-9). <= kMaxTimeStep_s; loads at 2 / step; rounded down to a whole number of steps per
+  // load period 1/df.
+  double time_step_s = 2.5e-4;
   double transient_s = 4.0;   // discarded, rounded up to whole periods 1/df of the load lines
   double record_s = 10.0;     // analysed, rounded up to whole periods 1/df
   double load_scale = 1.0;    // multiplies the load variations (small-excitation checks), >= 0
+  /// 4 steps per period of a 1000 Hz load line (the highest by default; the outputs, sampled
+  /// at every step, then resolve it below their Nyquist frequency) and about 9 per period of
+  /// the second torsion mode (423 Hz), well inside RK4's stability limit (|lambda h| < 2.8).
+  static constexpr double kMaxTimeStep_s = 2.5e-4;
   void validate() const;
 };
 

@@ -75,7 +75,7 @@ class DriveModel {
                               const DriveParameters* drive = nullptr, const WheelsetParameters* wheelset = nullptr);
 
   /// The same model with other drive parameters (speed, damping, guidance): k_a is recalibrated
-  /// unless given.
+  /// unless given, and only when an input of the calibration changed.
   DriveModel withDrive(const DriveParameters& d) const;
   /// The same model with static friction mu_s (Polach's mu_0 = mu_s).
   DriveModel withStaticFriction(double mu_s) const;
@@ -108,6 +108,13 @@ class DriveModel {
   };
   template <class T>
   Outputs<T> outputs(const State<T>& y, const T& q1, const T& q2) const;
+
+  /// The time-domain forced response's right-hand side: the wheel loads given by their creep
+  /// terms (precomputed per load sample), and, when `out` is given, the outputs at y from the
+  /// same evaluation (a step's end outputs are the next step's first stage). The same equations
+  /// as derivative<double> (derivativeWith below), equal to round-off.
+  State<double> derivative(const State<double>& y, const PolachCreepModel::LoadTerms& q1,
+                           const PolachCreepModel::LoadTerms& q2, Outputs<double>* out = nullptr) const;
 
   // Model data.
   const WheelsetParameters& wheelset() const { return w_; }
@@ -151,7 +158,15 @@ class DriveModel {
   TorsionModel torsion_;
   double static_load_, radius_;
   double k_a_, c_a_, c_y_;
+  double coupling_omega_;  // undamped rotor-against-wheelset frequency omega_c, rad/s
   double omega_[3], zeta_[3], phi_b_[3], phi_w_[2][3];
+
+  /// c_a and c_y from the damping degrees (or the given coefficients) of d_.
+  void setDampingCoefficients();
+  /// The equations once, for every route: creep(j, s_j) is the creep force of wheel j at
+  /// creepage s_j; the outputs at y are written to `out` when it is given.
+  template <class T, class Creep>
+  State<T> derivativeWith(const State<T>& y, const Creep& creep, Outputs<T>* out) const;
 };
 
 /// Coupling stiffness k_a (N m/rad) for which the undamped rotor-against-wheelset frequency is
@@ -163,19 +178,20 @@ std::vector<double> couplingFrequencies(const TorsionModel& torsion, double roto
 
 // ---- template definitions -------------------------------------------------------------
 
-template <class T>
-DriveModel::State<T> DriveModel::derivative(const State<T>& y, const T& q1, const T& q2) const {
+template <class T, class Creep>
+DriveModel::State<T> DriveModel::derivativeWith(const State<T>& y, const Creep& creep, Outputs<T>* out) const {
   const double i = gearRatio(), v = speed(), r = radius_;
   const T crown_speed = phi_b_[0] * y[kV0] + phi_b_[1] * y[kV1] + phi_b_[2] * y[kV2];
   const T twist_rate = y[kRotorSpeed] - i * crown_speed;
   const T ta = k_a_ * y[kTwist] + c_a_ * twist_rate;
   const T cm = motorTorque(T(i * v / r + y[kRotorSpeed]));
   T wheel_speed[2];
+  T s[2];
   T f[2];
   for (int j = 0; j < 2; ++j) {
     wheel_speed[j] = phi_w_[j][0] * y[kV0] + phi_w_[j][1] * y[kV1] + phi_w_[j][2] * y[kV2];
-    const T s = (r * wheel_speed[j] - y[kReboundSpeed]) / v;
-    f[j] = creep_.force(s, v, j == 0 ? q1 : q2);
+    s[j] = (r * wheel_speed[j] - y[kReboundSpeed]) / v;
+    f[j] = creep(j, s[j]);
   }
   State<T> dy;
   dy[kTwist] = twist_rate;
@@ -189,7 +205,21 @@ DriveModel::State<T> DriveModel::derivative(const State<T>& y, const T& q1, cons
   dy[kRebound] = y[kReboundSpeed];
   dy[kReboundSpeed] =
       (f[0] + f[1] - 2.0 * c_y_ * y[kReboundSpeed] - 2.0 * d_.guidance_stiffness_n_m * y[kRebound]) / d_.wheelset_mass_kg;
+  if (out) {
+    out->traction_force_n = 2.0 * d_.guidance_stiffness_n_m * y[kRebound] + 2.0 * c_y_ * y[kReboundSpeed];
+    out->motor_torque_wheelset = i * cm;
+    out->creepage1 = s[0];
+    out->creepage2 = s[1];
+    out->friction1_n = f[0];
+    out->friction2_n = f[1];
+  }
   return dy;
+}
+
+template <class T>
+DriveModel::State<T> DriveModel::derivative(const State<T>& y, const T& q1, const T& q2) const {
+  const double v = speed();
+  return derivativeWith<T>(y, [&](int j, const T& s) { return creep_.force(s, v, j == 0 ? q1 : q2); }, nullptr);
 }
 
 template <class T>

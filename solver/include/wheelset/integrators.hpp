@@ -25,6 +25,17 @@ State rk4Step(const System& f, double t, const State& y, double h) {
   return y + (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
 }
 
+/// The same step with the first stage k1 = f(t, y) given: a caller that evaluates f at the end
+/// of every step anyway (for its outputs) passes that value as the next step's k1, so a step
+/// costs three new evaluations instead of four. The arithmetic is rk4Step's.
+template <class State, class System>
+State rk4StepFromSlope(const System& f, double t, const State& y, const State& k1, double h) {
+  const State k2 = f(t + 0.5 * h, State(y + 0.5 * h * k1));
+  const State k3 = f(t + 0.5 * h, State(y + 0.5 * h * k2));
+  const State k4 = f(t + h, State(y + h * k3));
+  return y + (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+}
+
 struct AdaptiveOptions {
   double relative_tolerance = 1e-9;
   double absolute_tolerance = 1e-12;
