@@ -46,10 +46,28 @@ BENCHMARK(BM_LinearisedRmsPrecomputedResponse)->Unit(benchmark::kMicrosecond);
 
 void BM_DriveModelConstruction(benchmark::State& state) {
   const auto& c = referenceCase();
-  for (auto _ : state) benchmark::DoNotOptimize(c.model.withDrive(c.model.drive()));
+  DriveParameters d = c.model.drive();
+  int k = 0;
+  for (auto _ : state) {
+    // A coupling frequency other than the model's on every call: k_a is recalibrated.
+    d.coupling_frequency_hz = 22.5 * (1.0 + 1e-9 * (1 + k++ % 2));
+    benchmark::DoNotOptimize(c.model.withDrive(d));
+  }
   state.SetLabel("torsion modes + k_a calibration (a new design point)");
 }
 BENCHMARK(BM_DriveModelConstruction)->Unit(benchmark::kMicrosecond);
+
+void BM_DriveModelNewDamping(benchmark::State& state) {
+  const auto& c = referenceCase();
+  DriveParameters d = c.model.drive();
+  int k = 0;
+  for (auto _ : state) {
+    d.guidance_damping_degree = 0.1 * (1.0 + 1e-3 * (k++ % 2));
+    benchmark::DoNotOptimize(c.model.withDrive(d));
+  }
+  state.SetLabel("withDrive, damping only: modes and k_a kept");
+}
+BENCHMARK(BM_DriveModelNewDamping)->Unit(benchmark::kMicrosecond);
 
 void BM_StationaryRegimes(benchmark::State& state) {
   const auto& c = referenceCase();
