@@ -51,7 +51,7 @@ std::string commandHelp(const std::string& command) {
                      kCaseOptions + kExcitationOptions},
       {"optimise", std::string("wheelset optimise [case options] [--variable NAME=LO:HI ...] [--objective OUTPUT]\n"
                                "  [--scenario FIELD=V;FIELD=V ...] [--aggregate mean|worst] [--constraint OUTPUT<=V ...]\n"
-                               "  [--starts N] [--seed-starts N] [--threads N] [--max-iterations N] [--no-time-check] [--out FILE.json] [--json]\n"
+                               "  [--starts N] [--seed-starts N] [--threads N] [--max-iterations N] [--tolerance REL] [--no-time-check] [--out FILE.json] [--json]\n"
                                "  default: k_y in [5, 60] MN/m, zeta_a in [0.01, 0.5], b in [l/4, l/2] at the\n"
                                "  adhesion-limit reference case with elastic pads; objective traction_force_rms_n\n") +
                        kCaseOptions + kExcitationOptions},

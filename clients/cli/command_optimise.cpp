@@ -61,7 +61,7 @@ int runOptimise(const std::vector<std::string>& argv) {
   o.nlp.starts = a.integer("starts", 1);
   o.nlp.seed = static_cast<std::uint64_t>(a.integer("seed-starts", 1));
   o.nlp.max_iterations = a.integer("max-iterations", o.nlp.max_iterations);
-  o.nlp.tolerance = a.number("tolerance", o.nlp.tolerance);
+  o.relative_tolerance = a.number("tolerance", o.relative_tolerance);  // relative to the reference objective
   ProgressLine line("optimise");
   double best = std::numeric_limits<double>::infinity();
   o.nlp.progress = [&](const optimiser::NlpProgress& g) {

@@ -123,13 +123,8 @@ DesignResult optimiseDesign(const DesignProblem& p, const DesignOptions& o) {
   if (p.aggregation == Aggregation::kWeightedMean)
     for (const auto& s : p.scenarios) nlp.weights.push_back(s.weight);
   nlp.evaluate = evaluate;
-  const NlpResult r = minimise(nlp, o.nlp);
 
   DesignResult out;
-  out.status = r.status;
-  out.message = r.message;
-  out.iterations = r.iterations;
-  out.history = r.history;
   std::vector<double> x_ref;
   for (const auto& v : nlp.variables) x_ref.push_back(v.start);
   // The optimum and the reference design, each with the linearised and the time-domain value.
@@ -153,8 +148,17 @@ DesignResult optimiseDesign(const DesignProblem& p, const DesignOptions& o) {
     if (!t.empty()) d.objective_time = aggregate(p, t);
     return d;
   };
-  if (r.evaluated) out.optimum = point(r.x);
   out.reference = point(x_ref);
+  requireNonNegative("design.relative_tolerance", o.relative_tolerance);
+  NlpOptions nlp_options = o.nlp;
+  const double scale = std::abs(out.reference.objective);
+  if (o.relative_tolerance > 0 && scale > 0) nlp_options.tolerance = o.relative_tolerance * scale;
+  const NlpResult r = minimise(nlp, nlp_options);
+  out.status = r.status;
+  out.message = r.message;
+  out.iterations = r.iterations;
+  out.history = r.history;
+  if (r.evaluated) out.optimum = point(r.x);
   out.evaluations = case_evaluations;
   return out;
 }

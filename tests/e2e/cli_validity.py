@@ -31,7 +31,7 @@ expect_rejected(["stability", "--speed", "nan"], "--speed", "")
 expect_rejected(["spectra", "--speed", "1e-4"], "--speed", "roughness table")
 expect_rejected(["forces", "--speed", "300"], "--speed", "roughness table")
 expect_rejected(["hopf", "--degrees", "0.5,0.1,0.3"], "--degrees[1]", "strictly increasing")
-expect_rejected(["forced", "--time-step", "2e-4", "--method", "time"], "--time-step", "<= 1e-4")
+expect_rejected(["forced", "--time-step", "3e-4", "--method", "time"], "--time-step", "<= 0.00025")
 
 with tempfile.TemporaryDirectory() as out:
     checks += 1

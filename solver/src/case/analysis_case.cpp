@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "wheelset/case/case_models.hpp"
+#include "wheelset/drive_forced_response.hpp"
 #include "wheelset/drive_model.hpp"
 #include "wheelset/validation.hpp"
 
@@ -120,7 +121,9 @@ void AnalysisCase::validate() const {
   requireNonNegative("case.transient_s", transient_s);
   require(duration_s > transient_s, "case.duration_s", duration_s, "case.duration_s > case.transient_s");
   requirePositive("case.time_step_s", time_step_s);
-  require(time_step_s <= 1e-4, "case.time_step_s", time_step_s, "case.time_step_s <= 1e-4 s (20 steps per 500 Hz period)");
+  require(time_step_s <= ForcedResponseOptions::kMaxTimeStep_s, "case.time_step_s", time_step_s,
+          "case.time_step_s <= " + formatValue(ForcedResponseOptions::kMaxTimeStep_s) +
+              " s (the step-convergence limit of the RK4 forced response)");
 }
 
 nlohmann::json AnalysisCase::toJson() const {

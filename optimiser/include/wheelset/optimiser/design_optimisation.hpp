@@ -48,6 +48,11 @@ struct DesignProblem {
 };
 
 struct DesignOptions {
+  /// nlp.tolerance is replaced by relative_tolerance x |objective of the reference design|:
+  /// the outputs differ by orders of magnitude (N, 1/s), and the finite-difference gradients
+  /// carry a relative noise of ~1e-7 (solver round-off over a 1e-5 step), so an absolute
+  /// tolerance is either unreachable or meaningless.
+  double relative_tolerance = 1e-6;
   NlpOptions nlp;
   int threads = 0;             // 0: all cores
   bool time_recheck = true;    // re-evaluate the optimum and the reference in the time domain

@@ -73,7 +73,8 @@ struct AnalysisCase {
   // Time-domain forced response.
   double duration_s = 30.0;                   // simulated, including the transient
   double transient_s = 4.0;                   // discarded (rounded up to whole load periods)
-  double time_step_s = 5e-5;                  // RK4 step (rounded down to divide the load period)
+  double time_step_s = 2.5e-4;                // RK4 step, the library's accuracy-chosen default
+                                              // (test_forced_step); rounded down to divide 1/df
 
   /// Every rule of every field; ValidationError names "case.<field>", the value and the rule.
   void validate() const;
