@@ -7,22 +7,13 @@
 
 #include <cmath>
 
+#include "rejected_field.hpp"
 #include "wheelset/adhesion_limit_case.hpp"
 #include "wheelset/case/case_evaluation.hpp"
 #include "wheelset/validation.hpp"
 
 namespace wheelset {
 namespace {
-
-template <class F>
-std::string rejectedField(F&& f) {
-  try {
-    f();
-  } catch (const ValidationError& e) {
-    return e.field();
-  }
-  return "";
-}
 
 AnalysisCase quickCase() {
   AnalysisCase c;

@@ -7,23 +7,13 @@
 #include <cmath>
 #include <iostream>
 
+#include "rejected_field.hpp"
 #include "wheelset/adhesion_limit_case.hpp"
 #include "wheelset/drive_free_motion.hpp"
 #include "wheelset/validation.hpp"
 
 namespace wheelset {
 namespace {
-
-// The field a ValidationError names, or "" when none is thrown.
-template <class F>
-std::string rejectedField(F&& f) {
-  try {
-    f();
-  } catch (const ValidationError& e) {
-    return e.field();
-  }
-  return "";
-}
 
 TEST(ValidityDomain, DriveRejectsSpeedsBelowRolling) {
   DriveParameters d = DriveParameters::fromTable(ParameterTable::reference());
