@@ -11,6 +11,7 @@
 #include <random>
 #include <sstream>
 
+#include "gaussian_noise.hpp"
 #include "wheelset/case/case_models.hpp"
 #include "wheelset/optimiser/identification.hpp"
 #include "wheelset/parameter_writer.hpp"
@@ -18,21 +19,6 @@
 
 namespace wheelset::optimiser {
 namespace {
-
-// Standard normal deviates by Box–Muller on mt19937_64: the same on every platform, which
-// std::normal_distribution is not.
-class Gaussian {
- public:
-  explicit Gaussian(std::uint64_t seed) : gen_(seed) {}
-  double operator()() {
-    const double u1 = (static_cast<double>(gen_() >> 11) + 1.0) * 0x1.0p-53;  // (0, 1]
-    const double u2 = static_cast<double>(gen_() >> 11) * 0x1.0p-53;          // [0, 1)
-    return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * std::numbers::pi * u2);
-  }
-
- private:
-  std::mt19937_64 gen_;
-};
 
 // The acceptance criterion, "inside about two reported standard deviations". The seeds are fixed,
 // so the test is deterministic (largest deviation measured: 1.85 std, loss factor with phase).

@@ -13,6 +13,7 @@
 #include <random>
 #include <stdexcept>
 
+#include "gaussian_noise.hpp"
 #include "wheelset/optimiser/least_squares.hpp"
 #include "wheelset/optimiser/parallel_for.hpp"
 #include "wheelset/validation.hpp"
@@ -22,21 +23,6 @@ namespace {
 
 using Point = std::vector<double>;
 using Model = std::function<double(const Point& p, double t)>;
-
-// Standard normal deviates by Box–Muller on mt19937_64: the same on every platform, which
-// std::normal_distribution is not.
-class Gaussian {
- public:
-  explicit Gaussian(std::uint64_t seed) : gen_(seed) {}
-  double operator()() {
-    const double u1 = (static_cast<double>(gen_() >> 11) + 1.0) * 0x1.0p-53;  // (0, 1]
-    const double u2 = static_cast<double>(gen_() >> 11) * 0x1.0p-53;          // [0, 1)
-    return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * std::numbers::pi * u2);
-  }
-
- private:
-  std::mt19937_64 gen_;
-};
 
 struct Data {
   std::vector<double> t, y;
