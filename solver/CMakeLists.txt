@@ -20,10 +20,22 @@ add_custom_command(
   DEPENDS ${WHEELSET_ROUGHNESS_CSV} ${CMAKE_CURRENT_SOURCE_DIR}/embed_text.cmake
   COMMENT "Embedding the roughness spectra")
 
-# Every solver/src/*.cpp is part of the library (one file per submodel); src/case/ holds the
-# analysis case (the description every front-end shares) and its evaluation.
-file(GLOB WHEELSET_SOLVER_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp
-     ${CMAKE_CURRENT_SOURCE_DIR}/src/case/*.cpp)
+# Every solver/src/<family>/*.cpp is part of the library (one file per submodel). The families,
+# with the include tree matching (wheelset/<family>/...):
+#   numerics    complex and dual numbers, roots, extrema, quadrature, integrators, FFT synthesis,
+#               signal analysis, input validation
+#   parameters  the parameter set, its file format, writer and the thesis's published figures
+#   wheelset    the 1-D continuum chain: torsion and bending models, receptances
+#   contact     Hertz contact, Kalker coefficients, creep-force law
+#   vertical    track, roughness, vehicle, wheel-rail vertical interaction
+#   drive       motor, drive model, stationary regimes, linearised and time-domain responses
+#   case        the analysis case (the description every front-end shares) and its evaluation
+set(WHEELSET_SOLVER_FAMILIES numerics parameters wheelset contact vertical drive case)
+set(WHEELSET_SOLVER_GLOBS)
+foreach(family ${WHEELSET_SOLVER_FAMILIES})
+  list(APPEND WHEELSET_SOLVER_GLOBS ${CMAKE_CURRENT_SOURCE_DIR}/src/${family}/*.cpp)
+endforeach()
+file(GLOB WHEELSET_SOLVER_SOURCES CONFIGURE_DEPENDS ${WHEELSET_SOLVER_GLOBS})
 add_library(wheelset_solver ${WHEELSET_SOLVER_SOURCES} ${WHEELSET_EMBEDDED_CPP}
   ${WHEELSET_EMBEDDED_ROUGHNESS_CPP})
 target_include_directories(wheelset_solver PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
@@ -34,4 +46,4 @@ target_link_libraries(wheelset_solver PUBLIC Eigen3::Eigen nlohmann_json::nlohma
 target_compile_options(wheelset_solver PRIVATE -fcx-limited-range)
 # The rail receptance's line loop (track.cpp) vectorises only when sqrt need not set errno: its
 # arguments are >= 0 by construction and errno is never read.
-set_source_files_properties(src/track.cpp PROPERTIES COMPILE_OPTIONS -fno-math-errno)
+set_source_files_properties(src/vertical/track.cpp PROPERTIES COMPILE_OPTIONS -fno-math-errno)

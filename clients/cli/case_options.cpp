@@ -4,7 +4,7 @@
 #include <sstream>
 
 #include "wheelset/case/case_models.hpp"
-#include "wheelset/validation.hpp"
+#include "wheelset/numerics/validation.hpp"
 
 namespace wheelset::cli {
 

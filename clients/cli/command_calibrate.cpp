@@ -34,9 +34,9 @@
 #include "wheelset/case/case_evaluation.hpp"
 #include "wheelset/case/case_models.hpp"
 #include "wheelset/optimiser/identification.hpp"
-#include "wheelset/parameter_writer.hpp"
-#include "wheelset/published.hpp"
-#include "wheelset/validation.hpp"
+#include "wheelset/parameters/parameter_writer.hpp"
+#include "wheelset/parameters/published.hpp"
+#include "wheelset/numerics/validation.hpp"
 
 namespace wheelset::cli {
 

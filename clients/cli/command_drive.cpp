@@ -6,8 +6,8 @@
 #include "commands.hpp"
 #include "drive_common.hpp"
 #include "wheelset/optimiser/hopf_study.hpp"
-#include "wheelset/published.hpp"
-#include "wheelset/validation.hpp"
+#include "wheelset/parameters/published.hpp"
+#include "wheelset/numerics/validation.hpp"
 
 namespace wheelset::cli {
 

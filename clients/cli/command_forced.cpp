@@ -6,8 +6,8 @@
 #include "drive_common.hpp"
 #include "vertical_common.hpp"
 #include "wheelset/case/case_evaluation.hpp"
-#include "wheelset/published.hpp"
-#include "wheelset/validation.hpp"
+#include "wheelset/parameters/published.hpp"
+#include "wheelset/numerics/validation.hpp"
 
 namespace wheelset::cli {
 

@@ -5,9 +5,9 @@
 
 #include "commands.hpp"
 #include "vertical_common.hpp"
-#include "wheelset/published.hpp"
-#include "wheelset/vertical_characteristics.hpp"
-#include "wheelset/validation.hpp"
+#include "wheelset/parameters/published.hpp"
+#include "wheelset/vertical/vertical_characteristics.hpp"
+#include "wheelset/numerics/validation.hpp"
 
 namespace wheelset::cli {
 

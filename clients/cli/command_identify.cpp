@@ -9,7 +9,7 @@
 #include "identification_output.hpp"
 #include "progress_line.hpp"
 #include "wheelset/optimiser/identification.hpp"
-#include "wheelset/validation.hpp"
+#include "wheelset/numerics/validation.hpp"
 
 namespace wheelset::cli {
 

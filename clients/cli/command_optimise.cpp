@@ -10,7 +10,7 @@
 #include "design_options.hpp"
 #include "progress_line.hpp"
 #include "wheelset/optimiser/parallel_for.hpp"
-#include "wheelset/validation.hpp"
+#include "wheelset/numerics/validation.hpp"
 
 namespace wheelset::cli {
 

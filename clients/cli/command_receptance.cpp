@@ -3,9 +3,9 @@
 
 #include "commands.hpp"
 #include "common.hpp"
-#include "wheelset/bending_model.hpp"
-#include "wheelset/torsion_model.hpp"
-#include "wheelset/validation.hpp"
+#include "wheelset/wheelset/bending_model.hpp"
+#include "wheelset/wheelset/torsion_model.hpp"
+#include "wheelset/numerics/validation.hpp"
 
 namespace wheelset::cli {
 

@@ -5,8 +5,8 @@
 
 #include "commands.hpp"
 #include "vertical_common.hpp"
-#include "wheelset/signal_analysis.hpp"
-#include "wheelset/validation.hpp"
+#include "wheelset/numerics/signal_analysis.hpp"
+#include "wheelset/numerics/validation.hpp"
 
 namespace wheelset::cli {
 

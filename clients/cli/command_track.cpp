@@ -5,7 +5,7 @@
 
 #include "commands.hpp"
 #include "vertical_common.hpp"
-#include "wheelset/validation.hpp"
+#include "wheelset/numerics/validation.hpp"
 
 namespace wheelset::cli {
 

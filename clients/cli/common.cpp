@@ -4,8 +4,8 @@
 #include <filesystem>
 #include <fstream>
 
-#include "wheelset/parameter_file.hpp"
-#include "wheelset/validation.hpp"
+#include "wheelset/parameters/parameter_file.hpp"
+#include "wheelset/numerics/validation.hpp"
 
 namespace wheelset::cli {
 

@@ -6,9 +6,9 @@
 #include <string>
 
 #include "args.hpp"
-#include "wheelset/parameter_table.hpp"
-#include "wheelset/receptance.hpp"
-#include "wheelset/wheelset_parameters.hpp"
+#include "wheelset/parameters/parameter_table.hpp"
+#include "wheelset/wheelset/receptance.hpp"
+#include "wheelset/parameters/wheelset_parameters.hpp"
 
 namespace wheelset::cli {
 

@@ -3,7 +3,7 @@
 #include <sstream>
 
 #include "args.hpp"
-#include "wheelset/validation.hpp"
+#include "wheelset/numerics/validation.hpp"
 
 namespace wheelset::cli {
 

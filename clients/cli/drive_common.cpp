@@ -1,6 +1,6 @@
 #include "drive_common.hpp"
 
-#include "wheelset/validation.hpp"
+#include "wheelset/numerics/validation.hpp"
 
 namespace wheelset::cli {
 

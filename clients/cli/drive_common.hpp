@@ -8,8 +8,8 @@
 #include "case_options.hpp"
 #include "common.hpp"
 #include "wheelset/case/case_models.hpp"
-#include "wheelset/adhesion_limit_case.hpp"
-#include "wheelset/drive_free_motion.hpp"
+#include "wheelset/drive/adhesion_limit_case.hpp"
+#include "wheelset/drive/drive_free_motion.hpp"
 
 namespace wheelset::cli {
 

@@ -3,7 +3,7 @@
 
 #include <cmath>
 
-#include "wheelset/validation.hpp"
+#include "wheelset/numerics/validation.hpp"
 
 namespace wheelset::cli {
 

@@ -25,8 +25,8 @@
 #include "commands.hpp"
 #include "command_help.hpp"
 #include "option_names.hpp"
-#include "wheelset/scalar_root.hpp"
-#include "wheelset/validation.hpp"
+#include "wheelset/numerics/scalar_root.hpp"
+#include "wheelset/numerics/validation.hpp"
 
 namespace {
 

@@ -4,7 +4,7 @@
 
 #include "case_options.hpp"
 #include "design_options.hpp"
-#include "wheelset/validation.hpp"
+#include "wheelset/numerics/validation.hpp"
 
 namespace wheelset::cli {
 

@@ -4,8 +4,8 @@
 #include <fstream>
 #include <sstream>
 
-#include "wheelset/published.hpp"
-#include "wheelset/validation.hpp"
+#include "wheelset/parameters/published.hpp"
+#include "wheelset/numerics/validation.hpp"
 
 namespace wheelset::cli {
 

@@ -5,7 +5,7 @@
 #include <vector>
 
 #include "common.hpp"
-#include "wheelset/vertical_interaction.hpp"
+#include "wheelset/vertical/vertical_interaction.hpp"
 
 namespace wheelset::cli {
 

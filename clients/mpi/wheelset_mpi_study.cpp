@@ -13,7 +13,7 @@
 #include "common.hpp"
 #include "study_options.hpp"
 #include "wheelset/optimiser/parallel_for.hpp"
-#include "wheelset/validation.hpp"
+#include "wheelset/numerics/validation.hpp"
 
 namespace {
 

@@ -4,7 +4,7 @@
 #include <cmath>
 
 #include "wheelset/case/case_models.hpp"
-#include "wheelset/validation.hpp"
+#include "wheelset/numerics/validation.hpp"
 
 namespace wheelset::optimiser {
 

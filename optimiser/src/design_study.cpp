@@ -3,7 +3,7 @@
 #include <fstream>
 
 #include "wheelset/optimiser/latin_hypercube.hpp"
-#include "wheelset/validation.hpp"
+#include "wheelset/numerics/validation.hpp"
 
 namespace wheelset::optimiser {
 

@@ -1,7 +1,7 @@
 #include "wheelset/optimiser/hopf_study.hpp"
 
 #include "wheelset/optimiser/parallel_for.hpp"
-#include "wheelset/validation.hpp"
+#include "wheelset/numerics/validation.hpp"
 
 namespace wheelset::optimiser {
 

@@ -12,9 +12,9 @@
 
 #include "wheelset/case/case_models.hpp"
 #include "wheelset/optimiser/parallel_for.hpp"
-#include "wheelset/parameter_writer.hpp"
-#include "wheelset/track.hpp"
-#include "wheelset/validation.hpp"
+#include "wheelset/parameters/parameter_writer.hpp"
+#include "wheelset/vertical/track.hpp"
+#include "wheelset/numerics/validation.hpp"
 
 namespace wheelset::optimiser {
 

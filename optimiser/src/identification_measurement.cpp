@@ -10,7 +10,7 @@
 
 #include "wheelset/case/case_evaluation.hpp"
 #include "wheelset/optimiser/identification.hpp"
-#include "wheelset/validation.hpp"
+#include "wheelset/numerics/validation.hpp"
 
 namespace wheelset::optimiser {
 

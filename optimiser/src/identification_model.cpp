@@ -5,15 +5,15 @@
 #include <numbers>
 #include <optional>
 
-#include "wheelset/bending_model.hpp"
+#include "wheelset/wheelset/bending_model.hpp"
 #include "wheelset/case/case_evaluation.hpp"
 #include "wheelset/case/case_models.hpp"
-#include "wheelset/extremum.hpp"
+#include "wheelset/numerics/extremum.hpp"
 #include "wheelset/optimiser/identification.hpp"
-#include "wheelset/torsion_model.hpp"
-#include "wheelset/track.hpp"
-#include "wheelset/validation.hpp"
-#include "wheelset/vertical_interaction.hpp"
+#include "wheelset/wheelset/torsion_model.hpp"
+#include "wheelset/vertical/track.hpp"
+#include "wheelset/numerics/validation.hpp"
+#include "wheelset/vertical/vertical_interaction.hpp"
 
 namespace wheelset::optimiser {
 

@@ -6,7 +6,7 @@
 #include <sstream>
 
 #include "least_squares_internal.hpp"
-#include "wheelset/validation.hpp"
+#include "wheelset/numerics/validation.hpp"
 
 namespace wheelset::optimiser::detail {
 

@@ -5,7 +5,7 @@
 #include <set>
 
 #include "wheelset/optimiser/least_squares.hpp"
-#include "wheelset/validation.hpp"
+#include "wheelset/numerics/validation.hpp"
 
 namespace wheelset::optimiser {
 namespace {

@@ -5,7 +5,7 @@
 #include <limits>
 #include <set>
 
-#include "wheelset/validation.hpp"
+#include "wheelset/numerics/validation.hpp"
 
 namespace wheelset::optimiser {
 namespace {

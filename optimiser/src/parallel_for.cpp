@@ -4,7 +4,7 @@
 
 #include <exception>
 
-#include "wheelset/validation.hpp"
+#include "wheelset/numerics/validation.hpp"
 
 namespace wheelset::optimiser {
 

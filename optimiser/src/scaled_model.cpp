@@ -4,7 +4,7 @@
 #include <stdexcept>
 
 #include "nlp_detail.hpp"
-#include "wheelset/validation.hpp"
+#include "wheelset/numerics/validation.hpp"
 
 namespace wheelset::optimiser::detail {
 namespace {

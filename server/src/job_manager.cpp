@@ -9,8 +9,8 @@
 #include "log.hpp"
 #include "rpc_error.hpp"
 #include "translate.hpp"
-#include "wheelset/scalar_root.hpp"
-#include "wheelset/validation.hpp"
+#include "wheelset/numerics/scalar_root.hpp"
+#include "wheelset/numerics/validation.hpp"
 
 namespace wheelset::server {
 

@@ -3,7 +3,7 @@
 #include <cmath>
 
 #include "wheelset/case/case_models.hpp"
-#include "wheelset/validation.hpp"
+#include "wheelset/numerics/validation.hpp"
 
 #ifndef WHEELSET_MODEL_VERSION
 #error "WHEELSET_MODEL_VERSION is defined by server/CMakeLists.txt"

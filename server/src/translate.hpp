@@ -10,7 +10,7 @@
 #include "wheelset/case/case_evaluation.hpp"
 #include "wheelset/optimiser/design_optimisation.hpp"
 #include "wheelset/optimiser/design_study.hpp"
-#include "wheelset/validation.hpp"
+#include "wheelset/numerics/validation.hpp"
 #include "wheelset/v1/wheelset.pb.h"
 
 namespace wheelset::server {

@@ -6,7 +6,7 @@
 
 #include <benchmark/benchmark.h>
 
-#include "wheelset/adhesion_limit_case.hpp"
+#include "wheelset/drive/adhesion_limit_case.hpp"
 
 namespace {
 

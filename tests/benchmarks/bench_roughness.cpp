@@ -2,8 +2,8 @@
 // (CNOSSOS-EU M + ERRI B176 low level) at 71.4 km/h up to 1 kHz, df = 0.2 Hz (5000 lines).
 #include <benchmark/benchmark.h>
 
-#include "wheelset/roughness.hpp"
-#include "wheelset/time_synthesis.hpp"
+#include "wheelset/vertical/roughness.hpp"
+#include "wheelset/numerics/time_synthesis.hpp"
 
 namespace {
 

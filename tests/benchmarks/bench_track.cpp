@@ -7,7 +7,7 @@
 
 #include <numbers>
 
-#include "wheelset/track.hpp"
+#include "wheelset/vertical/track.hpp"
 
 namespace {
 

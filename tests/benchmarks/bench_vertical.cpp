@@ -6,7 +6,7 @@
 
 #include <numbers>
 
-#include "wheelset/vertical_interaction.hpp"
+#include "wheelset/vertical/vertical_interaction.hpp"
 
 namespace {
 

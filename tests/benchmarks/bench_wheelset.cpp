@@ -3,8 +3,8 @@
 
 #include <benchmark/benchmark.h>
 
-#include "wheelset/bending_model.hpp"
-#include "wheelset/torsion_model.hpp"
+#include "wheelset/wheelset/bending_model.hpp"
+#include "wheelset/wheelset/torsion_model.hpp"
 
 namespace {
 

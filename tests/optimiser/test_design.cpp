@@ -11,7 +11,7 @@
 
 #include "wheelset/optimiser/design_optimisation.hpp"
 #include "wheelset/optimiser/design_study.hpp"
-#include "wheelset/validation.hpp"
+#include "wheelset/numerics/validation.hpp"
 
 namespace wheelset::optimiser {
 namespace {

@@ -14,8 +14,8 @@
 #include "gaussian_noise.hpp"
 #include "wheelset/case/case_models.hpp"
 #include "wheelset/optimiser/identification.hpp"
-#include "wheelset/parameter_writer.hpp"
-#include "wheelset/validation.hpp"
+#include "wheelset/parameters/parameter_writer.hpp"
+#include "wheelset/numerics/validation.hpp"
 
 namespace wheelset::optimiser {
 namespace {

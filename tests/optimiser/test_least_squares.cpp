@@ -16,7 +16,7 @@
 #include "gaussian_noise.hpp"
 #include "wheelset/optimiser/least_squares.hpp"
 #include "wheelset/optimiser/parallel_for.hpp"
-#include "wheelset/validation.hpp"
+#include "wheelset/numerics/validation.hpp"
 
 namespace wheelset::optimiser {
 namespace {

@@ -15,7 +15,7 @@
 
 #include "wheelset/optimiser/nlp.hpp"
 #include "wheelset/optimiser/parallel_for.hpp"
-#include "wheelset/validation.hpp"
+#include "wheelset/numerics/validation.hpp"
 
 namespace wheelset::optimiser {
 namespace {

@@ -6,7 +6,7 @@
 #include <stdexcept>
 
 #include "wheelset/optimiser/parallel_for.hpp"
-#include "wheelset/validation.hpp"
+#include "wheelset/numerics/validation.hpp"
 
 namespace wheelset::optimiser {
 namespace {

@@ -4,7 +4,7 @@
 
 #include <string>
 
-#include "wheelset/validation.hpp"
+#include "wheelset/numerics/validation.hpp"
 
 namespace wheelset {
 

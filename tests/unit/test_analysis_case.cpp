@@ -8,9 +8,9 @@
 #include <cmath>
 
 #include "rejected_field.hpp"
-#include "wheelset/adhesion_limit_case.hpp"
+#include "wheelset/drive/adhesion_limit_case.hpp"
 #include "wheelset/case/case_evaluation.hpp"
-#include "wheelset/validation.hpp"
+#include "wheelset/numerics/validation.hpp"
 
 namespace wheelset {
 namespace {

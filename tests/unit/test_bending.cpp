@@ -8,8 +8,8 @@
 #include <numbers>
 
 #include "fe_reference.hpp"
-#include "wheelset/bending_model.hpp"
-#include "wheelset/published.hpp"
+#include "wheelset/wheelset/bending_model.hpp"
+#include "wheelset/parameters/published.hpp"
 
 namespace wheelset {
 namespace {

@@ -8,8 +8,8 @@
 #include <iostream>
 #include <numbers>
 
-#include "wheelset/hertz_contact.hpp"
-#include "wheelset/validation.hpp"
+#include "wheelset/contact/hertz_contact.hpp"
+#include "wheelset/numerics/validation.hpp"
 
 namespace wheelset {
 namespace {

@@ -6,11 +6,11 @@
 
 #include <cmath>
 
-#include "wheelset/dual.hpp"
-#include "wheelset/extremum.hpp"
-#include "wheelset/scalar_root.hpp"
-#include "wheelset/stationary_regime.hpp"
-#include "wheelset/validation.hpp"
+#include "wheelset/numerics/dual.hpp"
+#include "wheelset/numerics/extremum.hpp"
+#include "wheelset/numerics/scalar_root.hpp"
+#include "wheelset/drive/stationary_regime.hpp"
+#include "wheelset/numerics/validation.hpp"
 
 namespace wheelset {
 namespace {

@@ -10,10 +10,10 @@
 #include <iostream>
 #include <numbers>
 
-#include "wheelset/adhesion_limit_case.hpp"
-#include "wheelset/drive_free_motion.hpp"
-#include "wheelset/published.hpp"
-#include "wheelset/validation.hpp"
+#include "wheelset/drive/adhesion_limit_case.hpp"
+#include "wheelset/drive/drive_free_motion.hpp"
+#include "wheelset/parameters/published.hpp"
+#include "wheelset/numerics/validation.hpp"
 
 namespace wheelset {
 namespace {

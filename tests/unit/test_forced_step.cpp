@@ -14,7 +14,7 @@
 #include <cmath>
 #include <iostream>
 
-#include "wheelset/adhesion_limit_case.hpp"
+#include "wheelset/drive/adhesion_limit_case.hpp"
 
 namespace wheelset {
 namespace {

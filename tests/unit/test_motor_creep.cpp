@@ -7,10 +7,10 @@
 #include <cmath>
 #include <numbers>
 
-#include "wheelset/creep_force.hpp"
-#include "wheelset/kalker.hpp"
-#include "wheelset/motor.hpp"
-#include "wheelset/validation.hpp"
+#include "wheelset/contact/creep_force.hpp"
+#include "wheelset/contact/kalker.hpp"
+#include "wheelset/drive/motor.hpp"
+#include "wheelset/numerics/validation.hpp"
 
 namespace wheelset {
 namespace {

@@ -8,9 +8,9 @@
 #include <random>
 #include <unsupported/Eigen/FFT>
 
-#include "wheelset/roughness.hpp"
-#include "wheelset/time_synthesis.hpp"
-#include "wheelset/validation.hpp"
+#include "wheelset/vertical/roughness.hpp"
+#include "wheelset/numerics/time_synthesis.hpp"
+#include "wheelset/numerics/validation.hpp"
 
 namespace wheelset {
 namespace {

@@ -7,8 +7,8 @@
 #include <numbers>
 
 #include "fe_reference.hpp"
-#include "wheelset/published.hpp"
-#include "wheelset/torsion_model.hpp"
+#include "wheelset/parameters/published.hpp"
+#include "wheelset/wheelset/torsion_model.hpp"
 
 namespace wheelset {
 namespace {

@@ -11,8 +11,8 @@
 #include <sstream>
 #include <vector>
 
-#include "wheelset/track.hpp"
-#include "wheelset/validation.hpp"
+#include "wheelset/vertical/track.hpp"
+#include "wheelset/numerics/validation.hpp"
 
 namespace wheelset {
 namespace {

@@ -6,12 +6,12 @@
 #include <functional>
 #include <limits>
 
-#include "wheelset/frequency_grid.hpp"
-#include "wheelset/parameter_file.hpp"
-#include "wheelset/parameter_table.hpp"
-#include "wheelset/torsion_model.hpp"
-#include "wheelset/validation.hpp"
-#include "wheelset/wheelset_parameters.hpp"
+#include "wheelset/numerics/frequency_grid.hpp"
+#include "wheelset/parameters/parameter_file.hpp"
+#include "wheelset/parameters/parameter_table.hpp"
+#include "wheelset/wheelset/torsion_model.hpp"
+#include "wheelset/numerics/validation.hpp"
+#include "wheelset/parameters/wheelset_parameters.hpp"
 
 namespace wheelset {
 namespace {

@@ -8,9 +8,9 @@
 #include <iostream>
 
 #include "rejected_field.hpp"
-#include "wheelset/adhesion_limit_case.hpp"
-#include "wheelset/drive_free_motion.hpp"
-#include "wheelset/validation.hpp"
+#include "wheelset/drive/adhesion_limit_case.hpp"
+#include "wheelset/drive/drive_free_motion.hpp"
+#include "wheelset/numerics/validation.hpp"
 
 namespace wheelset {
 namespace {

@@ -7,10 +7,10 @@
 #include <cmath>
 #include <numbers>
 
-#include "wheelset/published.hpp"
-#include "wheelset/vertical_characteristics.hpp"
-#include "wheelset/validation.hpp"
-#include "wheelset/vertical_interaction.hpp"
+#include "wheelset/parameters/published.hpp"
+#include "wheelset/vertical/vertical_characteristics.hpp"
+#include "wheelset/numerics/validation.hpp"
+#include "wheelset/vertical/vertical_interaction.hpp"
 
 namespace wheelset {
 namespace {

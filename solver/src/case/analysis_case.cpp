@@ -3,9 +3,9 @@
 #include <cmath>
 
 #include "wheelset/case/case_models.hpp"
-#include "wheelset/drive_forced_response.hpp"
-#include "wheelset/drive_model.hpp"
-#include "wheelset/validation.hpp"
+#include "wheelset/drive/drive_forced_response.hpp"
+#include "wheelset/drive/drive_model.hpp"
+#include "wheelset/numerics/validation.hpp"
 
 namespace wheelset {
 

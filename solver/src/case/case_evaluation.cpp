@@ -2,7 +2,7 @@
 
 #include <algorithm>
 
-#include "wheelset/validation.hpp"
+#include "wheelset/numerics/validation.hpp"
 
 namespace wheelset {
 

@@ -3,7 +3,7 @@
 // are spread over the cores; the result is the same diagram as the serial hopfDiagram (each
 // point in its own slot, the crossing located afterwards).
 
-#include "wheelset/drive_free_motion.hpp"
+#include "wheelset/drive/drive_free_motion.hpp"
 
 namespace wheelset::optimiser {
 

@@ -61,7 +61,7 @@
 
 #include "wheelset/case/analysis_case.hpp"
 #include "wheelset/optimiser/least_squares.hpp"
-#include "wheelset/parameter_table.hpp"
+#include "wheelset/parameters/parameter_table.hpp"
 
 namespace wheelset::optimiser {
 

@@ -13,9 +13,9 @@
 #include <string>
 #include <vector>
 
-#include "wheelset/creep_force.hpp"
-#include "wheelset/track.hpp"
-#include "wheelset/wheelset_parameters.hpp"
+#include "wheelset/contact/creep_force.hpp"
+#include "wheelset/vertical/track.hpp"
+#include "wheelset/parameters/wheelset_parameters.hpp"
 
 namespace wheelset {
 

@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "wheelset/case/case_models.hpp"
-#include "wheelset/drive_linear.hpp"
+#include "wheelset/drive/drive_linear.hpp"
 
 namespace wheelset {
 

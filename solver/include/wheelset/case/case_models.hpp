@@ -5,10 +5,10 @@
 // vertical loads when only drive fields change).
 
 #include "wheelset/case/analysis_case.hpp"
-#include "wheelset/drive_forced_response.hpp"
-#include "wheelset/roughness.hpp"
-#include "wheelset/stationary_regime.hpp"
-#include "wheelset/vertical_interaction.hpp"
+#include "wheelset/drive/drive_forced_response.hpp"
+#include "wheelset/vertical/roughness.hpp"
+#include "wheelset/drive/stationary_regime.hpp"
+#include "wheelset/vertical/vertical_interaction.hpp"
 
 namespace wheelset {
 

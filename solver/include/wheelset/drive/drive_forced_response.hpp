@@ -1,0 +1,72 @@
+#pragma once
+// Forced response of the drive to the vertical contact forces (MODEL.md §5, analysis 5): the
+// wheel loads Q_j(t) of §4 enter the creep forces (parametric excitation). Two routes:
+//  - time domain: the nonlinear model integrated by fixed-step RK4 (fixed so that the result is
+//    a smooth function of the design variables), wheel loads synthesised on the RK4 stage times;
+//    RMS and amplitude spectra of the outputs after the transient;
+//  - frequency domain: the model linearised about the stationary regime, output lines
+//    Z(f_n) = sum_j H_j(f_n) dQ_j(f_n) with the same load lines and phases,
+//    RMS^2 = 1/2 sum_n |Z(f_n)|^2. Fast enough for an optimiser's inner loop; it agrees with the
+//    time domain for small excitation.
+// Outputs: traction force variation (the force in the guidance), motor torque at the wheelset,
+// friction forces on wheel 1 and wheel 2.
+
+#include <array>
+#include <string>
+#include <vector>
+
+#include "wheelset/drive/drive_linear.hpp"
+#include "wheelset/numerics/signal_analysis.hpp"
+#include "wheelset/vertical/vertical_interaction.hpp"
+
+namespace wheelset {
+
+struct ForcedResponseOptions {
+  // RK4 step, chosen by accuracy (test_forced_step): on the reference case every output's RMS
+  // is within 2e-7 of a step 8 times finer (5e-5 s, the former default, gives the same RMS to
+  // 1e-9). <= kMaxTimeStep_s; loads at 2 / step; rounded down to a whole number of steps per
+  // load period 1/df.
+  double time_step_s = 2.5e-4;
+  double transient_s = 4.0;   // discarded, rounded up to whole periods 1/df of the load lines
+  double record_s = 10.0;     // analysed, rounded up to whole periods 1/df
+  double load_scale = 1.0;    // multiplies the load variations (small-excitation checks), >= 0
+  /// 4 steps per period of a 1000 Hz load line (the highest by default; the outputs, sampled
+  /// at every step, then resolve it below their Nyquist frequency) and about 9 per period of
+  /// the second torsion mode (423 Hz), well inside RK4's stability limit (|lambda h| < 2.8).
+  static constexpr double kMaxTimeStep_s = 2.5e-4;
+  void validate() const;
+};
+
+struct DriveChannel {
+  std::string name, unit;
+  double mean = 0;          // over the record
+  double rms = 0;           // RMS of the variation about the mean
+  AmplitudeSpectrum spectrum;
+  std::vector<double> series;  // the record, sampled at every RK4 step
+};
+
+struct ForcedResponse {
+  std::string method;
+  double sample_rate_hz = 0, transient_s = 0, record_s = 0;
+  std::array<DriveChannel, kDriveOutputs> channels;  // traction, motor torque, friction 1, friction 2
+  /// Wheel loads over the record, per wheel: where Q <= 0 the wheel has lost contact and its
+  /// creep force is zero (the loads come from the linear vertical model, which does not know
+  /// it: a non-zero fraction means the excitation is beyond the models' permanent contact).
+  std::array<ContactLoss, 2> contact_loss;
+};
+ForcedResponse forcedResponse(const DriveModel& m, const StationaryRegime& r, const VerticalSpectra& loads,
+                              const ForcedResponseOptions& o = {});
+
+struct LinearForcedResponse {
+  std::string method;
+  std::vector<double> frequency_hz;
+  std::array<std::vector<Complex>, kDriveOutputs> lines;
+  std::array<double, kDriveOutputs> rms{};
+};
+LinearForcedResponse linearForcedResponse(const DriveModel& m, const StationaryRegime& r, const VerticalSpectra& loads,
+                                          double load_scale = 1.0);
+/// The same with a precomputed frequency response (the optimiser's inner loop).
+LinearForcedResponse linearForcedResponse(const DriveFrequencyResponse& h, const VerticalSpectra& loads,
+                                          double load_scale = 1.0);
+
+}  // namespace wheelset

@@ -1,0 +1,111 @@
+#pragma once
+// Vertical wheelset – bogie – track interaction in the frequency domain (MODEL.md §4), moving-
+// irregularity model: the wheels stand still and the roughness r_j passes under them. With the
+// linearised Hertz spring k_H at each contact, the vehicle receptance A_w at the wheels and the
+// rail point receptance alpha_r (rails uncoupled), the contact-force variations satisfy
+//   (I / k_H + A_w(omega) + alpha_r(omega) I) dQ(omega) = r(omega).
+// Sign conventions: displacements positive downward; r positive where the rail surface is
+// high (it compresses the contact); dQ positive in compression. The wheel then moves
+// z_w = -A_w dQ, the rail z_r = alpha_r dQ, and dQ / k_H = z_w - z_r + r.
+
+#include <Eigen/Core>
+#include <array>
+#include <string>
+#include <vector>
+
+#include "wheelset/numerics/frequency_grid.hpp"
+#include "wheelset/contact/hertz_contact.hpp"
+#include "wheelset/vertical/roughness.hpp"
+#include "wheelset/numerics/time_synthesis.hpp"
+#include "wheelset/vertical/track.hpp"
+#include "wheelset/vertical/vertical_vehicle.hpp"
+
+namespace wheelset {
+
+struct VerticalOptions {
+  int elastic_modes = 2;  // elastic wheelset modes in the modal vehicle model (>= 0)
+  bool damped = true;     // false: no track, suspension or modal damping (undamped FRFs)
+};
+
+/// Outputs of the vertical model, each a 2-vector over the wheels (wheel 1, wheel 2).
+enum class VerticalOutput {
+  kContactForce,         // dQ, N
+  kRailDisplacement,     // rail at the contact, m (down)
+  kWheelDisplacement,    // wheel at the contact, m (down)
+  kBogieAboveWheels,     // suspended mass above the wheel, m (down)
+  kAxleBoxAcceleration,  // axle box on the wheel's side, m/s^2 (down)
+};
+inline constexpr std::array<VerticalOutput, 5> kVerticalOutputs = {
+    VerticalOutput::kContactForce, VerticalOutput::kRailDisplacement, VerticalOutput::kWheelDisplacement,
+    VerticalOutput::kBogieAboveWheels, VerticalOutput::kAxleBoxAcceleration};
+std::string_view toString(VerticalOutput o);  // e.g. "contact_force"
+std::string_view unitOf(VerticalOutput o);    // SI unit of the output, e.g. "N"
+
+/// Transfer matrices at one frequency: output_j per unit roughness r_k (columns k = rail 1, 2).
+struct VerticalFrfPoint {
+  std::array<Eigen::Matrix2cd, 5> by_output;  // indexed by VerticalOutput
+  const Eigen::Matrix2cd& operator[](VerticalOutput o) const { return by_output[static_cast<int>(o)]; }
+};
+
+class VerticalInteraction {
+ public:
+  /// Validates every input. The contact stiffness is the Hertz k_H at the static wheel load Q0
+  /// for the wheelset's wear state (rolling radius).
+  VerticalInteraction(const WheelsetParameters& w, const SuspensionParameters& s, const ContactParameters& c,
+                      const TrackParameters& t, VerticalOptions o = {});
+  /// The reference set with one of the pad presets (hysteretic track damping).
+  static VerticalInteraction reference(PadPreset pads, VerticalOptions o = {});
+
+  VerticalFrfPoint frf(double omega_rad_s) const;
+  std::vector<VerticalFrfPoint> frf(const FrequencyGrid& grid) const;
+
+  const HertzContact& contact() const { return contact_; }
+  const TrackParameters& track() const { return track_; }
+  const VerticalVehicle& vehicle() const { return vehicle_; }
+  double staticWheelLoad() const { return contact_params_.static_wheel_load_n; }
+  /// How the result was computed: track damping model, damped or not, number of modes.
+  std::string description() const;
+
+ private:
+  ContactParameters contact_params_;
+  TrackParameters track_;
+  RailReceptanceFunction rail_;  // track_ validated once, evaluated per line
+  VerticalOptions options_;
+  VerticalVehicle vehicle_;
+  HertzContact contact_;
+};
+
+/// Response lines for a roughness line spectrum with its rail phases: for each output and wheel
+/// the complex line amplitude X_jn = sum_k H_jk(f_n) a_n e^{i phi_kn}, so that
+/// x_j(t) = sum_n |X_jn| cos(2 pi f_n t + arg X_jn).
+struct VerticalSpectra {
+  std::string description;
+  std::vector<double> frequency_hz;
+  std::array<std::array<std::vector<Complex>, 2>, 5> lines;  // [output][wheel][line]
+  const std::vector<Complex>& at(VerticalOutput o, int wheel) const { return lines[static_cast<int>(o)][wheel]; }
+  /// RMS of the output over the lines, sqrt(sum |X|^2 / 2), in the output's unit.
+  double rms(VerticalOutput o, int wheel) const;
+};
+VerticalSpectra responseSpectra(const VerticalInteraction& model, const RoughnessLines& roughness,
+                                const RailPhases& phases);
+
+/// Q_j(t) = Q0 + sum_n |dQ_jn| cos(2 pi f_n t + arg dQ_jn), sampled on `grid`.
+/// Loss of wheel-rail contact in a wheel-load series. The vertical model is linear and assumes
+/// permanent contact (the Hertz spring also pulls): Q <= 0 marks where that assumption fails.
+struct ContactLoss {
+  double min_load_n = 0;  // smallest Q in the series
+  double fraction = 0;    // fraction of the samples with Q <= 0
+};
+ContactLoss contactLoss(const std::vector<double>& load_n);
+/// Expected fraction of time with Q <= 0 for a Gaussian load of mean Q0 and RMS variation
+/// sigma (many lines of random phase): 0.5 erfc(Q0 / (sigma sqrt 2)).
+double gaussianContactLossFraction(double static_load_n, double rms_variation_n);
+
+struct ContactForceSeries {
+  TimeGrid grid;
+  std::vector<double> wheel1_n, wheel2_n;
+  std::array<ContactLoss, 2> loss;  // per wheel
+};
+ContactForceSeries contactForceSeries(const VerticalSpectra& spectra, double static_load_n, const TimeGrid& grid);
+
+}  // namespace wheelset

@@ -1,0 +1,153 @@
+#include "wheelset/drive/drive_forced_response.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <sstream>
+
+#include "wheelset/numerics/integrators.hpp"
+#include "wheelset/numerics/validation.hpp"
+
+namespace wheelset {
+
+void ForcedResponseOptions::validate() const {
+  requirePositive("forced.time_step", time_step_s);
+  require(time_step_s <= kMaxTimeStep_s, "forced.time_step", time_step_s, "forced.time_step <= 2.5e-4 s (4 steps per period of a 1000 Hz load line)");
+  requireNonNegative("forced.transient", transient_s);
+  requirePositive("forced.record", record_s);
+  requireNonNegative("forced.load_scale", load_scale);
+}
+
+namespace {
+
+// Whole periods of a line spectrum with spacing df (the lines are multiples of df).
+double wholePeriods(double t, double df) {
+  const double period = 1.0 / df;
+  return std::ceil(t / period - 1e-9) * period;
+}
+
+double lineSpacing(const VerticalSpectra& s) {
+  require(s.frequency_hz.size() >= 2, "loads.lines", static_cast<double>(s.frequency_hz.size()), "at least two load lines");
+  const double df = s.frequency_hz[1] - s.frequency_hz[0];
+  require(std::abs(s.frequency_hz[0] - df) <= 1e-9 * df, "loads.frequency_hz[0]", s.frequency_hz[0],
+          "load lines at n df, n = 1, 2, ... (whole periods of the record)");
+  return df;
+}
+
+}  // namespace
+
+ForcedResponse forcedResponse(const DriveModel& m, const StationaryRegime& r, const VerticalSpectra& loads,
+                              const ForcedResponseOptions& o) {
+  o.validate();
+  const double df = lineSpacing(loads);
+  ForcedResponse out;
+  out.transient_s = wholePeriods(o.transient_s, df);
+  out.record_s = wholePeriods(o.record_s, df);
+  // The step is rounded down to a whole number of steps per load period 1/df, so that the
+  // loads' period, the transient and the record are whole numbers of steps.
+  const double period = 1.0 / df;
+  const double h = period / std::ceil(period / o.time_step_s - 1e-9), q0 = m.staticLoad();
+  out.sample_rate_hz = 1.0 / h;
+  // Loads on the RK4 stage times t, t + h/2, t + h: sampled at 2/h. They repeat every load
+  // period 1/df (the lines are multiples of df), so one period is synthesised and read
+  // cyclically; per sample, the creep force's load terms (Q^(2/3) and the rest) are computed
+  // once here instead of in every right-hand side.
+  const TimeGrid grid{2.0 / h, period};
+  const ContactForceSeries q = contactForceSeries(loads, q0, grid);
+  const std::size_t samples = q.wheel1_n.size();
+  std::vector<double> load[2] = {std::vector<double>(samples), std::vector<double>(samples)};
+  std::vector<PolachCreepModel::LoadTerms> terms[2] = {std::vector<PolachCreepModel::LoadTerms>(samples),
+                                                       std::vector<PolachCreepModel::LoadTerms>(samples)};
+  for (int j = 0; j < 2; ++j) {
+    const std::vector<double>& series = j == 0 ? q.wheel1_n : q.wheel2_n;
+    for (std::size_t k = 0; k < samples; ++k) {
+      load[j][k] = q0 + o.load_scale * (series[k] - q0);
+      terms[j][k] = m.creep().loadTerms(load[j][k]);
+    }
+  }
+  // Sample of time t on the stage grid (t = n h / 2), wrapped into the period.
+  auto sample = [&](double t) { return static_cast<std::size_t>(std::lround(t * grid.sample_rate_hz)) % samples; };
+  using State = DriveModel::State<double>;
+  const auto f = [&](double t, const State& y) {
+    const std::size_t k = sample(t);
+    return m.derivative(y, terms[0][k], terms[1][k]);
+  };
+  const long steps = std::lround((out.transient_s + out.record_s) / h);
+  const long first_recorded = std::lround(out.transient_s / h);
+  for (int c = 0; c < kDriveOutputs; ++c) {
+    out.channels[c].name = kDriveOutputNames[c];
+    out.channels[c].unit = kDriveOutputUnits[c];
+    out.channels[c].series.reserve(static_cast<std::size_t>(steps - first_recorded));
+  }
+  State y = r.state;
+  DriveModel::Outputs<double> z{};
+  // First same as last: the evaluation at a step's end gives both its outputs and the next
+  // step's first stage.
+  State k1 = m.derivative(y, terms[0][0], terms[1][0], &z);
+  for (long k = 0; k < steps; ++k) {
+    const double t = k * h;
+    y = rk4StepFromSlope(f, t, y, k1, h);
+    const std::size_t end = sample((k + 1) * h);
+    k1 = m.derivative(y, terms[0][end], terms[1][end], &z);
+    if (k + 1 > first_recorded) {
+      const double v[kDriveOutputs] = {z.traction_force_n, z.motor_torque_wheelset, z.friction1_n, z.friction2_n};
+      for (int c = 0; c < kDriveOutputs; ++c) out.channels[c].series.push_back(v[c]);
+    }
+  }
+  // Contact over the record (the loads at the step ends, as the outputs see them).
+  // Counted in place: a copy of the record per wheel would cost more than the count.
+  for (int j = 0; j < 2; ++j) {
+    ContactLoss& l = out.contact_loss[j];
+    l.min_load_n = std::numeric_limits<double>::infinity();
+    long lost = 0;
+    for (long k = first_recorded + 1; k <= steps; ++k) {
+      const double qk = load[j][sample(k * h)];
+      l.min_load_n = std::min(l.min_load_n, qk);
+      lost += qk <= 0.0 ? 1 : 0;
+    }
+    l.fraction = static_cast<double>(lost) / static_cast<double>(steps - first_recorded);
+  }
+  for (auto& c : out.channels) {
+    c.mean = mean(c.series);
+    c.rms = rmsVariation(c.series);
+    requireFiniteResult(c.name, c.rms, "RMS of the time-domain response");
+    c.spectrum = amplitudeSpectrum(c.series, out.sample_rate_hz);  // one FFT plan for the four (cached)
+  }
+  std::ostringstream d;
+  d << "time domain, nonlinear: RK4 with fixed step " << h << " s, loads synthesised at " << grid.sample_rate_hz
+    << " Hz (one load period, read cyclically), transient " << out.transient_s << " s discarded, record " << out.record_s << " s; load scale "
+    << o.load_scale;
+  out.method = d.str();
+  return out;
+}
+
+LinearForcedResponse linearForcedResponse(const DriveFrequencyResponse& h, const VerticalSpectra& loads, double scale) {
+  requireNonNegative("forced.load_scale", scale);
+  LinearForcedResponse out;
+  out.method = "frequency domain, linearised about the stationary regime; load scale " + formatValue(scale);
+  out.frequency_hz = loads.frequency_hz;
+  const auto& dq1 = loads.at(VerticalOutput::kContactForce, 0);
+  const auto& dq2 = loads.at(VerticalOutput::kContactForce, 1);
+  for (auto& l : out.lines) l.resize(loads.frequency_hz.size());
+  std::array<double, kDriveOutputs> sum{};
+  for (std::size_t n = 0; n < loads.frequency_hz.size(); ++n) {
+    const auto zn = h.response(loads.frequency_hz[n], dq1[n], dq2[n]);
+    for (int c = 0; c < kDriveOutputs; ++c) {
+      const Complex z = scale * zn[c];
+      out.lines[c][n] = z;
+      sum[c] += std::norm(z);
+    }
+  }
+  for (int c = 0; c < kDriveOutputs; ++c) {
+    out.rms[c] = std::sqrt(0.5 * sum[c]);
+    requireFiniteResult(kDriveOutputNames[c], out.rms[c], "RMS of the linearised response");
+  }
+  return out;
+}
+
+LinearForcedResponse linearForcedResponse(const DriveModel& m, const StationaryRegime& r, const VerticalSpectra& loads,
+                                          double scale) {
+  return linearForcedResponse(DriveFrequencyResponse(linearise(m, r)), loads, scale);
+}
+
+}  // namespace wheelset

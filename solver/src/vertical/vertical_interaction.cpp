@@ -1,0 +1,152 @@
+#include "wheelset/vertical/vertical_interaction.hpp"
+
+#include <algorithm>
+
+#include <Eigen/Dense>
+#include <cmath>
+#include <numbers>
+
+#include "wheelset/numerics/validation.hpp"
+
+namespace wheelset {
+
+using std::numbers::pi;
+
+std::string_view toString(VerticalOutput o) {
+  switch (o) {
+    case VerticalOutput::kContactForce: return "contact_force";
+    case VerticalOutput::kRailDisplacement: return "rail_displacement";
+    case VerticalOutput::kWheelDisplacement: return "wheel_displacement";
+    case VerticalOutput::kBogieAboveWheels: return "bogie_displacement";
+    case VerticalOutput::kAxleBoxAcceleration: return "axle_box_acceleration";
+  }
+  return "?";
+}
+
+std::string_view unitOf(VerticalOutput o) {
+  switch (o) {
+    case VerticalOutput::kContactForce: return "N";
+    case VerticalOutput::kAxleBoxAcceleration: return "m/s^2";
+    default: return "m";
+  }
+}
+
+namespace {
+
+TrackParameters undampedIfAsked(TrackParameters t, bool damped) {
+  t.validate();
+  if (!damped) {
+    t.pad_loss_factor = t.ballast_loss_factor = 0.0;
+    t.pad_damping_ns_m2 = t.ballast_damping_ns_m2 = 0.0;
+  }
+  return t;
+}
+
+}  // namespace
+
+VerticalInteraction::VerticalInteraction(const WheelsetParameters& w, const SuspensionParameters& s,
+                                         const ContactParameters& c, const TrackParameters& t, VerticalOptions o)
+    : contact_params_(c),
+      track_(undampedIfAsked(t, o.damped)),
+      rail_(track_),
+      options_(o),
+      vehicle_(w, s, o.elastic_modes, o.damped),
+      contact_(wheelRailContact(c, w.wheelRadius(), w.material, c.static_wheel_load_n)) {}
+
+VerticalInteraction VerticalInteraction::reference(PadPreset pads, VerticalOptions o) {
+  const ParameterTable& t = ParameterTable::reference();
+  return VerticalInteraction(WheelsetParameters::fromTable(t), SuspensionParameters::fromTable(t),
+                             ContactParameters::fromTable(t),
+                             TrackParameters::fromTable(t, pads, TrackDamping::kHysteretic), o);
+}
+
+VerticalFrfPoint VerticalInteraction::frf(double omega) const {
+  requireFinite("omega", omega);
+  require(omega > 0, "omega", omega, "omega > 0 (the free vehicle has rigid modes)");
+  const VehicleReceptance v = vehicle_.receptance(omega);
+  const Complex alpha = rail_(omega);
+  const Eigen::Matrix2cd system =
+      v.wheels + (1.0 / contact_.stiffness_n_m + alpha) * Eigen::Matrix2cd::Identity();
+  const Eigen::Matrix2cd dq = system.inverse();  // contact force per unit roughness, N/m
+  // The message (with its allocation) only on failure: this runs once per frequency line.
+  if (!dq.allFinite())
+    requireFiniteResult("contact force FRF", dq.cwiseAbs().sum(), "at " + formatValue(omega / (2 * pi)) + " Hz");
+  VerticalFrfPoint p;
+  p.by_output[static_cast<int>(VerticalOutput::kContactForce)] = dq;
+  p.by_output[static_cast<int>(VerticalOutput::kRailDisplacement)] = alpha * dq;
+  p.by_output[static_cast<int>(VerticalOutput::kWheelDisplacement)] = -v.wheels * dq;
+  p.by_output[static_cast<int>(VerticalOutput::kBogieAboveWheels)] = -v.bogie_above_wheels * dq;
+  p.by_output[static_cast<int>(VerticalOutput::kAxleBoxAcceleration)] = (omega * omega) * v.axle_boxes * dq;
+  return p;
+}
+
+std::vector<VerticalFrfPoint> VerticalInteraction::frf(const FrequencyGrid& grid) const {
+  std::vector<VerticalFrfPoint> out;
+  out.reserve(grid.size());
+  for (double f : grid.hz()) out.push_back(frf(2 * pi * f));
+  return out;
+}
+
+std::string VerticalInteraction::description() const {
+  return std::string("vertical wheelset-bogie-track, moving irregularity; track damping ") +
+         std::string(toString(track_.damping)) + (options_.damped ? "" : " (all damping off)") + "; wheelset " +
+         std::to_string(options_.elastic_modes) + " elastic + 2 rigid modes; k_H = " +
+         std::to_string(contact_.stiffness_n_m) + " N/m";
+}
+
+double VerticalSpectra::rms(VerticalOutput o, int wheel) const {
+  double sum = 0.0;
+  for (const Complex& x : at(o, wheel)) sum += std::norm(x);
+  return std::sqrt(0.5 * sum);
+}
+
+VerticalSpectra responseSpectra(const VerticalInteraction& model, const RoughnessLines& r, const RailPhases& ph) {
+  const std::size_t n = r.frequency_hz.size();
+  require(n > 0, "roughness.lines", 0.0, "at least one roughness line");
+  require(r.amplitude_m.size() == n && ph.rail1_rad.size() == n && ph.rail2_rad.size() == n, "roughness.phases",
+          static_cast<double>(ph.rail1_rad.size()), "one phase per line and rail");
+  VerticalSpectra s;
+  s.description = model.description() + "; roughness: " + r.provenance;
+  s.frequency_hz = r.frequency_hz;
+  for (auto& out : s.lines)
+    for (auto& wheel : out) wheel.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const VerticalFrfPoint p = model.frf(2 * pi * r.frequency_hz[i]);
+    const Eigen::Vector2cd rough(std::polar(r.amplitude_m[i], ph.rail1_rad[i]), std::polar(r.amplitude_m[i], ph.rail2_rad[i]));
+    for (std::size_t o = 0; o < kVerticalOutputs.size(); ++o) {
+      const Eigen::Vector2cd x = p.by_output[o] * rough;
+      s.lines[o][0][i] = x[0];
+      s.lines[o][1][i] = x[1];
+    }
+  }
+  return s;
+}
+
+ContactForceSeries contactForceSeries(const VerticalSpectra& s, double q0, const TimeGrid& grid) {
+  requirePositive("static_wheel_load", q0);
+  const std::vector<double> zero(s.frequency_hz.size(), 0.0);
+  ContactForceSeries out;
+  out.grid = grid;
+  out.wheel1_n = synthesise(s.frequency_hz, s.at(VerticalOutput::kContactForce, 0), zero, q0, grid);
+  out.wheel2_n = synthesise(s.frequency_hz, s.at(VerticalOutput::kContactForce, 1), zero, q0, grid);
+  out.loss = {contactLoss(out.wheel1_n), contactLoss(out.wheel2_n)};
+  return out;
+}
+
+ContactLoss contactLoss(const std::vector<double>& q) {
+  require(!q.empty(), "contact_loss.samples", 0.0, "at least one load sample");
+  ContactLoss l;
+  l.min_load_n = *std::min_element(q.begin(), q.end());
+  const auto lost = std::count_if(q.begin(), q.end(), [](double x) { return x <= 0.0; });
+  l.fraction = static_cast<double>(lost) / static_cast<double>(q.size());
+  return l;
+}
+
+double gaussianContactLossFraction(double q0, double sigma) {
+  requirePositive("static_wheel_load", q0);
+  requireNonNegative("contact_force_rms", sigma);
+  if (sigma == 0.0) return 0.0;
+  return 0.5 * std::erfc(q0 / (sigma * std::sqrt(2.0)));
+}
+
+}  // namespace wheelset
