@@ -1,5 +1,6 @@
 #include "executor.hpp"
 
+#include <algorithm>
 #include <stdexcept>
 
 namespace wheelset::server {
@@ -12,10 +13,22 @@ Executor::Executor(int workers, int capacity) : capacity_(capacity) {
 
 Executor::~Executor() { shutdown(); }
 
-bool Executor::trySubmit(std::function<void()> task) { return submit(std::move(task), false); }
-bool Executor::forceSubmit(std::function<void()> task) { return submit(std::move(task), true); }
+bool Executor::trySubmit(std::function<void()> task, std::string key) {
+  return submit({std::move(key), std::move(task)}, false);
+}
+bool Executor::forceSubmit(std::function<void()> task, std::string key) {
+  return submit({std::move(key), std::move(task)}, true);
+}
 
-bool Executor::submit(std::function<void()> task, bool force) {
+bool Executor::remove(const std::string& key) {
+  if (key.empty()) return false;
+  std::lock_guard lock(mutex_);
+  const auto before = queue_.size();
+  queue_.erase(std::remove_if(queue_.begin(), queue_.end(), [&](const Task& t) { return t.key == key; }), queue_.end());
+  return queue_.size() != before;
+}
+
+bool Executor::submit(Task task, bool force) {
   {
     std::lock_guard lock(mutex_);
     if (stopping_) return false;
@@ -54,7 +67,7 @@ std::size_t Executor::running() const {
 
 void Executor::work() {
   for (;;) {
-    std::function<void()> task;
+    Task task;
     {
       std::unique_lock lock(mutex_);
       cv_.wait(lock, [this] { return stopping_ || !queue_.empty(); });
@@ -64,7 +77,7 @@ void Executor::work() {
       ++running_;
     }
     try {
-      task();
+      task.run();
     } catch (...) {
       // A task reports its own failures (the job manager records them); nothing escapes a worker.
     }

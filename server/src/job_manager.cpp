@@ -158,7 +158,7 @@ std::vector<std::string> JobManager::recover() {
   const auto interrupted = store_.interruptRunning("the server stopped while the job ran; RerunJob re-runs it");
   for (const auto& id : interrupted) logTransition(id, v1::JOB_STATE_INTERRUPTED, "found running at start-up");
   for (const auto& id : store_.queuedJobs()) {
-    executor_.forceSubmit([this, id] { run(id); });
+    executor_.forceSubmit([this, id] { run(id); }, id);
     logTransition(id, v1::JOB_STATE_QUEUED, "queued again at start-up");
   }
   return interrupted;
@@ -177,7 +177,7 @@ v1::Job JobManager::start(const v1::JobRequest& request, const std::string& reru
   job.set_model_version(modelVersion());
   job = store_.insert(job);
   const std::string id = job.job_id();
-  if (!executor_.trySubmit([this, id] { run(id); })) {
+  if (!executor_.trySubmit([this, id] { run(id); }, id)) {
     store_.erase(id);
     throw RpcError(grpc::StatusCode::RESOURCE_EXHAUSTED,
                    "the job queue is full (" + std::to_string(executor_.capacity()) + " jobs waiting); retry later");
@@ -207,6 +207,7 @@ v1::Job JobManager::cancel(const std::string& job_id) {
   };
   bool flagged = flag();
   if (store_.transition(job_id, {v1::JOB_STATE_QUEUED}, v1::JOB_STATE_CANCELLED, "cancelled before it started")) {
+    executor_.remove(job_id);  // its place in the queue is free again (else RESOURCE_EXHAUSTED until a worker skips it)
     logTransition(job_id, v1::JOB_STATE_CANCELLED, "cancelled before it started");
     notify();
   } else {

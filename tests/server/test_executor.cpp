@@ -1,6 +1,7 @@
 // The bounded executor (server/src/executor.hpp): at most `workers` tasks at once, at most
 // `capacity` waiting, a full queue refuses (the service's RESOURCE_EXHAUSTED), force-submitted
-// tasks (re-queued after a restart) pass the bound, shutdown drops the waiting tasks.
+// tasks (re-queued after a restart) pass the bound, a removed waiting task gives its place back,
+// shutdown drops the waiting tasks.
 #include <gtest/gtest.h>
 
 #include <atomic>
@@ -64,6 +65,25 @@ TEST(Executor, AFullQueueRefusesAndAcceptsAgainOnceItDrains) {
   while (done < 4 && std::chrono::steady_clock::now() < until) std::this_thread::sleep_for(std::chrono::milliseconds(1));
   EXPECT_EQ(done, 4);
   EXPECT_TRUE(ex.trySubmit([] {}));
+}
+
+TEST(Executor, ARemovedWaitingTaskGivesItsPlaceBackAndNeverRuns) {
+  Gate gate;
+  std::atomic<int> removed_ran{0};
+  ws::Executor ex(1, 1);
+  ASSERT_TRUE(ex.trySubmit([&] { gate.wait(); }, "running"));
+  ASSERT_TRUE(gate.waitEntered(1));
+  ASSERT_TRUE(ex.trySubmit([&] { ++removed_ran; }, "a"));
+  EXPECT_FALSE(ex.trySubmit([] {}, "b"));  // full
+  EXPECT_FALSE(ex.remove("running"));      // taken by a worker already: not waiting
+  EXPECT_FALSE(ex.remove(""));             // no key, nothing removable
+  EXPECT_TRUE(ex.remove("a"));
+  EXPECT_FALSE(ex.remove("a"));
+  EXPECT_EQ(ex.queued(), 0u);
+  EXPECT_TRUE(ex.trySubmit([] {}, "b"));   // the place is free again
+  gate.release();
+  ex.shutdown();
+  EXPECT_EQ(removed_ran, 0);
 }
 
 TEST(Executor, RunsAtMostWorkersTasksAtOnce) {

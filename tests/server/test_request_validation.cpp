@@ -1,13 +1,14 @@
 // Validation at the boundary (server/src/translate.hpp, job_manager.hpp, service.hpp): a bad
 // field of a request is an INVALID_ARGUMENT naming the field as the proto message does, its
-// value and the rule; a full job queue is RESOURCE_EXHAUSTED and the refused job is not kept;
-// unknown jobs NOT_FOUND, finished ones FAILED_PRECONDITION.
+// value and the rule; a full job queue is RESOURCE_EXHAUSTED and the refused job is not kept,
+// a cancelled queued job frees its place; unknown jobs NOT_FOUND, finished ones FAILED_PRECONDITION.
 #include <gtest/gtest.h>
 #include <unistd.h>
 
 #include <cmath>
 #include <filesystem>
 #include <string>
+#include <thread>
 
 #include "job_manager.hpp"
 #include "log.hpp"
@@ -156,6 +157,30 @@ TEST_F(JobManagerTest, AFullQueueIsResourceExhaustedAndTheRefusedJobIsNotKept) {
   EXPECT_GE(refused, 1);
   EXPECT_GE(accepted, 1);
   EXPECT_EQ(store.list(v1::JOB_STATE_UNSPECIFIED, 50, "", false).jobs.size(), static_cast<std::size_t>(accepted));
+}
+
+TEST_F(JobManagerTest, ACancelledQueuedJobFreesItsPlaceInTheQueue) {
+  ws::JobStore store(path_);
+  ws::JobManager jobs(store, ws::JobManagerOptions{1, 1, 1});
+  // A linearised study far longer than the test (cancellable between chunks of cases).
+  v1::JobRequest long_study;
+  auto* study = long_study.mutable_study();
+  study->add_outputs("traction_force_rms_n");
+  auto* v = study->add_variables();
+  v->set_name("guidance_stiffness_n_m");
+  v->set_lower(1e7);
+  v->set_upper(4e7);
+  v->set_levels(20000);
+  const v1::Job running = jobs.start(long_study);
+  for (int polls = 0; polls < 1000 && jobs.get(running.job_id(), false).state() != v1::JOB_STATE_RUNNING; ++polls)
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  ASSERT_EQ(jobs.get(running.job_id(), false).state(), v1::JOB_STATE_RUNNING);
+  const v1::Job queued = jobs.start(forced());  // the one waiting place
+  EXPECT_EQ(statusOf([&] { jobs.start(forced()); }).error_code(), grpc::StatusCode::RESOURCE_EXHAUSTED);
+  EXPECT_EQ(jobs.cancel(queued.job_id()).state(), v1::JOB_STATE_CANCELLED);
+  const auto again = statusOf([&] { jobs.start(forced()); });
+  EXPECT_TRUE(again.ok()) << again.error_message();
+  EXPECT_EQ(jobs.cancel(running.job_id()).state(), v1::JOB_STATE_CANCELLED);
 }
 
 TEST_F(JobManagerTest, JobsRunCancelAndRerunWithTheRightCodes) {
