@@ -11,14 +11,19 @@ add_library(wheelset_cli_common STATIC
 target_include_directories(wheelset_cli_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(wheelset_cli_common PUBLIC wheelset_evaluation nlohmann_json::nlohmann_json)
 
+# The client of wheelset-server (--server): gRPC and the message conversions.
+add_library(wheelset_cli_remote STATIC remote_client.cpp)
+target_include_directories(wheelset_cli_remote PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(wheelset_cli_remote PUBLIC wheelset_proto_convert)
+
 add_executable(wheelset
   main.cpp
+  analysis_command.cpp
   command_params.cpp
   command_modes.cpp
   command_receptance.cpp
   vertical_common.cpp
   command_track.cpp
-  command_frf.cpp
   command_spectra.cpp
   drive_common.cpp
   command_drive.cpp
@@ -29,4 +34,4 @@ add_executable(wheelset
   command_identify.cpp
   identification_output.cpp
   command_calibrate.cpp)
-target_link_libraries(wheelset PRIVATE wheelset_cli_common wheelset_optimiser)
+target_link_libraries(wheelset PRIVATE wheelset_cli_common wheelset_cli_remote wheelset_optimiser)

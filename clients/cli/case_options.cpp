@@ -26,16 +26,28 @@ std::set<std::string> caseFlagNames() { return {"json", "undamped", "equal-phase
 AnalysisCase loadCaseFile(const std::string& path) {
   std::ifstream f(path);
   if (!f) throw ValidationError("--case", "'" + path + "'", "--case is a readable JSON file");
-  nlohmann::json j;
+  std::stringstream text;
+  text << f.rdbuf();
   try {
-    j = nlohmann::json::parse(f);
-  } catch (const nlohmann::json::parse_error& e) {
-    throw ValidationError("--case", "'" + path + "'", std::string("valid JSON (") + e.what() + ")");
+    return AnalysisCase::fromJsonText(text.str());
+  } catch (const ValidationError& e) {
+    if (e.field() != "case") throw;
+    throw ValidationError("--case", "'" + path + "'", e.rule());  // the file as a whole is wrong
   }
-  return AnalysisCase::fromJson(j);
 }
 
-AnalysisCase caseFromArgs(const Args& a, OperatingPointKind default_point, bool forced_options) {
+AnalysisCase caseFromArgs(const Args& args, OperatingPointKind default_point, bool forced_options,
+                          const std::set<std::string>& reserved) {
+  // Options in `reserved` belong to the command's analysis (e.g. --fmax of a frequency grid).
+  struct View {
+    const Args& a;
+    const std::set<std::string>& reserved;
+    bool has(const std::string& n) const { return !reserved.count(n) && a.has(n); }
+    bool flag(const std::string& n) const { return !reserved.count(n) && a.flag(n); }
+    std::string text(const std::string& n, const std::string& f) const { return a.text(n, f); }
+    double number(const std::string& n, double f) const { return a.number(n, f); }
+    int integer(const std::string& n, int f) const { return a.integer(n, f); }
+  } a{args, reserved};
   AnalysisCase c;
   if (a.has("case")) c = loadCaseFile(a.text("case", ""));
   else c.operating_point = default_point;

@@ -22,7 +22,9 @@ std::set<std::string> caseFlagNames();
 /// Without a --speed or --case, operating point speed means the set's nominal speed V_n.
 /// `forced_options`: read the excitation and time-domain options too (free-motion and hopf
 /// use --duration for their own record).
-AnalysisCase caseFromArgs(const Args& a, OperatingPointKind default_point, bool forced_options = true);
+/// `reserved`: options that the command's analysis reads instead (never case fields).
+AnalysisCase caseFromArgs(const Args& a, OperatingPointKind default_point, bool forced_options = true,
+                          const std::set<std::string>& reserved = {});
 /// Reads a case file (JSON), naming the file in errors.
 AnalysisCase loadCaseFile(const std::string& path);
 

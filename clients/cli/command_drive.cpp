@@ -4,6 +4,7 @@
 #include <sstream>
 
 #include "commands.hpp"
+#include "analysis_command.hpp"
 #include "drive_common.hpp"
 #include "wheelset/optimiser/hopf_study.hpp"
 #include "wheelset/parameters/published.hpp"
@@ -36,84 +37,26 @@ std::vector<double> parseList(const std::string& text, const std::string& field)
   return out;
 }
 
-}  // namespace
-
-int runCreep(const std::vector<std::string>& argv) {
-  const Args a(argv, driveOptionNames(), driveFlagNames());
-  const DriveSetup setup = driveSetup(a);
-  const DriveModel& m = setup.point.model;
-  const std::string condition(toString(setup.analysis_case.rail_condition));
-  const std::string path = outputFile(a, "creep_curve_" + condition + ".csv");
-  std::ofstream f = openCsv(path);
-  f << "# Polach creep force at Q0 = " << m.staticLoad() << " N, V = " << m.speed() << " m/s, mu_0 = "
-    << m.creep().parameters().max_friction << "\ncreepage,slip_velocity_m_s,friction_coefficient,force_n\n";
-  for (int k = 0; k <= 400; ++k) {
-    const double s = 1e-5 * std::pow(1e4, k / 400.0);  // 1e-5 .. 0.1
-    f << s << ',' << s * m.speed() << ',' << m.creep().friction(s * m.speed()) << ','
-      << m.creep().force(s, m.speed(), m.staticLoad()) << '\n';
-  }
-  const auto adh = m.creep().adhesionLimit(m.speed(), m.staticLoad());
-  const nlohmann::json j = {{"csv", path},
-                            {"case", setup.analysis_case.toJson()},
-                            {"condition", condition},
-                            {"kalker_c11", m.creep().contact().c11},
-                            {"kalker_slope_n", m.creep().kalkerSlope(m.staticLoad())},
-                            {"adhesion_limit_found", adh.found},
-                            {"adhesion_creepage", adh.creepage},
-                            {"adhesion_force_n", adh.force_n},
-                            {"adhesion_coefficient", adh.force_n / m.staticLoad()}};
-  if (a.flag("json")) {
-    std::cout << j.dump(2) << '\n';
-    return 0;
-  }
-  if (adh.found)
-    std::printf("creep curve (%s): c11 = %.3f, adhesion limit s = %.5f, F = %.1f N (%.3f Q0) -> %s\n",
-                j["condition"].get<std::string>().c_str(), m.creep().contact().c11, adh.creepage, adh.force_n,
-                adh.force_n / m.staticLoad(), path.c_str());
+void printCreep(const nlohmann::json& j) {
+  const std::string condition = j["condition"].get<std::string>();
+  if (j["adhesion_limit_found"].get<bool>())
+    std::printf("creep curve (%s): c11 = %.3f, adhesion limit s = %.5f, F = %.1f N (%.3f Q0) -> %s\n", condition.c_str(),
+                j["kalker_c11"].get<double>(), j["adhesion_creepage"].get<double>(), j["adhesion_force_n"].get<double>(),
+                j["adhesion_coefficient"].get<double>(), j["csv"].get<std::string>().c_str());
   else
     std::printf("creep curve (%s): c11 = %.3f, no adhesion maximum up to creepage %.2f (F still rising) -> %s\n",
-                j["condition"].get<std::string>().c_str(), m.creep().contact().c11, adh.creepage, path.c_str());
-  return 0;
+                condition.c_str(), j["kalker_c11"].get<double>(), j["adhesion_creepage"].get<double>(),
+                j["csv"].get<std::string>().c_str());
 }
 
-int runStationary(const std::vector<std::string>& argv) {
-  const Args a(argv, driveOptionNames(), driveFlagNames());
-  const DriveSetup setup = driveSetup(a);
-  const DriveModel& m = setup.point.model;
-  const ParameterTable t = parameterTable(setup.analysis_case);
-  nlohmann::json j = {{"case", setup.analysis_case.toJson()}, {"model", m.description()}};
-  j["regimes"] = nlohmann::json::array();
-  for (const auto& r : stationaryRegimes(m)) j["regimes"].push_back(regimeJson(r));
-  const auto adh = m.creep().adhesionLimit(m.speed(), m.staticLoad());
-  j["adhesion_limit"] = {{"found", adh.found}, {"creepage", adh.creepage}, {"force_n", adh.force_n},
-                         {"wheelset_torque_nm", 2 * m.wheelRadius() * adh.force_n}};
-  j["at_nominal_torque"] = nlohmann::json::array();
-  for (const auto& r : regimesAtTorque(m, published::kNominalWheelsetTorqueNm)) j["at_nominal_torque"].push_back(regimeJson(r));
-  // Speed at which the motor develops its nominal torque, against mu_s, dry and wet.
-  const std::string path = outputFile(a, "nominal_torque_speed.csv");
-  std::ofstream f = openCsv(path);
-  f << "condition,mu_s,achievable,speed_m_s,speed_kmh,creepage,efficiency,adhesion_torque_nm\n";
-  for (RailCondition c : {RailCondition::kDry, RailCondition::kWet})
-    for (int k = 0; k <= 30; ++k) {
-      const double mu = 0.25 + 0.01 * k;
-      DriveModel mm(m.wheelset(), m.drive(), m.motor().parameters(), PolachParameters::fromTable(t, c).withStaticFriction(mu),
-                    ContactParameters::fromTable(t));
-      if (m.usesEquivalentCircuit()) mm = mm.withMotorCircuit(*m.motorCircuit());
-      const NominalTorquePoint n = nominalTorqueSpeed(mm);
-      f << toString(c) << ',' << mu << ',' << n.achievable << ',' << n.speed_m_s << ',' << n.speed_m_s * 3.6 << ','
-        << n.creepage << ',' << n.efficiency << ',' << n.adhesion_torque_nm << '\n';
-    }
-  j["nominal_torque_speed_csv"] = path;
-  if (a.flag("json")) {
-    std::cout << j.dump(2) << '\n';
-    return 0;
-  }
-  std::printf("%s\n", m.description().c_str());
-  if (adh.found)
-    std::printf("adhesion limit: creepage %.5f, %.1f N per wheel (%.0f N m at the wheelset)\n", adh.creepage,
-                adh.force_n, 2 * m.wheelRadius() * adh.force_n);
+void printStationary(const nlohmann::json& j) {
+  std::printf("%s\n", j["model"].get<std::string>().c_str());
+  const auto& adh = j["adhesion_limit"];
+  if (adh["found"].get<bool>())
+    std::printf("adhesion limit: creepage %.5f, %.1f N per wheel (%.0f N m at the wheelset)\n", adh["creepage"].get<double>(),
+                adh["force_n"].get<double>(), adh["wheelset_torque_nm"].get<double>());
   else
-    std::printf("no adhesion maximum up to creepage %.2f at this speed\n", adh.creepage);
+    std::printf("no adhesion maximum up to creepage %.2f at this speed\n", adh["creepage"].get<double>());
   for (const auto& r : j["regimes"])
     std::printf("balanced regime: creepage %.6f [%s], torque %.1f N m, efficiency %.5f, residual %.2g N m\n",
                 r["creepage"].get<double>(), r["branch"].get<std::string>().c_str(), r["wheelset_torque_nm"].get<double>(),
@@ -121,23 +64,11 @@ int runStationary(const std::vector<std::string>& argv) {
   for (const auto& r : j["at_nominal_torque"])
     std::printf("nominal torque transmitted at creepage %.6f [%s]\n", r["creepage"].get<double>(),
                 r["branch"].get<std::string>().c_str());
-  std::printf("nominal-torque speed against mu_s (dry, wet) -> %s\n", path.c_str());
-  return 0;
+  std::printf("nominal-torque speed against mu_s (dry, wet) -> %s\n", j["nominal_torque_speed_csv"].get<std::string>().c_str());
 }
 
-int runStability(const std::vector<std::string>& argv) {
-  const Args a(argv, driveOptionNames(), driveFlagNames());
-  const DriveSetup setup = driveSetup(a);
-  const DriveModel& m = setup.point.model;
-  nlohmann::json j = {{"case", setup.analysis_case.toJson()}, {"model", m.description()}};
-  j["regimes"] = nlohmann::json::array();
-  for (const auto& r : stationaryRegimes(m))
-    j["regimes"].push_back({{"regime", regimeJson(r)}, {"stability", stabilityJson(linearStability(m, r))}});
-  if (a.flag("json")) {
-    std::cout << j.dump(2) << '\n';
-    return 0;
-  }
-  std::printf("%s\n", m.description().c_str());
+void printStability(const nlohmann::json& j) {
+  std::printf("%s\n", j["model"].get<std::string>().c_str());
   for (const auto& g : j["regimes"]) {
     std::printf("regime at creepage %.6f [%s]: %s\n", g["regime"]["creepage"].get<double>(),
                 g["regime"]["branch"].get<std::string>().c_str(), g["stability"]["classification"].get<std::string>().c_str());
@@ -146,7 +77,22 @@ int runStability(const std::vector<std::string>& argv) {
                   md["frequency_hz"].get<double>(), md["damping_ratio"].get<double>(), md["eigenvalue_re"].get<double>(),
                   md["eigenvalue_im"].get<double>());
   }
-  return 0;
+}
+
+AnalysisCommand driveCommand(AnalysisKind kind, std::function<void(const nlohmann::json&)> print) {
+  return AnalysisCommand{kind, OperatingPointKind::kSpeed, false, false, false, {}, std::move(print)};
+}
+
+}  // namespace
+
+int runCreep(const std::vector<std::string>& argv) { return runAnalysisCommand(driveCommand(AnalysisKind::kCreep, printCreep), argv); }
+
+int runStationary(const std::vector<std::string>& argv) {
+  return runAnalysisCommand(driveCommand(AnalysisKind::kStationary, printStationary), argv);
+}
+
+int runStability(const std::vector<std::string>& argv) {
+  return runAnalysisCommand(driveCommand(AnalysisKind::kStability, printStability), argv);
 }
 
 namespace {

@@ -3,6 +3,10 @@
 
 #include "commands.hpp"
 #include "common.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include "wheelset/parameters/wheelset_parameters.hpp"
 #include "wheelset/numerics/validation.hpp"
 
 namespace wheelset::cli {

@@ -14,31 +14,4 @@ DriveSetup driveSetup(const Args& a) {
   return DriveSetup{c, resolveOperatingPoint(c, caseDriveBase(c, t, caseWheelset(c, t)))};
 }
 
-nlohmann::json regimeJson(const StationaryRegime& r) {
-  return {{"creepage", r.creepage},
-          {"speed_m_s", r.speed_m_s},
-          {"speed_kmh", r.speed_m_s * 3.6},
-          {"wheel_speed_rad_s", r.wheel_speed_rad_s},
-          {"rotor_speed_rad_s", r.rotor_speed_rad_s},
-          {"wheelset_torque_nm", r.wheelset_torque_nm},
-          {"motor_torque_nm", r.motor_torque_nm},
-          {"friction_force_n", r.friction_force_n},
-          {"creep_slope_n", r.creep_slope_n},
-          {"branch", r.branch()},
-          {"efficiency", r.efficiency},
-          {"torque_residual_nm", r.residual_nm}};
-}
-
-nlohmann::json stabilityJson(const StabilityResult& s) {
-  nlohmann::json j = {{"classification", std::string(toString(s.classification))}, {"max_real_part_per_s", s.max_real_part}};
-  j["modes"] = nlohmann::json::array();
-  for (const auto& m : s.modes)
-    j["modes"].push_back({{"kind", m.kind},
-                          {"frequency_hz", m.frequency_hz},
-                          {"damping_ratio", m.damping_ratio},
-                          {"eigenvalue_re", m.eigenvalue.real()},
-                          {"eigenvalue_im", m.eigenvalue.imag()}});
-  return j;
-}
-
 }  // namespace wheelset::cli

@@ -8,6 +8,7 @@
 #include "case_options.hpp"
 #include "common.hpp"
 #include "wheelset/case/case_models.hpp"
+#include "wheelset/case/result_json.hpp"
 #include "wheelset/drive/adhesion_limit_case.hpp"
 #include "wheelset/drive/drive_free_motion.hpp"
 
@@ -26,7 +27,5 @@ struct DriveSetup {
 };
 DriveSetup driveSetup(const Args& a);
 
-nlohmann::json regimeJson(const StationaryRegime& r);
-nlohmann::json stabilityJson(const StabilityResult& s);
 
 }  // namespace wheelset::cli

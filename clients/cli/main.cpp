@@ -15,7 +15,8 @@
 //   wheelset forced      [--pads ...] [--condition] [--mu-s] [--method time|linear|both] [--duration S]
 //                        [--seed N] [--df HZ]
 //   wheelset calibrate   [--out-dir DIR] [--stage 1|all] [--threads N] [--json]
-// Exit codes: 0 success, 2 invalid input (message names the field and the rule), 1 internal error.
+// Exit codes: 0 success, 2 invalid input (message names the field and the rule), 3 a server job failed
+// or was cancelled, 4 the server is unavailable (--server), 1 internal error.
 
 #include <iostream>
 #include <map>
@@ -25,6 +26,7 @@
 #include "commands.hpp"
 #include "command_help.hpp"
 #include "option_names.hpp"
+#include "remote_client.hpp"
 #include "wheelset/numerics/scalar_root.hpp"
 #include "wheelset/numerics/validation.hpp"
 
@@ -93,6 +95,9 @@ int main(int argc, char** argv) {
     }
   try {
     return it->second(args);
+  } catch (const wheelset::cli::RemoteError& e) {
+    std::cerr << "error: " << e.what() << '\n';
+    return e.exitCode();
   } catch (const wheelset::ValidationError& e) {
     std::cerr << "error: " << wheelset::cli::withOptionName(e).what() << '\n';
     return 2;

@@ -5,8 +5,10 @@
 #include <random>
 #include <thread>
 
+#include "analysis_translate.hpp"
 #include "evaluation.hpp"
 #include "log.hpp"
+#include "report_message.hpp"
 #include "rpc_error.hpp"
 #include "translate.hpp"
 #include "wheelset/numerics/scalar_root.hpp"
@@ -126,6 +128,20 @@ v1::JobResult runForced(JobStore& store, const v1::StartForcedRequest& r, const 
   f->set_static_friction(e.static_friction);
   f->set_speed_m_s(e.speed_m_s);
   f->set_case_json(e.case_json);
+  v1::JobEvent ev;
+  ev.set_evaluations_done(1);
+  ev.set_evaluations_total(1);
+  ctx.progress(ev);
+  return result;
+}
+
+// Any analysis of one case (e.g. forced in the time domain); no hook inside the library, so a
+// cancellation takes effect before it starts only.
+v1::JobResult runAnalysisJob(const v1::StartAnalysisRequest& r, const JobContext& ctx) {
+  const AnalysisSpec spec = toAnalysis(r);
+  v1::JobResult result;
+  if (ctx.cancelled()) return result;
+  proto::toMessage(runAnalysis(spec.kind, spec.analysis_case, spec.options), modelVersion(), result.mutable_analysis());
   v1::JobEvent ev;
   ev.set_evaluations_done(1);
   ev.set_evaluations_total(1);
@@ -287,6 +303,7 @@ void JobManager::run(const std::string& job_id) {
       case v1::JobRequest::kStudy: result = runStudy(store_, r.study(), ctx); break;
       case v1::JobRequest::kOptimisation: result = runOptimisation(r.optimisation(), ctx); break;
       case v1::JobRequest::kForced: result = runForced(store_, r.forced(), ctx); break;
+      case v1::JobRequest::kAnalysis: result = runAnalysisJob(r.analysis(), ctx); break;
       default: throw std::runtime_error("the stored request has no kind");
     }
     has_result = result.kind_case() != v1::JobResult::KIND_NOT_SET;

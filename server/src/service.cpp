@@ -91,10 +91,9 @@ grpc::Status WheelsetService::handle(grpc::ServerContext* ctx, const char* rpc, 
 
 grpc::Status WheelsetService::Evaluate(grpc::ServerContext* ctx, const v1::EvaluateRequest* req, v1::EvaluateResponse* res) {
   return handle(ctx, "Evaluate", {}, [&](nlohmann::json& detail) {
-    const AnalysisCase c = toCase(req->case_());
-    const auto outputs = toOutputs(req->outputs());
+    const EvaluationSpec s = toEvaluation(*req);
     checkDeadline(ctx, "before the evaluation");
-    const Evaluated e = evaluateOne(store_, c, outputs);
+    const Evaluated e = evaluateOne(store_, s.analysis_case, s.outputs);
     checkDeadline(ctx, "during the evaluation");
     for (const auto& [k, v] : e.values) (*res->mutable_values())[k] = v;
     res->set_static_friction(e.static_friction);
@@ -109,15 +108,9 @@ grpc::Status WheelsetService::Evaluate(grpc::ServerContext* ctx, const v1::Evalu
 grpc::Status WheelsetService::BatchEvaluate(grpc::ServerContext* ctx, const v1::BatchEvaluateRequest* req,
                                             v1::BatchEvaluateResponse* res) {
   return handle(ctx, "BatchEvaluate", {{"cases", req->cases_size()}}, [&](nlohmann::json& detail) {
-    require(req->cases_size() >= 1 && req->cases_size() <= kMaxBatchCases, "cases", req->cases_size(),
-            "1 <= number of cases <= " + std::to_string(kMaxBatchCases));
-    std::vector<AnalysisCase> cases;
-    cases.reserve(static_cast<std::size_t>(req->cases_size()));
-    for (int i = 0; i < req->cases_size(); ++i)
-      cases.push_back(toCase(req->cases(i), {}, indexedField("cases", static_cast<std::size_t>(i))));
-    const auto outputs = toOutputs(req->outputs());
+    const BatchSpec b = toBatch(*req);
     checkDeadline(ctx, "before the evaluation");
-    const auto results = evaluateMany(store_, cases, outputs, options_.threads_per_call);
+    const auto results = evaluateMany(store_, b.cases, b.outputs, options_.threads_per_call);
     checkDeadline(ctx, "during the evaluation");
     int failed = 0, cached = 0;
     for (const auto& e : results) {
@@ -238,5 +231,18 @@ grpc::Status WheelsetService::WatchJob(grpc::ServerContext* ctx, const v1::Watch
     }
   });
 }
+
+}  // namespace wheelset::server
+
+namespace wheelset::server {
+
+// For the RPCs defined in other files (analysis_service.cpp): the same authentication, status
+// mapping and log line as every RPC here.
+grpc::Status WheelsetService::handleCall(grpc::ServerContext* ctx, const char* rpc, nlohmann::json detail,
+                                         const std::function<void(nlohmann::json&)>& body) {
+  return handle(ctx, rpc, std::move(detail), body);
+}
+
+void checkCallDeadline(grpc::ServerContext* ctx, const char* when) { checkDeadline(ctx, when); }
 
 }  // namespace wheelset::server

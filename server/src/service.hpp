@@ -6,10 +6,12 @@
 #include <nlohmann/json.hpp>
 
 #include <atomic>
+#include <functional>
 #include <string>
 
 #include "job_manager.hpp"
 #include "job_store.hpp"
+#include "wheelset/case/analyses.hpp"
 #include "wheelset/v1/wheelset.grpc.pb.h"
 
 namespace wheelset::server {
@@ -18,6 +20,9 @@ struct ServiceOptions {
   std::string token;  // "" = no authentication; else metadata "authorization: Bearer <token>"
   int threads_per_call = 0;  // OpenMP threads of a BatchEvaluate, 0 = all cores
 };
+
+/// DEADLINE_EXCEEDED (RpcError) when the call's deadline has passed or the client has gone.
+void checkCallDeadline(grpc::ServerContext* ctx, const char* when);
 
 class WheelsetService final : public v1::WheelsetService::Service {
  public:
@@ -35,6 +40,22 @@ class WheelsetService final : public v1::WheelsetService::Service {
   grpc::Status StartOptimisation(grpc::ServerContext* ctx, const v1::StartOptimisationRequest* req,
                                  v1::StartJobResponse* res) override;
   grpc::Status StartForced(grpc::ServerContext* ctx, const v1::StartForcedRequest* req, v1::StartJobResponse* res) override;
+  grpc::Status StartAnalysis(grpc::ServerContext* ctx, const v1::StartAnalysisRequest* req,
+                             v1::StartJobResponse* res) override;
+  // The quick analyses (analysis_service.cpp).
+#define WHEELSET_ANALYSIS_RPC(Rpc) \
+  grpc::Status Rpc(grpc::ServerContext* ctx, const v1::AnalysisRequest* req, v1::AnalysisReport* res) override;
+  WHEELSET_ANALYSIS_RPC(Modes)
+  WHEELSET_ANALYSIS_RPC(Receptance)
+  WHEELSET_ANALYSIS_RPC(TrackReceptance)
+  WHEELSET_ANALYSIS_RPC(VerticalFrf)
+  WHEELSET_ANALYSIS_RPC(VerticalSpectra)
+  WHEELSET_ANALYSIS_RPC(ContactForces)
+  WHEELSET_ANALYSIS_RPC(CreepCurve)
+  WHEELSET_ANALYSIS_RPC(StationaryRegimes)
+  WHEELSET_ANALYSIS_RPC(Stability)
+  WHEELSET_ANALYSIS_RPC(LinearForcedResponse)
+#undef WHEELSET_ANALYSIS_RPC
   grpc::Status GetJob(grpc::ServerContext* ctx, const v1::GetJobRequest* req, v1::GetJobResponse* res) override;
   grpc::Status ListJobs(grpc::ServerContext* ctx, const v1::ListJobsRequest* req, v1::ListJobsResponse* res) override;
   grpc::Status CancelJob(grpc::ServerContext* ctx, const v1::CancelJobRequest* req, v1::CancelJobResponse* res) override;
@@ -50,6 +71,10 @@ class WheelsetService final : public v1::WheelsetService::Service {
  private:
   template <typename F>
   grpc::Status handle(grpc::ServerContext* ctx, const char* rpc, nlohmann::json detail, F&& body);
+  grpc::Status handleCall(grpc::ServerContext* ctx, const char* rpc, nlohmann::json detail,
+                          const std::function<void(nlohmann::json&)>& body);
+  grpc::Status analyse(grpc::ServerContext* ctx, const char* rpc, AnalysisKind kind, const v1::AnalysisRequest& req,
+                       v1::AnalysisReport* res);
   grpc::Status startJob(grpc::ServerContext* ctx, const char* rpc, const v1::JobRequest& r, v1::StartJobResponse* res);
 
   JobStore& store_;

@@ -1,5 +1,7 @@
 #include "translate.hpp"
 
+#include "analysis_translate.hpp"
+
 #include <cmath>
 
 #include "wheelset/case/case_models.hpp"
@@ -42,6 +44,40 @@ namespace {
   const std::string& f = e.field();
   if (f.rfind("case", 0) == 0) throw ValidationError(message_field + f.substr(4), e.value(), e.rule());
   throw ValidationError(message_field + "." + f, e.value(), e.rule());
+}
+
+// A study or design variable: its name a numeric case field or a parameter key, its bounds
+// values that field can take (a seed is an integer), each error naming the request's field.
+void checkVariable(const AnalysisCase& base, const std::string& f, const std::string& name, double lower, double upper) {
+  AnalysisCase probe = base;
+  try {
+    probe.set(name, 1.0);  // a value every field and key takes: this checks the name alone
+  } catch (const ValidationError& e) {
+    throw ValidationError(f + ".name", "'" + name + "'", e.rule());
+  }
+  for (const auto& [bound, v] : {std::pair{".lower", lower}, std::pair{".upper", upper}}) {
+    try {
+      probe.set(name, v);
+    } catch (const ValidationError& e) {
+      throw ValidationError(f + bound, formatValue(v), e.rule());
+    }
+  }
+}
+
+// The library names a problem's fields "study.variables[0].lower", "design.constraints[1]";
+// the request names them without that prefix.
+template <typename F>
+void validateAs(F&& validate, const std::string& prefix) {
+  try {
+    validate();
+  } catch (const ValidationError& e) {
+    if (e.field().rfind(prefix, 0) != 0) throw;
+    auto strip = [&](std::string t) {
+      for (auto at = t.find(prefix); at != std::string::npos; at = t.find(prefix, at)) t.erase(at, prefix.size());
+      return t;
+    };
+    throw ValidationError(strip(e.field()), e.value(), strip(e.rule()));
+  }
 }
 
 }  // namespace
@@ -124,6 +160,19 @@ std::vector<CaseOutput> toOutputs(const google::protobuf::RepeatedPtrField<std::
   return out;
 }
 
+EvaluationSpec toEvaluation(const v1::EvaluateRequest& r) { return {toCase(r.case_()), toOutputs(r.outputs())}; }
+
+BatchSpec toBatch(const v1::BatchEvaluateRequest& r) {
+  require(r.cases_size() >= 1 && r.cases_size() <= kMaxBatchCases, "cases", r.cases_size(),
+          "1 <= number of cases <= " + std::to_string(kMaxBatchCases));
+  BatchSpec b;
+  b.cases.reserve(static_cast<std::size_t>(r.cases_size()));
+  for (int i = 0; i < r.cases_size(); ++i)
+    b.cases.push_back(toCase(r.cases(i), {}, indexedField("cases", static_cast<std::size_t>(i))));
+  b.outputs = toOutputs(r.outputs());
+  return b;
+}
+
 optimiser::StudySpec toStudySpec(const v1::StartStudyRequest& r) {
   optimiser::StudySpec s;
   s.base = toCase(r.base_case(), {}, "base_case");
@@ -136,14 +185,7 @@ optimiser::StudySpec toStudySpec(const v1::StartStudyRequest& r) {
     sv.lower = v.lower();
     sv.upper = v.upper();
     sv.levels = v.levels() == 0 ? 5 : v.levels();
-    const std::string f = indexedField("variables", static_cast<std::size_t>(i));
-    require(!sv.name.empty(), f + ".name", 0.0, f + ".name is not empty");
-    try {
-      AnalysisCase probe = s.base;  // the name must be settable: a numeric field or a parameter key
-      probe.set(sv.name, sv.lower);
-    } catch (const ValidationError& e) {
-      throw ValidationError(f + ".name", "'" + sv.name + "'", e.rule());
-    }
+    checkVariable(s.base, indexedField("variables", static_cast<std::size_t>(i)), sv.name, sv.lower, sv.upper);
     s.variables.push_back(sv);
   }
   s.outputs = toOutputs(r.outputs());
@@ -157,14 +199,14 @@ optimiser::StudySpec toStudySpec(const v1::StartStudyRequest& r) {
   }
   if (r.has_samples()) s.samples = r.samples();
   if (r.has_seed()) s.seed = r.seed();
-  s.validate();
-  double cases = 1;
+  double cases = 1;  // before validate(): its own, larger limit names no field of the request
   if (s.design == optimiser::StudyDesign::kGrid)
     for (const auto& v : s.variables) cases *= v.levels;
   else
     cases = s.samples;
   require(cases <= kMaxStudyCases, "variables", cases,
           "a study has at most " + std::to_string(kMaxStudyCases) + " cases (levels multiplied, or samples)");
+  validateAs([&] { s.validate(); }, "study.");
   return s;
 }
 
@@ -193,7 +235,10 @@ optimiser::DesignProblem toDesignProblem(const v1::StartOptimisationRequest& r) 
     require(r.variables_size() <= kMaxDesignVariables, "variables", r.variables_size(),
             "at most " + std::to_string(kMaxDesignVariables) + " design variables");
     p.variables.clear();
-    for (const auto& v : r.variables()) {
+    for (int i = 0; i < r.variables_size(); ++i) {
+      const auto& v = r.variables(i);
+      checkVariable(p.scenarios.front().analysis_case, indexedField("variables", static_cast<std::size_t>(i)), v.name(),
+                    v.lower(), v.upper());
       optimiser::DesignVariable dv;
       dv.name = v.name();
       dv.lower = v.lower();
@@ -223,7 +268,7 @@ optimiser::DesignProblem toDesignProblem(const v1::StartOptimisationRequest& r) 
     if (c.has_upper()) b.upper = c.upper();
     p.constraints.push_back(b);
   }
-  p.validate();
+  validateAs([&] { p.validate(); }, "design.");
   return p;
 }
 
@@ -254,6 +299,7 @@ v1::JobKind jobKind(const v1::JobRequest& r) {
     case v1::JobRequest::kStudy: return v1::JOB_KIND_STUDY;
     case v1::JobRequest::kOptimisation: return v1::JOB_KIND_OPTIMISATION;
     case v1::JobRequest::kForced: return v1::JOB_KIND_FORCED;
+    case v1::JobRequest::kAnalysis: return v1::JOB_KIND_ANALYSIS;
     default: return v1::JOB_KIND_UNSPECIFIED;
   }
 }
@@ -266,6 +312,7 @@ void validateJobRequest(const v1::JobRequest& r) {
       (void)toDesignOptions(r.optimisation());
       return;
     case v1::JobRequest::kForced: (void)toForcedSpec(r.forced()); return;
+    case v1::JobRequest::kAnalysis: (void)toAnalysis(r.analysis()); return;
     default: throw ValidationError("request", "empty", "a job request names its kind");
   }
 }

@@ -108,7 +108,7 @@ class CliSmoke(unittest.TestCase):
                           "--df", "0.5", "--out-dir", self.dir)
         p = forced["presets"]["rigid"]
         self.assertEqual(sorted(p["linear"]["rms"]), sorted(p["time"]["rms"]))
-        self.assertEqual(len(p["linear"]["rms"]), 4)  # traction, motor torque, two friction forces
+        self.assertEqual(len(p["linear"]["rms"]), 5)  # traction, motor torque, two friction forces, coupling torque
         for name, lin in p["linear"]["rms"].items():
             self.assertTrue(finite(lin) and lin > 0, name)
             self.assertTrue(finite(p["time"]["rms"][name]), name)

@@ -28,7 +28,8 @@ def expect_rejected(args, option, rule_fragment):
 
 expect_rejected(["stability", "--speed", "1e-300"], "--speed", "speed_m_s >= 1 m/s")
 expect_rejected(["stability", "--speed", "nan"], "--speed", "")
-expect_rejected(["spectra", "--speed", "1e-4"], "--speed", "roughness table")
+# The vertical analyses run at the case's speed: the drive's minimum running speed applies too.
+expect_rejected(["spectra", "--speed", "1e-4"], "--speed", "speed_m_s >= 1 m/s")
 expect_rejected(["forces", "--speed", "300"], "--speed", "roughness table")
 expect_rejected(["hopf", "--degrees", "0.5,0.1,0.3"], "--degrees[1]", "strictly increasing")
 expect_rejected(["forced", "--time-step", "3e-4", "--method", "time"], "--time-step", "<= 0.00025")

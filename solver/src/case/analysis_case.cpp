@@ -6,6 +6,7 @@
 #include "wheelset/drive/drive_forced_response.hpp"
 #include "wheelset/drive/drive_model.hpp"
 #include "wheelset/numerics/validation.hpp"
+#include "wheelset/vertical/track_damping_keys.hpp"
 
 namespace wheelset {
 
@@ -36,6 +37,8 @@ MotorModel parseMotorModel(std::string_view text, std::string_view field) {
 }
 
 namespace {
+
+constexpr int kMaxElasticModes = 10;
 
 void requireUnset(const std::optional<double>& v, const char* field, OperatingPointKind k) {
   if (v)
@@ -82,8 +85,8 @@ const NumericField* findNumeric(const std::string& name) {
 void AnalysisCase::validate() const {
   for (const auto& [key, value] : overrides) requireFinite("case.overrides." + key, value);
   if (crown_position_m) requirePositive("case.crown_position_m", *crown_position_m);
-  require(elastic_modes >= 0 && elastic_modes <= 10, "case.elastic_modes", elastic_modes,
-          "0 <= case.elastic_modes <= 10");
+  require(elastic_modes >= 0 && elastic_modes <= kMaxElasticModes, "case.elastic_modes", elastic_modes,
+          "0 <= case.elastic_modes <= " + std::to_string(kMaxElasticModes));
   require(!roughness_column.empty(), "case.roughness_column", 0.0, "case.roughness_column is not empty");
   requireInClosedRange("case.roughness_level_offset_db", roughness_level_offset_db, -60.0, 60.0);
   requirePositive("case.line_spacing_hz", line_spacing_hz);
@@ -164,9 +167,16 @@ nlohmann::json AnalysisCase::toJson() const {
 
 namespace {
 
+// A bad value as the error shows it: escaped to ASCII (so a cut never splits a UTF-8
+// character) and cut at 40 characters (a whole document may stand where a number belongs).
+std::string excerpt(const nlohmann::json& v) {
+  std::string s = v.dump(-1, ' ', true);
+  return s.size() <= 40 ? s : s.substr(0, 37) + "...";
+}
+
 // Typed readers that name the field on a type mismatch.
 double number(const nlohmann::json& v, const std::string& field) {
-  if (!v.is_number()) throw ValidationError("case." + field, v.dump(), "case." + field + " is a number");
+  if (!v.is_number()) throw ValidationError("case." + field, excerpt(v), "case." + field + " is a number");
   return v.get<double>();
 }
 std::optional<double> optionalNumber(const nlohmann::json& v, const std::string& field) {
@@ -174,26 +184,26 @@ std::optional<double> optionalNumber(const nlohmann::json& v, const std::string&
   return number(v, field);
 }
 std::string text(const nlohmann::json& v, const std::string& field) {
-  if (!v.is_string()) throw ValidationError("case." + field, v.dump(), "case." + field + " is a string");
+  if (!v.is_string()) throw ValidationError("case." + field, excerpt(v), "case." + field + " is a string");
   return v.get<std::string>();
 }
 bool flag(const nlohmann::json& v, const std::string& field) {
-  if (!v.is_boolean()) throw ValidationError("case." + field, v.dump(), "case." + field + " is true or false");
+  if (!v.is_boolean()) throw ValidationError("case." + field, excerpt(v), "case." + field + " is true or false");
   return v.get<bool>();
 }
 
 }  // namespace
 
 AnalysisCase AnalysisCase::fromJson(const nlohmann::json& j) {
-  if (!j.is_object()) throw ValidationError("case", j.dump().substr(0, 40), "the case is a JSON object");
+  if (!j.is_object()) throw ValidationError("case", excerpt(j), "the case is a JSON object");
   AnalysisCase c;
   const nlohmann::json known = c.toJson();
   for (const auto& [key, v] : j.items()) {
-    if (!known.contains(key)) throw ValidationError("case." + key, v.dump().substr(0, 40), "a known case field");
+    if (!known.contains(key)) throw ValidationError("case." + key, excerpt(v), "a known case field");
     const std::string f = "case." + key;
     if (key == "parameter_file") c.parameter_file = text(v, key);
     else if (key == "overrides") {
-      if (!v.is_object()) throw ValidationError(f, v.dump().substr(0, 40), f + " is an object of key: value");
+      if (!v.is_object()) throw ValidationError(f, excerpt(v), f + " is an object of key: value");
       for (const auto& [k, x] : v.items()) c.overrides[k] = number(x, key + "." + k);
     } else if (key == "wear") c.wear = parseWearState(text(v, key), f);
     else if (key == "pads") c.pads = parsePadPreset(text(v, key), f);
@@ -202,11 +212,12 @@ AnalysisCase AnalysisCase::fromJson(const nlohmann::json& j) {
     else if (key == "elastic_modes") {
       const double n = number(v, key);
       require(n == std::floor(n), f, n, f + " is an integer");
+      requireInClosedRange(f, n, 0, kMaxElasticModes);  // before the cast: 1e300 is no int
       c.elastic_modes = static_cast<int>(n);
     } else if (key == "roughness_file") c.roughness_file = text(v, key);
     else if (key == "roughness_column") c.roughness_column = text(v, key);
     else if (key == "seed") {
-      if (!v.is_number_unsigned()) throw ValidationError(f, v.dump(), f + " is a non-negative integer");
+      if (!v.is_number_unsigned()) throw ValidationError(f, excerpt(v), f + " is a non-negative integer");
       c.seed = v.get<std::uint64_t>();
     } else if (key == "equal_phases") c.equal_phases = flag(v, key);
     else if (key == "rail_condition") c.rail_condition = parseRailCondition(text(v, key), f);
@@ -220,6 +231,20 @@ AnalysisCase AnalysisCase::fromJson(const nlohmann::json& j) {
   }
   c.validate();
   return c;
+}
+
+AnalysisCase AnalysisCase::fromJsonText(std::string_view text) {
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(text);
+  } catch (const nlohmann::json::exception& e) {  // parse_error, or out_of_range 406 (1e400)
+    // The parser quotes the bytes it last read, which need not be UTF-8: keep printable ASCII.
+    std::string why = e.what();
+    for (char& ch : why)
+      if (ch < 0x20 || ch > 0x7e) ch = '?';
+    throw ValidationError("case", std::to_string(text.size()) + " bytes", "the case is valid JSON (" + why + ")");
+  }
+  return fromJson(j);
 }
 
 const std::vector<std::string>& AnalysisCase::numericFields() {
@@ -238,13 +263,15 @@ void AnalysisCase::set(const std::string& name, double value) {
     return;
   }
   if (name == "seed") {
-    require(value >= 0 && value == std::floor(value), "case.seed", value, "case.seed is a non-negative integer");
+    // Below 2^64 (exact in double) the cast is defined; 1e300 would be undefined behaviour.
+    require(value >= 0 && value < 0x1p64 && value == std::floor(value), "case.seed", value,
+            "case.seed is an integer, 0 <= case.seed < 2^64");
     seed = static_cast<std::uint64_t>(value);
     return;
   }
   const ParameterTable t = baseParameterTable(*this);
-  require(t.contains(name), name, value, "a numeric case field (" + std::to_string(numericFields().size()) +
-                                             " of them) or a key of the parameter set");
+  require(t.contains(name) || findViscousTrackDampingKey(name), name, value,
+          "a numeric case field (" + std::to_string(numericFields().size()) + " of them) or a key of the parameter set");
   overrides[name] = value;
 }
 
@@ -257,6 +284,8 @@ double AnalysisCase::get(const std::string& name) const {
   }
   if (name == "seed") return static_cast<double>(seed);
   const ParameterTable t = parameterTable(*this);
+  // An optional viscous damping key stands for the coefficient in use, given or matched.
+  if (findViscousTrackDampingKey(name)) return resolvedViscousDamping(t, name, pads);
   require(t.contains(name), name, NAN, "a numeric case field or a key of the parameter set");
   return t.entry(name).value;
 }

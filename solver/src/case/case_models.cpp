@@ -6,6 +6,7 @@
 
 #include "wheelset/parameters/parameter_file.hpp"
 #include "wheelset/numerics/validation.hpp"
+#include "wheelset/vertical/track_damping_keys.hpp"
 
 namespace wheelset {
 
@@ -19,6 +20,10 @@ ParameterTable baseParameterTable(const AnalysisCase& c) {
 ParameterTable parameterTable(const AnalysisCase& c) {
   ParameterTable t = baseParameterTable(c);
   for (const auto& [key, value] : c.overrides) {
+    if (findViscousTrackDampingKey(key)) {  // optional: added when the set lacks it
+      t = withViscousDamping(t, key, value);
+      continue;
+    }
     require(t.contains(key), "case.overrides." + key, value, "a key of the parameter set " + t.origin());
     t = t.with(key, value);
   }
@@ -137,7 +142,7 @@ RoughnessExcitation caseRoughness(const AnalysisCase& c) {
 
 CaseExcitation caseExcitation(const AnalysisCase& c, double speed_m_s) {
   const RoughnessExcitation e = caseRoughness(c);
-  e.requireSpeedInRange(speed_m_s, "case.speed (the operating point's running speed)");
+  e.requireSpeedInRange(speed_m_s, "case.speed_m_s");  // the running speed, given or of the operating point
   CaseExcitation x;
   x.lines = roughnessLines(e, speed_m_s, LineGrid{c.line_spacing_hz, c.max_frequency_hz});
   if (c.roughness_level_offset_db != 0.0) {

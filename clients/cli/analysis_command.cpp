@@ -1,0 +1,84 @@
+#include "analysis_command.hpp"
+
+#include <fstream>
+#include <iostream>
+
+#include "case_options.hpp"
+#include "common.hpp"
+#include "remote_client.hpp"
+#include "vertical_common.hpp"
+#include "wheelset/numerics/validation.hpp"
+
+namespace wheelset::cli {
+
+namespace {
+
+// Writes the report's tables (into --out-dir, or --out for a single table) and points the
+// summary at the files.
+void writeTables(const Args& a, AnalysisReport& r) {
+  for (const ReportTable& t : r.tables) {
+    const std::string path = a.has("out") && r.tables.size() == 1 ? a.text("out", "") : outputFile(a, t.name + ".csv");
+    std::ofstream f(path);
+    if (!f) throw ValidationError(a.has("out") ? "--out" : "--out-dir", "'" + path + "'", "the output file is writable");
+    writeCsv(f, t);
+    if (!t.json_pointer.empty()) r.summary[nlohmann::json::json_pointer(t.json_pointer)] = path;
+  }
+  for (const std::string& w : r.warnings) std::cerr << "warning: " << w << '\n';
+}
+
+}  // namespace
+
+int runAnalysisCommand(const AnalysisCommand& command, const std::vector<std::string>& argv) {
+  const std::set<std::string>& analysis_options = analysisOptionNames(command.kind);
+  std::set<std::string> options = command.excitation_options ? caseOptionNames() : driveCaseOptionNames();
+  std::set<std::string> flags = caseFlagNames();
+  if (!command.excitation_options) flags.erase("equal-phases");
+  for (const auto& o : analysis_options) (command.flag_options.count(o) ? flags : options).insert(o);
+  for (const auto& o : remoteOptionNames()) options.insert(o);
+  if (command.per_pad_preset) options.insert("pads");
+  if (command.kind == AnalysisKind::kReceptance) options.insert("out");
+  const Args a(argv, options, flags);
+
+  AnalysisCase base = caseFromArgs(a, command.default_point, command.excitation_options, analysis_options);
+  if (command.undamped_is_vertical && a.flag("undamped")) {
+    base.drive_undamped = false;
+    base.vertical_undamped = true;
+  }
+  std::map<std::string, std::string> values;
+  for (const auto& o : analysis_options) {
+    if (command.flag_options.count(o)) {
+      if (a.flag(o)) values[o] = "true";
+    } else if (a.has(o)) {
+      values[o] = a.text(o, "");
+    }
+  }
+  const AnalysisOptions analysis(values, "--");
+
+  std::vector<AnalysisCase> cases = {base};
+  if (command.per_pad_preset) {
+    // --pads (default both); a --case file without --pads keeps its own preset.
+    const std::vector<PadPreset> presets =
+        !a.has("pads") && a.has("case") ? std::vector<PadPreset>{base.pads} : padPresets(a);
+    cases.clear();
+    for (PadPreset p : presets) {
+      AnalysisCase c = base;
+      c.pads = p;
+      cases.push_back(c);
+    }
+  }
+  std::unique_ptr<RemoteClient> remote;
+  if (a.has("server")) remote = std::make_unique<RemoteClient>(RemoteClient::fromArgs(a));
+
+  nlohmann::json out;
+  for (const AnalysisCase& c : cases) {
+    AnalysisReport r = remote ? remote->analyse(command.kind, c, analysis) : runAnalysis(command.kind, c, analysis);
+    writeTables(a, r);
+    if (command.per_pad_preset) out["presets"][std::string(toString(c.pads))] = std::move(r.summary);
+    else out = std::move(r.summary);
+  }
+  if (a.flag("json")) std::cout << out.dump(2) << '\n';
+  else command.print(out);
+  return 0;
+}
+
+}  // namespace wheelset::cli

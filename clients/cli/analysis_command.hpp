@@ -1,0 +1,36 @@
+#pragma once
+// The commands that are one library analysis of a case (modes, receptance, track, frf, spectra,
+// forces, creep, stationary, stability, forced): options -> case + analysis options, the
+// analysis run locally or on --server, then the same output either way (JSON on stdout with
+// --json, else the command's text; its tables written as CSV files, warnings on stderr).
+
+#include <functional>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "wheelset/case/analyses.hpp"
+
+namespace wheelset::cli {
+
+struct AnalysisCommand {
+  AnalysisKind kind;
+  /// The operating point without --case (vertical and drive commands: the given speed).
+  OperatingPointKind default_point = OperatingPointKind::kSpeed;
+  /// The case reads the excitation, vertical-model and time-domain options too.
+  bool excitation_options = false;
+  /// One case per pad preset (--pads elastic|rigid|both, default both), reported under
+  /// "presets" / <preset>.
+  bool per_pad_preset = false;
+  /// --undamped removes the vertical model's damping (vertical commands), not the drive's.
+  bool undamped_is_vertical = false;
+  /// Analysis options that are flags (no value).
+  std::set<std::string> flag_options;
+  /// The text output of the merged JSON.
+  std::function<void(const nlohmann::json&)> print;
+};
+
+int runAnalysisCommand(const AnalysisCommand& command, const std::vector<std::string>& argv);
+
+}  // namespace wheelset::cli

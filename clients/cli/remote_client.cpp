@@ -1,0 +1,213 @@
+#include "remote_client.hpp"
+
+#include <grpcpp/grpcpp.h>
+
+#include <cctype>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <thread>
+
+#include "report_message.hpp"
+
+namespace wheelset::cli {
+
+namespace {
+
+// Quick analyses take milliseconds to a second; the deadline only guards against a hung server.
+constexpr double kQuickCallDeadline_s = 300.0;
+// Job control calls are bookkeeping on the server.
+constexpr double kControlCallDeadline_s = 30.0;
+// A watch stream is re-opened this often (and after a dropped connection).
+constexpr double kWatchStreamDeadline_s = 3600.0;
+// Reconnect attempts of a watcher whose stream dropped (the server restarting, say).
+constexpr int kWatchReconnects = 20;
+constexpr std::chrono::milliseconds kReconnectPause{500};
+
+const char* rpcName(AnalysisKind k) {
+  switch (k) {
+    case AnalysisKind::kModes: return "Modes";
+    case AnalysisKind::kReceptance: return "Receptance";
+    case AnalysisKind::kTrack: return "TrackReceptance";
+    case AnalysisKind::kFrf: return "VerticalFrf";
+    case AnalysisKind::kSpectra: return "VerticalSpectra";
+    case AnalysisKind::kForces: return "ContactForces";
+    case AnalysisKind::kCreep: return "CreepCurve";
+    case AnalysisKind::kStationary: return "StationaryRegimes";
+    case AnalysisKind::kStability: return "Stability";
+    case AnalysisKind::kForced: return "LinearForcedResponse";
+  }
+  return "?";
+}
+
+}  // namespace
+
+std::set<std::string> remoteOptionNames() { return {"server", "token"}; }
+
+void throwRemote(const grpc::Status& s, const std::string& what) {
+  const std::string msg = what + ": " + s.error_message() + " (" + std::to_string(s.error_code()) + ")";
+  switch (s.error_code()) {
+    case grpc::StatusCode::INVALID_ARGUMENT:
+    case grpc::StatusCode::NOT_FOUND:
+    case grpc::StatusCode::FAILED_PRECONDITION:
+    case grpc::StatusCode::UNAUTHENTICATED:
+      throw RemoteError(kExitInvalidInput, s.error_message());
+    case grpc::StatusCode::UNAVAILABLE:
+    case grpc::StatusCode::DEADLINE_EXCEEDED:
+    case grpc::StatusCode::RESOURCE_EXHAUSTED:
+      throw RemoteError(kExitServerUnavailable, "server unavailable: " + msg);
+    default: throw RemoteError(1, msg);
+  }
+}
+
+RemoteClient::RemoteClient(const std::string& address, const std::string& token)
+    : channel_(grpc::CreateChannel(address, grpc::InsecureChannelCredentials())),
+      stub_(v1::WheelsetService::NewStub(channel_)),
+      token_(token) {}
+
+RemoteClient RemoteClient::fromArgs(const Args& a) {
+  const char* env = std::getenv("WHEELSET_SERVER_TOKEN");
+  return RemoteClient(a.text("server", ""), a.text("token", env ? env : ""));
+}
+
+void RemoteClient::prepare(grpc::ClientContext& ctx, double deadline_s) const {
+  ctx.set_deadline(std::chrono::system_clock::now() +
+                   std::chrono::milliseconds(static_cast<long long>(deadline_s * 1000)));
+  if (!token_.empty()) ctx.AddMetadata("authorization", "Bearer " + token_);
+}
+
+AnalysisReport RemoteClient::analyse(AnalysisKind kind, const AnalysisCase& c, const AnalysisOptions& options) {
+  const v1::AnalysisRequest request = proto::toRequest(c, options);
+  if (isLongAnalysis(kind, options)) {
+    v1::JobRequest r;
+    r.mutable_analysis()->set_analysis(std::string(toString(kind)));
+    *r.mutable_analysis()->mutable_request() = request;
+    const v1::Job started = startJob(r);
+    std::fprintf(stderr, "%s: job %s on the server\n", std::string(toString(kind)).c_str(), started.job_id().c_str());
+    const v1::Job done = watch(started.job_id(), [](const v1::JobEvent&) {});
+    return proto::fromMessage(done.result().analysis());
+  }
+  grpc::ClientContext ctx;
+  prepare(ctx, kQuickCallDeadline_s);
+  v1::AnalysisReport reply;
+  grpc::Status s;
+  switch (kind) {
+    case AnalysisKind::kModes: s = stub_->Modes(&ctx, request, &reply); break;
+    case AnalysisKind::kReceptance: s = stub_->Receptance(&ctx, request, &reply); break;
+    case AnalysisKind::kTrack: s = stub_->TrackReceptance(&ctx, request, &reply); break;
+    case AnalysisKind::kFrf: s = stub_->VerticalFrf(&ctx, request, &reply); break;
+    case AnalysisKind::kSpectra: s = stub_->VerticalSpectra(&ctx, request, &reply); break;
+    case AnalysisKind::kForces: s = stub_->ContactForces(&ctx, request, &reply); break;
+    case AnalysisKind::kCreep: s = stub_->CreepCurve(&ctx, request, &reply); break;
+    case AnalysisKind::kStationary: s = stub_->StationaryRegimes(&ctx, request, &reply); break;
+    case AnalysisKind::kStability: s = stub_->Stability(&ctx, request, &reply); break;
+    case AnalysisKind::kForced: s = stub_->LinearForcedResponse(&ctx, request, &reply); break;
+  }
+  if (!s.ok()) throwRemote(s, rpcName(kind));
+  return proto::fromMessage(reply);
+}
+
+v1::Job RemoteClient::startJob(const v1::JobRequest& request) {
+  grpc::ClientContext ctx;
+  prepare(ctx, kControlCallDeadline_s);
+  v1::StartJobResponse reply;
+  grpc::Status s;
+  switch (request.kind_case()) {
+    case v1::JobRequest::kStudy: s = stub_->StartStudy(&ctx, request.study(), &reply); break;
+    case v1::JobRequest::kOptimisation: s = stub_->StartOptimisation(&ctx, request.optimisation(), &reply); break;
+    case v1::JobRequest::kForced: s = stub_->StartForced(&ctx, request.forced(), &reply); break;
+    case v1::JobRequest::kAnalysis: s = stub_->StartAnalysis(&ctx, request.analysis(), &reply); break;
+    default: throw RemoteError(kExitInvalidInput, "a job request names its kind");
+  }
+  if (!s.ok()) throwRemote(s, "starting the job");
+  return reply.job();
+}
+
+v1::Job RemoteClient::getJob(const std::string& id) {
+  grpc::ClientContext ctx;
+  prepare(ctx, kControlCallDeadline_s);
+  v1::GetJobRequest req;
+  req.set_job_id(id);
+  v1::GetJobResponse reply;
+  const grpc::Status s = stub_->GetJob(&ctx, req, &reply);
+  if (!s.ok()) throwRemote(s, "GetJob " + id);
+  return reply.job();
+}
+
+v1::Job RemoteClient::cancelJob(const std::string& id) {
+  grpc::ClientContext ctx;
+  prepare(ctx, kControlCallDeadline_s);
+  v1::CancelJobRequest req;
+  req.set_job_id(id);
+  v1::CancelJobResponse reply;
+  const grpc::Status s = stub_->CancelJob(&ctx, req, &reply);
+  if (!s.ok()) throwRemote(s, "CancelJob " + id);
+  return reply.job();
+}
+
+v1::ListJobsResponse RemoteClient::listJobs(v1::JobState state, int page_size, const std::string& page_token) {
+  grpc::ClientContext ctx;
+  prepare(ctx, kControlCallDeadline_s);
+  v1::ListJobsRequest req;
+  req.set_state(state);
+  req.set_page_size(page_size);
+  req.set_page_token(page_token);
+  req.set_summary_only(true);
+  v1::ListJobsResponse reply;
+  const grpc::Status s = stub_->ListJobs(&ctx, req, &reply);
+  if (!s.ok()) throwRemote(s, "ListJobs");
+  return reply;
+}
+
+v1::Job RemoteClient::watch(const std::string& id, const std::function<void(const v1::JobEvent&)>& on_event,
+                            bool fail_on_unsuccessful) {
+  std::int64_t after = 0;
+  for (int attempt = 0;; ++attempt) {
+    grpc::ClientContext ctx;
+    prepare(ctx, kWatchStreamDeadline_s);
+    v1::WatchJobRequest req;
+    req.set_job_id(id);
+    req.set_after_sequence(after);
+    auto reader = stub_->WatchJob(&ctx, req);
+    v1::JobEvent e;
+    while (reader->Read(&e)) {
+      after = e.sequence();
+      on_event(e);
+    }
+    const grpc::Status s = reader->Finish();
+    if (s.ok()) break;
+    const bool transient = s.error_code() == grpc::StatusCode::UNAVAILABLE ||
+                           s.error_code() == grpc::StatusCode::DEADLINE_EXCEEDED;
+    if (!transient || attempt >= kWatchReconnects) throwRemote(s, "WatchJob " + id);
+    std::this_thread::sleep_for(kReconnectPause);  // resume after `after` on the next stream
+  }
+  v1::Job job = getJob(id);
+  if (fail_on_unsuccessful && job.state() != v1::JOB_STATE_SUCCEEDED)
+    throw RemoteError(kExitJobFailed, "job " + id + " " + stateName(job.state()) +
+                                          (job.error_message().empty() ? "" : ": " + job.error_message()));
+  return job;
+}
+
+std::string stateName(v1::JobState s) {
+  std::string n = v1::JobState_Name(s);
+  if (n.rfind("JOB_STATE_", 0) == 0) n = n.substr(10);
+  for (char& ch : n) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
+  return n;
+}
+
+std::string describeEvent(const v1::JobEvent& e) {
+  char text[300];
+  if (e.iteration() > 0 || e.start() > 0)
+    std::snprintf(text, sizeof text, "%s: start %d iteration %d, objective %.6g, best %.6g, %lld evaluations",
+                  stateName(e.state()).c_str(), e.start(), e.iteration(), e.objective(), e.best_objective(),
+                  static_cast<long long>(e.evaluations_done()));
+  else if (e.evaluations_total() > 0)
+    std::snprintf(text, sizeof text, "%s: %lld / %lld evaluations", stateName(e.state()).c_str(),
+                  static_cast<long long>(e.evaluations_done()), static_cast<long long>(e.evaluations_total()));
+  else
+    std::snprintf(text, sizeof text, "%s%s%s", stateName(e.state()).c_str(), e.message().empty() ? "" : ": ",
+                  e.message().c_str());
+  return text;
+}
+
+}  // namespace wheelset::cli

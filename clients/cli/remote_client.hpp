@@ -1,0 +1,69 @@
+#pragma once
+// The `wheelset` program's client of wheelset-server (--server HOST:PORT): the quick analyses as
+// unary calls, long work as jobs watched to the end. Errors carry the exit code scripts rely on:
+// 2 invalid input, 3 job failed or cancelled, 4 server unavailable (1: anything else).
+
+#include <functional>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "args.hpp"
+#include "wheelset/case/analyses.hpp"
+#include "wheelset/v1/wheelset.grpc.pb.h"
+
+namespace wheelset::cli {
+
+inline constexpr int kExitInvalidInput = 2;
+inline constexpr int kExitJobFailed = 3;
+inline constexpr int kExitServerUnavailable = 4;
+
+class RemoteError : public std::runtime_error {
+ public:
+  RemoteError(int exit_code, const std::string& message) : std::runtime_error(message), exit_code_(exit_code) {}
+  int exitCode() const { return exit_code_; }
+
+ private:
+  int exit_code_;
+};
+
+/// --server and --token (default $WHEELSET_SERVER_TOKEN): options every command accepts.
+std::set<std::string> remoteOptionNames();
+
+class RemoteClient {
+ public:
+  /// address HOST:PORT; token "" for none.
+  RemoteClient(const std::string& address, const std::string& token);
+  /// From --server / --token.
+  static RemoteClient fromArgs(const Args& a);
+
+  /// One analysis of one case: a unary call, or (isLongAnalysis) a job watched to the end.
+  AnalysisReport analyse(AnalysisKind kind, const AnalysisCase& c, const AnalysisOptions& options);
+
+  v1::Job startJob(const v1::JobRequest& request);
+  v1::Job getJob(const std::string& id);
+  v1::Job cancelJob(const std::string& id);
+  v1::ListJobsResponse listJobs(v1::JobState state, int page_size, const std::string& page_token);
+  /// Streams the events after `after` to `on_event` until the job is final (reconnecting after a
+  /// dropped stream), then returns the job. Throws RemoteError(3) when it failed or was cancelled
+  /// and `fail_on_unsuccessful`.
+  v1::Job watch(const std::string& id, const std::function<void(const v1::JobEvent&)>& on_event,
+                bool fail_on_unsuccessful = true);
+
+ private:
+  void prepare(grpc::ClientContext& ctx, double deadline_s) const;
+  std::shared_ptr<grpc::Channel> channel_;
+  std::unique_ptr<v1::WheelsetService::Stub> stub_;
+  std::string token_;
+};
+
+/// The exit code and message of a failed call (INVALID_ARGUMENT -> 2, UNAVAILABLE/DEADLINE -> 4).
+[[noreturn]] void throwRemote(const grpc::Status& s, const std::string& what);
+
+/// "RUNNING", "SUCCEEDED", ... without the JOB_STATE_ prefix, lower case.
+std::string stateName(v1::JobState s);
+/// A one-line description of a job event for the progress line.
+std::string describeEvent(const v1::JobEvent& e);
+
+}  // namespace wheelset::cli

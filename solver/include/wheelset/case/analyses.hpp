@@ -1,0 +1,47 @@
+#pragma once
+// The quick analyses of a case, each returning an AnalysisReport: the one implementation behind
+// the CLI's commands (local or --server) and the server's unary RPCs. An analysis reads its case
+// (validated) and its own options (grids, model choices; see analysisOptionNames), and assembles
+// its models through case_models.hpp only.
+
+#include <set>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "wheelset/case/analysis_case.hpp"
+#include "wheelset/case/analysis_options.hpp"
+#include "wheelset/case/analysis_report.hpp"
+
+namespace wheelset {
+
+enum class AnalysisKind {
+  kModes,        // torsion and bending natural frequencies of the free wheelset
+  kReceptance,   // wheelset torsion or bending receptance table
+  kTrack,        // rail point receptance and the track's characteristic frequencies
+  kFrf,          // coupled vertical wheelset-bogie-track FRFs per unit roughness
+  kSpectra,      // vertical response spectra for the case's roughness at its speed
+  kForces,       // contact-force time series synthesised from those spectra
+  kCreep,        // creep curve and adhesion limit at the operating point
+  kStationary,   // stationary regimes, adhesion limit, nominal-torque speed against mu_s
+  kStability,    // eigenvalues of the linearised drive at each stationary regime
+  kForced,       // drive forced response at the operating point (linearised and/or time domain)
+};
+std::string_view toString(AnalysisKind k);
+/// By name ("modes", ..., "forced"); ValidationError naming `field` otherwise.
+AnalysisKind parseAnalysisKind(std::string_view name, std::string_view field = "analysis");
+const std::vector<AnalysisKind>& analysisKinds();
+
+/// The options an analysis reads besides its case (CLI spelling, without "--").
+const std::set<std::string>& analysisOptionNames(AnalysisKind k);
+
+/// Runs an analysis of a case. Unknown options, bad values and invalid cases are
+/// ValidationError (named with the options' prefix or "case."); a case the model cannot solve
+/// is ConvergenceError.
+AnalysisReport runAnalysis(AnalysisKind k, const AnalysisCase& c, const AnalysisOptions& options);
+
+/// True when the analysis integrates in time (forced with method time or both): the server runs
+/// it as a job, not as a quick call.
+bool isLongAnalysis(AnalysisKind k, const AnalysisOptions& options);
+
+}  // namespace wheelset
