@@ -66,6 +66,11 @@ add_test(NAME e2e.server_smoke
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/e2e/server_smoke.py $<TARGET_FILE:wheelset-server>
                  ${WHEELSET_PROTO_PYTHON_DIR})
 set_tests_properties(e2e.server_smoke PROPERTIES LABELS "e2e;server" TIMEOUT 120)
+# The Python client (clients/python) and every plot of wheelset_plots.py against a local server.
+add_test(NAME e2e.python_client
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/e2e/python_client.py $<TARGET_FILE:wheelset-server>
+                 ${WHEELSET_PROTO_PYTHON_DIR})
+set_tests_properties(e2e.python_client PROPERTIES LABELS "e2e" TIMEOUT 180 ENVIRONMENT "MPLBACKEND=Agg")
 
 # Regression: the figures the README quotes against their baselines (tests/regression).
 add_test(NAME regression.readme_figures

@@ -1,0 +1,156 @@
+"""Client: the wheelset.v1 service as calls returning plain Python data."""
+import time
+
+import grpc
+
+from . import messages as m
+from ._stubs import pb, pb_grpc
+
+# Analysis name (the `wheelset` command) -> quick RPC.
+ANALYSIS_RPCS = {"modes": "Modes", "receptance": "Receptance", "track": "TrackReceptance",
+                 "frf": "VerticalFrf", "spectra": "VerticalSpectra", "forces": "ContactForces",
+                 "creep": "CreepCurve", "stationary": "StationaryRegimes", "stability": "Stability",
+                 "forced": "LinearForcedResponse"}
+# start_job kind -> (RPC, request message).
+JOB_RPCS = {"study": ("StartStudy", pb.StartStudyRequest),
+            "optimisation": ("StartOptimisation", pb.StartOptimisationRequest),
+            "forced": ("StartForced", pb.StartForcedRequest),
+            "analysis": ("StartAnalysis", pb.StartAnalysisRequest)}
+
+
+class ServerError(Exception):
+    """A call the server refused or failed: `code` is the gRPC status name (e.g.
+    "INVALID_ARGUMENT"), `details` its message."""
+
+    def __init__(self, code, details):
+        super().__init__(f"{code}: {details}")
+        self.code, self.details = code, details
+
+
+def _options(options):
+    # Python keyword names use "_" where the CLI's option names have "-" (sample_rate -> sample-rate).
+    return {k.replace("_", "-"): m.option_text(v) for k, v in options.items() if v is not None}
+
+
+class Client:
+    """A connection to wheelset-server at `address` ("host:port"); `token` when the server was
+    started with --token; `timeout` the deadline of each unary call in seconds."""
+
+    def __init__(self, address, token=None, timeout=120.0):
+        self.address, self.timeout = address, timeout
+        self._metadata = (("authorization", "Bearer " + token),) if token else ()
+        self._channel = grpc.insecure_channel(address)
+        self._stub = pb_grpc.WheelsetServiceStub(self._channel)
+
+    def close(self):
+        self._channel.close()
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self.close()
+
+    def _call(self, rpc, request, timeout=None):
+        try:
+            return getattr(self._stub, rpc)(request, timeout=timeout or self.timeout, metadata=self._metadata)
+        except grpc.RpcError as e:
+            raise ServerError(e.code().name, e.details()) from None
+
+    def wait_ready(self, timeout=10.0):
+        grpc.channel_ready_future(self._channel).result(timeout=timeout)
+
+    # Quick calls.
+    def model_info(self):
+        r = self._call("GetModelInfo", pb.GetModelInfoRequest())
+        return {"model_version": r.model_version, "server_version": r.server_version,
+                "outputs": {o.name: {"unit": o.unit, "meaning": o.meaning} for o in r.outputs},
+                "numeric_case_fields": list(r.numeric_case_fields), "default_case_json": r.default_case_json}
+
+    def evaluate(self, outputs, case=None):
+        """Named outputs of one case -> {"values": {...}, "static_friction", "speed_m_s", "cached"}."""
+        r = self._call("Evaluate", pb.EvaluateRequest(case=m.fill(pb.AnalysisCase(), case), outputs=list(outputs)))
+        return {"values": dict(r.values), "static_friction": r.static_friction, "speed_m_s": r.speed_m_s,
+                "cached": r.cached, "model_version": r.model_version}
+
+    def analyse(self, name, case=None, **options):
+        """A quick analysis (modes, receptance, track, frf, spectra, forces, creep, stationary,
+        stability, forced = linearised) of one case -> Report. `case`: a dict of AnalysisCase
+        fields (or the message); options as in the CLI, e.g. model="bending", sample_rate=4000."""
+        if name not in ANALYSIS_RPCS:
+            raise ValueError(f"unknown analysis {name!r} (one of {', '.join(ANALYSIS_RPCS)})")
+        req = pb.AnalysisRequest(case=m.fill(pb.AnalysisCase(), case), options=_options(options))
+        return m.report(self._call(ANALYSIS_RPCS[name], req))
+
+    # Jobs.
+    def start_job(self, kind, **request):
+        """Starts a job -> its id. kind: study, optimisation, forced (StartForced) or analysis;
+        `request` the fields of the Start...Request as plain data, e.g.
+        start_job("study", base_case={...}, variables=[{"name": ..., "lower": ..., "upper": ...,
+        "levels": 3}], outputs=["traction_force_rms_n"])."""
+        if kind not in JOB_RPCS:
+            raise ValueError(f"unknown job kind {kind!r} (one of {', '.join(JOB_RPCS)})")
+        rpc, message = JOB_RPCS[kind]
+        return self._call(rpc, m.fill(message(), request)).job.job_id
+
+    def start_analysis(self, name, case=None, **options):
+        """Any analysis as a job (e.g. "forced" with method="time", "hopf") -> its id."""
+        return self.start_job("analysis", analysis=name,
+                              request={"case": m.fill(pb.AnalysisCase(), case), "options": _options(options)})
+
+    def get_job(self, job_id):
+        """The job as a dict; its result as a Report (analysis) or a dict (study, optimisation, forced)."""
+        return m.job(self._call("GetJob", pb.GetJobRequest(job_id=job_id)).job, pb)
+
+    def cancel(self, job_id):
+        return m.job(self._call("CancelJob", pb.CancelJobRequest(job_id=job_id)).job, pb)
+
+    def rerun(self, job_id):
+        return self._call("RerunJob", pb.RerunJobRequest(job_id=job_id)).job.job_id
+
+    def list_jobs(self, state=None, page_size=100, summary_only=True):
+        """Every job (newest first), optionally in one state ("running", ...), all pages."""
+        jobs, token = [], ""
+        st = m.enum_value(pb.JobState.DESCRIPTOR, state) if state else 0
+        while True:
+            r = self._call("ListJobs", pb.ListJobsRequest(state=st, page_size=page_size, page_token=token,
+                                                          summary_only=summary_only))
+            jobs += [m.job(j, pb) for j in r.jobs]
+            token = r.next_page_token
+            if not token:
+                return jobs
+
+    def watch(self, job_id, on_event=None, after_sequence=0, reconnect_s=30.0, timeout=None):
+        """Streams the job's events after `after_sequence` until its final state -> the list of
+        event dicts; on_event(event) is called for each. When the stream breaks (UNAVAILABLE: the
+        server restarting, a network cut) it reconnects for up to `reconnect_s` seconds, resuming
+        after the last sequence received. `timeout`: seconds for the whole watch (None: no limit)."""
+        events, last, broken_since = [], after_sequence, None
+        end = time.monotonic() + timeout if timeout else None
+        while True:
+            try:
+                left = max(end - time.monotonic(), 0.001) if end else None
+                stream = self._stub.WatchJob(pb.WatchJobRequest(job_id=job_id, after_sequence=last),
+                                             timeout=left, metadata=self._metadata)
+                for e in stream:
+                    d = m.event(e, pb)
+                    events.append(d)
+                    last, broken_since = d["sequence"], None
+                    if on_event:
+                        on_event(d)
+                    if d["state"] in m.FINAL_STATES:
+                        stream.cancel()
+                        return events
+                return events  # ended without a final event: the job was final before `last`
+            except grpc.RpcError as e:
+                if e.code() != grpc.StatusCode.UNAVAILABLE:
+                    raise ServerError(e.code().name, e.details()) from None
+                broken_since = broken_since or time.monotonic()
+                if time.monotonic() - broken_since > reconnect_s:
+                    raise ServerError("UNAVAILABLE", f"lost the watch of {job_id} for {reconnect_s} s") from None
+                time.sleep(0.2)
+
+    def wait(self, job_id, on_event=None, timeout=None):
+        """Watches a job to its final state -> get_job(job_id)."""
+        self.watch(job_id, on_event, timeout=timeout)
+        return self.get_job(job_id)

@@ -1,0 +1,71 @@
+"""local_server(): wheelset-server on a free loopback port with a temporary store."""
+import contextlib
+import json
+import os
+import shutil
+import signal
+import subprocess
+import tempfile
+import time
+from dataclasses import dataclass
+
+from ._stubs import REPO
+from .client import Client
+
+DEFAULT_SERVER = REPO / "build" / "server" / "wheelset-server"
+STARTUP_TIMEOUT_S = 15.0   # the server logs its port (a loaded machine included)
+SHUTDOWN_TIMEOUT_S = 15.0  # SIGTERM drains in-flight calls for 5 s, then exits
+
+
+@dataclass
+class LocalServer:
+    address: str
+    port: int
+    process: subprocess.Popen
+    log_path: str
+    client: Client
+
+
+def _port_from_log(path):
+    with open(path, "rb") as f:
+        for line in f.read().decode(errors="replace").splitlines():
+            if line.startswith("{") and '"listening"' in line:
+                return json.loads(line)["port"]
+    return None
+
+
+@contextlib.contextmanager
+def local_server(binary=None, workers=2, threads=0, token=None, keep_dir=False):
+    """Starts `binary` ($WHEELSET_SERVER, default <repo>/build/server/wheelset-server) on
+    127.0.0.1:<free port> with a store in a temporary directory; yields a LocalServer whose
+    `client` is connected; on exit stops it with SIGTERM and removes the directory (unless
+    keep_dir, or the server did not exit cleanly: then its log is kept there)."""
+    binary = str(binary or os.environ.get("WHEELSET_SERVER") or DEFAULT_SERVER)
+    work = tempfile.mkdtemp(prefix="wheelset_local_")
+    log = os.path.join(work, "server.log")
+    args = [binary, "--listen", "127.0.0.1:0", "--store", os.path.join(work, "jobs.db"),
+            "--workers", str(workers), "--threads", str(threads)] + (["--token", token] if token else [])
+    with open(log, "wb") as err:
+        proc = subprocess.Popen(args, stdout=subprocess.DEVNULL, stderr=err)
+    clean = False
+    try:
+        deadline, port = time.monotonic() + STARTUP_TIMEOUT_S, None
+        while port is None and proc.poll() is None and time.monotonic() < deadline:
+            time.sleep(0.05)
+            port = _port_from_log(log)
+        if port is None:
+            raise RuntimeError(f"{binary} did not start; its log ({log}):\n{open(log).read()[-2000:]}")
+        client = Client(f"127.0.0.1:{port}", token=token)
+        client.wait_ready(STARTUP_TIMEOUT_S)
+        try:
+            yield LocalServer(client.address, port, proc, log, client)
+        finally:
+            client.close()
+        proc.send_signal(signal.SIGTERM)
+        clean = proc.wait(timeout=SHUTDOWN_TIMEOUT_S) == 0
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+            proc.wait()
+        if clean and not keep_dir:
+            shutil.rmtree(work, ignore_errors=True)

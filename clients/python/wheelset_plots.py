@@ -1,0 +1,175 @@
+#!/usr/bin/python3
+"""Plots the service's results to PNG: receptances, FRFs, spectra, contact forces, the traction
+force in the time domain, creep curves, a Hopf diagram, a design study and an optimisation.
+
+    clients/python/wheelset_plots.py --local --all --out-dir plots
+    clients/python/wheelset_plots.py --server 127.0.0.1:50051 receptance creep --pads elastic
+
+Each plot is a function fetch(client, out_dir, settings) -> {"paths": [...], "data": {...}}
+(PLOTS); the test calls them with --quick settings.
+"""
+import argparse
+import json
+import os
+import sys
+from dataclasses import dataclass, field
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from wheelset_client import Client, ServerError, local_server  # noqa: E402
+from wheelset_client import plots  # noqa: E402
+
+
+@dataclass
+class Settings:
+    quick: bool = False          # small grids and short runs (tests, a first look)
+    pads: str = "rigid"          # pad preset of the one-case plots
+    case: dict = field(default_factory=dict)  # AnalysisCase fields applied to every case
+
+    def of(self, **fields):
+        """The base case with `fields` (pads included unless given)."""
+        return {"pads": self.pads, **self.case, **fields}
+
+    def pick(self, full, quick):
+        return quick if self.quick else full
+
+
+def _path(out, name):
+    return os.path.join(out, name + ".png")
+
+
+def receptance(c, out, s):
+    # Exact (every mode, hysteretic loss factor 2 zeta): the 1 kHz range holds more than two modes.
+    points = s.pick(2000, 400)
+    modes = c.analyse("modes", s.of(), modes=8)
+    torsion, bending = (c.analyse("receptance", s.of(), model=m, method="exact", fmin=1, fmax=1000, points=points)
+                        for m in ("torsion", "bending"))
+    track = [c.analyse("track", s.of(pads=p), fmin=1, fmax=1000, points=points) for p in ("rigid", "elastic")]
+    return {"paths": [plots.receptance(torsion, bending, _path(out, "receptance"), modes),
+                      plots.track_receptance(track, _path(out, "track_receptance"))],
+            "data": {"modes": modes, "torsion": torsion, "bending": bending, "track": track}}
+
+
+def frf(c, out, s):
+    reps = [c.analyse("frf", s.of(pads=p), fmin=0.5, fmax=700, points=s.pick(4000, 500)) for p in ("rigid", "elastic")]
+    return {"paths": [plots.frf(reps, _path(out, "frf"))], "data": {"frf": reps}}
+
+
+def spectra(c, out, s):
+    reps = [c.analyse("spectra", s.of(pads=p)) for p in ("rigid", "elastic")]
+    return {"paths": [plots.spectra(reps, _path(out, "spectra"))], "data": {"spectra": reps}}
+
+
+def forces(c, out, s):
+    # One whole period of the load lines (1/df): the series then averages to the static load.
+    df = c.analyse("spectra", s.of()).summary["excitation"]["df_hz"]
+    rep = c.analyse("forces", s.of(), duration=1 / df, sample_rate=4000)
+    return {"paths": [plots.contact_forces(rep, _path(out, "contact_forces"))], "data": {"forces": rep}}
+
+
+def traction(c, out, s):
+    case = s.of(**s.pick({}, {"duration_s": 6, "transient_s": 2, "line_spacing_hz": 0.5}))
+    job = c.wait(c.start_analysis("forced", case, method="time"))
+    if job["state"] != "succeeded":
+        raise ServerError("FAILED", f"forced job {job['job_id']}: {job['state']} {job['error_message']}")
+    rep, linear = job["result"], c.analyse("forced", case)
+    paths = [plots.drive_spectra(rep, linear, _path(out, "drive_spectra"))]
+    if any(n.startswith("drive_history_") for n in rep.tables):
+        paths.insert(0, plots.drive_history(rep, _path(out, "traction_history")))
+    else:
+        print(f"traction: the server's forced report has no drive_history table ({list(rep.tables)})", file=sys.stderr)
+    return {"paths": paths, "data": {"forced": rep, "linear": linear}}
+
+
+def creep(c, out, s):
+    reps = [c.analyse("creep", s.of(rail_condition=r)) for r in ("dry", "wet")]
+    return {"paths": [plots.creep_curve(reps, _path(out, "creep_curve"))], "data": {"creep": reps}}
+
+
+def hopf(c, out, s):
+    degrees = s.pick("0,0.005,0.01,0.015,0.02,0.03,0.05", "0,0.01,0.02,0.03")
+    job = c.wait(c.start_analysis("hopf", s.of(), parameter="coupling", degrees=degrees))
+    if job["state"] != "succeeded":
+        raise ServerError("FAILED", f"hopf job {job['job_id']}: {job['state']} {job['error_message']}")
+    return {"paths": [plots.hopf(job["result"], _path(out, "hopf_coupling"))], "data": {"hopf": job["result"]}}
+
+
+def study(c, out, s):
+    variables = [{"name": "guidance_stiffness_n_m", "lower": 5e6, "upper": 4e7, "levels": s.pick(8, 3)}]
+    if not s.quick:
+        variables.append({"name": "guidance_damping_degree", "lower": 0.05, "upper": 0.25, "levels": 3})
+    outputs = ["traction_force_rms_n"]
+    job = c.wait(c.start_job("study", base_case=s.of(**s.pick({}, {"line_spacing_hz": 0.5})),
+                             variables=variables, outputs=outputs))
+    units = {k: v["unit"] for k, v in c.model_info()["outputs"].items()}
+    return {"paths": [plots.study(job["result"], _path(out, "study"), units)], "data": {"study": job["result"]}}
+
+
+def optimisation(c, out, s):
+    # The reference problem (k_y, coupling damping, crown position; elastic pads at the adhesion
+    # limit), without the time-domain re-check; --quick: 5 iterations on 0.5 Hz lines.
+    changes = {**s.case, **s.pick({}, {"line_spacing_hz": 0.5})}
+    events = []
+    job = c.wait(c.start_job("optimisation", reference_case_changes=changes, time_recheck=False,
+                             max_iterations=s.pick(30, 5)), on_event=events.append)
+    objective = "traction_force_rms_n"
+    unit = c.model_info()["outputs"][objective]["unit"]
+    text = "reference problem: elastic pads, adhesion limit" + "".join(f", {k} = {v}" for k, v in changes.items())
+    path = plots.optimisation_history(events, job["result"], _path(out, "optimisation_history"), objective, unit, text)
+    return {"paths": [path], "data": {"events": events, "result": job["result"]}}
+
+
+PLOTS = {"receptance": receptance, "frf": frf, "spectra": spectra, "forces": forces, "traction": traction,
+         "creep": creep, "hopf": hopf, "study": study, "optimisation": optimisation}
+
+
+def main(argv=None):
+    p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0],
+                                formatter_class=argparse.RawDescriptionHelpFormatter,
+                                epilog="plots: " + ", ".join(PLOTS) + ". WHEELSET_PROTO_PYTHON: the generated "
+                                       "stubs (default <repo>/build/proto/python); WHEELSET_SERVER: the binary "
+                                       "--local starts (default <repo>/build/server/wheelset-server).")
+    where = p.add_mutually_exclusive_group(required=True)
+    where.add_argument("--server", metavar="HOST:PORT", help="a running wheelset-server")
+    where.add_argument("--local", action="store_true",
+                       help="start a server of its own (free loopback port, temporary store)")
+    p.add_argument("--token", help="the server's shared token (or WHEELSET_SERVER_TOKEN)")
+    p.add_argument("--out-dir", default=".", metavar="DIR", help="where the PNGs go (default .)")
+    p.add_argument("--pads", choices=("rigid", "elastic"), default="rigid", help="pad preset of the one-case plots")
+    p.add_argument("--case", default="{}", metavar="JSON",
+                   help='AnalysisCase fields for every case, e.g. \'{"wear": "worn"}\'')
+    p.add_argument("--quick", action="store_true", help="small grids and short runs")
+    p.add_argument("--all", action="store_true", help="every plot")
+    p.add_argument("plots", nargs="*", metavar="PLOT", help="plots to write (see below)")
+    a = p.parse_args(argv)
+    if not a.all and not a.plots:
+        p.error("name the plots or give --all")
+    unknown = [n for n in a.plots if n not in PLOTS]
+    if unknown:
+        p.error(f"unknown plot {unknown[0]!r} (one of {', '.join(PLOTS)})")
+    try:
+        settings = Settings(a.quick, a.pads, json.loads(a.case))
+    except json.JSONDecodeError as e:
+        p.error(f"--case: {e}")
+    os.makedirs(a.out_dir, exist_ok=True)
+    token = a.token or os.environ.get("WHEELSET_SERVER_TOKEN")
+
+    def run(client):
+        failed = 0
+        for name in list(PLOTS) if a.all else a.plots:
+            try:
+                for path in PLOTS[name](client, a.out_dir, settings)["paths"]:
+                    print(path, flush=True)
+            except (ServerError, ValueError) as e:  # the other plots go on
+                print(f"wheelset_plots: {name}: {e}", file=sys.stderr)
+                failed += 1
+        return 1 if failed else 0
+
+    if a.local:
+        with local_server(token=token) as srv:
+            return run(srv.client)
+    with Client(a.server, token=token) as client:
+        return run(client)
+
+
+if __name__ == "__main__":
+    sys.exit(main())
