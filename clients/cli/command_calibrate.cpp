@@ -15,7 +15,10 @@
 //   2  forced    guidance and coupling damping degrees, wheelset.modal_damping_ratio and
 //                roughness_level_offset_db to the published forced-response RMS at the
 //                adhesion-limit reference case (traction force, motor torque, friction per wheel;
-//                rigid and elastic pads), with the stage-1 set.
+//                rigid and elastic pads), with the stage-1 set. The published "motor torque" is
+//                read as the electromagnetic torque (motor_torque_rms_nm) or as the torque the
+//                coupling transmits (coupling_torque_rms_nm), --motor-torque-reading; the default
+//                is the reading that fits better (kDefaultReading).
 // Writes DIR/lema_calibrated.csv (every key of the reference set; provenance "fit" for the fitted
 // keys) and DIR/lema_calibrated_residuals.csv.
 #include <algorithm>
@@ -43,7 +46,8 @@ namespace wheelset::cli {
 namespace {
 
 const char* kCalibrateUsage =
-    "usage: wheelset calibrate [--out-dir DIR] [--stage 1|all] [--threads N] [--json] [--help]\n"
+    "usage: wheelset calibrate [--out-dir DIR] [--stage 1|all] [--motor-torque-reading R] [--threads N]\n"
+    "                          [--json] [--help]\n"
     "Fits the estimates of the reference set to the thesis's published figures (MODEL.md 6):\n"
     "  stage 1a  axle.bending_diameter to the bending frequencies 80.3 / 213.1 Hz\n"
     "  stage 1b  pad stiffnesses (elastic, rigid), ballast stiffness and sleeper mass to the\n"
@@ -51,6 +55,10 @@ const char* kCalibrateUsage =
     "  stage 2   guidance and coupling damping degrees, wheelset.modal_damping_ratio and the\n"
     "            roughness level offset to the forced-response RMS at the adhesion limit\n"
     "            (traction force, motor torque, friction per wheel; rigid and elastic pads)\n"
+    "--motor-torque-reading electromagnetic|coupling: the published motor torque as the motor's\n"
+    "            electromagnetic torque (motor_torque_rms_nm) or the torque the coupling transmits\n"
+    "            (coupling_torque_rms_nm), both at the wheelset; default READING_DEFAULT, the one\n"
+    "            that fits better\n"
     "Each stage is its own fit, starting from the previous stage's set. Writes DIR/lema_calibrated.csv\n"
     "(every key of the reference set, provenance 'fit' for the fitted ones; default DIR '.') and\n"
     "DIR/lema_calibrated_residuals.csv, prints the residual table and the largest deviation.\n"
@@ -82,10 +90,32 @@ constexpr double kMaxDeterminedOffsetStdDb = 3.0;
 constexpr double kRestartCostDecrease = 1e-6;
 constexpr int kMaxRestarts = 3;
 
-const char* kMotorTorqueNote =
-    "motor torque: the thesis does not say whether it is the electromagnetic torque or the torque the "
-    "coupling transmits; the model's motor_torque_rms_nm is the electromagnetic torque i*C_m at the "
-    "wheelset, and the solver has no coupling-torque output, so only that reading is fitted";
+// The two readings of the thesis's "motor torque" and the case output each one fits.
+struct MotorTorqueReading {
+  const char* name;
+  const char* output;
+  const char* note;
+};
+constexpr MotorTorqueReading kReadings[] = {
+    {"electromagnetic", "motor_torque_rms_nm",
+     "motor torque: the thesis does not say whether it is the electromagnetic torque or the torque the coupling "
+     "transmits; fitted here as the electromagnetic torque i*C_m at the wheelset (motor_torque_rms_nm); "
+     "--motor-torque-reading coupling fits coupling_torque_rms_nm instead"},
+    {"coupling", "coupling_torque_rms_nm",
+     "motor torque: the thesis does not say whether it is the electromagnetic torque or the torque the coupling "
+     "transmits; fitted here as the coupling torque i*T_a at the wheelset (coupling_torque_rms_nm); "
+     "--motor-torque-reading electromagnetic fits motor_torque_rms_nm instead"},
+};
+// The reading that fits the published forced RMS better, from both runs of this command: coupling
+// (stage-2 cost 59.1 against 82.1; the torque rows +2.5 / -1.6 % against -5.9 / -9.3 %, rigid /
+// elastic pads; largest deviation 15.8 % against 20.7 %, friction wheel 2 with elastic pads).
+constexpr const char* kDefaultReading = "coupling";
+
+const MotorTorqueReading& parseReading(const std::string& s) {
+  for (const MotorTorqueReading& r : kReadings)
+    if (s == r.name) return r;
+  throw ValidationError("--motor-torque-reading", "'" + s + "'", "--motor-torque-reading is electromagnetic or coupling");
+}
 
 struct Stage {
   std::string name;
@@ -106,21 +136,21 @@ std::string frequencyCsv(const std::vector<std::pair<std::string, double>>& targ
   return s.str();
 }
 
-std::string forcedCsv() {
-  static const char* kOutputs[4] = {"traction_force_rms_n", "motor_torque_rms_nm", "friction_wheel1_rms_n",
-                                    "friction_wheel2_rms_n"};
+std::string forcedCsv(const MotorTorqueReading& reading) {
+  const char* kOutputs[published::kForcedRmsCount] = {"traction_force_rms_n", reading.output, "friction_wheel1_rms_n",
+                                                      "friction_wheel2_rms_n"};
   std::ostringstream s;
   s << "# published forced response at the adhesion limit, damping degrees 0.1 (MODEL.md 6)\n"
        "output,pads,value,sigma_rel\n";
   for (const char* pads : {"rigid", "elastic"})
-    for (int i = 0; i < 4; ++i) {
+    for (int i = 0; i < published::kForcedRmsCount; ++i) {
       const double v = std::string(pads) == "rigid" ? published::kForcedRmsRigidPads[i] : published::kForcedRmsElasticPads[i];
       s << kOutputs[i] << ',' << pads << ',' << formatValue(v) << ',' << formatValue(kForcedSigmaRel) << '\n';
     }
   return s.str();
 }
 
-std::vector<Stage> stages(bool with_forced) {
+std::vector<Stage> stages(bool with_forced, const MotorTorqueReading& reading) {
   using optimiser::parseMeasurement;
   std::vector<Stage> out;
   out.push_back({"1a-bending", "bending frequencies, wheels and crown only (new wheels)",
@@ -152,7 +182,7 @@ std::vector<Stage> stages(bool with_forced) {
                  {}});
   if (with_forced)
     out.push_back({"2-forced", "forced-response RMS at the adhesion-limit reference case, both pad presets",
-                   parseMeasurement(forcedCsv(), "outputs", "published:forced"),
+                   parseMeasurement(forcedCsv(reading), "outputs", "published:forced"),
                    {{"guidance_damping_degree", {}, {}, {}},
                     {"coupling_damping_degree", {}, {}, {}},
                     {"wheelset.modal_damping_ratio", {}, {}, {}},
@@ -172,7 +202,7 @@ struct TableRow {
   std::string note;
 };
 
-std::vector<TableRow> table(const std::vector<Stage>& all) {
+std::vector<TableRow> table(const std::vector<Stage>& all, const MotorTorqueReading& reading) {
   std::vector<TableRow> rows;
   for (const Stage& s : all) {
     const bool forced = s.measurement.spec.kind == optimiser::MeasurementKind::kCaseOutputs;
@@ -188,7 +218,7 @@ std::vector<TableRow> table(const std::vector<Stage>& all) {
       t.after = r.model;
       t.deviation_percent = 100.0 * (r.model - r.measured) / r.measured;
       t.residual = r.residual;
-      if (forced && s.measurement.outputs[i].output == "motor_torque_rms_nm") t.note = kMotorTorqueNote;
+      if (forced && s.measurement.outputs[i].output == reading.output) t.note = reading.note;
       rows.push_back(t);
     }
   }
@@ -256,26 +286,31 @@ std::string fixed(double v, int digits) {
 
 }  // namespace
 
-std::string calibrateUsage() { return kCalibrateUsage; }
+std::string calibrateUsage() {
+  std::string u = kCalibrateUsage;
+  const std::string placeholder = "READING_DEFAULT";
+  return u.replace(u.find(placeholder), placeholder.size(), kDefaultReading);
+}
 
 int runCalibrate(const std::vector<std::string>& argv) {
   for (const std::string& s : argv)
     if (s == "--help") {
-      std::cout << kCalibrateUsage;
+      std::cout << calibrateUsage();
       return 0;
     }
-  const Args a(argv, {"out-dir", "threads", "stage"}, {"json"});
+  const Args a(argv, {"out-dir", "threads", "stage", "motor-torque-reading"}, {"json"});
   const std::string stage_option = a.text("stage", "all");
   if (stage_option != "1" && stage_option != "all")
     throw ValidationError("--stage", "'" + stage_option + "'", "--stage is 1 or all");
   const std::filesystem::path dir = a.text("out-dir", ".");
   if (!std::filesystem::is_directory(dir))
     throw ValidationError("--out-dir", "'" + dir.string() + "'", "--out-dir is an existing directory");
+  const MotorTorqueReading& reading = parseReading(a.text("motor-torque-reading", kDefaultReading));
   optimiser::IdentificationOptions o;
   o.threads = a.integer("threads", 0);
   o.validate();
 
-  std::vector<Stage> all = stages(stage_option == "all");
+  std::vector<Stage> all = stages(stage_option == "all", reading);
   const AnalysisCase reference;  // the embedded reference set, adhesion-limit reference case
   AnalysisCase current = reference;
   std::map<std::string, std::string> sources;
@@ -313,7 +348,7 @@ int runCalibrate(const std::vector<std::string>& argv) {
     const std::string key = std::string("drive.") + field;
     if (sources.count(key)) calibrated = calibrated.with(key, current.get(field));
   }
-  const std::vector<TableRow> rows = ok ? table(all) : std::vector<TableRow>{};
+  const std::vector<TableRow> rows = ok ? table(all, reading) : std::vector<TableRow>{};
   const TableRow* worst = nullptr;
   for (const TableRow& r : rows)
     if (!worst || std::abs(r.deviation_percent) > std::abs(worst->deviation_percent)) worst = &r;
@@ -324,7 +359,9 @@ int runCalibrate(const std::vector<std::string>& argv) {
     std::vector<std::string> comments = {
         "Calibrated parameter set: the reference set (lema_reference.csv) with its estimates fitted to the",
         "thesis's published figures (MODEL.md 6) by `wheelset calibrate --out-dir DIR" +
-            std::string(stage_option == "all" ? "" : " --stage " + stage_option) + "`; reproducible by that command.",
+            std::string(stage_option == "all" ? "" : " --stage " + stage_option) +
+            (std::string(reading.name) == kDefaultReading ? "" : " --motor-torque-reading " + std::string(reading.name)) +
+            "`; reproducible by that command.",
         "Provenance 'fit' marks the fitted keys. Stages (each its own least-squares fit, 2 % relative sigma):"};
     for (const Stage& s : all) {
       if (s.screening) {
@@ -374,7 +411,8 @@ int runCalibrate(const std::vector<std::string>& argv) {
                         {"stages", st},
                         {"residuals", res},
                         {"roughness_level_offset_db", offset},
-                        {"motor_torque_note", kMotorTorqueNote},
+                        {"motor_torque_reading", reading.name},
+                        {"motor_torque_note", reading.note},
                         {"parameters_file", ok ? nlohmann::json(param_path) : nlohmann::json(nullptr)},
                         {"residual_table", ok ? nlohmann::json(table_path) : nlohmann::json(nullptr)}};
     j["largest_deviation"] = worst ? nlohmann::json{{"stage", worst->stage},
@@ -411,7 +449,7 @@ int runCalibrate(const std::vector<std::string>& argv) {
                   << " %\n";
       if (stage_option == "all")
         std::cout << "roughness_level_offset_db = " << offset << " (a case field: --roughness-offset " << offset << ")\n"
-                  << "note: " << kMotorTorqueNote << '\n';
+                  << "note: " << reading.note << '\n';
       std::cout << "wrote " << param_path << " and " << table_path << '\n';
     }
   }

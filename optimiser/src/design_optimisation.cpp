@@ -14,6 +14,7 @@ CaseOutput timeDomainCounterpart(CaseOutput o) {
     case CaseOutput::kMotorTorqueRms: return CaseOutput::kMotorTorqueRmsTime;
     case CaseOutput::kFrictionWheel1Rms: return CaseOutput::kFrictionWheel1RmsTime;
     case CaseOutput::kFrictionWheel2Rms: return CaseOutput::kFrictionWheel2RmsTime;
+    case CaseOutput::kCouplingTorqueRms: return CaseOutput::kCouplingTorqueRmsTime;
     default: return o;
   }
 }

@@ -14,6 +14,7 @@
 #include "wheelset/optimiser/parallel_for.hpp"
 #include "wheelset/parameters/parameter_writer.hpp"
 #include "wheelset/vertical/track.hpp"
+#include "wheelset/vertical/track_damping_keys.hpp"
 #include "wheelset/numerics/validation.hpp"
 
 namespace wheelset::optimiser {
@@ -56,6 +57,10 @@ bool usesLocatedFrequency(const std::vector<Measurement>& data) {
 FitParameter resolve(const AnalysisCase& base, const FreeParameter& f) {
   const std::string field = "--free " + f.name;
   require(f.name != "seed", field, 0.0, "a continuous parameter (the seed is an integer)");
+  // A viscous coefficient acts only with viscous damping: with hysteretic damping it would be a
+  // parameter no data can see.
+  require(!findViscousTrackDampingKey(f.name) || base.track_damping == TrackDamping::kViscous, field, 0.0,
+          "a viscous track damping key is fitted with viscous track damping (case track_damping viscous, --damping viscous)");
   FitParameter p;
   p.name = f.name;
   p.start = base.get(f.name);  // ValidationError for a name that is neither a field nor a key

@@ -100,6 +100,11 @@ class Calibrate(unittest.TestCase):
         p = run("calibrate", "--stage", "3", "--out-dir", self.tmp.name, expect=2)
         self.assertIn("--stage", p.stderr)
 
+    def test_bad_motor_torque_reading(self):
+        p = run("calibrate", "--motor-torque-reading", "shaft", "--out-dir", self.tmp.name, expect=2)
+        self.assertIn("--motor-torque-reading", p.stderr)
+        self.assertIn("default coupling", run("calibrate", "--help").stdout)
+
 
 if __name__ == "__main__":
     unittest.main()

@@ -140,7 +140,8 @@ def main():
     # GetModelInfo.
     info = s.GetModelInfo(pb.GetModelInfoRequest(), timeout=RPC_TIMEOUT_S)
     outputs = {o.name for o in info.outputs}
-    check(info.model_version != "" and "traction_force_rms_n" in outputs and len(outputs) == 19,
+    # 21 named outputs (case_evaluation.hpp), the coupling torque pair the last two.
+    check(info.model_version != "" and "coupling_torque_rms_time_nm" in outputs and len(outputs) == 21,
           f"GetModelInfo: {info.model_version}, {len(outputs)} outputs")
 
     # Evaluate, then the same case again from the evaluation cache.

@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <iostream>
 #include <numbers>
 #include <random>
 #include <sstream>
@@ -250,6 +251,45 @@ TEST(Identification, FittedParameterFileReadsBackWithProvenanceFit) {
   EXPECT_EQ(back.entries().size(), ParameterTable::reference().entries().size());
   EXPECT_TRUE(std::isinf(back.entry("contact.wheel_transverse_radius").value));
   EXPECT_NE(text.find("# two lines\n"), std::string::npos);
+}
+
+// Viscous track damping fitted as a coefficient: the optional key track.pad_damping_elastic, absent
+// from the reference set, starts at the coefficient matched to the loss factor (37 kN*s/m^2) and is
+// added to the fitted table with provenance fit (measured: within 1.3 std of the truth, std 2-3 %).
+TEST(Identification, ViscousPadDampingIsRecoveredFromARailReceptance) {
+  const std::string key = "track.pad_damping_elastic";
+  constexpr double kTrueDamping_ns_m2 = 60e3;
+  AnalysisCase base = elasticCase();
+  base.track_damping = TrackDamping::kViscous;
+  AnalysisCase truth = base;
+  truth.set(key, kTrueDamping_ns_m2);
+  for (std::uint64_t seed : kSeeds) {
+    SCOPED_TRACE("seed " + std::to_string(seed));
+    const Measurement m = synthetic("rail-elastic", "receptance_m_per_n", truth, 20, 600, 30, false, seed);
+    const IdentificationResult r = identify(base, {m}, {{key, {}, {}, {}}, {kPad, {}, {}, {}}}, {});
+    ASSERT_EQ(r.status, FitStatus::kConverged) << r.message;
+    EXPECT_NE(param(r, key).start, kTrueDamping_ns_m2);
+    std::cout << "seed " << seed << ": " << key << " = " << param(r, key).value << " +- " << param(r, key).std_dev
+              << " (truth " << kTrueDamping_ns_m2 << ", start " << param(r, key).start << ")\n";
+    expectCovers(param(r, key), kTrueDamping_ns_m2);
+    expectCovers(param(r, kPad), ParameterTable::reference().entry(kPad).value);
+    EXPECT_EQ(r.fitted_sources.at(key), "fit");
+    EXPECT_EQ(r.fitted_table.entry(key).value, param(r, key).value);
+    EXPECT_EQ(r.derived.at("elastic.pad_damping_ns_m2"), param(r, key).value);
+    // The fitted file reads back as a parameter file with the key.
+    const ParameterTable back = ParameterTable::parse(formatParameterFile(r.fitted_table, {}, r.fitted_sources), "fit.csv");
+    EXPECT_EQ(back.entry(key).source, "fit");
+    EXPECT_EQ(TrackParameters::fromTable(back, PadPreset::kElastic, TrackDamping::kViscous).pad_damping_ns_m2,
+              param(r, key).value);
+  }
+  // With hysteretic damping the coefficient acts nowhere: rejected, naming it.
+  const Measurement m = synthetic("rail-elastic", "receptance_m_per_n", truth, 20, 600, 30, false, std::nullopt);
+  try {
+    identify(elasticCase(), {m}, {{key, {}, {}, {}}}, {});
+    ADD_FAILURE() << "accepted a viscous key with hysteretic damping";
+  } catch (const ValidationError& e) {
+    EXPECT_EQ(e.field(), "--free " + key);
+  }
 }
 
 TEST(Identification, ReferenceSetRoundTripsThroughTheWriter) {

@@ -120,6 +120,28 @@ TEST(CaseEvaluator, SameNumbersAsTheModelsAssembledByHand) {
   EXPECT_EQ(a.regime.creepage, e.regime.creepage);
 }
 
+TEST(CaseEvaluator, CouplingTorqueOutputsAreAppendedAndAgreeLinearisedAndTimeDomain) {
+  // As ForcedResponse.LinearisedAndTimeDomainAgreeAtFullExcitation (test_drive.cpp), the bound for
+  // every drive output, motor torque included: the creep force's nonlinearity at the full
+  // reference excitation moves the RMS by at most 0.3 %.
+  constexpr double kFullExcitationRelTol = 3e-3;
+  // Appended: the indices of the existing outputs (studies, the server's store) do not move.
+  EXPECT_EQ(static_cast<int>(CaseOutput::kSpeed), 18);
+  EXPECT_EQ(static_cast<int>(CaseOutput::kCouplingTorqueRms), 19);
+  EXPECT_EQ(caseOutputs().size(), static_cast<std::size_t>(kCaseOutputCount));
+  EXPECT_EQ(parseCaseOutput("coupling_torque_rms_nm"), CaseOutput::kCouplingTorqueRms);
+  EXPECT_EQ(parseCaseOutput("coupling_torque_rms_time_nm"), CaseOutput::kCouplingTorqueRmsTime);
+  CaseEvaluator ev;
+  const AnalysisCase c;  // the reference case: 26 s record rounded up to 28 s, as in test_drive
+  const CaseEvaluation e = ev.evaluate(c, {CaseOutput::kCouplingTorqueRms, CaseOutput::kCouplingTorqueRmsTime,
+                                           CaseOutput::kMotorTorqueRms});
+  const double lin = e.values.at("coupling_torque_rms_nm"), time = e.values.at("coupling_torque_rms_time_nm");
+  EXPECT_EQ(lin, e.linear->rms[kCouplingTorqueChannel]);
+  EXPECT_NEAR(time / lin, 1.0, kFullExcitationRelTol);
+  // A reading of its own: the coupling torque is not the motor torque.
+  EXPECT_NE(lin, e.values.at("motor_torque_rms_nm"));
+}
+
 TEST(CaseEvaluator, ComputesOnlyWhatTheOutputsNeedAndReusesTheLoads) {
   CaseEvaluator ev;
   AnalysisCase c = quickCase();

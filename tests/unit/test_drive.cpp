@@ -1,10 +1,12 @@
 // Longitudinal drive dynamics (MODEL.md §5): stationary regimes, the exact Jacobian against
 // finite differences, stability on both branches and at the adhesion limit, free motion and
 // limit cycles, the energy balance, Hopf diagrams, and the forced response (time domain vs
-// linearised). The comparisons with the published figures are recorded, not tuned to.
+// linearised, the coupling torque from the states and in its quasi-static limit). The
+// comparisons with the published figures are recorded, not tuned to.
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <iostream>
@@ -435,6 +437,75 @@ TEST(ForcedResponse, FrictionAndTractionFollowTheLoadsInClosedFormAtTheAdhesionL
     EXPECT_NEAR(lin.rms[2] / std::sqrt(0.5 * sum[1]), 1.0, kClosedFormRelTol) << toString(pads) << " friction 1";
     EXPECT_NEAR(lin.rms[3] / std::sqrt(0.5 * sum[2]), 1.0, kClosedFormRelTol) << toString(pads) << " friction 2";
   }
+}
+
+// The coupling torque from the states, line by line: i T_a = i (k_a + i w c_a) u, u the twist of
+// shaft + coupling, and the rotor's equation, i T_a = i C_m - i J_m (i w) w_m, on the state lines
+// of a direct solve (i w I - A) X = B dQ; and the lines the response reports (modal route) are
+// those of the direct solve.
+TEST(ForcedResponse, CouplingTorqueLineIsTheCouplingImpedanceTimesTheTwistLine) {
+  // One LU solution on both sides of each identity: round-off, measured up to 5e-12 of the
+  // larger torque line (cancellation near the resonances); a factor 20 of room.
+  constexpr double kIdentityRelTol = 1e-10;
+  // Modal route against the direct solve: measured up to 1.5e-9 of the larger torque line (the
+  // route is accepted at 1e-8 of |H|, drive_linear.cpp); a wrong coupling term (gear ratio, c_a)
+  // would be off by 0.1 or more.
+  constexpr double kModalRouteRelTol = 1e-7;
+  AdhesionLimitOptions ao;
+  ao.line_spacing_hz = 2.0;  // 500 lines up to 1000 Hz: every drive mode and both track peaks
+  const AdhesionLimitCase c = adhesionLimitCase(ao);
+  const DriveModel& m = c.model;
+  const LinearDrive lin = linearise(m, c.regime);
+  const LinearForcedResponse r = linearForcedResponse(m, c.regime, c.loads);
+  const auto& q1 = c.loads.at(VerticalOutput::kContactForce, 0);
+  const auto& q2 = c.loads.at(VerticalOutput::kContactForce, 1);
+  const double i = m.gearRatio(), jm = m.drive().rotor_inertia_kgm2;
+  ASSERT_GT(m.couplingDamping(), 0.0);  // the reference zeta_a = 0.1: the c_a term is checked too
+  double worst_identity = 0, worst_route = 0;
+  for (std::size_t n = 0; n < c.loads.frequency_hz.size(); ++n) {
+    const double w = 2 * pi * c.loads.frequency_hz[n];
+    const Eigen::Vector2cd dq(q1[n], q2[n]);
+    const Eigen::Matrix<Complex, 9, 9> z = Complex(0, w) * Eigen::Matrix<Complex, 9, 9>::Identity() - lin.a.cast<Complex>();
+    const Eigen::Matrix<Complex, 9, 1> x = z.partialPivLu().solve(lin.b.cast<Complex>() * dq);
+    const Eigen::Matrix<Complex, kDriveOutputs, 1> out = lin.c.cast<Complex>() * x + lin.d.cast<Complex>() * dq;
+    const Complex coupling = out[kCouplingTorqueChannel], motor = out[kMotorTorqueChannel];
+    const Complex from_twist = i * Complex(m.couplingStiffness(), w * m.couplingDamping()) * x[DriveModel::kTwist];
+    const Complex from_rotor = motor - i * jm * Complex(0, w) * x[DriveModel::kRotorSpeed];
+    const double scale = std::max(std::abs(coupling), std::abs(motor));
+    worst_identity = std::max({worst_identity, std::abs(coupling - from_twist) / scale, std::abs(coupling - from_rotor) / scale});
+    worst_route = std::max(worst_route, std::abs(r.lines[kCouplingTorqueChannel][n] - coupling) / scale);
+    EXPECT_LE(std::abs(coupling - from_twist), kIdentityRelTol * scale) << c.loads.frequency_hz[n] << " Hz";
+    EXPECT_LE(std::abs(coupling - from_rotor), kIdentityRelTol * scale) << c.loads.frequency_hz[n] << " Hz";
+    EXPECT_LE(std::abs(r.lines[kCouplingTorqueChannel][n] - coupling), kModalRouteRelTol * scale)
+        << c.loads.frequency_hz[n] << " Hz";
+  }
+  std::cout << "coupling torque lines: identities within " << worst_identity << ", modal route within " << worst_route
+            << " of the line\n";
+}
+
+TEST(ForcedResponse, CouplingTorqueIsTheFrictionTorqueInTheQuasiStaticLimit) {
+  // At f -> 0 the rotor and the wheelset are in equilibrium: i T_a = i C_m (no inertia torque) =
+  // R (dF_1 + dF_2), and at the adhesion limit (dF/ds = 0) dF_j = (dF/dQ) dQ_j, so each wheel
+  // load enters the coupling and motor torques with R dF/dQ. dF/dQ by a central difference as in
+  // the closed-form friction check above: 1e-6.
+  constexpr double kClosedFormRelTol = 1e-6;
+  AdhesionLimitOptions ao;
+  ao.line_spacing_hz = 0.5;  // the loads do not enter this check
+  const AdhesionLimitCase c = adhesionLimitCase(ao);
+  const DriveModel& m = c.model;
+  const double q0 = m.staticLoad(), dq = 1e-4 * q0, s0 = c.regime.creepage, v = m.speed();
+  const double dfdq = (m.creep().force(s0, v, q0 + dq) - m.creep().force(s0, v, q0 - dq)) / (2 * dq);
+  const double expected = m.wheelRadius() * dfdq;
+  const DriveFrequencyResponse h(linearise(m, c.regime));
+  const auto h0 = h(0.0);
+  for (int j = 0; j < 2; ++j) {
+    EXPECT_NEAR(h0(kCouplingTorqueChannel, j).real() / expected, 1.0, kClosedFormRelTol) << "wheel " << j + 1;
+    EXPECT_NEAR(h0(kMotorTorqueChannel, j).real() / expected, 1.0, kClosedFormRelTol) << "wheel " << j + 1;
+    EXPECT_NEAR(h0(kCouplingTorqueChannel, j).imag() / expected, 0.0, kClosedFormRelTol) << "wheel " << j + 1;
+  }
+  // Away from f = 0 the two torques part: the rotor's inertia torque carries the difference.
+  const auto h20 = h(20.0);
+  EXPECT_GT(std::abs(h20(kCouplingTorqueChannel, 0) - h20(kMotorTorqueChannel, 0)), 0.1 * std::abs(h20(kMotorTorqueChannel, 0)));
 }
 
 TEST(ForcedResponse, RecordsTheAdhesionLimitRmsAgainstThePublishedValues) {

@@ -4,7 +4,8 @@
 // gives the observed order of convergence, and the RMS at the default step h lies within 0.1 %
 // of a fine reference (h/8) and of the former default step 5e-5 s. Measured (g++ 12, x86-64),
 // at h = 2.5e-4 s relative to h/8: 7e-9 (traction force), 1.4e-7 (motor torque), 2.5e-9 /
-// 6e-10 (friction 1 / 2); observed orders 3.9-4.7.
+// 6e-10 (friction 1 / 2), 3.1e-7 (coupling torque); observed orders 3.9-4.7 (coupling torque
+// 8: its h/2 and h/4 errors, 6e-10, are at the h/8 reference's own level).
 // Fast right-hand side: with the load terms precomputed per sample and the outputs taken from
 // the same evaluation, it equals the template derivative and outputs to round-off.
 
@@ -72,6 +73,7 @@ TEST(ForcedStep, FastRightHandSideEqualsTheTemplateOne) {
     EXPECT_NEAR(fast.motor_torque_wheelset, z.motor_torque_wheelset, kRoundOffRel * std::abs(z.motor_torque_wheelset));
     EXPECT_NEAR(fast.friction1_n, z.friction1_n, kRoundOffRel * std::abs(z.friction1_n));
     EXPECT_NEAR(fast.friction2_n, z.friction2_n, kRoundOffRel * std::abs(z.friction2_n));
+    EXPECT_NEAR(fast.coupling_torque_wheelset, z.coupling_torque_wheelset, kRoundOffRel * std::abs(z.coupling_torque_wheelset));
   }
   // Lost contact: no creep force on that wheel, as in the template route.
   DriveModel::Outputs<double> lost{};

@@ -28,6 +28,9 @@ const std::vector<CaseOutputInfo>& caseOutputs() {
       {O::kEfficiency, "efficiency", "1", "efficiency of the driving wheelset, 1 - s"},
       {O::kStaticFriction, "static_friction", "1", "static friction mu_s in use"},
       {O::kSpeed, "speed_m_s", "m/s", "running speed of the operating point"},
+      {O::kCouplingTorqueRms, "coupling_torque_rms_nm", "N*m",
+       "RMS of the torque the coupling transmits, at the wheelset, linearised"},
+      {O::kCouplingTorqueRmsTime, "coupling_torque_rms_time_nm", "N*m", "the same, time domain"},
   };
   return t;
 }
@@ -75,7 +78,11 @@ CaseEvaluation CaseEvaluator::evaluate(const AnalysisCase& c, const std::vector<
   e.speed_m_s = op.speed_m_s;
   e.regime = op.regime;
   e.model = op.model.description();
-  const bool need_loads = needs(outputs, O::kTractionForceRms, O::kAxleBoxAccelerationWheel2Rms);
+  const bool need_linear = needs(outputs, O::kTractionForceRms, O::kFrictionWheel2Rms) ||
+                           needs(outputs, O::kCouplingTorqueRms, O::kCouplingTorqueRms);
+  const bool need_time = needs(outputs, O::kTractionForceRmsTime, O::kFrictionWheel2RmsTime) ||
+                         needs(outputs, O::kCouplingTorqueRmsTime, O::kCouplingTorqueRmsTime);
+  const bool need_loads = need_linear || need_time || needs(outputs, O::kContactForceWheel1Rms, O::kAxleBoxAccelerationWheel2Rms);
   if (need_loads) {
     const std::string key = loadsKey(c, op.speed_m_s);
     if (loads_ && key == loads_key_) {
@@ -86,10 +93,8 @@ CaseEvaluation CaseEvaluator::evaluate(const AnalysisCase& c, const std::vector<
       ++computed_;
     }
   }
-  if (needs(outputs, O::kTractionForceRms, O::kFrictionWheel2Rms))
-    e.linear = linearForcedResponse(op.model, op.regime, *loads_);
-  if (needs(outputs, O::kTractionForceRmsTime, O::kFrictionWheel2RmsTime))
-    e.time = forcedResponse(op.model, op.regime, *loads_, caseTimeOptions(c));
+  if (need_linear) e.linear = linearForcedResponse(op.model, op.regime, *loads_);
+  if (need_time) e.time = forcedResponse(op.model, op.regime, *loads_, caseTimeOptions(c));
   if (needs(outputs, O::kStabilityMargin, O::kTorsionFrequency)) e.stability = linearStability(op.model, op.regime);
   for (CaseOutput o : outputs) {
     double v = 0;
@@ -101,6 +106,8 @@ CaseEvaluation CaseEvaluator::evaluate(const AnalysisCase& c, const std::vector<
       case O::kFrictionWheel2RmsTime:
         v = e.time->channels[static_cast<int>(o) - static_cast<int>(O::kTractionForceRmsTime)].rms;
         break;
+      case O::kCouplingTorqueRms: v = e.linear->rms[kCouplingTorqueChannel]; break;
+      case O::kCouplingTorqueRmsTime: v = e.time->channels[kCouplingTorqueChannel].rms; break;
       case O::kContactForceWheel1Rms: v = loads_->rms(VerticalOutput::kContactForce, 0); break;
       case O::kContactForceWheel2Rms: v = loads_->rms(VerticalOutput::kContactForce, 1); break;
       case O::kAxleBoxAccelerationWheel1Rms: v = loads_->rms(VerticalOutput::kAxleBoxAcceleration, 0); break;

@@ -90,7 +90,8 @@ ForcedResponse forcedResponse(const DriveModel& m, const StationaryRegime& r, co
     const std::size_t end = sample((k + 1) * h);
     k1 = m.derivative(y, terms[0][end], terms[1][end], &z);
     if (k + 1 > first_recorded) {
-      const double v[kDriveOutputs] = {z.traction_force_n, z.motor_torque_wheelset, z.friction1_n, z.friction2_n};
+      const double v[kDriveOutputs] = {z.traction_force_n, z.motor_torque_wheelset, z.friction1_n, z.friction2_n,
+                                       z.coupling_torque_wheelset};
       for (int c = 0; c < kDriveOutputs; ++c) out.channels[c].series.push_back(v[c]);
     }
   }
@@ -111,7 +112,7 @@ ForcedResponse forcedResponse(const DriveModel& m, const StationaryRegime& r, co
     c.mean = mean(c.series);
     c.rms = rmsVariation(c.series);
     requireFiniteResult(c.name, c.rms, "RMS of the time-domain response");
-    c.spectrum = amplitudeSpectrum(c.series, out.sample_rate_hz);  // one FFT plan for the four (cached)
+    c.spectrum = amplitudeSpectrum(c.series, out.sample_rate_hz);  // one FFT plan for every channel (cached)
   }
   std::ostringstream d;
   d << "time domain, nonlinear: RK4 with fixed step " << h << " s, loads synthesised at " << grid.sample_rate_hz

@@ -19,7 +19,8 @@ LinearDrive linearise(const DriveModel& m, const StationaryRegime& r) {
   const D q1 = D::variable(m.staticLoad(), 9), q2 = D::variable(m.staticLoad(), 10);
   const DriveModel::State<D> dy = m.derivative(y, q1, q2);
   const auto out = m.outputs(y, q1, q2);
-  const D z[kDriveOutputs] = {out.traction_force_n, out.motor_torque_wheelset, out.friction1_n, out.friction2_n};
+  const D z[kDriveOutputs] = {out.traction_force_n, out.motor_torque_wheelset, out.friction1_n, out.friction2_n,
+                              out.coupling_torque_wheelset};
   LinearDrive lin;
   for (int k = 0; k < 9; ++k) {
     lin.a.row(k) = dy[k].d.head<9>().transpose();

@@ -1,5 +1,6 @@
 #include "wheelset/parameters/parameter_table.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
@@ -144,6 +145,16 @@ ParameterTable ParameterTable::with(const std::string& key, double value) const 
   }
   it->second.value = value;
   it->second.source = "user";
+  return copy;
+}
+
+ParameterTable ParameterTable::withAdded(const std::string& key, ParameterEntry e) const {
+  if (contains(key)) throw ValidationError(origin_ + " " + key, "(present)", "an added key is not in the parameter file");
+  ParameterTable copy = *this;
+  int last = 0;
+  for (const auto& [k, entry] : entries_) last = std::max(last, entry.line);
+  e.line = last + 1;
+  copy.entries_.emplace(key, std::move(e));
   return copy;
 }
 

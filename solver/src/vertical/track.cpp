@@ -9,6 +9,7 @@
 #include <string>
 
 #include "wheelset/numerics/validation.hpp"
+#include "wheelset/vertical/track_damping_keys.hpp"
 
 namespace wheelset {
 
@@ -73,10 +74,15 @@ TrackParameters TrackParameters::fromTable(const ParameterTable& t, PadPreset pr
   p.pad_loss_factor = t.get("track.pad_loss_factor_" + suffix, "1");
   p.damping = TrackDamping::kHysteretic;
   p.validate();
+  // The optional viscous keys are read (validated) whatever the damping, used for viscous only.
+  const std::optional<double> pad_c = viscousDampingFromTable(t, padDampingKey(preset));
+  const std::optional<double> ballast_c = viscousDampingFromTable(t, kBallastDampingKey);
   if (damping == TrackDamping::kViscous) {
     const double f_match =
         viscous_match_hz ? *viscous_match_hz : characteristicFrequencies(p).sleeper_antiresonance_hz;
     p = p.withViscousMatchedAt(f_match);
+    if (pad_c) p.pad_damping_ns_m2 = *pad_c;
+    if (ballast_c) p.ballast_damping_ns_m2 = *ballast_c;
   }
   return p;
 }

@@ -36,7 +36,10 @@
 //   rail, rail-elastic, rail-rigid   railReceptance(TrackParameters::fromTable(t, pads,
 //        c.track_damping), w): the case's pads or the named preset, hysteretic or viscous as the
 //        case says (viscous coefficients matched to the loss factors at the preset's
-//        anti-resonance, track.hpp: with viscous damping the loss-factor keys parametrise c).
+//        anti-resonance, track.hpp: with viscous damping the loss-factor keys parametrise c,
+//        unless the optional keys track.pad_damping_<preset> / track.ballast_damping give c
+//        directly; they may be freed with viscous damping only, start at the matched value
+//        when the set lacks them, and are added to the fitted table with provenance fit).
 //   torsion-wheel1|wheel2|crown      theta/C, torque at the crown, rigid + c.elastic_modes elastic
 //        modes with the modal damping ratio wheelset.modal_damping_ratio (TorsionModel).
 //   bending-sym|anti-wheel1|wheel2   w/Q at the wheel, Q1 = Q2 (sym) or Q1 = -Q2 (anti), free

@@ -85,10 +85,12 @@ struct AnalysisCase {
 
   /// Numeric fields a study or an optimiser may vary, by their JSON name.
   static const std::vector<std::string>& numericFields();
-  /// Sets a numeric field by its JSON name, or else a parameter-file key (an override).
+  /// Sets a numeric field by its JSON name, or else a parameter-file key (an override; the
+  /// optional viscous track damping keys may be set on a set that lacks them).
   /// ValidationError for a name that is neither.
   void set(const std::string& name, double value);
-  /// The value of a numeric field or of a parameter key as this case resolves it.
+  /// The value of a numeric field or of a parameter key as this case resolves it (an absent
+  /// viscous track damping key: the matched coefficient, the ballast one for the case's pads).
   double get(const std::string& name) const;
 };
 

@@ -25,8 +25,11 @@ enum class CaseOutput {
   kStabilityMargin, kReboundFrequency, kTorsionFrequency,
   // The stationary regime and the operating point.
   kStationaryCreepage, kEfficiency, kStaticFriction, kSpeed,
+  // The torque the coupling transmits at the wheelset, i T_a (motor torque above: i C_m),
+  // linearised and time domain; appended so that the indices above do not move.
+  kCouplingTorqueRms, kCouplingTorqueRmsTime,
 };
-inline constexpr int kCaseOutputCount = 19;
+inline constexpr int kCaseOutputCount = 21;
 
 struct CaseOutputInfo {
   CaseOutput output;

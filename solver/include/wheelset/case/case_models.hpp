@@ -14,7 +14,8 @@ namespace wheelset {
 
 /// The case's parameter set before overrides: the embedded reference or its parameter file.
 ParameterTable baseParameterTable(const AnalysisCase& c);
-/// With the overrides applied (each must name an existing key: ValidationError otherwise).
+/// With the overrides applied (each must name an existing key: ValidationError otherwise; the
+/// optional viscous track damping keys of track_damping_keys.hpp are added when absent).
 ParameterTable parameterTable(const AnalysisCase& c);
 
 /// Wheelset of the case: the set's, with the case's wear and crown position (and, when the drive

@@ -9,7 +9,7 @@
 //    RMS^2 = 1/2 sum_n |Z(f_n)|^2. Fast enough for an optimiser's inner loop; it agrees with the
 //    time domain for small excitation.
 // Outputs: traction force variation (the force in the guidance), motor torque at the wheelset,
-// friction forces on wheel 1 and wheel 2.
+// friction forces on wheel 1 and wheel 2, and the torque the coupling transmits at the wheelset.
 
 #include <array>
 #include <string>
@@ -48,7 +48,7 @@ struct DriveChannel {
 struct ForcedResponse {
   std::string method;
   double sample_rate_hz = 0, transient_s = 0, record_s = 0;
-  std::array<DriveChannel, kDriveOutputs> channels;  // traction, motor torque, friction 1, friction 2
+  std::array<DriveChannel, kDriveOutputs> channels;  // traction, motor torque, friction 1 and 2, coupling torque
   /// Wheel loads over the record, per wheel: where Q <= 0 the wheel has lost contact and its
   /// creep force is zero (the loads come from the linear vertical model, which does not know
   /// it: a non-zero fraction means the excitation is beyond the models' permanent contact).

@@ -3,7 +3,9 @@
 //   y' = A y + B dQ,   z = C y + D dQ,
 // with exact derivatives (forward-mode dual numbers through the same templated equations as
 // the time-domain model), dQ the wheel-load variations and z the outputs
-// [traction force T, motor torque at the wheelset i C_m, friction F_1, friction F_2].
+// [traction force T, motor torque at the wheelset i C_m, friction F_1, friction F_2,
+//  coupling torque at the wheelset i T_a] (the coupling torque last, so the first four keep
+// their indices).
 // The damping of the drive comes from dF/ds, which changes sign at the adhesion limit.
 
 #include <Eigen/Core>
@@ -15,10 +17,12 @@
 
 namespace wheelset {
 
-inline constexpr int kDriveOutputs = 4;
+inline constexpr int kDriveOutputs = 5;
 inline constexpr const char* kDriveOutputNames[kDriveOutputs] = {"traction_force", "motor_torque", "friction_wheel1",
-                                                                   "friction_wheel2"};
-inline constexpr const char* kDriveOutputUnits[kDriveOutputs] = {"N", "N*m", "N", "N"};
+                                                                   "friction_wheel2", "coupling_torque"};
+inline constexpr const char* kDriveOutputUnits[kDriveOutputs] = {"N", "N*m", "N", "N", "N*m"};
+inline constexpr int kMotorTorqueChannel = 1;
+inline constexpr int kCouplingTorqueChannel = 4;
 
 struct LinearDrive {
   Eigen::Matrix<double, 9, 9> a;

@@ -25,8 +25,9 @@
 // zeta_a = c_a / (2 sqrt(k_a J_eff)) with J_eff = k_a / omega_c^2, omega_c the undamped
 // rotor-against-wheelset frequency (so zeta_a is that mode's damping ratio when nothing else
 // damps it); zeta_y = 2 c_y / (2 sqrt(2 k_y m_w)) for the two guidance elements in parallel.
-// The motor torque output is the electromagnetic torque i C_m referred to the wheelset (not the
-// shaft torque i T_a).
+// Two torque outputs, both referred to the wheelset: the motor torque is the electromagnetic
+// torque i C_m, the coupling torque the torque the shaft + coupling transmits, i T_a (the thesis's
+// "motor torque" may be either; they differ by the rotor's inertia torque i J_m w_m').
 // k_a: calibrated (unless given) so that the undamped rotor-against-wheelset frequency (motor
 // slope, creep slope and all damping zero) is `coupling_frequency_hz`.
 
@@ -103,6 +104,7 @@ class DriveModel {
   struct Outputs {
     T traction_force_n;       // T = 2 k_y x + 2 c_y x'
     T motor_torque_wheelset;  // i C_m, N m at the wheelset
+    T coupling_torque_wheelset;  // i T_a = i (k_a u + c_a u'), N m at the wheelset
     T friction1_n, friction2_n;
     T creepage1, creepage2;
   };
@@ -208,6 +210,7 @@ DriveModel::State<T> DriveModel::derivativeWith(const State<T>& y, const Creep& 
   if (out) {
     out->traction_force_n = 2.0 * d_.guidance_stiffness_n_m * y[kRebound] + 2.0 * c_y_ * y[kReboundSpeed];
     out->motor_torque_wheelset = i * cm;
+    out->coupling_torque_wheelset = i * ta;
     out->creepage1 = s[0];
     out->creepage2 = s[1];
     out->friction1_n = f[0];
@@ -228,6 +231,8 @@ DriveModel::Outputs<T> DriveModel::outputs(const State<T>& y, const T& q1, const
   Outputs<T> o;
   o.traction_force_n = 2.0 * d_.guidance_stiffness_n_m * y[kRebound] + 2.0 * c_y_ * y[kReboundSpeed];
   o.motor_torque_wheelset = i * motorTorque(T(i * v / r + y[kRotorSpeed]));
+  const T crown_speed = phi_b_[0] * y[kV0] + phi_b_[1] * y[kV1] + phi_b_[2] * y[kV2];
+  o.coupling_torque_wheelset = i * (k_a_ * y[kTwist] + c_a_ * (y[kRotorSpeed] - i * crown_speed));
   T s[2];
   for (int j = 0; j < 2; ++j)
     s[j] = (r * (phi_w_[j][0] * y[kV0] + phi_w_[j][1] * y[kV1] + phi_w_[j][2] * y[kV2]) - y[kReboundSpeed]) / v;

@@ -43,6 +43,9 @@ class ParameterTable {
 
   /// Returns a copy with `key` set to `value` (SI, unit unchanged); the key must exist.
   ParameterTable with(const std::string& key, double value) const;
+  /// Returns a copy with `key`, which must be absent, added as `e`; it sorts after the file's rows
+  /// (e.line is set to one past the last). For optional keys (track_damping_keys.hpp).
+  ParameterTable withAdded(const std::string& key, ParameterEntry e) const;
 
   /// Keys never read through get(): a misspelt key in a user file shows up here.
   std::set<std::string> unusedKeys() const;

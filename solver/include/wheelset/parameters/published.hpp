@@ -22,7 +22,8 @@ inline constexpr double kNominalSpeedKmh = 71.4;
 inline constexpr double kNominalWheelsetTorqueNm = 29443.0;
 // Forced response at the adhesion limit, damping degrees 0.1: RMS of the traction force (N),
 // motor torque (N m), friction wheel 1 and wheel 2 (N); rigid and elastic pads.
-inline constexpr double kForcedRmsRigidPads[4] = {1337.0, 351.0, 914.0, 800.0};
-inline constexpr double kForcedRmsElasticPads[4] = {1445.0, 374.0, 755.0, 634.0};
+inline constexpr int kForcedRmsCount = 4;
+inline constexpr double kForcedRmsRigidPads[kForcedRmsCount] = {1337.0, 351.0, 914.0, 800.0};
+inline constexpr double kForcedRmsElasticPads[kForcedRmsCount] = {1445.0, 374.0, 755.0, 634.0};
 
 }  // namespace wheelset::published

@@ -59,7 +59,9 @@ struct TrackParameters {
   /// track.pad_loss_factor_<preset>. For viscous damping the coefficients are matched to the
   /// hysteretic ones at `viscous_match_hz` (default: the sleeper anti-resonance
   /// sqrt((s_p + s_b)/m_s)/2pi of the preset, 150 / 200 Hz for elastic / rigid pads, where the
-  /// track's dynamics matter most for the wheelset).
+  /// track's dynamics matter most for the wheelset), unless the table has the optional keys
+  /// track.pad_damping_<preset> / track.ballast_damping (N*s/m^2, track_damping_keys.hpp): each
+  /// present key replaces its matched coefficient.
   static TrackParameters fromTable(const ParameterTable& t, PadPreset preset, TrackDamping damping,
                                    std::optional<double> viscous_match_hz = std::nullopt);
   static TrackParameters reference(PadPreset preset, TrackDamping damping = TrackDamping::kHysteretic);
