@@ -40,14 +40,24 @@ std::vector<CaseOutput> toOutputs(const google::protobuf::RepeatedPtrField<std::
 /// A ValidationError with `prefix` put in front of its field name.
 [[noreturn]] void rethrowPrefixed(const ValidationError& e, const std::string& prefix);
 
+/// One case and its outputs: the validated inputs of Evaluate and of a forced-response job.
+struct EvaluationSpec {
+  AnalysisCase analysis_case;
+  std::vector<CaseOutput> outputs;
+};
+using ForcedSpec = EvaluationSpec;
+struct BatchSpec {
+  std::vector<AnalysisCase> cases;
+  std::vector<CaseOutput> outputs;
+};
+/// Validated inputs of the quick evaluations (ValidationError naming the field otherwise).
+EvaluationSpec toEvaluation(const v1::EvaluateRequest& r);
+BatchSpec toBatch(const v1::BatchEvaluateRequest& r);
+
 /// Validated library problems from job requests (ValidationError naming the field otherwise).
 optimiser::StudySpec toStudySpec(const v1::StartStudyRequest& r);
 optimiser::DesignProblem toDesignProblem(const v1::StartOptimisationRequest& r);
 optimiser::DesignOptions toDesignOptions(const v1::StartOptimisationRequest& r);
-struct ForcedSpec {
-  AnalysisCase analysis_case;
-  std::vector<CaseOutput> outputs;
-};
 ForcedSpec toForcedSpec(const v1::StartForcedRequest& r);
 
 /// Checks a job request completely (the translation above for its kind).

@@ -82,6 +82,9 @@ struct AnalysisCase {
   nlohmann::json toJson() const;
   /// Reads a case; absent fields keep their defaults, an unknown field is an error.
   static AnalysisCase fromJson(const nlohmann::json& j);
+  /// Reads a case from JSON text (a --case file); text that is not JSON, or holds a number
+  /// beyond double's range, is a ValidationError naming "case" like any other bad case.
+  static AnalysisCase fromJsonText(std::string_view text);
 
   /// Numeric fields a study or an optimiser may vary, by their JSON name.
   static const std::vector<std::string>& numericFields();
