@@ -29,6 +29,8 @@ add_executable(wheelset
   command_drive.cpp
   command_forced.cpp
   command_optimise.cpp
+  remote_design.cpp
+  command_job.cpp
   command_study.cpp
   command_help.cpp
   command_identify.cpp

@@ -11,10 +11,6 @@
 
 namespace wheelset::cli {
 
-namespace {
-
-// Writes the report's tables (into --out-dir, or --out for a single table) and points the
-// summary at the files.
 void writeTables(const Args& a, AnalysisReport& r) {
   for (const ReportTable& t : r.tables) {
     const std::string path = a.has("out") && r.tables.size() == 1 ? a.text("out", "") : outputFile(a, t.name + ".csv");
@@ -25,8 +21,6 @@ void writeTables(const Args& a, AnalysisReport& r) {
   }
   for (const std::string& w : r.warnings) std::cerr << "warning: " << w << '\n';
 }
-
-}  // namespace
 
 int runAnalysisCommand(const AnalysisCommand& command, const std::vector<std::string>& argv) {
   const std::set<std::string>& analysis_options = analysisOptionNames(command.kind);

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "args.hpp"
 #include "wheelset/case/analyses.hpp"
 
 namespace wheelset::cli {
@@ -30,6 +31,10 @@ struct AnalysisCommand {
   /// The text output of the merged JSON.
   std::function<void(const nlohmann::json&)> print;
 };
+
+/// Writes a report's tables (into --out-dir, or --out for a single table), points the summary
+/// at the files and prints the warnings on stderr.
+void writeTables(const Args& a, AnalysisReport& r);
 
 int runAnalysisCommand(const AnalysisCommand& command, const std::vector<std::string>& argv);
 

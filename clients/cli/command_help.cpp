@@ -1,6 +1,7 @@
 #include "command_help.hpp"
 
 #include <map>
+#include <set>
 
 #include "commands.hpp"
 
@@ -18,6 +19,11 @@ const char* kCaseOptions =
     "  --speed M/S | --creepage-ratio K   (each implies its operating point)\n"
     "  --coupling-damping Z  --guidance-damping Z  --guidance-stiffness N/M  --undamped\n"
     "  --motor kloss|circuit  --stator-resistance-ratio R\n";
+const char* kServerOptions =
+    "server (modes, receptance, track, frf, spectra, forces, creep, stationary, stability, forced, optimise):\n"
+    "  --server HOST:PORT     run on wheelset-server; the same JSON and CSV as the local run\n"
+    "  --token T              its shared token (default $WHEELSET_SERVER_TOKEN)\n"
+    "  exit codes: 0 ok, 2 invalid input, 3 job failed or cancelled, 4 server unavailable\n";
 const char* kExcitationOptions =
     "excitation and time-domain options (forced, optimise, study):\n"
     "  --pads rigid|elastic   --damping hysteretic|viscous   --modes N\n"
@@ -55,6 +61,12 @@ std::string commandHelp(const std::string& command) {
                                "  default: k_y in [5, 60] MN/m, zeta_a in [0.01, 0.5], b in [l/4, l/2] at the\n"
                                "  adhesion-limit reference case with elastic pads; objective traction_force_rms_n\n") +
                        kCaseOptions + kExcitationOptions},
+      {"job", std::string("wheelset job start KIND [KIND's options] --server HOST:PORT [--json]   (prints the job id)\n"
+                          "wheelset job watch ID --server HOST:PORT [--out-dir DIR] [--json]  (live progress, then the result)\n"
+                          "wheelset job get ID | cancel ID --server HOST:PORT [--json]\n"
+                          "wheelset job list --server HOST:PORT [--state queued|running|succeeded|failed|cancelled|interrupted] [--json]\n"
+                          "  KIND: optimise, forced and the analysis commands (one job per command: give --pads\n"
+                          "  for forced). watch exits 3 when the job failed or was cancelled.\n") + kServerOptions},
       {"study", std::string("wheelset study [case options] --variable NAME=LO:HI[:LEVELS] ... [--outputs A,B,...]\n"
                             "  [--design grid|lhs] [--samples N] [--seed-samples N] [--threads N] [--out-dir DIR] [--json]\n") +
                     kCaseOptions + kExcitationOptions},
@@ -62,7 +74,10 @@ std::string commandHelp(const std::string& command) {
   if (command == "identify") return identifyUsage() + kCaseOptions;
   if (command == "calibrate") return calibrateUsage();
   const auto it = kHelp.find(command);
-  return it == kHelp.end() ? "no help for " + command + "\n" : it->second;
+  if (it == kHelp.end()) return "no help for " + command + "\n";
+  static const std::set<std::string> kOnServer = {"modes", "receptance", "track", "frf", "spectra", "forces", "creep",
+                                                  "stationary", "stability", "forced", "optimise"};
+  return kOnServer.count(command) ? it->second + kServerOptions : it->second;
 }
 
 }  // namespace wheelset::cli

@@ -9,6 +9,8 @@
 #include "common.hpp"
 #include "design_options.hpp"
 #include "progress_line.hpp"
+#include "remote_client.hpp"
+#include "remote_design.hpp"
 #include "wheelset/optimiser/parallel_for.hpp"
 #include "wheelset/numerics/validation.hpp"
 
@@ -23,12 +25,34 @@ nlohmann::json pointJson(const optimiser::DesignPoint& d) {
           {"scenario_objectives", d.scenario_objectives}};
 }
 
+// The same problem as a server job, watched with the same progress line; the job's events
+// become the history.
+optimiser::DesignResult optimiseOnServer(const Args& a, const optimiser::DesignProblem& p, const optimiser::DesignOptions& o,
+                                         ProgressLine& line) {
+  RemoteClient client = RemoteClient::fromArgs(a);
+  v1::JobRequest request;
+  *request.mutable_optimisation() = toRequest(p, o);
+  const v1::Job job = client.startJob(request);
+  std::vector<optimiser::NlpProgress> history;
+  const v1::Job done = client.watch(job.job_id(), [&](const v1::JobEvent& e) {
+    if (e.iteration() > 0 || e.start() > 0 || !e.current_point().empty()) {
+      history.push_back(toProgress(e, p));
+      o.nlp.progress(history.back());
+    } else {
+      line.update(job.job_id() + " " + describeEvent(e));
+    }
+  }, /*fail_on_unsuccessful=*/false);
+  if (done.state() != v1::JOB_STATE_SUCCEEDED && !done.result().has_optimisation())
+    throw RemoteError(kExitJobFailed, "job " + done.job_id() + " " + stateName(done.state()) + ": " + done.error_message());
+  return fromResult(done.result().optimisation(), std::move(history));
+}
+
 }  // namespace
 
 int runOptimise(const std::vector<std::string>& argv) {
   std::set<std::string> opts = caseOptionNames();
   opts.insert({"variable", "objective", "scenario", "aggregate", "constraint", "starts", "seed-starts", "threads",
-               "max-iterations", "tolerance", "pads", "out"});
+               "max-iterations", "tolerance", "pads", "out", "server", "token"});
   std::set<std::string> flags = caseFlagNames();
   flags.insert("no-time-check");
   const Args a(argv, opts, flags, {"variable", "scenario", "constraint"});
@@ -72,7 +96,7 @@ int runOptimise(const std::vector<std::string>& argv) {
     line.update(buf);
     return true;
   };
-  const optimiser::DesignResult r = optimiser::optimiseDesign(p, o);
+  const optimiser::DesignResult r = a.has("server") ? optimiseOnServer(a, p, o, line) : optimiser::optimiseDesign(p, o);
   line.finish();
   nlohmann::json history = nlohmann::json::array();
   for (const auto& g : r.history)

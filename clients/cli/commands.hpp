@@ -24,6 +24,7 @@ int runOptimise(const std::vector<std::string>& args);    // design optimisation
 int runStudy(const std::vector<std::string>& args);       // design study: grid or Latin hypercube
 int runIdentify(const std::vector<std::string>& args);    // identification from measurement files (Ceres)
 std::string identifyUsage();                              // `identify --help` text
+int runJob(const std::vector<std::string>& args);         // server jobs: start, watch, get, list, cancel
 int runCalibrate(const std::vector<std::string>& args);   // reference set fitted to the published figures
 std::string calibrateUsage();                             // `calibrate --help` text
 

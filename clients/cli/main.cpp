@@ -52,6 +52,7 @@ const char* kUsage =
     "  study       design study: grid or Latin hypercube over case fields, any outputs (parallel)\n"
     "  identify    fit parameters to measurement files (receptances, frequencies, axle-box RMS; Ceres)\n"
     "  calibrate   fit the reference set's estimates to the thesis's published figures (lema_calibrated.csv)\n"
+    "  job         jobs on a server: start KIND [options] | watch ID | get ID | list | cancel ID (--server HOST:PORT)\n"
     "common options: --params FILE (default: embedded reference set), --wear new|half-worn|worn,\n"
     "                --crown-position M (from the end next to wheel 1), --json\n";
 
@@ -77,6 +78,7 @@ int main(int argc, char** argv) {
       {"study", wheelset::cli::runStudy},
       {"identify", wheelset::cli::runIdentify},
       {"calibrate", wheelset::cli::runCalibrate},
+      {"job", wheelset::cli::runJob},
   };
   if (argc < 2 || std::string(argv[1]) == "--help" || std::string(argv[1]) == "help") {
     std::cout << kUsage;

@@ -42,6 +42,13 @@ const char* rpcName(AnalysisKind k) {
 
 }  // namespace
 
+namespace {
+bool detach_jobs = false;
+}  // namespace
+
+void setDetachJobs(bool detach) { detach_jobs = detach; }
+bool detachJobs() { return detach_jobs; }
+
 std::set<std::string> remoteOptionNames() { return {"server", "token"}; }
 
 void throwRemote(const grpc::Status& s, const std::string& what) {
@@ -78,7 +85,7 @@ void RemoteClient::prepare(grpc::ClientContext& ctx, double deadline_s) const {
 
 AnalysisReport RemoteClient::analyse(AnalysisKind kind, const AnalysisCase& c, const AnalysisOptions& options) {
   const v1::AnalysisRequest request = proto::toRequest(c, options);
-  if (isLongAnalysis(kind, options)) {
+  if (isLongAnalysis(kind, options) || detach_jobs) {
     v1::JobRequest r;
     r.mutable_analysis()->set_analysis(std::string(toString(kind)));
     *r.mutable_analysis()->mutable_request() = request;
@@ -108,6 +115,12 @@ AnalysisReport RemoteClient::analyse(AnalysisKind kind, const AnalysisCase& c, c
 }
 
 v1::Job RemoteClient::startJob(const v1::JobRequest& request) {
+  const v1::Job j = startJobNow(request);
+  if (detach_jobs) throw JobDetached{j};
+  return j;
+}
+
+v1::Job RemoteClient::startJobNow(const v1::JobRequest& request) {
   grpc::ClientContext ctx;
   prepare(ctx, kControlCallDeadline_s);
   v1::StartJobResponse reply;

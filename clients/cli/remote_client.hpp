@@ -28,6 +28,14 @@ class RemoteError : public std::runtime_error {
   int exit_code_;
 };
 
+/// `wheelset job start KIND ...`: the command starts its job on the server and stops there
+/// (JobDetached carries the job to print) instead of watching it.
+void setDetachJobs(bool detach);
+bool detachJobs();
+struct JobDetached {
+  v1::Job job;
+};
+
 /// --server and --token (default $WHEELSET_SERVER_TOKEN): options every command accepts.
 std::set<std::string> remoteOptionNames();
 
@@ -52,6 +60,7 @@ class RemoteClient {
                 bool fail_on_unsuccessful = true);
 
  private:
+  v1::Job startJobNow(const v1::JobRequest& request);
   void prepare(grpc::ClientContext& ctx, double deadline_s) const;
   std::shared_ptr<grpc::Channel> channel_;
   std::unique_ptr<v1::WheelsetService::Stub> stub_;

@@ -275,7 +275,10 @@ optimiser::DesignProblem toDesignProblem(const v1::StartOptimisationRequest& r) 
 optimiser::DesignOptions toDesignOptions(const v1::StartOptimisationRequest& r) {
   optimiser::DesignOptions o;
   if (r.has_max_iterations()) o.nlp.max_iterations = r.max_iterations();
-  if (r.has_tolerance()) o.nlp.tolerance = r.tolerance();
+  if (r.has_tolerance()) {
+    requirePositive("tolerance", r.tolerance());
+    o.relative_tolerance = r.tolerance();
+  }
   if (r.has_starts()) o.nlp.starts = r.starts();
   if (r.has_seed()) o.nlp.seed = r.seed();
   if (r.has_time_recheck()) o.time_recheck = r.time_recheck();

@@ -95,6 +95,44 @@ with tempfile.TemporaryDirectory() as tmp:
             for f in files:
                 with open(os.path.join(local_dir, f), "rb") as a, open(os.path.join(remote_dir, f), "rb") as b:
                     check(a.read() == b.read(), f"{name}: {f} byte-identical")
+        # The design optimisation as a server job: the same optimum, objective and counts.
+        quick = ["optimise", "--df", "0.5", "--max-iterations", "3", "--no-time-check"]
+        local, remote = run(quick, os.path.join(tmp, "opt_l")), run(quick, os.path.join(tmp, "opt_r"), address)
+        # 3 iterations end on max-iterations: exit 3 both ways, with the result printed.
+        if local.returncode == remote.returncode and local.stdout and remote.stdout:
+            lj, rj = json.loads(local.stdout), json.loads(remote.stdout)
+            for key in ("status", "variables", "objective", "reference", "iterations", "evaluations", "scenarios"):
+                check(lj[key] == rj[key], f"optimise: the same {key} locally and on the server")
+            check(len(rj["history"]) == len(lj["history"]), "optimise: the job's events give the same history length")
+        else:
+            check(False, f"optimise: exit {local.returncode} / {remote.returncode}: {remote.stderr.strip()}")
+        # job start / watch / get / list / cancel.
+        job = lambda *a: subprocess.run([CLI, "job", *a, "--server", address], capture_output=True, text=True,
+                                        timeout=COMMAND_TIMEOUT_S)
+        started = subprocess.run([CLI, "job", "start", "forced", "--pads", "rigid", "--method", "time", "--df", "0.5",
+                                  "--duration", "6", "--transient", "2", "--server", address, "--json"],
+                                 capture_output=True, text=True, timeout=COMMAND_TIMEOUT_S)
+        job_id = json.loads(started.stdout)["job_id"] if started.returncode == 0 else ""
+        check(job_id.startswith("job-"), f"job start: a job id ({started.stderr.strip()})")
+        watched = job("watch", job_id, "--json", "--out-dir", os.path.join(tmp, "watched"))
+        check(watched.returncode == 0 and "time" in json.loads(watched.stdout or "{}"),
+              f"job watch: the forced summary ({watched.stderr.strip()[-200:]})")
+        check(sorted(os.listdir(os.path.join(tmp, "watched"))) == ["drive_history_rigid.csv", "drive_spectra_time_rigid.csv"],
+              "job watch: the job's tables written")
+        got = job("get", job_id, "--json")
+        check(got.returncode == 0 and json.loads(got.stdout)["state"] == "JOB_STATE_SUCCEEDED", "job get: succeeded")
+        listed = job("list", "--json")
+        check(listed.returncode == 0 and job_id in [j["job_id"] for j in json.loads(listed.stdout)["jobs"]],
+              "job list --json: prints `jobs` with the job")
+        again = job("cancel", job_id)
+        check(again.returncode == 2 and "cancel" in again.stderr, "job cancel of a finished job: exit 2 (FAILED_PRECONDITION)")
+        long_opt = subprocess.run([CLI, "job", "start", "optimise", "--server", address], capture_output=True,
+                                  text=True, timeout=COMMAND_TIMEOUT_S)
+        long_id = long_opt.stdout.strip()
+        cancelled = job("cancel", long_id)
+        check(cancelled.returncode == 0, f"job cancel of a queued or running job: exit 0 ({cancelled.stderr.strip()})")
+        after = job("watch", long_id)
+        check(after.returncode == 3, f"job watch of a cancelled job: exit 3 (exit {after.returncode})")
         # Bad input is refused by the server with exit code 2, naming the field and the rule.
         bad = run(["frf", "--points", "1"], os.path.join(tmp, "bad"), address)
         check(bad.returncode == 2 and "points" in bad.stderr and "<=" in bad.stderr,

@@ -1,0 +1,87 @@
+#include "remote_design.hpp"
+
+#include <cmath>
+
+#include "report_message.hpp"
+#include "wheelset/numerics/validation.hpp"
+
+namespace wheelset::cli {
+
+v1::StartOptimisationRequest toRequest(const optimiser::DesignProblem& p, const optimiser::DesignOptions& o) {
+  v1::StartOptimisationRequest r;
+  for (const auto& v : p.variables) {
+    v1::DesignVariable* m = r.add_variables();
+    m->set_name(v.name);
+    m->set_lower(v.lower);
+    m->set_upper(v.upper);
+    if (v.start) m->set_start(*v.start);
+  }
+  for (const auto& s : p.scenarios) {
+    v1::Scenario* m = r.add_scenarios();
+    m->set_name(s.name);
+    *m->mutable_case_() = proto::toMessage(s.analysis_case);
+    m->set_weight(s.weight);
+  }
+  r.set_objective(info(p.objective).name);
+  r.set_aggregation(p.aggregation == optimiser::Aggregation::kWeightedMean ? v1::AGGREGATION_WEIGHTED_MEAN
+                                                                           : v1::AGGREGATION_WORST_CASE);
+  for (const auto& c : p.constraints) {
+    v1::OutputBound* m = r.add_constraints();
+    m->set_output(info(c.output).name);
+    if (std::isfinite(c.lower)) m->set_lower(c.lower);
+    if (std::isfinite(c.upper)) m->set_upper(c.upper);
+  }
+  r.set_max_iterations(o.nlp.max_iterations);
+  r.set_tolerance(o.relative_tolerance);
+  r.set_starts(o.nlp.starts);
+  r.set_seed(o.nlp.seed);
+  r.set_time_recheck(o.time_recheck);
+  return r;
+}
+
+optimiser::NlpProgress toProgress(const v1::JobEvent& e, const optimiser::DesignProblem& p) {
+  optimiser::NlpProgress g;
+  g.start = e.start();
+  g.iteration = e.iteration();
+  g.evaluations = static_cast<int>(e.evaluations_done());
+  g.objective = e.objective();
+  g.infeasibility = e.infeasibility();
+  for (const auto& v : p.variables) {
+    const auto it = e.current_point().find(v.name);
+    g.x.push_back(it == e.current_point().end() ? std::nan("") : it->second);
+  }
+  return g;
+}
+
+namespace {
+
+optimiser::DesignPoint point(const v1::DesignPoint& m) {
+  optimiser::DesignPoint d;
+  for (const auto& [k, v] : m.variables()) d.variables[k] = v;
+  d.objective = m.objective();
+  d.objective_time = m.objective_time();
+  d.scenario_objectives.assign(m.scenario_objectives().begin(), m.scenario_objectives().end());
+  return d;
+}
+
+optimiser::NlpStatus status(const std::string& text) {
+  for (int k = 0; k <= static_cast<int>(optimiser::NlpStatus::kFailed); ++k)
+    if (optimiser::toString(static_cast<optimiser::NlpStatus>(k)) == text) return static_cast<optimiser::NlpStatus>(k);
+  throw ValidationError("result.status", "'" + text + "'", "a status this program knows (a newer server?)");
+}
+
+}  // namespace
+
+optimiser::DesignResult fromResult(const v1::OptimisationResult& r, std::vector<optimiser::NlpProgress> history) {
+  optimiser::DesignResult d;
+  d.status = status(r.status());
+  d.message = r.message();
+  d.optimum = point(r.optimum());
+  d.reference = point(r.reference());
+  d.iterations = r.iterations();
+  d.evaluations = r.evaluations();
+  d.history = std::move(history);
+  return d;
+}
+
+}  // namespace wheelset::cli

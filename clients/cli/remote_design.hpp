@@ -1,0 +1,16 @@
+#pragma once
+// `wheelset optimise --server`: the design problem as a StartOptimisation request, and the job's
+// events and result back as the library's DesignResult, so that the output is built by the same
+// code as the local run's.
+
+#include "wheelset/optimiser/design_optimisation.hpp"
+#include "wheelset/v1/wheelset.pb.h"
+
+namespace wheelset::cli {
+
+v1::StartOptimisationRequest toRequest(const optimiser::DesignProblem& p, const optimiser::DesignOptions& o);
+/// A job event of an optimisation as the optimiser's progress record (x in the variables' order).
+optimiser::NlpProgress toProgress(const v1::JobEvent& e, const optimiser::DesignProblem& p);
+optimiser::DesignResult fromResult(const v1::OptimisationResult& r, std::vector<optimiser::NlpProgress> history);
+
+}  // namespace wheelset::cli
