@@ -256,7 +256,9 @@ def creep_curve(reports, path):
                    case_label(reports[0].case, omit=("rail_condition",) + VERTICAL_ONLY), path)
 
 
-HOPF_MARKERS = {"limit cycle": "o", "grows": "^", "decays": "v", None: "s"}  # None: any other state
+# Marker and colour per state of the free motion; None: any other state.
+HOPF_MARKERS = {"limit cycle": ("o", COLORS[0]), "grows": ("^", COLORS[1]), "decays": ("v", COLORS[2]),
+                None: ("s", COLORS[3])}
 
 
 def hopf(rep, path):
@@ -275,10 +277,10 @@ def hopf(rep, path):
     for ax, col in zip(axes[1:], amps):
         name, _, u = col.partition("_amplitude")
         ax.plot(d, t[col], "-", color="gray", lw=0.8)
-        for state, marker in HOPF_MARKERS.items():
+        for state, (marker, color) in HOPF_MARKERS.items():
             sel = states == state if state else ~np.isin(states, list(HOPF_MARKERS))
             if sel.any():
-                ax.plot(d[sel], t[col][sel], marker, label=state or "other", ms=6,
+                ax.plot(d[sel], t[col][sel], marker, color=color, label=state or "other", ms=6,
                         fillstyle="full" if state == "limit cycle" else "none")
         ax.set_ylabel(f"{name.replace('_', ' ')} amplitude ({unit(u.strip('_'))})", fontsize=8)
     if amps:
