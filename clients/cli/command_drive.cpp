@@ -6,7 +6,8 @@
 #include "commands.hpp"
 #include "analysis_command.hpp"
 #include "drive_common.hpp"
-#include "wheelset/optimiser/hopf_study.hpp"
+#include "remote_client.hpp"
+#include "wheelset/optimiser/hopf_report.hpp"
 #include "wheelset/parameters/published.hpp"
 #include "wheelset/numerics/validation.hpp"
 
@@ -21,21 +22,6 @@ std::ofstream openCsv(const std::string& path) {
   return f;
 }
 
-std::vector<double> parseList(const std::string& text, const std::string& field) {
-  std::vector<double> out;
-  std::stringstream ss(text);
-  std::string item;
-  while (std::getline(ss, item, ',')) {
-    char* end = nullptr;
-    const double v = std::strtod(item.c_str(), &end);
-    if (item.empty() || end != item.c_str() + item.size())
-      throw ValidationError(field, "'" + item + "'", field + " is a comma-separated list of numbers");
-    requireFinite(field, v);
-    out.push_back(v);
-  }
-  require(!out.empty(), field, 0.0, field + " has at least one value");
-  return out;
-}
 
 void printCreep(const nlohmann::json& j) {
   const std::string condition = j["condition"].get<std::string>();
@@ -146,53 +132,40 @@ int runFreeMotion(const std::vector<std::string>& argv) {
 
 int runHopf(const std::vector<std::string>& argv) {
   auto opts = driveOptionNames();
-  opts.insert({"parameter", "degrees", "duration", "perturbation", "threads"});
+  opts.insert({"parameter", "degrees", "duration", "perturbation", "threads", "server", "token"});
   const Args a(argv, opts, driveFlagNames());
   const std::string which = a.text("parameter", "coupling");
-  if (which != "coupling" && which != "guidance")
-    throw ValidationError("--parameter", "'" + which + "'", "--parameter is coupling or guidance");
-  const std::vector<double> degrees = parseList(a.text("degrees", "0,0.005,0.01,0.015,0.02,0.03,0.05"), "--degrees");
-  const double kappa = a.number("creepage-ratio", 2.0);
   // The diagram sets the speed (for kappa) and the swept damping degree itself.
   for (const char* o : {"speed", "operating-point", which == "coupling" ? "coupling-damping" : "guidance-damping"})
     if (a.has(o)) throw ValidationError(std::string("--") + o, a.text(o, ""), "is set by the Hopf diagram itself");
-  // The diagram finds its own speed for kappa: the case supplies the drive, not the point.
   const AnalysisCase c = caseFromArgs(a, OperatingPointKind::kAdhesionLimit, /*forced_options=*/false);
-  const ParameterTable t = parameterTable(c);
-  DriveModel base = caseDriveBase(c, t, caseWheelset(c, t));
-  // Default static friction: the reference case's, whose adhesion limit carries the nominal torque.
-  if (!a.has("mu-s")) base = base.withStaticFriction(staticFrictionForNominalAdhesionLimit(base));
-  // The points are independent: spread over the cores (--threads, default all).
-  const HopfDiagram h = optimiser::hopfDiagramParallel(
-      base, which == "coupling" ? HopfParameter::kCoupling : HopfParameter::kGuidance, degrees, kappa,
-      freeMotionOptions(a), a.integer("threads", 0));
-  const std::string path = outputFile(a, "hopf_" + which + ".csv");
-  std::ofstream csv = openCsv(path);
-  csv << "damping_degree,max_real_part_per_s,state,mode,frequency_hz,twist_amplitude_rad,rebound_amplitude_m,"
-         "traction_amplitude_n\n";
-  nlohmann::json points = nlohmann::json::array();
-  for (const auto& p : h.points) {
-    csv << p.damping_degree << ',' << p.max_real_part << ',' << p.cycle.state << ',' << p.cycle.mode << ','
-        << p.cycle.frequency_hz << ',' << p.cycle.twist_amplitude_rad << ',' << p.cycle.rebound_amplitude_m << ','
-        << p.cycle.traction_amplitude_n << '\n';
-    points.push_back({{"damping_degree", p.damping_degree}, {"max_real_part_per_s", p.max_real_part},
-                      {"limit_cycle", cycleJson(p.cycle)}});
-  }
-  const nlohmann::json j = {{"case", c.toJson()}, {"parameter", which}, {"creepage_ratio", kappa}, {"speed_m_s", h.speed_m_s},
-                            {"hopf_point", h.hopf_point}, {"crossing", h.crossing}, {"points", points}, {"csv", path}};
+  std::map<std::string, std::string> values;
+  for (const auto& o : optimiser::hopfOptionNames())
+    if (a.has(o)) values[o] = a.text(o, "");
+  const AnalysisOptions options(values, "--");
+  // The points are independent: spread over the cores (--threads, default all), or the server's.
+  AnalysisReport r = a.has("server") ? RemoteClient::fromArgs(a).analyse(optimiser::kHopfAnalysis, c, options)
+                                     : optimiser::hopfReport(c, options, a.integer("threads", 0));
+  writeTables(a, r);
+  const nlohmann::json& j = r.summary;
   if (a.flag("json")) {
     std::cout << j.dump(2) << '\n';
     return 0;
   }
   std::printf("Hopf diagram, %s damping degree, regime at %.2f x the adhesion-limit creepage (%.2f km/h):\n",
-              which.c_str(), kappa, h.speed_m_s * 3.6);
-  for (const auto& p : h.points)
-    std::printf("  %.4f: max Re %+.4f 1/s, %s (%s %.2f Hz, twist %.3g rad, rebound %.3g m)\n", p.damping_degree,
-                p.max_real_part, p.cycle.state.c_str(), p.cycle.mode.c_str(), p.cycle.frequency_hz,
-                p.cycle.twist_amplitude_rad, p.cycle.rebound_amplitude_m);
-  if (h.hopf_point >= 0)
-    std::printf("%s point: %.4f (published Hopf point, coupling: 0.01) -> %s\n", h.crossing.c_str(), h.hopf_point, path.c_str());
-  else std::printf("no Hopf point in the range -> %s\n", path.c_str());
+              which.c_str(), j["creepage_ratio"].get<double>(), j["speed_m_s"].get<double>() * 3.6);
+  for (const auto& p : j["points"]) {
+    const auto& cy = p["limit_cycle"];
+    std::printf("  %.4f: max Re %+.4f 1/s, %s (%s %.2f Hz, twist %.3g rad, rebound %.3g m)\n",
+                p["damping_degree"].get<double>(), p["max_real_part_per_s"].get<double>(),
+                cy["state"].get<std::string>().c_str(), cy["mode"].get<std::string>().c_str(),
+                cy["frequency_hz"].get<double>(), cy["twist_amplitude_rad"].get<double>(),
+                cy["rebound_amplitude_m"].get<double>());
+  }
+  if (j["hopf_point"].get<double>() >= 0)
+    std::printf("%s point: %.4f (published Hopf point, coupling: 0.01) -> %s\n", j["crossing"].get<std::string>().c_str(),
+                j["hopf_point"].get<double>(), j["csv"].get<std::string>().c_str());
+  else std::printf("no Hopf point in the range -> %s\n", j["csv"].get<std::string>().c_str());
   return 0;
 }
 

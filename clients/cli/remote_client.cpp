@@ -85,15 +85,7 @@ void RemoteClient::prepare(grpc::ClientContext& ctx, double deadline_s) const {
 
 AnalysisReport RemoteClient::analyse(AnalysisKind kind, const AnalysisCase& c, const AnalysisOptions& options) {
   const v1::AnalysisRequest request = proto::toRequest(c, options);
-  if (isLongAnalysis(kind, options) || detach_jobs) {
-    v1::JobRequest r;
-    r.mutable_analysis()->set_analysis(std::string(toString(kind)));
-    *r.mutable_analysis()->mutable_request() = request;
-    const v1::Job started = startJob(r);
-    std::fprintf(stderr, "%s: job %s on the server\n", std::string(toString(kind)).c_str(), started.job_id().c_str());
-    const v1::Job done = watch(started.job_id(), [](const v1::JobEvent&) {});
-    return proto::fromMessage(done.result().analysis());
-  }
+  if (isLongAnalysis(kind, options) || detach_jobs) return analyse(std::string(toString(kind)), c, options);
   grpc::ClientContext ctx;
   prepare(ctx, kQuickCallDeadline_s);
   v1::AnalysisReport reply;
@@ -112,6 +104,16 @@ AnalysisReport RemoteClient::analyse(AnalysisKind kind, const AnalysisCase& c, c
   }
   if (!s.ok()) throwRemote(s, rpcName(kind));
   return proto::fromMessage(reply);
+}
+
+AnalysisReport RemoteClient::analyse(const std::string& analysis, const AnalysisCase& c, const AnalysisOptions& options) {
+  v1::JobRequest r;
+  r.mutable_analysis()->set_analysis(analysis);
+  *r.mutable_analysis()->mutable_request() = proto::toRequest(c, options);
+  const v1::Job started = startJob(r);
+  std::fprintf(stderr, "%s: job %s on the server\n", analysis.c_str(), started.job_id().c_str());
+  const v1::Job done = watch(started.job_id(), [](const v1::JobEvent&) {});
+  return proto::fromMessage(done.result().analysis());
 }
 
 v1::Job RemoteClient::startJob(const v1::JobRequest& request) {

@@ -48,6 +48,8 @@ class RemoteClient {
 
   /// One analysis of one case: a unary call, or (isLongAnalysis) a job watched to the end.
   AnalysisReport analyse(AnalysisKind kind, const AnalysisCase& c, const AnalysisOptions& options);
+  /// Any analysis the server runs as a job, by name (e.g. "hopf"), watched to the end.
+  AnalysisReport analyse(const std::string& analysis, const AnalysisCase& c, const AnalysisOptions& options);
 
   v1::Job startJob(const v1::JobRequest& request);
   v1::Job getJob(const std::string& id);

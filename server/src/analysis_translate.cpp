@@ -3,13 +3,17 @@
 #include <cmath>
 
 #include "translate.hpp"
+#include "wheelset/optimiser/hopf_report.hpp"
 #include "wheelset/numerics/validation.hpp"
 
 namespace wheelset::server {
 
-AnalysisSpec toAnalysis(const v1::AnalysisRequest& r, AnalysisKind kind, const std::string& prefix) {
+namespace {
+
+AnalysisSpec toSpec(const v1::AnalysisRequest& r, AnalysisKind kind, bool hopf, const std::string& prefix) {
   AnalysisSpec s;
   s.kind = kind;
+  s.hopf = hopf;
   s.analysis_case = toCase(r.case_(), AnalysisCase{}, prefix + "case");
   const std::string options_field = prefix + "options";
   if (r.options_size() > kMaxAnalysisOptions)
@@ -23,7 +27,7 @@ AnalysisSpec toAnalysis(const v1::AnalysisRequest& r, AnalysisKind kind, const s
     values[name] = text;
   }
   s.options = AnalysisOptions(std::move(values), options_field + ".");
-  s.options.requireKnown(analysisOptionNames(kind));
+  s.options.requireKnown(hopf ? optimiser::hopfOptionNames() : analysisOptionNames(kind));
   // Bounds that keep a report inside the message-size limit (the library allows more locally).
   if (s.options.has("points")) {
     const int points = s.options.integer("points", 0);
@@ -38,9 +42,20 @@ AnalysisSpec toAnalysis(const v1::AnalysisRequest& r, AnalysisKind kind, const s
   return s;
 }
 
+}  // namespace
+
+AnalysisSpec toAnalysis(const v1::AnalysisRequest& r, AnalysisKind kind, const std::string& prefix) {
+  return toSpec(r, kind, false, prefix);
+}
+
 AnalysisSpec toAnalysis(const v1::StartAnalysisRequest& r) {
-  const AnalysisKind kind = parseAnalysisKind(r.analysis(), "analysis");
-  return toAnalysis(r.request(), kind, "request.");
+  if (r.analysis() == optimiser::kHopfAnalysis) return toSpec(r.request(), AnalysisKind::kModes, true, "request.");
+  try {
+    return toSpec(r.request(), parseAnalysisKind(r.analysis(), "analysis"), false, "request.");
+  } catch (const ValidationError& e) {
+    if (e.field() != "analysis") throw;
+    throw ValidationError("analysis", e.value(), e.rule() + ", " + optimiser::kHopfAnalysis);
+  }
 }
 
 }  // namespace wheelset::server

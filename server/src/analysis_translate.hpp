@@ -17,6 +17,7 @@ inline constexpr double kMaxReportSeriesSamples = 4e5;   // forces: 3 columns x 
 
 struct AnalysisSpec {
   AnalysisKind kind = AnalysisKind::kModes;
+  bool hopf = false;  // the optimiser's Hopf diagram (optimiser/hopf_report.hpp) instead of `kind`
   AnalysisCase analysis_case;
   AnalysisOptions options;
 };
@@ -24,7 +25,8 @@ struct AnalysisSpec {
 /// The request of a quick analysis RPC; ValidationError naming "case.<field>" or
 /// "<prefix>options.<name>".
 AnalysisSpec toAnalysis(const v1::AnalysisRequest& r, AnalysisKind kind, const std::string& prefix = "");
-/// A StartAnalysis request ("analysis", "request.case...", "request.options...").
+/// A StartAnalysis request ("analysis", "request.case...", "request.options..."): a solver
+/// analysis, or "hopf".
 AnalysisSpec toAnalysis(const v1::StartAnalysisRequest& r);
 
 }  // namespace wheelset::server

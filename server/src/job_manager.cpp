@@ -9,6 +9,7 @@
 #include "evaluation.hpp"
 #include "log.hpp"
 #include "report_message.hpp"
+#include "wheelset/optimiser/hopf_report.hpp"
 #include "rpc_error.hpp"
 #include "translate.hpp"
 #include "wheelset/numerics/scalar_root.hpp"
@@ -141,7 +142,9 @@ v1::JobResult runAnalysisJob(const v1::StartAnalysisRequest& r, const JobContext
   const AnalysisSpec spec = toAnalysis(r);
   v1::JobResult result;
   if (ctx.cancelled()) return result;
-  proto::toMessage(runAnalysis(spec.kind, spec.analysis_case, spec.options), modelVersion(), result.mutable_analysis());
+  const AnalysisReport report = spec.hopf ? optimiser::hopfReport(spec.analysis_case, spec.options, ctx.threads)
+                                          : runAnalysis(spec.kind, spec.analysis_case, spec.options);
+  proto::toMessage(report, modelVersion(), result.mutable_analysis());
   v1::JobEvent ev;
   ev.set_evaluations_done(1);
   ev.set_evaluations_total(1);

@@ -35,6 +35,7 @@ COMMANDS = [
     ["creep", "--condition", "wet"],
     ["stationary"],
     ["stability", "--creepage-ratio", "1"],
+    ["hopf", "--degrees", "0,0.02", "--duration", "2"],
     ["forced", "--method", "linear", "--df", "0.5", "--set", "drive.guidance_stiffness=3e7"],
     ["forced", "--method", "time", "--pads", "rigid", "--df", "0.5", "--duration", "6", "--transient", "2"],
 ]
