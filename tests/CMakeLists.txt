@@ -66,6 +66,14 @@ add_test(NAME e2e.server_smoke
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/e2e/server_smoke.py $<TARGET_FILE:wheelset-server>
                  ${WHEELSET_PROTO_PYTHON_DIR})
 set_tests_properties(e2e.server_smoke PROPERTIES LABELS "e2e;server" TIMEOUT 120)
+# The program's --server route against its local run: the same JSON and CSV.
+add_test(NAME e2e.cli_remote
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/e2e/cli_remote.py $<TARGET_FILE:wheelset>
+                 $<TARGET_FILE:wheelset-server>)
+set_tests_properties(e2e.cli_remote PROPERTIES LABELS "e2e;server" TIMEOUT 300)
+# The users'-CI one-liner (scripts/ci_smoke.sh): pass and fail on a traction-RMS limit.
+add_test(NAME e2e.ci_smoke COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/e2e/ci_smoke.py ${CMAKE_BINARY_DIR})
+set_tests_properties(e2e.ci_smoke PROPERTIES LABELS "e2e;server" TIMEOUT 240)
 # The Python client (clients/python) and every plot of wheelset_plots.py against a local server.
 add_test(NAME e2e.python_client
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/e2e/python_client.py $<TARGET_FILE:wheelset-server>
