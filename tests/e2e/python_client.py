@@ -2,7 +2,8 @@
 """End-to-end test of the Python client (clients/python) and its plots.
 
 usage: python_client.py [WHEELSET_SERVER [PYTHON_STUBS_DIR]]   (default: $WHEELSET_SERVER,
-$WHEELSET_PROTO_PYTHON, else the build tree)
+$WHEELSET_PROTO_PYTHON, else the build tree). The plots go to $WHEELSET_PLOTS_DIR (kept), else to
+a temporary directory removed when every test passed.
 
 One local_server() for the whole test; every plot of wheelset_plots.py with --quick settings:
 the PNG is written, is a PNG, is not small and has coloured (data) pixels; one physics or
@@ -10,6 +11,7 @@ behaviour check per data set; the client's API (errors, watch resume, jobs) and 
 command line.
 """
 import os
+import shutil
 import subprocess
 import sys
 import tempfile
@@ -69,7 +71,8 @@ class PythonClient(unittest.TestCase):
     @classmethod
     def setUpClass(cls):
         cls.t0 = time.monotonic()
-        cls.out = tempfile.mkdtemp(prefix="wheelset_python_client_")
+        cls.out = os.environ.get("WHEELSET_PLOTS_DIR") or tempfile.mkdtemp(prefix="wheelset_python_client_")
+        os.makedirs(cls.out, exist_ok=True)
         cls.server_cm = local_server(workers=2)
         cls.server = cls.server_cm.__enter__()
         cls.client = cls.server.client
@@ -237,4 +240,7 @@ class PythonClient(unittest.TestCase):
 
 
 if __name__ == "__main__":
-    unittest.main(argv=sys.argv[:1], verbosity=2)
+    result = unittest.main(argv=sys.argv[:1], verbosity=2, exit=False).result
+    if result.wasSuccessful() and not os.environ.get("WHEELSET_PLOTS_DIR"):
+        shutil.rmtree(PythonClient.out, ignore_errors=True)
+    sys.exit(0 if result.wasSuccessful() else 1)

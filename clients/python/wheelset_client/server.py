@@ -47,7 +47,7 @@ def local_server(binary=None, workers=2, threads=0, token=None, keep_dir=False):
             "--workers", str(workers), "--threads", str(threads)] + (["--token", token] if token else [])
     with open(log, "wb") as err:
         proc = subprocess.Popen(args, stdout=subprocess.DEVNULL, stderr=err)
-    clean = False
+    client = None
     try:
         deadline, port = time.monotonic() + STARTUP_TIMEOUT_S, None
         while port is None and proc.poll() is None and time.monotonic() < deadline:
@@ -57,15 +57,16 @@ def local_server(binary=None, workers=2, threads=0, token=None, keep_dir=False):
             raise RuntimeError(f"{binary} did not start; its log ({log}):\n{open(log).read()[-2000:]}")
         client = Client(f"127.0.0.1:{port}", token=token)
         client.wait_ready(STARTUP_TIMEOUT_S)
-        try:
-            yield LocalServer(client.address, port, proc, log, client)
-        finally:
-            client.close()
-        proc.send_signal(signal.SIGTERM)
-        clean = proc.wait(timeout=SHUTDOWN_TIMEOUT_S) == 0
+        yield LocalServer(client.address, port, proc, log, client)
     finally:
+        if client:
+            client.close()
         if proc.poll() is None:
-            proc.kill()
-            proc.wait()
-        if clean and not keep_dir:
+            proc.send_signal(signal.SIGTERM)
+            try:
+                proc.wait(timeout=SHUTDOWN_TIMEOUT_S)
+            except subprocess.TimeoutExpired:
+                proc.kill()
+                proc.wait()
+        if proc.returncode == 0 and not keep_dir:
             shutil.rmtree(work, ignore_errors=True)
