@@ -169,12 +169,7 @@ class PythonClient(unittest.TestCase):
                            "wet rail reaches its adhesion limit at a larger creepage")
 
     def test_hopf(self):
-        try:
-            rep = self.plot("hopf")["hopf"]
-        except ServerError as e:  # a server from before the hopf analysis (issue 9, in progress)
-            if "analysis = 'hopf'" in e.details:
-                self.skipTest(e.details)
-            raise
+        rep = self.plot("hopf")["hopf"]
         t = rep.table("hopf_")
         d, re = t["damping_degree"], t["max_real_part_per_s"]
         self.assertTrue(np.all(np.diff(re) < 0), f"more coupling damping, more stable: {re}")
