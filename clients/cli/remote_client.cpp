@@ -67,8 +67,21 @@ void throwRemote(const grpc::Status& s, const std::string& what) {
   }
 }
 
+namespace {
+
+// A report may be up to the server's message limit (16 MiB; reports are bounded below it).
+constexpr int kMaxReceiveMessageBytes = 16 * 1024 * 1024;
+
+std::shared_ptr<grpc::Channel> channel(const std::string& address) {
+  grpc::ChannelArguments args;
+  args.SetMaxReceiveMessageSize(kMaxReceiveMessageBytes);
+  return grpc::CreateCustomChannel(address, grpc::InsecureChannelCredentials(), args);
+}
+
+}  // namespace
+
 RemoteClient::RemoteClient(const std::string& address, const std::string& token)
-    : channel_(grpc::CreateChannel(address, grpc::InsecureChannelCredentials())),
+    : channel_(channel(address)),
       stub_(v1::WheelsetService::NewStub(channel_)),
       token_(token) {}
 

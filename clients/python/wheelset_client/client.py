@@ -18,6 +18,9 @@ JOB_RPCS = {"study": ("StartStudy", pb.StartStudyRequest),
             "analysis": ("StartAnalysis", pb.StartAnalysisRequest)}
 
 
+# The server's message-size limit; its reports are bounded below it.
+MAX_MESSAGE_BYTES = 16 * 1024 * 1024
+
 class ServerError(Exception):
     """A call the server refused or failed: `code` is the gRPC status name (e.g.
     "INVALID_ARGUMENT"), `details` its message."""
@@ -39,7 +42,8 @@ class Client:
     def __init__(self, address, token=None, timeout=120.0):
         self.address, self.timeout = address, timeout
         self._metadata = (("authorization", "Bearer " + token),) if token else ()
-        self._channel = grpc.insecure_channel(address)
+        # A report may be up to the server's 16 MiB message limit (the default here is 4 MiB).
+        self._channel = grpc.insecure_channel(address, options=[("grpc.max_receive_message_length", MAX_MESSAGE_BYTES)])
         self._stub = pb_grpc.WheelsetServiceStub(self._channel)
 
     def close(self):
