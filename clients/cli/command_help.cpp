@@ -20,7 +20,8 @@ const char* kCaseOptions =
     "  --coupling-damping Z  --guidance-damping Z  --guidance-stiffness N/M  --undamped\n"
     "  --motor kloss|circuit  --stator-resistance-ratio R\n";
 const char* kServerOptions =
-    "server (modes, receptance, track, frf, spectra, forces, creep, stationary, stability, forced, optimise):\n"
+    "server (modes, receptance, track, frf, spectra, forces, creep, stationary, stability, hopf, forced,\n"
+    "optimise, study):\n"
     "  --server HOST:PORT     run on wheelset-server; the same JSON and CSV as the local run\n"
     "  --token T              its shared token (default $WHEELSET_SERVER_TOKEN)\n"
     "  exit codes: 0 ok, 2 invalid input, 3 job failed or cancelled, 4 server unavailable\n";
@@ -65,7 +66,7 @@ std::string commandHelp(const std::string& command) {
                           "wheelset job watch ID --server HOST:PORT [--out-dir DIR] [--json]  (live progress, then the result)\n"
                           "wheelset job get ID | cancel ID --server HOST:PORT [--json]\n"
                           "wheelset job list --server HOST:PORT [--state queued|running|succeeded|failed|cancelled|interrupted] [--json]\n"
-                          "  KIND: optimise, forced and the analysis commands (one job per command: give --pads\n"
+                          "  KIND: optimise, study, hopf, forced and the analysis commands (one job per command: give --pads\n"
                           "  for forced). watch exits 3 when the job failed or was cancelled.\n") + kServerOptions},
       {"study", std::string("wheelset study [case options] --variable NAME=LO:HI[:LEVELS] ... [--outputs A,B,...]\n"
                             "  [--design grid|lhs] [--samples N] [--seed-samples N] [--threads N] [--out-dir DIR] [--json]\n") +
@@ -76,7 +77,7 @@ std::string commandHelp(const std::string& command) {
   const auto it = kHelp.find(command);
   if (it == kHelp.end()) return "no help for " + command + "\n";
   static const std::set<std::string> kOnServer = {"modes", "receptance", "track", "frf", "spectra", "forces", "creep",
-                                                  "stationary", "stability", "forced", "optimise"};
+                                                  "stationary", "stability", "hopf", "forced", "optimise", "study"};
   return kOnServer.count(command) ? it->second + kServerOptions : it->second;
 }
 

@@ -40,16 +40,17 @@ std::string requireId(const std::vector<std::string>& argv, const char* verb) {
 // Jobs a command can start: the command (run with --server, detached).
 int start(const std::vector<std::string>& argv) {
   static const std::map<std::string, int (*)(const std::vector<std::string>&)> kinds = {
-      {"optimise", runOptimise}, {"forced", runForced},   {"modes", runModes},       {"receptance", runReceptance},
+      {"optimise", runOptimise}, {"study", runStudy},     {"forced", runForced},   {"modes", runModes},       {"receptance", runReceptance},
       {"track", runTrack},       {"frf", runFrf},         {"spectra", runSpectra},   {"forces", runForces},
-      {"creep", runCreep},       {"stationary", runStationary}, {"stability", runStability}};
+      {"creep", runCreep},       {"stationary", runStationary}, {"stability", runStability},
+      {"hopf", runHopf}};
   std::string list;
   for (const auto& [k, f] : kinds) list += (list.empty() ? "" : ", ") + k;
   if (argv.size() < 2) throw ValidationError("job start", "(missing)", "job start takes a kind: " + list);
   const auto it = kinds.find(argv[1]);
   if (it == kinds.end())
     throw ValidationError("job start", "'" + argv[1] + "'",
-                          "a kind the server runs as a job: " + list + " (study, hopf, identify and calibrate run locally)");
+                          "a kind the server runs as a job: " + list + " (identify and calibrate run locally)");
   std::vector<std::string> rest(argv.begin() + 2, argv.end());
   bool json = false;
   for (const auto& x : rest) json = json || x == "--json";

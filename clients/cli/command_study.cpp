@@ -6,20 +6,42 @@
 #include "commands.hpp"
 #include "common.hpp"
 #include "progress_line.hpp"
+#include "remote_client.hpp"
+#include "remote_design.hpp"
 #include "study_options.hpp"
 #include "wheelset/optimiser/parallel_for.hpp"
 
 namespace wheelset::cli {
 
+namespace {
+
+// The same study as a server job; its events drive the same progress line.
+optimiser::StudyResult studyOnServer(const Args& a, const optimiser::StudySpec& s, const optimiser::BatchProgress& progress) {
+  RemoteClient client = RemoteClient::fromArgs(a);
+  v1::JobRequest request;
+  *request.mutable_study() = toRequest(s);
+  const v1::Job job = client.startJob(request);
+  const v1::Job done = client.watch(job.job_id(), [&](const v1::JobEvent& e) {
+    if (e.evaluations_total() > 0)
+      progress(static_cast<std::size_t>(e.evaluations_done()), static_cast<std::size_t>(e.evaluations_total()));
+  });
+  return fromResult(done.result().study());
+}
+
+}  // namespace
+
 int runStudy(const std::vector<std::string>& argv) {
-  const Args a(argv, studyOptionNames(), studyFlagNames(), {"variable"});
+  std::set<std::string> options = studyOptionNames();
+  options.insert({"server", "token"});
+  const Args a(argv, options, studyFlagNames(), {"variable"});
   const optimiser::StudySpec s = studySpecFromArgs(a);
   ProgressLine line("study");
-  const optimiser::StudyResult r = optimiser::runStudy(s, [&](std::size_t done, std::size_t total) {
+  const auto progress = [&](std::size_t done, std::size_t total) {
     char buf[128];
     std::snprintf(buf, sizeof buf, "%zu / %zu cases (%.0f/s)", done, total, done / std::max(1e-9, line.elapsedSeconds()));
     line.update(buf, done == total);
-  });
+  };
+  const optimiser::StudyResult r = a.has("server") ? studyOnServer(a, s, progress) : optimiser::runStudy(s, progress);
   line.finish();
   const std::string path = outputFile(a, "study.csv");
   optimiser::writeStudyCsv(path, s, r);

@@ -84,4 +84,35 @@ optimiser::DesignResult fromResult(const v1::OptimisationResult& r, std::vector<
   return d;
 }
 
+v1::StartStudyRequest toRequest(const optimiser::StudySpec& s) {
+  v1::StartStudyRequest r;
+  *r.mutable_base_case() = proto::toMessage(s.base);
+  for (const auto& v : s.variables) {
+    v1::StudyVariable* m = r.add_variables();
+    m->set_name(v.name);
+    m->set_lower(v.lower);
+    m->set_upper(v.upper);
+    m->set_levels(v.levels);
+  }
+  for (CaseOutput o : s.outputs) r.add_outputs(info(o).name);
+  r.set_design(s.design == optimiser::StudyDesign::kGrid ? v1::STUDY_DESIGN_GRID : v1::STUDY_DESIGN_LATIN_HYPERCUBE);
+  r.set_samples(s.samples);
+  r.set_seed(s.seed);
+  return r;
+}
+
+optimiser::StudyResult fromResult(const v1::StudyResult& r) {
+  optimiser::StudyResult out;
+  out.failed = r.failed();
+  for (const auto& row : r.rows()) {
+    optimiser::StudyRow s;
+    s.inputs.assign(row.inputs().begin(), row.inputs().end());
+    s.outcome.ok = row.result().ok();
+    s.outcome.error = row.result().error();
+    for (const auto& [k, v] : row.result().values()) s.outcome.values[k] = v;
+    out.rows.push_back(std::move(s));
+  }
+  return out;
+}
+
 }  // namespace wheelset::cli

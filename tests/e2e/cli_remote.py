@@ -107,6 +107,20 @@ with tempfile.TemporaryDirectory() as tmp:
             check(len(rj["history"]) == len(lj["history"]), "optimise: the job's events give the same history length")
         else:
             check(False, f"optimise: exit {local.returncode} / {remote.returncode}: {remote.stderr.strip()}")
+        # A design study as a server job: the same rows and a byte-identical CSV.
+        study = ["study", "--variable", "guidance_stiffness_n_m=1e7:3e7:3", "--variable", "coupling_damping_degree=0.05:0.2:2",
+                 "--outputs", "traction_force_rms_n,stability_margin_per_s", "--df", "0.5"]
+        local, remote = run(study, os.path.join(tmp, "study_l")), run(study, os.path.join(tmp, "study_r"), address)
+        if local.returncode == 0 and remote.returncode == 0:
+            lj, rj = (without_paths(json.loads(p.stdout), d) for p, d in
+                      ((local, os.path.join(tmp, "study_l")), (remote, os.path.join(tmp, "study_r"))))
+            for key in ("case", "design", "cases", "failed", "csv", "rows"):
+                check(lj[key] == rj[key], f"study: the same {key} locally and on the server")
+            with open(os.path.join(tmp, "study_l", "study.csv"), "rb") as a, \
+                    open(os.path.join(tmp, "study_r", "study.csv"), "rb") as b:
+                check(a.read() == b.read(), "study: study.csv byte-identical")
+        else:
+            check(False, f"study: exit {local.returncode} / {remote.returncode}: {remote.stderr.strip()}")
         # job start / watch / get / list / cancel.
         job = lambda *a: subprocess.run([CLI, "job", *a, "--server", address], capture_output=True, text=True,
                                         timeout=COMMAND_TIMEOUT_S)
