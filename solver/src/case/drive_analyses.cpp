@@ -112,10 +112,12 @@ AnalysisReport forced(const AnalysisCase& c, const AnalysisOptions& o) {
   std::vector<CaseOutput> outputs = {CaseOutput::kContactForceWheel1Rms, CaseOutput::kContactForceWheel2Rms};
   if (method != "time")
     outputs.insert(outputs.end(), {CaseOutput::kTractionForceRms, CaseOutput::kMotorTorqueRms,
-                                   CaseOutput::kFrictionWheel1Rms, CaseOutput::kFrictionWheel2Rms});
+                                   CaseOutput::kFrictionWheel1Rms, CaseOutput::kFrictionWheel2Rms,
+                                   CaseOutput::kCouplingTorqueRms});
   if (method != "linear")
     outputs.insert(outputs.end(), {CaseOutput::kTractionForceRmsTime, CaseOutput::kMotorTorqueRmsTime,
-                                   CaseOutput::kFrictionWheel1RmsTime, CaseOutput::kFrictionWheel2RmsTime});
+                                   CaseOutput::kFrictionWheel1RmsTime, CaseOutput::kFrictionWheel2RmsTime,
+                                   CaseOutput::kCouplingTorqueRmsTime});
   CaseEvaluator evaluator;
   const CaseEvaluation e = evaluator.evaluate(c, outputs);
   AnalysisReport r;
