@@ -54,7 +54,9 @@ std::string commandHelp(const std::string& command) {
       {"hopf", std::string("wheelset hopf [case options] [--parameter coupling|guidance] [--degrees LIST]\n"
                            "  [--creepage-ratio K (default 2)] [--duration S] [--threads N] [--json]\n") + kCaseOptions},
       {"forced", std::string("wheelset forced [case options] [excitation options] [--method time|linear|both]\n"
-                             "  [--out-dir DIR] [--json]   (default: the adhesion-limit reference case, both pads)\n") +
+                             "  [--history S] [--out-dir DIR] [--json]   (default: the adhesion-limit reference case, both pads)\n"
+                             "  --history S: seconds of the record written as time histories (drive_history_<pads>.csv,\n"
+                             "  default 2; 0: none)\n") +
                      kCaseOptions + kExcitationOptions},
       {"optimise", std::string("wheelset optimise [case options] [--variable NAME=LO:HI ...] [--objective OUTPUT]\n"
                                "  [--scenario FIELD=V;FIELD=V ...] [--aggregate mean|worst] [--constraint OUTPUT<=V ...]\n"
