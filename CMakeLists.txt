@@ -17,6 +17,18 @@ if(WHEELSET_WERROR)
   add_compile_options(-Werror)
 endif()
 
+# Fuzz targets (tests/fuzz, scripts/fuzz.sh): libFuzzer needs clang. Everything is instrumented
+# for coverage and built with ASan + UBSan (any UB aborts), so a finding in the library counts.
+option(WHEELSET_FUZZ "Build the libFuzzer targets of tests/fuzz (clang only)" OFF)
+if(WHEELSET_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "WHEELSET_FUZZ=ON needs clang (-DCMAKE_CXX_COMPILER=clang++-14)")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all
+                      -fno-omit-frame-pointer -g)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
 find_package(Eigen3 3.4 REQUIRED CONFIG)
 find_package(nlohmann_json 3 REQUIRED CONFIG)
 
@@ -28,3 +40,4 @@ add_subdirectory(proto)
 add_subdirectory(server)
 add_subdirectory(clients)
 add_subdirectory(tests)
+add_subdirectory(tests/fuzz)

@@ -13,6 +13,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   openmpi-bin libopenmpi-dev
   python3-grpcio python3-numpy python3-matplotlib python3-protobuf
+  clang-14 libclang-rt-14-dev
 )
 
 missing=()

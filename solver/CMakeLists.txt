@@ -43,7 +43,10 @@ target_include_directories(wheelset_solver PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/in
 target_link_libraries(wheelset_solver PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json)
 # Complex multiply/divide without the C99 Annex G inf/NaN recovery calls (__muldc3): inputs
 # are validated finite, and the frequency-response loops are several times faster.
-target_compile_options(wheelset_solver PRIVATE -fcx-limited-range)
+# g++ only: clang 14 has no such flag (the fuzz build, WHEELSET_FUZZ; it then calls __muldc3).
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  target_compile_options(wheelset_solver PRIVATE -fcx-limited-range)
+endif()
 # The rail receptance's line loop (track.cpp) vectorises only when sqrt need not set errno: its
 # arguments are >= 0 by construction and errno is never read.
 set_source_files_properties(src/vertical/track.cpp PROPERTIES COMPILE_OPTIONS -fno-math-errno)

@@ -34,6 +34,13 @@ expect_rejected(["forces", "--speed", "300"], "--speed", "roughness table")
 expect_rejected(["hopf", "--degrees", "0.5,0.1,0.3"], "--degrees[1]", "strictly increasing")
 expect_rejected(["forced", "--time-step", "3e-4", "--method", "time"], "--time-step", "<= 0.00025")
 
+with tempfile.TemporaryDirectory() as d:
+    # A --case file with a number beyond double was an internal error (exit 1): fuzz finding.
+    bad = f"{d}/big.json"
+    with open(bad, "w") as f:
+        f.write('{"speed_m_s": 1e400}')
+    expect_rejected(["stability", "--case", bad], "--case", "number overflow")
+
 with tempfile.TemporaryDirectory() as out:
     checks += 1
     # A step that does not divide the 4 s load period is rounded down, not an error.

@@ -114,6 +114,55 @@ TEST(RequestValidation, OptimisationBoundsAndOptionsAreChecked) {
   EXPECT_TRUE(statusOf([&] { ws::toDesignProblem(ok); }).ok());
 }
 
+// Fuzz findings (tests/fuzz; the inputs are also in tests/fuzz/regressions/request_validation).
+// A study (one output) or a design problem over one variable `name` in [lower, upper].
+v1::StartStudyRequest studyOver(const std::string& name, double lower, double upper) {
+  v1::StartStudyRequest r;
+  r.add_outputs("efficiency");
+  auto* v = r.add_variables();
+  v->set_name(name);
+  v->set_lower(lower);
+  v->set_upper(upper);
+  return r;
+}
+v1::StartOptimisationRequest optimisationOver(const std::string& name, double lower, double upper) {
+  v1::StartOptimisationRequest r;
+  auto* v = r.add_variables();
+  v->set_name(name);
+  v->set_lower(lower);
+  v->set_upper(upper);
+  return r;
+}
+
+TEST(RequestValidation, AnUnknownDesignVariableIsNamedAsVariablesName) {
+  // The error named the variable's name itself as the field ("couplingWdamping_degree = 0.01").
+  const auto r = optimisationOver("couplingWdamping_degree", 0.01, 0.5);
+  expectInvalid(statusOf([&] { ws::toDesignProblem(r); }), "variables[0].name", "'couplingWdamping_degree'");
+}
+
+TEST(RequestValidation, ASeedVariableHasIntegerBoundsBelow2To64) {
+  // A seed bound of 1e300 reached a cast to uint64 (undefined behaviour) and was accepted.
+  expectInvalid(statusOf([&] { ws::toStudySpec(studyOver("seed", 1, 1e300)); }), "variables[0].upper", "1e+300");
+  EXPECT_TRUE(statusOf([&] { ws::toStudySpec(studyOver("seed", 1, 4)); }).ok());
+  expectInvalid(statusOf([&] { ws::toDesignProblem(optimisationOver("seed", -1, 3)); }), "variables[0].lower", "-1");
+}
+
+TEST(RequestValidation, ProblemErrorsNameTheRequestsFieldsNotTheLibrarys) {
+  // The library checks a study or a design problem as "study.variables[0].lower",
+  // "design.constraints[0].lower": the request has no field "study" or "design".
+  const auto s = statusOf([&] { ws::toStudySpec(studyOver("guidance_stiffness_n_m", 6e7, 5e6)); });
+  expectInvalid(s, "variables[0].lower", "6e+07");
+  EXPECT_EQ(s.error_message().find("study."), std::string::npos) << s.error_message();
+  v1::StartOptimisationRequest r;
+  auto* c = r.add_constraints();
+  c->set_output("stability_margin_per_s");
+  c->set_lower(1);
+  c->set_upper(0);
+  const auto d = statusOf([&] { ws::toDesignProblem(r); });
+  expectInvalid(d, "constraints[0].lower", "1");
+  EXPECT_EQ(d.error_message().find("design."), std::string::npos) << d.error_message();
+}
+
 class JobManagerTest : public ::testing::Test {
  protected:
   void SetUp() override {

@@ -64,6 +64,55 @@ TEST(AnalysisCase, BadInputNamesTheField) {
   EXPECT_EQ(rejectedField([&] { parameterTable(f); }), "case.overrides.no.such_key");
 }
 
+// Fuzz findings (tests/fuzz; the inputs are also in tests/fuzz/regressions/case_parser).
+TEST(AnalysisCase, JsonTextThatIsNotJsonIsAValidationError) {
+  // A number beyond double's range made the JSON parser throw out_of_range, not parse_error:
+  // `wheelset --case` reported it as an internal error (exit 1) instead of bad input.
+  EXPECT_EQ(rejectedField([] { AnalysisCase::fromJsonText("61e308"); }), "case");
+  EXPECT_EQ(rejectedField([] { AnalysisCase::fromJsonText(R"({"speed_m_s": 1e400})"); }), "case");
+  EXPECT_EQ(rejectedField([] { AnalysisCase::fromJsonText("{"); }), "case");
+  EXPECT_EQ(rejectedField([] { AnalysisCase::fromJsonText(R"({"pads": "soft"})"); }), "case.pads");
+  EXPECT_EQ(AnalysisCase::fromJsonText(AnalysisCase{}.toJson().dump()).toJson(), AnalysisCase{}.toJson());
+}
+
+TEST(AnalysisCase, ErrorMessagesAreUtf8) {
+  // The parser quotes the bytes it last read (here a lone 0xEF), and a value's excerpt was cut
+  // at 40 bytes, inside a two-byte character: messages that JSON output cannot carry.
+  auto message = [](const std::string& text) {
+    try {
+      AnalysisCase::fromJsonText(text);
+    } catch (const ValidationError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  std::string accents;
+  for (int i = 0; i < 30; ++i) accents += "\xc3\xa9";
+  for (const std::string& text : {std::string("\xef"), "{\"padz\": \"" + accents + "\"}"}) {
+    const std::string m = message(text);
+    ASSERT_FALSE(m.empty());
+    EXPECT_NO_THROW((void)nlohmann::json(m).dump()) << m;
+  }
+  EXPECT_NE(message("{\"padz\": \"" + accents + "\"}").find("case.padz = \"\\u00e9"), std::string::npos);
+}
+
+TEST(AnalysisCase, ElasticModesBeyondIntAreRejectedBeforeTheCast) {
+  // 1e300 was cast to int before the range check: undefined behaviour (UBSan in the fuzz build).
+  EXPECT_EQ(rejectedField([] { AnalysisCase::fromJson({{"elastic_modes", 1e300}}); }), "case.elastic_modes");
+  EXPECT_EQ(rejectedField([] { AnalysisCase::fromJson({{"elastic_modes", 3e9}}); }), "case.elastic_modes");
+  EXPECT_EQ(AnalysisCase::fromJson({{"elastic_modes", 10.0}}).elastic_modes, 10);
+}
+
+TEST(AnalysisCase, SeedByNameIsAnIntegerBelow2To64) {
+  // set("seed", 1e300) (a study or design variable) cast it to uint64: undefined behaviour.
+  AnalysisCase c;
+  EXPECT_EQ(rejectedField([&] { c.set("seed", 1e300); }), "case.seed");
+  EXPECT_EQ(rejectedField([&] { c.set("seed", 0x1p64); }), "case.seed");
+  EXPECT_EQ(rejectedField([&] { c.set("seed", 2.5); }), "case.seed");
+  c.set("seed", 0x1p63);
+  EXPECT_EQ(c.seed, std::uint64_t{1} << 63);
+}
+
 TEST(AnalysisCase, NumericFieldsAndParameterKeysBySameName) {
   AnalysisCase c;
   c.set("guidance_stiffness_n_m", 4e7);
