@@ -60,6 +60,9 @@ int runAnalysisCommand(const AnalysisCommand& command, const std::vector<std::st
       cases.push_back(c);
     }
   }
+  // `job start` starts one job per command: refuse a second preset rather than drop it.
+  if (detachJobs() && cases.size() > 1)
+    throw ValidationError("--pads", "both", "job start runs one case: give --pads rigid or --pads elastic");
   std::unique_ptr<RemoteClient> remote;
   if (a.has("server")) remote = std::make_unique<RemoteClient>(RemoteClient::fromArgs(a));
 

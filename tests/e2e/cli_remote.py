@@ -141,6 +141,10 @@ with tempfile.TemporaryDirectory() as tmp:
               "job list --json: prints `jobs` with the job")
         again = job("cancel", job_id)
         check(again.returncode == 2 and "cancel" in again.stderr, "job cancel of a finished job: exit 2 (FAILED_PRECONDITION)")
+        both = subprocess.run([CLI, "job", "start", "spectra", "--server", address], capture_output=True, text=True,
+                              timeout=COMMAND_TIMEOUT_S)
+        check(both.returncode == 2 and "--pads" in both.stderr,
+              f"job start with both pad presets: refused naming --pads (exit {both.returncode}: {both.stderr.strip()})")
         long_opt = subprocess.run([CLI, "job", "start", "optimise", "--server", address], capture_output=True,
                                   text=True, timeout=COMMAND_TIMEOUT_S)
         long_id = long_opt.stdout.strip()
