@@ -39,13 +39,7 @@ std::string Args::text(const std::string& name, const std::string& fallback) con
 
 double Args::number(const std::string& name, double fallback) const {
   const auto it = values_.find(name);
-  if (it == values_.end()) return fallback;
-  char* end = nullptr;
-  const double v = std::strtod(it->second.c_str(), &end);
-  if (it->second.empty() || end != it->second.c_str() + it->second.size())
-    throw ValidationError("--" + name, "'" + it->second + "'", "--" + name + " is a number");
-  requireFinite("--" + name, v);
-  return v;
+  return it == values_.end() ? fallback : parseNumber(it->second, "--" + name);
 }
 
 std::vector<std::string> Args::values(const std::string& name) const {
@@ -54,13 +48,10 @@ std::vector<std::string> Args::values(const std::string& name) const {
 }
 
 int Args::integer(const std::string& name, int fallback) const {
+  // Within +-1e9: any option's integer (counts, seeds, points) is far smaller.
+  constexpr long long kLimit = 1000000000;
   const auto it = values_.find(name);
-  if (it == values_.end()) return fallback;
-  char* end = nullptr;
-  const long v = std::strtol(it->second.c_str(), &end, 10);
-  if (it->second.empty() || end != it->second.c_str() + it->second.size() || v < -1000000000 || v > 1000000000)
-    throw ValidationError("--" + name, "'" + it->second + "'", "--" + name + " is an integer");
-  return static_cast<int>(v);
+  return it == values_.end() ? fallback : static_cast<int>(parseInteger(it->second, "--" + name, -kLimit, kLimit));
 }
 
 }  // namespace wheelset::cli

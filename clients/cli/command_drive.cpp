@@ -83,16 +83,6 @@ int runStability(const std::vector<std::string>& argv) {
 
 namespace {
 
-nlohmann::json cycleJson(const LimitCycle& c) {
-  return {{"state", c.state},
-          {"mode", c.mode},
-          {"frequency_hz", c.frequency_hz},
-          {"rebound_amplitude_m", c.rebound_amplitude_m},
-          {"twist_amplitude_rad", c.twist_amplitude_rad},
-          {"traction_amplitude_n", c.traction_amplitude_n},
-          {"growth_rate_per_s", c.growth_rate_per_s}};
-}
-
 FreeMotionOptions freeMotionOptions(const Args& a) {
   FreeMotionOptions o;
   o.duration_s = a.number("duration", o.duration_s);
@@ -117,7 +107,7 @@ int runFreeMotion(const std::vector<std::string>& argv) {
     csv << f.time_s[k] << ',' << f.rebound_m[k] << ',' << f.twist_rad[k] << ',' << f.traction_n[k] << '\n';
   const nlohmann::json j = {{"case", setup.analysis_case.toJson()}, {"model", m.description()}, {"regime", regimeJson(r)}, {"integrator", f.integrator},
                             {"steps_accepted", f.stats.accepted}, {"steps_rejected", f.stats.rejected},
-                            {"limit_cycle", cycleJson(f.cycle)}, {"csv", path}};
+                            {"limit_cycle", limitCycleJson(f.cycle)}, {"csv", path}};
   if (a.flag("json")) {
     std::cout << j.dump(2) << '\n';
     return 0;

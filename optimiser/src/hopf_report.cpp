@@ -3,6 +3,7 @@
 #include <sstream>
 
 #include "wheelset/case/case_models.hpp"
+#include "wheelset/case/result_json.hpp"
 #include "wheelset/drive/adhesion_limit_case.hpp"
 #include "wheelset/numerics/validation.hpp"
 #include "wheelset/optimiser/hopf_study.hpp"
@@ -29,16 +30,6 @@ std::vector<double> parseList(const std::string& text, const std::string& field)
   }
   require(!out.empty(), field, 0.0, field + " has at least one value");
   return out;
-}
-
-nlohmann::json cycleJson(const LimitCycle& c) {
-  return {{"state", c.state},
-          {"mode", c.mode},
-          {"frequency_hz", c.frequency_hz},
-          {"rebound_amplitude_m", c.rebound_amplitude_m},
-          {"twist_amplitude_rad", c.twist_amplitude_rad},
-          {"traction_amplitude_n", c.traction_amplitude_n},
-          {"growth_rate_per_s", c.growth_rate_per_s}};
 }
 
 }  // namespace
@@ -85,7 +76,7 @@ AnalysisReport hopfReport(const AnalysisCase& c, const AnalysisOptions& o, int t
     table.columns[6].values.push_back(p.cycle.rebound_amplitude_m);
     table.columns[7].values.push_back(p.cycle.traction_amplitude_n);
     points.push_back({{"damping_degree", p.damping_degree}, {"max_real_part_per_s", p.max_real_part},
-                      {"limit_cycle", cycleJson(p.cycle)}});
+                      {"limit_cycle", limitCycleJson(p.cycle)}});
   }
   r.tables.push_back(std::move(table));
   r.summary = {{"case", c.toJson()}, {"parameter", which}, {"creepage_ratio", kappa}, {"speed_m_s", h.speed_m_s},

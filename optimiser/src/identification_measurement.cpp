@@ -10,23 +10,17 @@
 
 #include "wheelset/case/case_evaluation.hpp"
 #include "wheelset/optimiser/identification.hpp"
+#include "wheelset/numerics/csv_text.hpp"
 #include "wheelset/numerics/validation.hpp"
 
 namespace wheelset::optimiser {
 
 namespace {
 
-std::string trim(std::string_view s) {
-  const auto b = s.find_first_not_of(" \t\r");
-  if (b == std::string_view::npos) return {};
-  const auto e = s.find_last_not_of(" \t\r");
-  return std::string(s.substr(b, e - b + 1));
-}
-
 std::vector<std::string> splitCells(const std::string& line) {
   std::vector<std::string> out;
   std::stringstream ss(line);
-  for (std::string cell; std::getline(ss, cell, ',');) out.push_back(trim(cell));
+  for (std::string cell; std::getline(ss, cell, ',');) out.push_back(trimCsvCell(cell));
   if (!line.empty() && line.back() == ',') out.emplace_back();
   return out;
 }
@@ -127,14 +121,14 @@ std::size_t Measurement::residualCount() const {
 FreeParameter parseFreeParameter(const std::string& text, const std::string& field) {
   FreeParameter p;
   const auto eq = text.find('=');
-  p.name = trim(text.substr(0, eq));
+  p.name = trimCsvCell(text.substr(0, eq));
   if (p.name.empty()) throw ValidationError(field, "'" + text + "'", field + " is KEY or KEY=LO:HI");
   if (eq == std::string::npos) return p;
   const std::string range = text.substr(eq + 1);
   const auto colon = range.find(':');
   if (colon == std::string::npos || range.find(':', colon + 1) != std::string::npos)
     throw ValidationError(field, "'" + text + "'", field + " is KEY or KEY=LO:HI");
-  const std::string lo = trim(range.substr(0, colon)), hi = trim(range.substr(colon + 1));
+  const std::string lo = trimCsvCell(range.substr(0, colon)), hi = trimCsvCell(range.substr(colon + 1));
   if (!lo.empty()) p.lower = cellNumber(field, p.name + " lower bound", lo);
   if (!hi.empty()) p.upper = cellNumber(field, p.name + " upper bound", hi);
   if (p.lower && p.upper && !(*p.lower < *p.upper))
@@ -161,13 +155,13 @@ Measurement parseMeasurement(std::string_view text, const std::string& kind, con
   int line_no = 0;
   for (std::string raw; std::getline(in, raw);) {
     ++line_no;
-    const std::string line = trim(raw);
+    const std::string line = trimCsvCell(raw);
     const std::string where = origin + ":" + std::to_string(line_no);
     if (line.empty()) continue;
     if (line[0] == '#') {
       if (header.empty()) {
         if (!m.description.empty()) m.description += '\n';
-        m.description += trim(line.substr(1));
+        m.description += trimCsvCell(line.substr(1));
       }
       continue;
     }

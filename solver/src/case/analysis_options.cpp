@@ -1,9 +1,6 @@
 #include "wheelset/case/analysis_options.hpp"
 
-#include <cerrno>
 #include <climits>
-#include <cmath>
-#include <cstdlib>
 
 #include "wheelset/numerics/validation.hpp"
 
@@ -24,26 +21,12 @@ std::string AnalysisOptions::text(const std::string& name, const std::string& fa
 
 double AnalysisOptions::number(const std::string& name, double fallback) const {
   const auto it = values_.find(name);
-  if (it == values_.end()) return fallback;
-  const char* s = it->second.c_str();
-  char* end = nullptr;
-  const double v = std::strtod(s, &end);
-  if (it->second.empty() || end != s + it->second.size())
-    throw ValidationError(field(name), "'" + it->second + "'", field(name) + " is a number");
-  requireFinite(field(name), v);
-  return v;
+  return it == values_.end() ? fallback : parseNumber(it->second, field(name));
 }
 
 int AnalysisOptions::integer(const std::string& name, int fallback) const {
   const auto it = values_.find(name);
-  if (it == values_.end()) return fallback;
-  const char* s = it->second.c_str();
-  char* end = nullptr;
-  errno = 0;
-  const long v = std::strtol(s, &end, 10);
-  if (it->second.empty() || end != s + it->second.size() || errno == ERANGE || v < INT_MIN || v > INT_MAX)
-    throw ValidationError(field(name), "'" + it->second + "'", field(name) + " is an integer");
-  return static_cast<int>(v);
+  return it == values_.end() ? fallback : static_cast<int>(parseInteger(it->second, field(name), INT_MIN, INT_MAX));
 }
 
 void AnalysisOptions::requireKnown(const std::set<std::string>& known) const {

@@ -15,8 +15,7 @@ namespace wheelset::analyses {
 
 namespace {
 
-OperatingPointResult operatingPoint(const AnalysisCase& c) {
-  const ParameterTable t = parameterTable(c);
+OperatingPointResult operatingPoint(const AnalysisCase& c, const ParameterTable& t) {
   return resolveOperatingPoint(c, caseDriveBase(c, t, caseWheelset(c, t)));
 }
 
@@ -31,7 +30,7 @@ ReportTable driveSpectrumTable(const std::string& name, const std::string& metho
 }  // namespace
 
 AnalysisReport creep(const AnalysisCase& c, const AnalysisOptions&) {
-  const OperatingPointResult op = operatingPoint(c);
+  const OperatingPointResult op = operatingPoint(c, parameterTable(c));
   const DriveModel& m = op.model;
   const std::string condition(toString(c.rail_condition));
   ReportTable table{"creep_curve_" + condition, "/csv",
@@ -61,9 +60,9 @@ AnalysisReport creep(const AnalysisCase& c, const AnalysisOptions&) {
 }
 
 AnalysisReport stationary(const AnalysisCase& c, const AnalysisOptions&) {
-  const OperatingPointResult op = operatingPoint(c);
-  const DriveModel& m = op.model;
   const ParameterTable t = parameterTable(c);
+  const OperatingPointResult op = operatingPoint(c, t);
+  const DriveModel& m = op.model;
   AnalysisReport r;
   nlohmann::json& j = r.summary;
   j = {{"case", c.toJson()}, {"model", m.description()}};
@@ -95,7 +94,7 @@ AnalysisReport stationary(const AnalysisCase& c, const AnalysisOptions&) {
 }
 
 AnalysisReport stability(const AnalysisCase& c, const AnalysisOptions&) {
-  const OperatingPointResult op = operatingPoint(c);
+  const OperatingPointResult op = operatingPoint(c, parameterTable(c));
   const DriveModel& m = op.model;
   AnalysisReport r;
   r.summary = {{"case", c.toJson()}, {"model", m.description()}};

@@ -40,4 +40,14 @@ nlohmann::json stabilityJson(const StabilityResult& s) {
   return j;
 }
 
+nlohmann::json limitCycleJson(const LimitCycle& c) {
+  return {{"state", c.state},
+          {"mode", c.mode},
+          {"frequency_hz", c.frequency_hz},
+          {"rebound_amplitude_m", c.rebound_amplitude_m},
+          {"twist_amplitude_rad", c.twist_amplitude_rad},
+          {"traction_amplitude_n", c.traction_amplitude_n},
+          {"growth_rate_per_s", c.growth_rate_per_s}};
+}
+
 }  // namespace wheelset

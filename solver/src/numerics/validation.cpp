@@ -1,6 +1,8 @@
 #include "wheelset/numerics/validation.hpp"
 
+#include <cerrno>
 #include <charconv>
+#include <cstdlib>
 #include <cmath>
 #include <string>
 #include <utility>
@@ -29,6 +31,24 @@ std::string indexedField(std::string_view name, std::size_t i) {
   s += std::to_string(i);
   s += ']';
   return s;
+}
+
+double parseNumber(const std::string& text, std::string_view field) {
+  char* end = nullptr;
+  const double v = std::strtod(text.c_str(), &end);
+  if (text.empty() || end != text.c_str() + text.size())
+    throw ValidationError(std::string(field), "'" + text + "'", std::string(field) + " is a number");
+  requireFinite(field, v);
+  return v;
+}
+
+long long parseInteger(const std::string& text, std::string_view field, long long lo, long long hi) {
+  char* end = nullptr;
+  errno = 0;
+  const long long v = std::strtoll(text.c_str(), &end, 10);
+  if (text.empty() || end != text.c_str() + text.size() || errno == ERANGE || v < lo || v > hi)
+    throw ValidationError(std::string(field), "'" + text + "'", std::string(field) + " is an integer");
+  return v;
 }
 
 // Every check below tests its condition first and builds the message only on failure: the

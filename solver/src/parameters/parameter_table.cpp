@@ -7,6 +7,7 @@
 #include <sstream>
 #include <vector>
 
+#include "wheelset/numerics/csv_text.hpp"
 #include "wheelset/numerics/validation.hpp"
 
 namespace wheelset {
@@ -15,13 +16,6 @@ extern const char* const kEmbeddedReferenceCsv;  // generated at build time from
 
 namespace {
 
-std::string trim(std::string_view s) {
-  const auto b = s.find_first_not_of(" \t\r");
-  if (b == std::string_view::npos) return {};
-  const auto e = s.find_last_not_of(" \t\r");
-  return std::string(s.substr(b, e - b + 1));
-}
-
 std::vector<std::string> splitCsvRow(const std::string& line) {
   // The meaning column may contain commas: split into at most 5 fields.
   std::vector<std::string> out;
@@ -29,10 +23,10 @@ std::vector<std::string> splitCsvRow(const std::string& line) {
   while (out.size() < 4) {
     const auto comma = line.find(',', start);
     if (comma == std::string::npos) break;
-    out.push_back(trim(std::string_view(line).substr(start, comma - start)));
+    out.push_back(trimCsvCell(std::string_view(line).substr(start, comma - start)));
     start = comma + 1;
   }
-  out.push_back(trim(std::string_view(line).substr(start)));
+  out.push_back(trimCsvCell(std::string_view(line).substr(start)));
   return out;
 }
 
@@ -56,7 +50,7 @@ ParameterTable ParameterTable::parse(std::string_view text, std::string origin) 
                                                  "thesis", "user", "identified"};
   while (std::getline(in, line)) {
     ++line_no;
-    const std::string trimmed = trim(line);
+    const std::string trimmed = trimCsvCell(line);
     if (trimmed.empty() || trimmed[0] == '#') continue;
     const std::string where = t.origin_ + ":" + std::to_string(line_no);
     const auto fields = splitCsvRow(trimmed);

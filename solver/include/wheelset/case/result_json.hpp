@@ -3,6 +3,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "wheelset/drive/drive_free_motion.hpp"
 #include "wheelset/drive/drive_linear.hpp"
 #include "wheelset/drive/stationary_regime.hpp"
 #include "wheelset/parameters/parameter_table.hpp"
@@ -13,5 +14,6 @@ namespace wheelset {
 nlohmann::json wheelsetJson(const WheelsetParameters& p, const ParameterTable& t);
 nlohmann::json regimeJson(const StationaryRegime& r);
 nlohmann::json stabilityJson(const StabilityResult& s);
+nlohmann::json limitCycleJson(const LimitCycle& c);
 
 }  // namespace wheelset

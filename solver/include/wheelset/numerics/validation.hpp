@@ -36,6 +36,12 @@ void requireLess(std::string_view field, double v, std::string_view bound_name, 
 /// A computed result must be finite: inputs inside their domains can still lie outside a model's
 /// numerical range. Throws ValidationError naming what was computed and where.
 void requireFiniteResult(std::string_view what, double value, std::string_view where);
+/// Text that is a whole, finite decimal number (an option's value, a list item); otherwise
+/// ValidationError(field, 'text', "<field> is a number").
+double parseNumber(const std::string& text, std::string_view field);
+/// Text that is a whole decimal integer in [lo, hi]; otherwise
+/// ValidationError(field, 'text', "<field> is an integer").
+long long parseInteger(const std::string& text, std::string_view field, long long lo, long long hi);
 /// Generic rule: throws ValidationError(field, value, rule) when !ok.
 void require(bool ok, std::string_view field, double v, std::string_view rule);
 
