@@ -19,6 +19,14 @@ void writeTables(const Args& a, AnalysisReport& r) {
     writeCsv(f, t);
     if (!t.json_pointer.empty()) r.summary[nlohmann::json::json_pointer(t.json_pointer)] = path;
   }
+  for (const ReportFile& file : r.files) {
+    const std::string path = outputFile(a, file.name);
+    std::ofstream f(path);
+    if (!f) throw ValidationError("--out-dir", "'" + path + "'", "the output file is writable");
+    f << file.text;
+    if (!f) throw ValidationError("--out-dir", "'" + path + "'", "the output file is writable");
+    if (!file.json_pointer.empty()) r.summary[nlohmann::json::json_pointer(file.json_pointer)] = path;
+  }
   for (const std::string& w : r.warnings) std::cerr << "warning: " << w << '\n';
 }
 

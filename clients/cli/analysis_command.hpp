@@ -32,8 +32,8 @@ struct AnalysisCommand {
   std::function<void(const nlohmann::json&)> print;
 };
 
-/// Writes a report's tables (into --out-dir, or --out for a single table), points the summary
-/// at the files and prints the warnings on stderr.
+/// Writes a report's tables (into --out-dir, or --out for a single table) and its files (into
+/// --out-dir), points the summary at them and prints the warnings on stderr.
 void writeTables(const Args& a, AnalysisReport& r);
 
 int runAnalysisCommand(const AnalysisCommand& command, const std::vector<std::string>& argv);

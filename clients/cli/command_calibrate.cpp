@@ -1,45 +1,21 @@
 // wheelset calibrate: the reference set fitted to the thesis's published figures it misses
-// (issue 8 §3), by the identification library. A front-end only: the targets are the constants of
-// wheelset/published.hpp written as measurements, the fits are optimiser::identify.
-//
-// Stages, each its own fit (one residual variance scales all std of a fit, so a group that cannot
-// be matched would inflate the std of a group that can):
-//   1a bending   axle.bending_diameter to bending_1 / bending_2 (80.3 / 213.1 Hz, wheels and crown
-//                only). The other estimates that move the bending modes (wheel and crown rotary
-//                inertia ratios, crown mass) change the ratio f2/f1 by a few per cent only
-//                (2.07-2.20 for a factor 2-10 on each); the published ratio 2.65 is out of reach,
-//                so they are left at their estimates and the residual is reported.
-//   1b track     track.pad_stiffness_elastic, track.pad_stiffness_rigid, track.ballast_stiffness,
-//                track.sleeper_mass_per_length to the wheelset-on-track peaks (40 / 36 Hz) and the
-//                located rail anti-resonances (200 / 150 Hz), with the stage-1a set.
-//   2  forced    guidance and coupling damping degrees, wheelset.modal_damping_ratio and
-//                roughness_level_offset_db to the published forced-response RMS at the
-//                adhesion-limit reference case (traction force, motor torque, friction per wheel;
-//                rigid and elastic pads), with the stage-1 set. The published "motor torque" is
-//                read as the electromagnetic torque (motor_torque_rms_nm) or as the torque the
-//                coupling transmits (coupling_torque_rms_nm), --motor-torque-reading; the default
-//                is the reading that fits better (kDefaultReading).
-// Writes DIR/lema_calibrated.csv (every key of the reference set; provenance "fit" for the fitted
-// keys) and DIR/lema_calibrated_residuals.csv.
+// (issue 8 §3). A front-end only: the stages, fits and files are the optimiser library's
+// calibration report (wheelset/optimiser/calibration_report.hpp), run here or on --server.
 #include <algorithm>
-#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
 #include <iostream>
-#include <optional>
 #include <sstream>
 
+#include "analysis_command.hpp"
 #include "args.hpp"
 #include "commands.hpp"
 #include "identification_output.hpp"
 #include "progress_line.hpp"
-#include "wheelset/case/case_evaluation.hpp"
-#include "wheelset/case/case_models.hpp"
-#include "wheelset/optimiser/identification.hpp"
-#include "wheelset/parameters/parameter_writer.hpp"
-#include "wheelset/parameters/published.hpp"
+#include "remote_client.hpp"
 #include "wheelset/numerics/validation.hpp"
+#include "wheelset/optimiser/calibration_report.hpp"
 
 namespace wheelset::cli {
 
@@ -47,7 +23,7 @@ namespace {
 
 const char* kCalibrateUsage =
     "usage: wheelset calibrate [--out-dir DIR] [--stage 1|all] [--motor-torque-reading R] [--threads N]\n"
-    "                          [--json] [--help]\n"
+    "                          [--json] [--server HOST:PORT [--token T]] [--help]\n"
     "Fits the estimates of the reference set to the thesis's published figures (MODEL.md 6):\n"
     "  stage 1a  axle.bending_diameter to the bending frequencies 80.3 / 213.1 Hz\n"
     "  stage 1b  pad stiffnesses (elastic, rigid), ballast stiffness and sleeper mass to the\n"
@@ -66,222 +42,47 @@ const char* kCalibrateUsage =
     "parameter key: it is printed and in the JSON, not in the file. The shipped file is\n"
     "  wheelset calibrate --out-dir solver/data\n"
     "--json prints stages (each identification result), residuals, largest_deviation,\n"
-    "roughness_level_offset_db and the written paths on stdout.\n";
+    "roughness_level_offset_db and the written paths on stdout.\n"
+    "--server HOST:PORT runs the stages as a job on the server (--threads is the server's own): the\n"
+    "same JSON and files as the local run.\n";
 
-// Relative standard error given to each published figure. The thesis quotes the vertical
-// frequencies as "about" (≈ 40 Hz) and the others to 3-4 digits; 2 % is the reading resolution of
-// "≈ 40 Hz" and weighs every figure of a group alike (relative, so a 200 Hz target does not
-// outweigh a 36 Hz one). Within a fit only the ratios of the sigmas matter for the values; the
-// reported std are scaled by the residual variance.
-constexpr double kFrequencySigmaRel = 0.02;
-// The forced-response RMS figures, read from the thesis's tables (3-4 digits): the same 2 % on a
-// log scale, each output and pads preset alike.
-constexpr double kForcedSigmaRel = 0.02;
-// Which free parameters the forced-response data determine (stage 2 is screened, then refitted
-// with those only, so that the file carries no value the data do not fix). Determined: the rank
-// test passed (identifiable), not on a bound, and a one-std band narrower than the value itself
-// (a positive parameter whose band reaches zero or its double is not an estimate), or, for the
-// roughness offset (dB, linear), narrower than 3 dB (a factor 1.4 on every RMS).
-constexpr double kMaxDeterminedRelativeStd = 1.0;
-constexpr double kMaxDeterminedOffsetStdDb = 3.0;
-// Ceres' projected line search may stop on its parameter tolerance when a parameter reaches a
-// bound; a fit is restarted from its result while that lowers the cost by more than this
-// (relative), at most kMaxRestarts times.
-constexpr double kRestartCostDecrease = 1e-6;
-constexpr int kMaxRestarts = 3;
-
-// The two readings of the thesis's "motor torque" and the case output each one fits.
-struct MotorTorqueReading {
-  const char* name;
-  const char* output;
-  const char* note;
-};
-constexpr MotorTorqueReading kReadings[] = {
-    {"electromagnetic", "motor_torque_rms_nm",
-     "motor torque: the thesis does not say whether it is the electromagnetic torque or the torque the coupling "
-     "transmits; fitted here as the electromagnetic torque i*C_m at the wheelset (motor_torque_rms_nm); "
-     "--motor-torque-reading coupling fits coupling_torque_rms_nm instead"},
-    {"coupling", "coupling_torque_rms_nm",
-     "motor torque: the thesis does not say whether it is the electromagnetic torque or the torque the coupling "
-     "transmits; fitted here as the coupling torque i*T_a at the wheelset (coupling_torque_rms_nm); "
-     "--motor-torque-reading electromagnetic fits motor_torque_rms_nm instead"},
-};
-// The reading that fits the published forced RMS better, from both runs of this command: coupling
-// (stage-2 cost 59.1 against 82.1; the torque rows +2.5 / -1.6 % against -5.9 / -9.3 %, rigid /
-// elastic pads; largest deviation 15.8 % against 20.7 %, friction wheel 2 with elastic pads).
-constexpr const char* kDefaultReading = "coupling";
-
-const MotorTorqueReading& parseReading(const std::string& s) {
-  for (const MotorTorqueReading& r : kReadings)
-    if (s == r.name) return r;
-  throw ValidationError("--motor-torque-reading", "'" + s + "'", "--motor-torque-reading is electromagnetic or coupling");
-}
-
-struct Stage {
-  std::string name;
-  std::string description;
-  optimiser::Measurement measurement;
-  std::vector<optimiser::FreeParameter> free;
-  bool screen = false;  // refit with the determined parameters only
-  optimiser::IdentificationResult result;
-  std::optional<optimiser::IdentificationResult> screening;  // the fit of every free parameter
-  std::vector<Complex> before;       // at the embedded reference set
-  std::vector<Complex> stage_start;  // at the stage's start (the previous stage's set)
-};
-
-std::string frequencyCsv(const std::vector<std::pair<std::string, double>>& targets, const std::string& what) {
-  std::ostringstream s;
-  s << "# " << what << "\nquantity,value_hz,sigma_hz\n";
-  for (const auto& [q, v] : targets) s << q << ',' << formatValue(v) << ',' << formatValue(kFrequencySigmaRel * v) << '\n';
-  return s.str();
-}
-
-std::string forcedCsv(const MotorTorqueReading& reading) {
-  const char* kOutputs[published::kForcedRmsCount] = {"traction_force_rms_n", reading.output, "friction_wheel1_rms_n",
-                                                      "friction_wheel2_rms_n"};
-  std::ostringstream s;
-  s << "# published forced response at the adhesion limit, damping degrees 0.1 (MODEL.md 6)\n"
-       "output,pads,value,sigma_rel\n";
-  for (const char* pads : {"rigid", "elastic"})
-    for (int i = 0; i < published::kForcedRmsCount; ++i) {
-      const double v = std::string(pads) == "rigid" ? published::kForcedRmsRigidPads[i] : published::kForcedRmsElasticPads[i];
-      s << kOutputs[i] << ',' << pads << ',' << formatValue(v) << ',' << formatValue(kForcedSigmaRel) << '\n';
+// The command's text output, from the report's summary (the same on both routes).
+void printSummary(const nlohmann::json& j) {
+  for (const auto& s : j["stages"]) {
+    std::cout << "stage " << s.value("name", "") << ": " << s.value("description", "") << '\n';
+    if (s.contains("screening")) {
+      std::cout << "  screening fit of every free parameter:\n";
+      printIdentificationSummary(std::cout, s["screening"], "    ");
+      std::cout << "  determined by the data (identifiable, off the bounds, std < value; offset std < 3 dB):";
+      for (const auto& name : s["screening"]["correlation"]["names"])
+        if (s["determined"].value(name.get<std::string>(), false)) std::cout << ' ' << name.get<std::string>();
+      std::cout << "\n  refit with those only, the others at the stage-1 set:\n";
     }
-  return s.str();
-}
-
-std::vector<Stage> stages(bool with_forced, const MotorTorqueReading& reading) {
-  using optimiser::parseMeasurement;
-  std::vector<Stage> out;
-  out.push_back({"1a-bending", "bending frequencies, wheels and crown only (new wheels)",
-                 parseMeasurement(frequencyCsv({{"bending_1", published::kBendingSymmetricHz},
-                                                {"bending_2", published::kBendingAntisymmetricHz}},
-                                               "published bending frequencies, new wheels (MODEL.md 6)"),
-                                  "frequencies", "published:bending"),
-                 {{"axle.bending_diameter", {}, {}, {}}},
-                 false,
-                 {},
-                 {},
-                 {},
-                 {}});
-  out.push_back({"1b-track", "wheelset on the track and rail anti-resonance, both pad presets",
-                 parseMeasurement(frequencyCsv({{"wheelset_on_track_rigid", published::kRigidOnTrackRigidPadsHz},
-                                                {"wheelset_on_track_elastic", published::kRigidOnTrackElasticPadsHz},
-                                                {"rail_antiresonance_rigid", published::kRailAntiResonanceRigidPadsHz},
-                                                {"rail_antiresonance_elastic", published::kRailAntiResonanceElasticPadsHz}},
-                                               "published vertical characteristic frequencies (MODEL.md 6)"),
-                                  "frequencies", "published:track"),
-                 {{"track.pad_stiffness_elastic", {}, {}, {}},
-                  {"track.pad_stiffness_rigid", {}, {}, {}},
-                  {"track.ballast_stiffness", {}, {}, {}},
-                  {"track.sleeper_mass_per_length", {}, {}, {}}},
-                 false,
-                 {},
-                 {},
-                 {},
-                 {}});
-  if (with_forced)
-    out.push_back({"2-forced", "forced-response RMS at the adhesion-limit reference case, both pad presets",
-                   parseMeasurement(forcedCsv(reading), "outputs", "published:forced"),
-                   {{"guidance_damping_degree", {}, {}, {}},
-                    {"coupling_damping_degree", {}, {}, {}},
-                    {"wheelset.modal_damping_ratio", {}, {}, {}},
-                    {"roughness_level_offset_db", {}, {}, {}}},
-                   true,
-                   {},
-                   {},
-                   {},
-                   {}});
-  return out;
-}
-
-// One row of the combined residual table.
-struct TableRow {
-  std::string stage, quantity, unit;
-  double measured = 0, before = 0, start = 0, after = 0, deviation_percent = 0, residual = 0;
-  std::string note;
-};
-
-std::vector<TableRow> table(const std::vector<Stage>& all, const MotorTorqueReading& reading) {
-  std::vector<TableRow> rows;
-  for (const Stage& s : all) {
-    const bool forced = s.measurement.spec.kind == optimiser::MeasurementKind::kCaseOutputs;
-    for (std::size_t i = 0; i < s.result.residuals.size(); ++i) {
-      const optimiser::ResidualRow& r = s.result.residuals[i];
-      TableRow t;
-      t.stage = s.name;
-      t.quantity = r.quantity;
-      t.unit = forced ? info(parseCaseOutput(s.measurement.outputs[i].output)).unit : "Hz";
-      t.measured = r.measured;
-      t.before = s.before.at(i).real();
-      t.start = s.stage_start.at(i).real();
-      t.after = r.model;
-      t.deviation_percent = 100.0 * (r.model - r.measured) / r.measured;
-      t.residual = r.residual;
-      if (forced && s.measurement.outputs[i].output == reading.output) t.note = reading.note;
-      rows.push_back(t);
-    }
+    printIdentificationSummary(std::cout, s, "  ");
   }
-  return rows;
-}
-
-bool determined(const optimiser::IdentifiedParameter& p) {
-  if (!p.identifiable || p.at_bound || !std::isfinite(p.std_dev)) return false;
-  if (p.name == "roughness_level_offset_db") return p.std_dev < kMaxDeterminedOffsetStdDb;
-  return p.std_dev < kMaxDeterminedRelativeStd * std::abs(p.value);
-}
-
-// identify(), restarted from its result while that lowers the cost (see kMaxRestarts); the
-// parameters keep the first start.
-optimiser::IdentificationResult fitWithRestarts(const AnalysisCase& start, const optimiser::Measurement& m,
-                                                const std::vector<optimiser::FreeParameter>& free,
-                                                const optimiser::IdentificationOptions& o) {
-  optimiser::IdentificationResult r = optimiser::identify(start, {m}, free, o);
-  for (int k = 0; k < kMaxRestarts && r.status == optimiser::FitStatus::kConverged; ++k) {
-    // The same bounds and scales as the first fit (the defaults would follow the new start).
-    std::vector<optimiser::FreeParameter> same = free;
-    for (std::size_t i = 0; i < same.size(); ++i) {
-      same[i].lower = r.parameters[i].lower;
-      same[i].upper = r.parameters[i].upper;
-      same[i].log_scale = r.parameters[i].log_scale;
-    }
-    optimiser::IdentificationResult again = optimiser::identify(r.fitted_case, {m}, same, o);
-    const bool better = again.status == optimiser::FitStatus::kConverged && again.cost < r.cost * (1 - kRestartCostDecrease);
-    if (!better) break;
-    for (std::size_t i = 0; i < again.parameters.size(); ++i) again.parameters[i].start = r.parameters[i].start;
-    again.initial_cost = r.initial_cost;
-    again.iterations += r.iterations;
-    again.evaluations += r.evaluations;
-    again.seconds += r.seconds;
-    r = std::move(again);
+  if (j.value("status", "") != "converged") return;
+  std::cout << "residual table (" << j["residual_table"].get<std::string>() << "):\n";
+  std::cout << "  stage       quantity                                      measured   reference  calibrated  deviation\n";
+  for (const auto& r : j["residuals"]) {
+    std::string q = r.value("quantity", "") + " [" + r.value("unit", "") + "]";
+    q.resize(std::max<std::size_t>(q.size(), 44), ' ');
+    std::string st = r.value("stage", "");
+    st.resize(std::max<std::size_t>(st.size(), 11), ' ');
+    std::cout << "  " << st << ' ' << q << std::setw(9) << formatFixed(r["measured"], 1) << std::setw(12)
+              << formatFixed(r["model_reference"], 1) << std::setw(12) << formatFixed(r["model_calibrated"], 1) << std::setw(9)
+              << formatFixed(r["deviation_percent"], 1) << " %\n";
   }
-  return r;
-}
-
-std::string csvCell(const std::string& s) {
-  if (s.find_first_of(",\"") == std::string::npos) return s;
-  std::string q = "\"";
-  for (char c : s) q += c == '"' ? std::string("\"\"") : std::string(1, c);
-  return q + "\"";
-}
-
-void writeTable(const std::string& path, const std::vector<TableRow>& rows) {
-  std::ofstream f(path);
-  if (!f) throw ValidationError("--out-dir", "'" + path + "'", "the residual table can be written");
-  f << "stage,quantity,unit,measured,model_reference,model_stage_start,model_calibrated,deviation_percent,residual,note\n";
-  for (const TableRow& r : rows)
-    f << r.stage << ',' << csvCell(r.quantity) << ',' << r.unit << ',' << formatValue(r.measured) << ','
-      << formatValue(r.before) << ',' << formatValue(r.start) << ',' << formatValue(r.after) << ','
-      << formatValue(r.deviation_percent) << ',' << formatValue(r.residual) << ',' << csvCell(r.note) << '\n';
-  if (!f) throw ValidationError("--out-dir", "'" + path + "'", "the residual table can be written");
-}
-
-std::string fixed(double v, int digits) {
-  std::ostringstream s;
-  s.setf(std::ios::fixed);
-  s.precision(digits);
-  s << v;
-  return s.str();
+  const nlohmann::json& worst = j["largest_deviation"];
+  if (!worst.is_null())
+    std::cout << "largest deviation: " << worst.value("stage", "") << ' ' << worst.value("quantity", "") << ' '
+              << formatFixed(worst["deviation_percent"], 1) << " %\n";
+  if (j.value("stage", "") == "all") {
+    const double offset = j["roughness_level_offset_db"];
+    std::cout << "roughness_level_offset_db = " << offset << " (a case field: --roughness-offset " << offset << ")\n"
+              << "note: " << j.value("motor_torque_note", "") << '\n';
+  }
+  std::cout << "wrote " << j["parameters_file"].get<std::string>() << " and " << j["residual_table"].get<std::string>()
+            << '\n';
 }
 
 }  // namespace
@@ -289,7 +90,7 @@ std::string fixed(double v, int digits) {
 std::string calibrateUsage() {
   std::string u = kCalibrateUsage;
   const std::string placeholder = "READING_DEFAULT";
-  return u.replace(u.find(placeholder), placeholder.size(), kDefaultReading);
+  return u.replace(u.find(placeholder), placeholder.size(), optimiser::kDefaultMotorTorqueReading);
 }
 
 int runCalibrate(const std::vector<std::string>& argv) {
@@ -298,161 +99,35 @@ int runCalibrate(const std::vector<std::string>& argv) {
       std::cout << calibrateUsage();
       return 0;
     }
-  const Args a(argv, {"out-dir", "threads", "stage", "motor-torque-reading"}, {"json"});
-  const std::string stage_option = a.text("stage", "all");
-  if (stage_option != "1" && stage_option != "all")
-    throw ValidationError("--stage", "'" + stage_option + "'", "--stage is 1 or all");
+  std::set<std::string> names = {"out-dir", "threads"};
+  for (const auto& o : optimiser::calibrateOptionNames()) names.insert(o);
+  for (const auto& o : remoteOptionNames()) names.insert(o);
+  const Args a(argv, names, {"json"});
   const std::filesystem::path dir = a.text("out-dir", ".");
   if (!std::filesystem::is_directory(dir))
     throw ValidationError("--out-dir", "'" + dir.string() + "'", "--out-dir is an existing directory");
-  const MotorTorqueReading& reading = parseReading(a.text("motor-torque-reading", kDefaultReading));
-  optimiser::IdentificationOptions o;
-  o.threads = a.integer("threads", 0);
-  o.validate();
+  std::map<std::string, std::string> values;
+  for (const auto& o : optimiser::calibrateOptionNames())
+    if (a.has(o)) values[o] = a.text(o, "");
+  const AnalysisOptions options(values, "--");
 
-  std::vector<Stage> all = stages(stage_option == "all", reading);
-  const AnalysisCase reference;  // the embedded reference set, adhesion-limit reference case
-  AnalysisCase current = reference;
-  std::map<std::string, std::string> sources;
   ProgressLine progress("calibrate");
-  bool ok = true;
-  for (Stage& s : all) {
-    s.before = optimiser::predict(reference, s.measurement);
-    s.stage_start = optimiser::predict(current, s.measurement);
-    o.progress = fitProgressCallback(progress, "stage " + s.name);
-    s.result = fitWithRestarts(current, s.measurement, s.free, o);
-    if (s.screen && s.result.status == optimiser::FitStatus::kConverged) {
-      std::vector<optimiser::FreeParameter> kept;
-      for (std::size_t i = 0; i < s.free.size(); ++i)
-        if (determined(s.result.parameters[i])) kept.push_back(s.free[i]);
-      if (!kept.empty() && kept.size() < s.free.size()) {
-        s.screening = std::move(s.result);
-        s.result = fitWithRestarts(current, s.measurement, kept, o);
-      }
-    }
-    progress.update(fitProgressText(progress, "stage " + s.name, s.result.iterations, s.result.cost, s.result.evaluations) +
-                        "  " + std::string(toString(s.result.status)),
-                    true);
-    ok = ok && (s.result.status == optimiser::FitStatus::kConverged || s.result.status == optimiser::FitStatus::kMaxIterations) &&
-         s.result.residuals.size() == s.measurement.residualCount();
-    if (!ok) break;
-    current = s.result.fitted_case;
-    for (const auto& [key, src] : s.result.fitted_sources) sources[key] = src;
-  }
-  progress.finish();
-
-  // The calibrated set: the last fitted case's table, with every case-field result that stands for
-  // a key (the damping degrees) written to that key.
-  ParameterTable calibrated = parameterTable(current);
-  for (const char* field : {"coupling_damping_degree", "guidance_damping_degree"}) {
-    const std::string key = std::string("drive.") + field;
-    if (sources.count(key)) calibrated = calibrated.with(key, current.get(field));
-  }
-  const std::vector<TableRow> rows = ok ? table(all, reading) : std::vector<TableRow>{};
-  const TableRow* worst = nullptr;
-  for (const TableRow& r : rows)
-    if (!worst || std::abs(r.deviation_percent) > std::abs(worst->deviation_percent)) worst = &r;
-
-  const std::string param_path = (dir / "lema_calibrated.csv").string();
-  const std::string table_path = (dir / "lema_calibrated_residuals.csv").string();
-  if (ok) {
-    std::vector<std::string> comments = {
-        "Calibrated parameter set: the reference set (lema_reference.csv) with its estimates fitted to the",
-        "thesis's published figures (MODEL.md 6) by `wheelset calibrate --out-dir DIR" +
-            std::string(stage_option == "all" ? "" : " --stage " + stage_option) +
-            (std::string(reading.name) == kDefaultReading ? "" : " --motor-torque-reading " + std::string(reading.name)) +
-            "`; reproducible by that command.",
-        "Provenance 'fit' marks the fitted keys. Stages (each its own least-squares fit, 2 % relative sigma):"};
-    for (const Stage& s : all) {
-      if (s.screening) {
-        std::string screened = "  " + s.name + " screening (every free parameter; determined =";
-        for (const auto& p : s.screening->parameters) {
-          screened += " " + p.name + (determined(p) ? " yes" : " no");
-        }
-        comments.push_back(screened + "):");
-        for (const auto& p : s.screening->parameters)
-          comments.push_back("    " + p.name + " = " + formatValue(p.value) + " +- " + formatValue(p.std_dev) +
-                             (p.at_bound ? " (at a bound)" : ""));
-      }
-      comments.push_back("  " + s.name + ": " + s.description + " (" + std::string(toString(s.result.status)) + ")");
-      for (const auto& p : s.result.parameters)
-        comments.push_back("    " + p.name + " = " + formatValue(p.value) + " +- " + formatValue(p.std_dev) +
-                           (p.identifiable ? "" : " (not identifiable: kept at its start)") +
-                           (p.name == "roughness_level_offset_db" ? " (a case field, not a key of this file)" : ""));
-    }
-    if (worst)
-      comments.push_back("Largest deviation from a published figure: " + worst->stage + " " + worst->quantity + " " +
-                         fixed(worst->deviation_percent, 1) + " %.");
-    writeParameterFile(param_path, calibrated, comments, sources);
-    writeTable(table_path, rows);
-  }
-
-  const double offset = current.roughness_level_offset_db;
-  if (a.flag("json")) {
-    nlohmann::json st = nlohmann::json::array();
-    for (const Stage& s : all) {
-      nlohmann::json j = identificationJson(s.result);
-      j["name"] = s.name;
-      j["description"] = s.description;
-      if (s.screening) {
-        j["screening"] = identificationJson(*s.screening);
-        nlohmann::json d = nlohmann::json::object();
-        for (const auto& p : s.screening->parameters) d[p.name] = determined(p);
-        j["determined"] = d;
-      }
-      st.push_back(j);
-    }
-    nlohmann::json res = nlohmann::json::array();
-    for (const TableRow& r : rows)
-      res.push_back({{"stage", r.stage}, {"quantity", r.quantity}, {"unit", r.unit}, {"measured", r.measured},
-                     {"model_reference", r.before}, {"model_stage_start", r.start}, {"model_calibrated", r.after},
-                     {"deviation_percent", r.deviation_percent}, {"residual", r.residual}, {"note", r.note}});
-    nlohmann::json j = {{"status", ok ? "converged" : "failed"},
-                        {"stages", st},
-                        {"residuals", res},
-                        {"roughness_level_offset_db", offset},
-                        {"motor_torque_reading", reading.name},
-                        {"motor_torque_note", reading.note},
-                        {"parameters_file", ok ? nlohmann::json(param_path) : nlohmann::json(nullptr)},
-                        {"residual_table", ok ? nlohmann::json(table_path) : nlohmann::json(nullptr)}};
-    j["largest_deviation"] = worst ? nlohmann::json{{"stage", worst->stage},
-                                                    {"quantity", worst->quantity},
-                                                    {"deviation_percent", worst->deviation_percent}}
-                                   : nlohmann::json(nullptr);
-    std::cout << j.dump(2) << '\n';
+  AnalysisReport r;
+  if (a.has("server")) {
+    v1::AnalysisRequest request;  // no case: the stages start from the embedded reference set
+    for (const auto& [k, v] : values) (*request.mutable_options())[k] = v;
+    r = RemoteClient::fromArgs(a).analyse(optimiser::kCalibrateAnalysis, request,
+                                          [&progress](const v1::JobEvent& e) { progress.update(describeEvent(e)); });
   } else {
-    for (const Stage& s : all) {
-      std::cout << "stage " << s.name << ": " << s.description << '\n';
-      if (s.screening) {
-        std::cout << "  screening fit of every free parameter:\n";
-        printIdentificationSummary(std::cout, *s.screening, "    ");
-        std::cout << "  determined by the data (identifiable, off the bounds, std < value; offset std < 3 dB):";
-        for (const auto& p : s.screening->parameters)
-          if (determined(p)) std::cout << ' ' << p.name;
-        std::cout << "\n  refit with those only, the others at the stage-1 set:\n";
-      }
-      printIdentificationSummary(std::cout, s.result, "  ");
-    }
-    if (ok) {
-      std::cout << "residual table (" << table_path << "):\n";
-      std::cout << "  stage       quantity                                      measured   reference  calibrated  deviation\n";
-      for (const TableRow& r : rows) {
-        std::string q = r.quantity + " [" + r.unit + "]";
-        q.resize(std::max<std::size_t>(q.size(), 44), ' ');
-        std::string st = r.stage;
-        st.resize(std::max<std::size_t>(st.size(), 11), ' ');
-        std::cout << "  " << st << ' ' << q << std::setw(9) << fixed(r.measured, 1) << std::setw(12) << fixed(r.before, 1)
-                  << std::setw(12) << fixed(r.after, 1) << std::setw(9) << fixed(r.deviation_percent, 1) << " %\n";
-      }
-      if (worst)
-        std::cout << "largest deviation: " << worst->stage << ' ' << worst->quantity << ' ' << fixed(worst->deviation_percent, 1)
-                  << " %\n";
-      if (stage_option == "all")
-        std::cout << "roughness_level_offset_db = " << offset << " (a case field: --roughness-offset " << offset << ")\n"
-                  << "note: " << reading.note << '\n';
-      std::cout << "wrote " << param_path << " and " << table_path << '\n';
-    }
+    r = optimiser::calibrationReport(options, a.integer("threads", 0), fitMonitor(progress));
   }
+  const bool ok = r.summary.value("status", "") == "converged";
+  progress.update(r.summary.value("status", ""), true);
+  progress.finish();
+  writeTables(a, r);  // lema_calibrated.csv and lema_calibrated_residuals.csv into --out-dir
+
+  if (a.flag("json")) std::cout << r.summary.dump(2) << '\n';
+  else printSummary(r.summary);
   return ok ? 0 : 1;
 }
 

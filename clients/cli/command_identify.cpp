@@ -1,15 +1,19 @@
 // wheelset identify: fit parameter-file keys and numeric case fields to measurement files
 // (issue 8 §3). A front-end only: the measurements are parsed, the models evaluated and the fit
 // made by the optimiser library (wheelset/optimiser/identification.hpp).
-#include <cmath>
+#include <algorithm>
+#include <fstream>
 #include <iostream>
+#include <sstream>
 
 #include "case_options.hpp"
 #include "commands.hpp"
 #include "identification_output.hpp"
 #include "progress_line.hpp"
-#include "wheelset/optimiser/identification.hpp"
+#include "remote_client.hpp"
+#include "report_message.hpp"
 #include "wheelset/numerics/validation.hpp"
+#include "wheelset/optimiser/identification_report.hpp"
 
 namespace wheelset::cli {
 
@@ -19,6 +23,7 @@ const char* kIdentifyUsage =
     "usage: wheelset identify --measurement KIND=FILE [--measurement ...] --free KEY[=LO:HI] [--free ...]\n"
     "                         [--loss none|huber|cauchy] [--loss-scale S] [--threads N] [--max-iterations N]\n"
     "                         [--sigma-rel S] [--fd-step H] [--out FILE.csv] [--residuals FILE.csv] [--json]\n"
+    "                         [--server HOST:PORT [--token T]]\n"
     "                         [case options: --case FILE --params FILE --set KEY=VALUE,... --pads --damping\n"
     "                          --wear --crown-position --modes --roughness-offset ...]\n"
     "Fits the free parameters (parameter-file keys or numeric case fields; positive ones in log space,\n"
@@ -41,14 +46,24 @@ const char* kIdentifyUsage =
     "               case with pads elastic|rigid, fitted as ln(value)\n"
     "--out writes the fitted parameter file (fitted keys with provenance 'fit'); --residuals the\n"
     "residual table. Progress on stderr; --json prints parameters {key: {value, std, identifiable}},\n"
-    "correlation, residuals, cost, case and status on stdout.\n";
+    "correlation, residuals, cost, case and status on stdout.\n"
+    "--server HOST:PORT runs the fit as a job on the server (the files travel as text; --threads is the\n"
+    "server's own): the same JSON and files as the local run.\n";
 
-optimiser::RobustLoss parseLoss(const std::string& s) {
-  using optimiser::RobustLoss;
-  if (s == "none") return RobustLoss::kNone;
-  if (s == "huber") return RobustLoss::kHuber;
-  if (s == "cauchy") return RobustLoss::kCauchy;
-  throw ValidationError("--loss", "'" + s + "'", "--loss is none, huber or cauchy");
+// Writes text to the path of option --`option`.
+void writeText(const std::string& path, const std::string& option, const std::function<void(std::ostream&)>& write) {
+  std::ofstream f(path);
+  if (!f) throw ValidationError("--" + option, "'" + path + "'", "the path can be written");
+  write(f);
+  if (!f) throw ValidationError("--" + option, "'" + path + "'", "the path can be written");
+}
+
+std::string readText(const std::string& kind, const std::string& path) {
+  std::ifstream f(path);
+  if (!f) throw ValidationError("measurement " + kind, "'" + path + "'", "the file exists and is readable");
+  std::stringstream ss;
+  ss << f.rdbuf();
+  return ss.str();
 }
 
 }  // namespace
@@ -63,62 +78,71 @@ int runIdentify(const std::vector<std::string>& argv) {
     }
   std::set<std::string> opts = caseOptionNames();
   opts.insert({"loss", "loss-scale", "threads", "max-iterations", "sigma-rel", "fd-step", "out", "residuals"});
+  for (const auto& o : remoteOptionNames()) opts.insert(o);
   const Args a(argv, opts, caseFlagNames(), {"measurement", "free"});
   AnalysisCase base = caseFromArgs(a, OperatingPointKind::kAdhesionLimit);
   // caseFromArgs leaves the pads to the commands (several take "both"): one preset here, the one
   // the kind "rail" and the unsuffixed vertical frequencies use.
   if (a.has("pads")) base.pads = parsePadPreset(a.text("pads", ""), "--pads");
 
-  optimiser::IdentificationOptions o;
-  o.loss = parseLoss(a.text("loss", "none"));
-  o.loss_scale = a.number("loss-scale", o.loss_scale);
-  o.threads = a.integer("threads", 0);
-  o.max_iterations = a.integer("max-iterations", o.max_iterations);
-  o.default_sigma_rel = a.number("sigma-rel", o.default_sigma_rel);
-  if (a.has("fd-step")) o.fd_relative_step = a.number("fd-step", 0.0);
+  // The identification's options, as the library reads them (--free joined into one list).
+  std::map<std::string, std::string> values;
+  for (const std::string& name : optimiser::identifyOptionNames())
+    if (name != "free" && a.has(name)) values[name] = a.text(name, "");
+  std::string free;
+  for (const std::string& f : a.values("free")) free += (free.empty() ? "" : ",") + f;
+  if (free.empty()) throw ValidationError("--free", "(missing)", "at least one --free KEY[=LO:HI]");
+  values["free"] = free;
+  const AnalysisOptions options(values, "--");
 
-  std::vector<optimiser::Measurement> data;
+  std::vector<optimiser::MeasurementText> data;
   for (const std::string& m : a.values("measurement")) {
     const auto eq = m.find('=');
     if (eq == std::string::npos || eq == 0 || eq + 1 == m.size())
       throw ValidationError("--measurement", "'" + m + "'", "--measurement is KIND=FILE");
-    data.push_back(optimiser::loadMeasurement(m.substr(0, eq), m.substr(eq + 1), o.default_sigma_rel));
+    const std::string kind = m.substr(0, eq), path = m.substr(eq + 1);
+    data.push_back({kind, path, readText(kind, path)});
   }
   if (data.empty()) throw ValidationError("--measurement", "(missing)", "at least one --measurement KIND=FILE");
-  std::vector<optimiser::FreeParameter> free;
-  for (const std::string& f : a.values("free")) free.push_back(optimiser::parseFreeParameter(f));
-  if (free.empty()) throw ValidationError("--free", "(missing)", "at least one --free KEY[=LO:HI]");
 
   ProgressLine progress("identify");
-  o.progress = fitProgressCallback(progress, "");
-  const optimiser::IdentificationResult r = optimiser::identify(base, data, free, o);
-  progress.update(fitProgressText(progress, "", r.iterations, r.cost, r.evaluations) + "  " + std::string(toString(r.status)),
-                  true);
+  AnalysisReport r;
+  if (a.has("server")) {
+    v1::AnalysisRequest request = proto::toRequest(base, options);
+    for (const auto& m : data) {
+      v1::MeasurementFile* f = request.add_measurements();
+      f->set_kind(m.kind);
+      f->set_origin(m.origin);
+      f->set_text(m.text);
+    }
+    r = RemoteClient::fromArgs(a).analyse(optimiser::kIdentifyAnalysis, request,
+                                          [&progress](const v1::JobEvent& e) { progress.update(describeEvent(e)); });
+  } else {
+    r = optimiser::identificationReport(base, data, options, a.integer("threads", 0), fitMonitor(progress));
+  }
+  const std::string status = r.summary.value("status", "");
+  progress.update(status, true);
   progress.finish();
 
   if (a.has("out")) {
-    std::vector<std::string> comments = {"Fitted by wheelset identify (status " + std::string(toString(r.status)) +
-                                         ", cost " + formatValue(r.cost) + ") from:"};
-    for (const auto& m : data) comments.push_back("  " + m.kind + "=" + m.origin);
-    for (const auto& p : r.parameters)
-      comments.push_back("  " + p.name + " = " + formatValue(p.value) + " +- " + formatValue(p.std_dev) +
-                         (p.identifiable ? "" : " (not identifiable: kept at its start)"));
-    optimiser::writeFittedParameters(a.text("out", ""), r, comments);
+    const auto file = std::find_if(r.files.begin(), r.files.end(), [](const ReportFile& f) { return f.json_pointer == "/out"; });
+    if (file == r.files.end()) {
+      std::cerr << "warning: the fit did not succeed (" << status << "): no parameter file written to " << a.text("out", "")
+                << '\n';
+    } else {
+      writeText(a.text("out", ""), "out", [&](std::ostream& f) { f << file->text; });
+      r.summary["out"] = a.text("out", "");
+    }
   }
-  if (a.has("residuals")) optimiser::writeResidualTable(a.text("residuals", ""), r);
+  if (a.has("residuals")) {
+    writeText(a.text("residuals", ""), "residuals", [&](std::ostream& f) { writeCsv(f, r.tables.at(0)); });
+    r.summary["residual_table"] = a.text("residuals", "");
+  }
+  for (const std::string& w : r.warnings) std::cerr << "warning: " << w << '\n';
 
-  if (a.flag("json")) {
-    nlohmann::json meas = nlohmann::json::array();
-    for (const auto& m : data)
-      meas.push_back({{"kind", m.kind}, {"file", m.origin}, {"description", m.description}, {"residuals", m.residualCount()}});
-    nlohmann::json j = identificationJson(r);
-    j["measurements"] = meas;
-    j["out"] = a.has("out") ? nlohmann::json(a.text("out", "")) : nlohmann::json(nullptr);
-    std::cout << j.dump(2) << '\n';
-  } else {
-    printIdentificationSummary(std::cout, r);
-  }
-  return r.status == optimiser::FitStatus::kConverged || r.status == optimiser::FitStatus::kMaxIterations ? 0 : 1;
+  if (a.flag("json")) std::cout << r.summary.dump(2) << '\n';
+  else printIdentificationSummary(std::cout, r.summary);
+  return status == "converged" || status == "max_iterations" ? 0 : 1;
 }
 
 }  // namespace wheelset::cli

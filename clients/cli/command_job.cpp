@@ -43,14 +43,14 @@ int start(const std::vector<std::string>& argv) {
       {"optimise", runOptimise}, {"study", runStudy},     {"forced", runForced},   {"modes", runModes},       {"receptance", runReceptance},
       {"track", runTrack},       {"frf", runFrf},         {"spectra", runSpectra},   {"forces", runForces},
       {"creep", runCreep},       {"stationary", runStationary}, {"stability", runStability},
-      {"hopf", runHopf}};
+      {"hopf", runHopf},         {"identify", runIdentify}, {"calibrate", runCalibrate}};
   std::string list;
   for (const auto& [k, f] : kinds) list += (list.empty() ? "" : ", ") + k;
   if (argv.size() < 2) throw ValidationError("job start", "(missing)", "job start takes a kind: " + list);
   const auto it = kinds.find(argv[1]);
   if (it == kinds.end())
     throw ValidationError("job start", "'" + argv[1] + "'",
-                          "a kind the server runs as a job: " + list + " (identify and calibrate run locally)");
+                          "a kind the server runs as a job: " + list);
   std::vector<std::string> rest(argv.begin() + 2, argv.end());
   bool json = false;
   for (const auto& x : rest) json = json || x == "--json";

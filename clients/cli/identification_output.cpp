@@ -1,72 +1,43 @@
 // Output pieces shared by identify and calibrate (identification_output.hpp).
 #include "identification_output.hpp"
 
-#include <cmath>
+#include <sstream>
 
 #include "wheelset/numerics/validation.hpp"
 
 namespace wheelset::cli {
 
-nlohmann::json finiteOrNull(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
-
-std::string fitProgressText(const ProgressLine& progress, const std::string& label, int iteration, double cost,
-                            int evaluations) {
-  const double s = progress.elapsedSeconds();
-  return (label.empty() ? "" : label + "  ") + "iteration " + std::to_string(iteration) + "  cost " + formatValue(cost) +
-         "  evaluations " + std::to_string(evaluations) + "  (" +
-         std::to_string(static_cast<int>(s > 0 ? evaluations / s : 0)) + " evaluations/s)";
-}
-
-std::function<bool(const optimiser::FitProgress&)> fitProgressCallback(ProgressLine& progress, const std::string& label) {
-  return [&progress, label](const optimiser::FitProgress& p) {
-    progress.update(fitProgressText(progress, label, p.iteration, p.cost, p.evaluations));
+optimiser::FitMonitor fitMonitor(ProgressLine& progress) {
+  return [&progress](const std::string& label, const optimiser::FitProgress& p) {
+    const double s = progress.elapsedSeconds();
+    progress.update((label.empty() ? "" : label + "  ") + "iteration " + std::to_string(p.iteration) + "  cost " +
+                    formatValue(p.cost) + "  evaluations " + std::to_string(p.evaluations) + "  (" +
+                    std::to_string(static_cast<int>(s > 0 ? p.evaluations / s : 0)) + " evaluations/s)");
     return true;
   };
 }
 
-nlohmann::json identificationJson(const optimiser::IdentificationResult& r) {
-  nlohmann::json params = nlohmann::json::object();
-  nlohmann::json names = nlohmann::json::array();
-  for (const auto& p : r.parameters) {
-    names.push_back(p.name);
-    params[p.name] = {{"value", p.value},         {"std", finiteOrNull(p.std_dev)}, {"identifiable", p.identifiable},
-                      {"start", p.start},         {"lower", finiteOrNull(p.lower)}, {"upper", finiteOrNull(p.upper)},
-                      {"log_scale", p.log_scale}, {"at_bound", p.at_bound}};
-  }
-  nlohmann::json corr = nlohmann::json::array();
-  for (Eigen::Index i = 0; i < r.correlation.rows(); ++i) {
-    nlohmann::json row = nlohmann::json::array();
-    for (Eigen::Index k = 0; k < r.correlation.cols(); ++k) row.push_back(finiteOrNull(r.correlation(i, k)));
-    corr.push_back(row);
-  }
-  nlohmann::json res = nlohmann::json::array();
-  for (const auto& row : r.residuals)
-    res.push_back({{"measurement", row.measurement}, {"quantity", row.quantity},
-                   {"frequency_hz", finiteOrNull(row.frequency_hz)}, {"speed_m_s", finiteOrNull(row.speed_m_s)},
-                   {"measured", row.measured}, {"model", row.model}, {"residual", row.residual}});
-  return {{"status", toString(r.status)},
-          {"message", r.message},
-          {"parameters", params},
-          {"correlation", {{"names", names}, {"matrix", corr}}},
-          {"residuals", res},
-          {"cost", r.cost},
-          {"initial_cost", finiteOrNull(r.initial_cost)},
-          {"cost_history", r.cost_history},
-          {"iterations", r.iterations},
-          {"evaluations", r.evaluations},
-          {"seconds", r.seconds},
-          {"singular_values", r.singular_values},
-          {"derived", r.derived},
-          {"case", r.fitted_case.toJson()}};
+namespace {
+// A number of the JSON as the stream prints a double; null (a NaN or infinity) as "nan".
+std::string number(const nlohmann::json& v) {
+  std::ostringstream s;
+  if (v.is_number()) s << v.get<double>();
+  else s << "nan";
+  return s.str();
 }
+}  // namespace
 
-void printIdentificationSummary(std::ostream& out, const optimiser::IdentificationResult& r, const std::string& indent) {
-  out << indent << "identification: " << toString(r.status) << (r.message.empty() ? "" : " (" + r.message + ")")
-      << ", cost " << r.initial_cost << " -> " << r.cost << ", " << r.iterations << " iterations, " << r.evaluations
-      << " evaluations, " << r.seconds << " s\n";
-  for (const auto& p : r.parameters)
-    out << indent << "  " << p.name << " = " << p.value << " +- " << p.std_dev << (p.identifiable ? "" : "  (not identifiable)")
-        << (p.at_bound ? "  (at a bound)" : "") << '\n';
+void printIdentificationSummary(std::ostream& out, const nlohmann::json& fit, const std::string& indent) {
+  const std::string message = fit.value("message", "");
+  out << indent << "identification: " << fit.value("status", "") << (message.empty() ? "" : " (" + message + ")")
+      << ", cost " << number(fit["initial_cost"]) << " -> " << number(fit["cost"]) << ", " << fit.value("iterations", 0)
+      << " iterations, " << fit.value("evaluations", 0) << " evaluations, " << number(fit["seconds"]) << " s\n";
+  for (const auto& name : fit["correlation"]["names"]) {  // the fit's order
+    const nlohmann::json& p = fit["parameters"][name.get<std::string>()];
+    out << indent << "  " << name.get<std::string>() << " = " << number(p["value"]) << " +- " << number(p["std"])
+        << (p.value("identifiable", false) ? "" : "  (not identifiable)") << (p.value("at_bound", false) ? "  (at a bound)" : "")
+        << '\n';
+  }
 }
 
 }  // namespace wheelset::cli

@@ -120,12 +120,19 @@ AnalysisReport RemoteClient::analyse(AnalysisKind kind, const AnalysisCase& c, c
 }
 
 AnalysisReport RemoteClient::analyse(const std::string& analysis, const AnalysisCase& c, const AnalysisOptions& options) {
+  return analyse(analysis, proto::toRequest(c, options));
+}
+
+AnalysisReport RemoteClient::analyse(const std::string& analysis, const v1::AnalysisRequest& request,
+                                     const std::function<void(const v1::JobEvent&)>& on_event) {
   v1::JobRequest r;
   r.mutable_analysis()->set_analysis(analysis);
-  *r.mutable_analysis()->mutable_request() = proto::toRequest(c, options);
+  *r.mutable_analysis()->mutable_request() = request;
   const v1::Job started = startJob(r);
   std::fprintf(stderr, "%s: job %s on the server\n", analysis.c_str(), started.job_id().c_str());
-  const v1::Job done = watch(started.job_id(), [](const v1::JobEvent&) {});
+  const v1::Job done = watch(started.job_id(), [&on_event](const v1::JobEvent& e) {
+    if (on_event) on_event(e);
+  });
   return proto::fromMessage(done.result().analysis());
 }
 
@@ -225,7 +232,11 @@ std::string stateName(v1::JobState s) {
 
 std::string describeEvent(const v1::JobEvent& e) {
   char text[300];
-  if (e.iteration() > 0 || e.start() > 0)
+  if (!e.message().empty() && e.current_point().empty() && (e.iteration() > 0 || e.evaluations_done() > 0))
+    // A least-squares fit (identify, calibrate): its label, iteration, cost and evaluations.
+    std::snprintf(text, sizeof text, "%s: %s iteration %d, cost %.6g, %lld evaluations", stateName(e.state()).c_str(),
+                  e.message().c_str(), e.iteration(), e.objective(), static_cast<long long>(e.evaluations_done()));
+  else if (e.iteration() > 0 || e.start() > 0)
     std::snprintf(text, sizeof text, "%s: start %d iteration %d, objective %.6g, best %.6g, %lld evaluations",
                   stateName(e.state()).c_str(), e.start(), e.iteration(), e.objective(), e.best_objective(),
                   static_cast<long long>(e.evaluations_done()));

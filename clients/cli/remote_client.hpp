@@ -50,6 +50,10 @@ class RemoteClient {
   AnalysisReport analyse(AnalysisKind kind, const AnalysisCase& c, const AnalysisOptions& options);
   /// Any analysis the server runs as a job, by name (e.g. "hopf"), watched to the end.
   AnalysisReport analyse(const std::string& analysis, const AnalysisCase& c, const AnalysisOptions& options);
+  /// The same with the request as built by the caller (e.g. identify's measurements), its job's
+  /// events passed to `on_event`.
+  AnalysisReport analyse(const std::string& analysis, const v1::AnalysisRequest& request,
+                         const std::function<void(const v1::JobEvent&)>& on_event = {});
 
   v1::Job startJob(const v1::JobRequest& request);
   v1::Job getJob(const std::string& id);

@@ -266,20 +266,4 @@ IdentificationResult identify(const AnalysisCase& base, const std::vector<Measur
   return r;
 }
 
-void writeFittedParameters(const std::string& path, const IdentificationResult& r,
-                           const std::vector<std::string>& comments) {
-  writeParameterFile(path, r.fitted_table, comments, r.fitted_sources);
-}
-
-void writeResidualTable(const std::string& path, const IdentificationResult& r) {
-  std::ofstream f(path);
-  if (!f) throw ValidationError("residual table", "'" + path + "'", "the path can be written");
-  f << "measurement,quantity,frequency_hz,speed_m_s,measured,model,residual\n";
-  auto num = [](double v) { return std::isnan(v) ? std::string() : formatValue(v); };
-  for (const ResidualRow& row : r.residuals)
-    f << row.measurement << ',' << row.quantity << ',' << num(row.frequency_hz) << ',' << num(row.speed_m_s) << ','
-      << formatValue(row.measured) << ',' << formatValue(row.model) << ',' << formatValue(row.residual) << '\n';
-  if (!f) throw ValidationError("residual table", "'" + path + "'", "the path can be written");
-}
-
 }  // namespace wheelset::optimiser

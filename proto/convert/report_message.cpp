@@ -10,6 +10,12 @@ void toMessage(const AnalysisReport& r, const std::string& model_version, v1::An
   out->set_summary_json(r.summary.dump());
   out->set_model_version(model_version);
   for (const auto& w : r.warnings) out->add_warnings(w);
+  for (const auto& f : r.files) {
+    v1::ReportFile* m = out->add_files();
+    m->set_name(f.name);
+    m->set_json_pointer(f.json_pointer);
+    m->set_text(f.text);
+  }
   for (const auto& t : r.tables) {
     v1::ReportTable* m = out->add_tables();
     m->set_name(t.name);
@@ -35,6 +41,7 @@ AnalysisReport fromMessage(const v1::AnalysisReport& m) {
       table.columns.push_back({c.name(), {c.values().begin(), c.values().end()}, {c.text().begin(), c.text().end()}});
     r.tables.push_back(std::move(table));
   }
+  for (const auto& f : m.files()) r.files.push_back({f.name(), f.json_pointer(), f.text()});
   return r;
 }
 

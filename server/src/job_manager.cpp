@@ -9,7 +9,9 @@
 #include "evaluation.hpp"
 #include "log.hpp"
 #include "report_message.hpp"
+#include "wheelset/optimiser/calibration_report.hpp"
 #include "wheelset/optimiser/hopf_report.hpp"
+#include "wheelset/optimiser/identification_report.hpp"
 #include "rpc_error.hpp"
 #include "translate.hpp"
 #include "wheelset/numerics/scalar_root.hpp"
@@ -136,14 +138,36 @@ v1::JobResult runForced(JobStore& store, const v1::StartForcedRequest& r, const 
   return result;
 }
 
-// Any analysis of one case (e.g. forced in the time domain); no hook inside the library, so a
-// cancellation takes effect before it starts only.
+// A fit's progress as a job event (identify, calibrate): its label, iteration, cost and
+// evaluations; the fit stops at its next iteration once the job is cancelled.
+optimiser::FitMonitor fitEvents(const JobContext& ctx) {
+  return [&ctx](const std::string& label, const optimiser::FitProgress& p) {
+    v1::JobEvent e;
+    e.set_iteration(p.iteration);
+    e.set_objective(p.cost);
+    e.set_evaluations_done(p.evaluations);
+    e.set_message(label.empty() ? "least squares" : label);
+    ctx.progress(e);
+    return !ctx.cancelled();
+  };
+}
+
+// Any analysis of one case (e.g. forced in the time domain), the Hopf diagram, an identification
+// or the calibration. The fits stop at a cancellation (Ceres' iteration callback); the others
+// have no hook inside the library, so a cancellation takes effect before they start only.
 v1::JobResult runAnalysisJob(const v1::StartAnalysisRequest& r, const JobContext& ctx) {
   const AnalysisSpec spec = toAnalysis(r);
   v1::JobResult result;
   if (ctx.cancelled()) return result;
-  const AnalysisReport report = spec.hopf ? optimiser::hopfReport(spec.analysis_case, spec.options, ctx.threads)
-                                          : runAnalysis(spec.kind, spec.analysis_case, spec.options);
+  AnalysisReport report;
+  if (spec.optimiser_analysis == optimiser::kHopfAnalysis)
+    report = optimiser::hopfReport(spec.analysis_case, spec.options, ctx.threads);
+  else if (spec.optimiser_analysis == optimiser::kIdentifyAnalysis)
+    report = optimiser::identificationReport(spec.analysis_case, spec.measurements, spec.options, ctx.threads, fitEvents(ctx));
+  else if (spec.optimiser_analysis == optimiser::kCalibrateAnalysis)
+    report = optimiser::calibrationReport(spec.options, ctx.threads, fitEvents(ctx));
+  else
+    report = runAnalysis(spec.kind, spec.analysis_case, spec.options);
   proto::toMessage(report, modelVersion(), result.mutable_analysis());
   v1::JobEvent ev;
   ev.set_evaluations_done(1);

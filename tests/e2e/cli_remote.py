@@ -6,8 +6,8 @@ usage: cli_remote.py WHEELSET WHEELSET_SERVER
 Starts wheelset-server on a free loopback port with a fresh store, runs every analysis command
 locally and with --server into separate output directories, and requires the same JSON on
 stdout (output paths aside) and byte-identical CSV files; `forced --method time` goes through a
-server job. Also: exit code 2 for bad input on the server (the message names the field), 4 for
-an unreachable server.
+server job, and so do identify (its measurement file travels as text) and calibrate. Also: exit
+code 2 for bad input on the server (the message names the field), 4 for an unreachable server.
 """
 import json
 import os
@@ -58,6 +58,15 @@ def run(args, out_dir, server=None):
 def without_paths(doc, out_dir):
     """The JSON with the output directory replaced, so that two runs into two directories compare."""
     return json.loads(json.dumps(doc).replace(out_dir, "OUT"))
+
+
+def without_seconds(doc):
+    """The JSON without the fits' run times ("seconds"), which differ between two runs."""
+    if isinstance(doc, dict):
+        return {k: without_seconds(v) for k, v in doc.items() if k != "seconds"}
+    if isinstance(doc, list):
+        return [without_seconds(v) for v in doc]
+    return doc
 
 
 def start_server(store, log):
@@ -121,6 +130,55 @@ with tempfile.TemporaryDirectory() as tmp:
                 check(a.read() == b.read(), "study: study.csv byte-identical")
         else:
             check(False, f"study: exit {local.returncode} / {remote.returncode}: {remote.stderr.strip()}")
+        # identify and calibrate as server jobs: the measurement files travel as text; the same
+        # JSON (run times aside) and byte-identical fitted parameter files and residual tables.
+        measurement = os.path.join(tmp, "track_frequencies.csv")
+        with open(measurement, "w") as f:
+            f.write("# closed-form track frequencies\nquantity,value_hz,sigma_hz\n"
+                    "sleeper_antiresonance_elastic,120,2\nrail_cut_on_lower_elastic,160,3\n")
+        fits = {
+            "identify": lambda d: ["identify", "--measurement", f"frequencies={measurement}", "--free",
+                                   "track.ballast_stiffness=1e7:1e9", "--free", "track.pad_stiffness_elastic",
+                                   "--out", os.path.join(d, "fitted.csv"), "--residuals", os.path.join(d, "residuals.csv")],
+            "calibrate": lambda d: ["calibrate", "--out-dir", d],
+        }
+        for name, args in fits.items():
+            runs = []
+            for side, extra in (("local", []), ("remote", ["--server", address])):
+                d = os.path.join(tmp, f"{name}_{side}")
+                os.makedirs(d)
+                runs.append((d, subprocess.run([CLI, *args(d), "--json", *extra], capture_output=True, text=True,
+                                               timeout=COMMAND_TIMEOUT_S)))
+            (ld, local), (rd, remote) = runs
+            if local.returncode != 0 or remote.returncode != 0:
+                check(False, f"{name}: exit {local.returncode} / {remote.returncode}: {remote.stderr.strip()[-300:]}")
+                continue
+            check(without_seconds(without_paths(json.loads(local.stdout), ld)) ==
+                  without_seconds(without_paths(json.loads(remote.stdout), rd)),
+                  f"{name}: the same JSON locally and on the server")
+            files = sorted(os.listdir(ld))
+            check(files == sorted(os.listdir(rd)) and len(files) == 2, f"{name}: the same files {files}")
+            for f in files:
+                with open(os.path.join(ld, f), "rb") as a, open(os.path.join(rd, f), "rb") as b:
+                    check(a.read() == b.read(), f"{name}: {f} byte-identical")
+            check("job" in remote.stderr, f"{name}: ran as a server job ({remote.stderr.strip()[-200:]})")
+        fit_job = subprocess.run([CLI, "job", "start", *fits["identify"](tmp)[:-4], "--server", address],
+                                 capture_output=True, text=True, timeout=COMMAND_TIMEOUT_S)
+        fit_dir = os.path.join(tmp, "fit_watched")
+        fit_watch = subprocess.run([CLI, "job", "watch", fit_job.stdout.strip(), "--server", address, "--json",
+                                    "--out-dir", fit_dir], capture_output=True, text=True, timeout=COMMAND_TIMEOUT_S)
+        check(fit_watch.returncode == 0 and json.loads(fit_watch.stdout or "{}").get("status") == "converged" and
+              sorted(os.listdir(fit_dir)) == ["fitted_parameters.csv", "residuals.csv"],
+              f"job start identify, job watch: the fit's summary and files ({fit_watch.stderr.strip()[-200:]})")
+        bad_file = os.path.join(tmp, "bad_frequencies.csv")
+        with open(bad_file, "w") as f:
+            f.write("quantity,value_hz,sigma_hz\nsleeper_antiresonance_elastic,abc,2\n")
+        bad_fit = subprocess.run([CLI, "identify", "--measurement", f"frequencies={bad_file}", "--free",
+                                  "track.ballast_stiffness", "--server", address], capture_output=True, text=True,
+                                 timeout=COMMAND_TIMEOUT_S)
+        check(bad_fit.returncode == 2 and f"{bad_file}:2 value_hz" in bad_fit.stderr,
+              f"a bad measurement file on the server: exit 2 naming file:line (exit {bad_fit.returncode}: "
+              f"{bad_fit.stderr.strip()})")
         # job start / watch / get / list / cancel.
         job = lambda *a: subprocess.run([CLI, "job", *a, "--server", address], capture_output=True, text=True,
                                         timeout=COMMAND_TIMEOUT_S)

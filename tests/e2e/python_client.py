@@ -49,6 +49,9 @@ ON_TRACK_PEAK_REL_TOL = 0.05
 TRACK_STATIC_REL_TOL = 0.01
 # The same sum of squared line amplitudes as the server's, in another order.
 ROUNDOFF_REL_TOL = 1e-9
+# A one-parameter fit of one closed-form frequency meets it to the solver's tolerance; 1e-6 Hz
+# is far above that and far below anything physical.
+FIT_TOLERANCE_HZ = 1e-6
 # Over one whole period of the load lines every cosine averages to zero: the mean is Q0 to round-off.
 STATIC_LOAD_REL_TOL = 1e-9
 STATIC_LOAD_N = 95e3  # not the reference 100 kN, to see the override reach the model
@@ -218,6 +221,16 @@ class PythonClient(unittest.TestCase):
         with self.assertRaises(ServerError) as e:
             c.cancel(job)
         self.assertEqual(e.exception.code, "FAILED_PRECONDITION")
+        # An identification: a closed-form frequency the model meets exactly at one ballast stiffness.
+        fit = c.start_identification([("frequencies", "lab.csv", "quantity,value_hz,sigma_hz\n"
+                                       "sleeper_antiresonance_elastic,150,3\n")], ["track.ballast_stiffness=1e7:1e10"],
+                                     {"pads": "elastic"})
+        done = c.wait(fit)
+        self.assertEqual(done["state"], "succeeded")
+        r = done["result"]
+        self.assertEqual(r.summary["status"], "converged")
+        self.assertAlmostEqual(r.summary["residuals"][0]["model"], 150.0, delta=FIT_TOLERANCE_HZ)
+        self.assertIn("track.ballast_stiffness,", r.files["fitted_parameters.csv"])
 
     def test_command_line(self):
         script = str(REPO / "clients" / "python" / "wheelset_plots.py")

@@ -1,8 +1,11 @@
 // Validation at the boundary (server/src/translate.hpp, job_manager.hpp, service.hpp): a bad
 // field of a request is an INVALID_ARGUMENT naming the field as the proto message does, its
 // value and the rule; a full job queue is RESOURCE_EXHAUSTED and the refused job is not kept,
-// a cancelled queued job frees its place; unknown jobs NOT_FOUND, finished ones FAILED_PRECONDITION.
+// a cancelled queued job frees its place; unknown jobs NOT_FOUND, finished ones FAILED_PRECONDITION;
+// an identification's measurement files are checked before its job starts, and a cancelled fit
+// stops at its next iteration.
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 #include <unistd.h>
 
 #include <cmath>
@@ -10,6 +13,7 @@
 #include <string>
 #include <thread>
 
+#include "analysis_translate.hpp"
 #include "job_manager.hpp"
 #include "log.hpp"
 #include "rpc_error.hpp"
@@ -163,6 +167,56 @@ TEST(RequestValidation, ProblemErrorsNameTheRequestsFieldsNotTheLibrarys) {
   EXPECT_EQ(d.error_message().find("design."), std::string::npos) << d.error_message();
 }
 
+// Closed-form track frequencies (no search): a fit of them takes milliseconds.
+constexpr const char* kFrequencyFile =
+    "quantity,value_hz,sigma_hz\nsleeper_antiresonance_elastic,120,2\nrail_cut_on_lower_elastic,160,3\n";
+
+v1::StartAnalysisRequest identifyRequest(const std::string& text) {
+  v1::StartAnalysisRequest r;
+  r.set_analysis("identify");
+  (*r.mutable_request()->mutable_options())["free"] = "track.ballast_stiffness=1e7:1e9,track.pad_stiffness_elastic";
+  auto* m = r.mutable_request()->add_measurements();
+  m->set_kind("frequencies");
+  m->set_origin("lab.csv");
+  m->set_text(text);
+  return r;
+}
+
+TEST(RequestValidation, AnIdentificationsFilesAndOptionsAreCheckedBeforeItsJobStarts) {
+  EXPECT_NO_THROW(ws::toAnalysis(identifyRequest(kFrequencyFile)));
+  // A bad cell is named by the file's origin and line, as locally.
+  expectInvalid(statusOf([&] { ws::toAnalysis(identifyRequest("quantity,value_hz,sigma_hz\nsleeper_antiresonance_elastic,abc,2\n")); }),
+                "lab.csv:2 value_hz", "'abc'");
+  auto no_files = identifyRequest(kFrequencyFile);
+  no_files.mutable_request()->clear_measurements();
+  expectInvalid(statusOf([&] { ws::toAnalysis(no_files); }), "request.measurements", "(missing)");
+  auto no_kind = identifyRequest(kFrequencyFile);
+  no_kind.mutable_request()->mutable_measurements(0)->clear_kind();
+  expectInvalid(statusOf([&] { ws::toAnalysis(no_kind); }), "request.measurements[0].kind", "(missing)");
+  auto huge = identifyRequest(std::string(wheelset::optimiser::kMaxMeasurementTextBytes + 1, 'x'));
+  expectInvalid(statusOf([&] { ws::toAnalysis(huge); }), "request.measurements[0].text",
+                std::to_string(wheelset::optimiser::kMaxMeasurementTextBytes + 1) + " bytes");
+  auto bad_scale = identifyRequest(kFrequencyFile);
+  (*bad_scale.mutable_request()->mutable_options())["loss-scale"] = "-1";
+  expectInvalid(statusOf([&] { ws::toAnalysis(bad_scale); }), "request.options.loss-scale", "-1");
+  auto no_free = identifyRequest(kFrequencyFile);
+  no_free.mutable_request()->mutable_options()->erase("free");
+  expectInvalid(statusOf([&] { ws::toAnalysis(no_free); }), "request.options.free", "(missing)");
+  // Measurements belong to identify only; calibrate starts from the embedded set, with no case.
+  auto track = identifyRequest(kFrequencyFile);
+  track.set_analysis("track");
+  track.mutable_request()->mutable_options()->clear();
+  expectInvalid(statusOf([&] { ws::toAnalysis(track); }), "request.measurements", "1 files");
+  v1::StartAnalysisRequest calibrate;
+  calibrate.set_analysis("calibrate");
+  EXPECT_NO_THROW(ws::toAnalysis(calibrate));
+  calibrate.mutable_request()->mutable_case_()->set_seed(3);
+  expectInvalid(statusOf([&] { ws::toAnalysis(calibrate); }), "request.case", "(set)");
+  calibrate.mutable_request()->clear_case_();
+  (*calibrate.mutable_request()->mutable_options())["stage"] = "3";
+  expectInvalid(statusOf([&] { ws::toAnalysis(calibrate); }), "request.options.stage", "'3'");
+}
+
 class JobManagerTest : public ::testing::Test {
  protected:
   void SetUp() override {
@@ -257,6 +311,50 @@ TEST_F(JobManagerTest, JobsRunCancelAndRerunWithTheRightCodes) {
   const v1::Job again = jobs.rerun(j.job_id());
   EXPECT_EQ(again.rerun_of(), j.job_id());
   EXPECT_NE(again.job_id(), j.job_id());
+}
+
+TEST_F(JobManagerTest, AnIdentificationJobReportsItsFitAndACancelledCalibrationStopsInsideItsFit) {
+  ws::JobStore store(path_);
+  ws::JobManager jobs(store, ws::JobManagerOptions{1, 4, 1});
+  auto wait = [&](const std::string& id, auto&& on_event) {
+    std::int64_t after = 0;
+    bool finished = false;
+    for (int polls = 0; !finished && polls < 1200; ++polls)
+      for (const auto& e : jobs.waitEvents(id, after, std::chrono::milliseconds(100), &finished)) {
+        after = e.sequence();
+        on_event(e);
+      }
+    return finished;
+  };
+  v1::JobRequest identify;
+  *identify.mutable_analysis() = identifyRequest(kFrequencyFile);
+  const v1::Job fit = jobs.start(identify);
+  int fit_events = 0;
+  ASSERT_TRUE(wait(fit.job_id(), [&](const v1::JobEvent& e) { fit_events += e.message() == "least squares"; }));
+  const v1::Job fitted = jobs.get(fit.job_id());
+  ASSERT_EQ(fitted.state(), v1::JOB_STATE_SUCCEEDED) << fitted.error_message();
+  EXPECT_GE(fit_events, 1);  // one per Ceres iteration
+  const auto summary = nlohmann::json::parse(fitted.result().analysis().summary_json());
+  EXPECT_EQ(summary["status"], "converged");
+  ASSERT_EQ(fitted.result().analysis().files_size(), 1);
+  EXPECT_NE(fitted.result().analysis().files(0).text().find("track.ballast_stiffness,"), std::string::npos);
+
+  // The calibration takes seconds; cancelled at its first fit event, its fit returns cancelled
+  // (the Ceres iteration callback), and the job is CANCELLED with that partial report.
+  v1::JobRequest calibrate;
+  calibrate.mutable_analysis()->set_analysis("calibrate");
+  const v1::Job cal = jobs.start(calibrate);
+  bool cancelled = false;
+  ASSERT_TRUE(wait(cal.job_id(), [&](const v1::JobEvent& e) {
+    if (!cancelled && e.message().rfind("stage ", 0) == 0) {
+      jobs.cancel(cal.job_id());
+      cancelled = true;
+    }
+  }));
+  const v1::Job stopped = jobs.get(cal.job_id());
+  EXPECT_EQ(stopped.state(), v1::JOB_STATE_CANCELLED) << stopped.error_message();
+  ASSERT_TRUE(stopped.result().has_analysis());
+  EXPECT_EQ(nlohmann::json::parse(stopped.result().analysis().summary_json())["status"], "cancelled");
 }
 
 }  // namespace

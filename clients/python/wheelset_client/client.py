@@ -102,6 +102,17 @@ class Client:
         return self.start_job("analysis", analysis=name,
                               request={"case": m.fill(pb.AnalysisCase(), case), "options": _options(options)})
 
+    def start_identification(self, measurements, free, case=None, **options):
+        """A parameter identification (Ceres) as a job -> its id. measurements: [(kind, name,
+        csv_text)] as `wheelset identify --measurement KIND=FILE` (the text travels, the server reads
+        no files); free: ["KEY", "KEY=LO:HI", ...]; options: loss, loss_scale, max_iterations, ...
+        The result's Report has the fitted parameter file in files["fitted_parameters.csv"]."""
+        opts = _options(options)
+        opts["free"] = ",".join(free)
+        files = [{"kind": k, "origin": name, "text": text} for k, name, text in measurements]
+        return self.start_job("analysis", analysis="identify",
+                              request={"case": m.fill(pb.AnalysisCase(), case), "options": opts, "measurements": files})
+
     def get_job(self, job_id):
         """The job as a dict; its result as a Report (analysis) or a dict (study, optimisation, forced)."""
         return m.job(self._call("GetJob", pb.GetJobRequest(job_id=job_id)).job, pb)

@@ -77,13 +77,15 @@ def option_text(value):
 @dataclass
 class Report:
     """An AnalysisReport: the summary (the CLI's --json document), tables as name -> {column:
-    numpy array (numbers) or list (text)}, each table's comment lines, warnings."""
+    numpy array (numbers) or list (text)}, each table's comment lines, warnings, and the files it
+    carries verbatim as name -> text (e.g. identify's fitted_parameters.csv)."""
     analysis: str
     summary: dict
     tables: dict
     comments: dict = field(default_factory=dict)
     warnings: list = field(default_factory=list)
     model_version: str = ""
+    files: dict = field(default_factory=dict)
 
     @property
     def case(self):
@@ -110,7 +112,7 @@ def report(msg):
         tables[t.name] = cols
         comments[t.name] = list(t.comments)
     return Report(msg.analysis, json.loads(msg.summary_json or "{}"), tables, comments, list(msg.warnings),
-                  msg.model_version)
+                  msg.model_version, {f.name: f.text for f in msg.files})
 
 
 def _point(p):

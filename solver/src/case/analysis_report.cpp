@@ -4,6 +4,18 @@
 
 namespace wheelset {
 
+namespace {
+void writeTextCell(std::ostream& out, const std::string& s) {
+  if (s.find_first_of(",\"\n\r") == std::string::npos) {
+    out << s;
+    return;
+  }
+  out << '"';
+  for (char c : s) out << (c == '"' ? "\"\"" : std::string(1, c));
+  out << '"';
+}
+}  // namespace
+
 void writeCsv(std::ostream& out, const ReportTable& table) {
   for (const auto& c : table.comments) out << "# " << c << '\n';
   for (std::size_t c = 0; c < table.columns.size(); ++c) out << (c ? "," : "") << table.columns[c].name;
@@ -16,7 +28,7 @@ void writeCsv(std::ostream& out, const ReportTable& table) {
       assert(col.size() == n);
       if (c) out << ',';
       if (col.text.empty()) out << col.values[r];
-      else out << col.text[r];
+      else writeTextCell(out, col.text[r]);
     }
     out << '\n';
   }

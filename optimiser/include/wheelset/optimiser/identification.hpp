@@ -240,10 +240,4 @@ struct IdentificationResult {
 IdentificationResult identify(const AnalysisCase& base, const std::vector<Measurement>& data,
                               const std::vector<FreeParameter>& free, const IdentificationOptions& options);
 
-/// The fitted parameter file (fitted_table with fitted_sources) with `comments` on top.
-void writeFittedParameters(const std::string& path, const IdentificationResult& r,
-                           const std::vector<std::string>& comments);
-/// The residual table as CSV: measurement,quantity,frequency_hz,speed_m_s,measured,model,residual.
-void writeResidualTable(const std::string& path, const IdentificationResult& r);
-
 }  // namespace wheelset::optimiser

@@ -27,15 +27,25 @@ struct ReportTable {
   std::size_t rows() const { return columns.empty() ? 0 : columns.front().size(); }
 };
 
+/// A file the report carries verbatim, for formats that are not a table of columns (e.g. a
+/// fitted parameter file, which its reader parses by its own rules).
+struct ReportFile {
+  std::string name;          // file name, e.g. "lema_calibrated.csv"
+  std::string json_pointer;  // where the summary refers to the file
+  std::string text;
+};
+
 struct AnalysisReport {
   std::string analysis;                // e.g. "track"
   nlohmann::json summary;              // carries "case": the exact case that produced it
   std::vector<ReportTable> tables;
+  std::vector<ReportFile> files;
   std::vector<std::string> warnings;   // e.g. loss of contact beyond the model's validity
 };
 
 /// Writes a table as CSV: the comment lines, the header, then one line per row with 10
-/// significant digits (the precision every CSV of the project uses).
+/// significant digits (the precision every CSV of the project uses). A text cell holding a
+/// comma, a quote or a line break is quoted (RFC 4180).
 void writeCsv(std::ostream& out, const ReportTable& table);
 
 }  // namespace wheelset

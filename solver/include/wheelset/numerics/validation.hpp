@@ -24,6 +24,8 @@ class ValidationError : public std::invalid_argument {
 
 /// Formats a double exactly enough to be re-read (shortest round-trip form).
 std::string formatValue(double v);
+/// v with `digits` digits after the point (e.g. a percentage for a table: "15.8").
+std::string formatFixed(double v, int digits);
 /// "name[i]", the field name of element i of a list.
 std::string indexedField(std::string_view name, std::size_t i);
 
