@@ -1,5 +1,4 @@
 #include <cstdio>
-#include <fstream>
 #include <iostream>
 #include <sstream>
 
@@ -14,13 +13,6 @@
 namespace wheelset::cli {
 
 namespace {
-
-std::ofstream openCsv(const std::string& path) {
-  std::ofstream f(path);
-  if (!f) throw ValidationError("--out-dir", "'" + path + "'", "output file is writable");
-  f.precision(10);
-  return f;
-}
 
 
 void printCreep(const nlohmann::json& j) {
@@ -83,41 +75,21 @@ int runStability(const std::vector<std::string>& argv) {
 
 namespace {
 
-FreeMotionOptions freeMotionOptions(const Args& a) {
-  FreeMotionOptions o;
-  o.duration_s = a.number("duration", o.duration_s);
-  o.perturbation = a.number("perturbation", o.perturbation);
-  return o;
+void printFreeMotion(const nlohmann::json& j) {
+  const auto& r = j["regime"];
+  const auto& cy = j["limit_cycle"];
+  std::printf("free motion from the regime at creepage %.6f [%s], %s\n  %s: %s at %.2f Hz, twist %.4g rad, "
+              "rebound %.4g m, traction %.4g N -> %s\n",
+              r["creepage"].get<double>(), r["branch"].get<std::string>().c_str(), j["integrator"].get<std::string>().c_str(),
+              cy["state"].get<std::string>().c_str(), cy["mode"].get<std::string>().c_str(), cy["frequency_hz"].get<double>(),
+              cy["twist_amplitude_rad"].get<double>(), cy["rebound_amplitude_m"].get<double>(),
+              cy["traction_amplitude_n"].get<double>(), j["csv"].get<std::string>().c_str());
 }
 
 }  // namespace
 
 int runFreeMotion(const std::vector<std::string>& argv) {
-  auto opts = driveOptionNames();
-  opts.insert({"duration", "perturbation"});
-  const Args a(argv, opts, driveFlagNames());
-  const DriveSetup setup = driveSetup(a);
-  const DriveModel& m = setup.point.model;
-  const StationaryRegime& r = setup.point.regime;
-  const FreeMotionResult f = freeMotion(m, r, freeMotionOptions(a));
-  const std::string path = outputFile(a, "free_motion.csv");
-  std::ofstream csv = openCsv(path);
-  csv << "# " << f.integrator << "\ntime_s,rebound_m,wheel_twist_rad,traction_force_n\n";
-  for (std::size_t k = 0; k < f.time_s.size(); ++k)
-    csv << f.time_s[k] << ',' << f.rebound_m[k] << ',' << f.twist_rad[k] << ',' << f.traction_n[k] << '\n';
-  const nlohmann::json j = {{"case", setup.analysis_case.toJson()}, {"model", m.description()}, {"regime", regimeJson(r)}, {"integrator", f.integrator},
-                            {"steps_accepted", f.stats.accepted}, {"steps_rejected", f.stats.rejected},
-                            {"limit_cycle", limitCycleJson(f.cycle)}, {"csv", path}};
-  if (a.flag("json")) {
-    std::cout << j.dump(2) << '\n';
-    return 0;
-  }
-  std::printf("free motion from the regime at creepage %.6f [%s], %s\n  %s: %s at %.2f Hz, twist %.4g rad, "
-              "rebound %.4g m, traction %.4g N -> %s\n",
-              r.creepage, r.branch(), f.integrator.c_str(), f.cycle.state.c_str(),
-              f.cycle.mode.c_str(), f.cycle.frequency_hz, f.cycle.twist_amplitude_rad, f.cycle.rebound_amplitude_m,
-              f.cycle.traction_amplitude_n, path.c_str());
-  return 0;
+  return runAnalysisCommand(driveCommand(AnalysisKind::kFreeMotion, printFreeMotion), argv);
 }
 
 int runHopf(const std::vector<std::string>& argv) {

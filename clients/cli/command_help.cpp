@@ -20,8 +20,8 @@ const char* kCaseOptions =
     "  --coupling-damping Z  --guidance-damping Z  --guidance-stiffness N/M  --undamped\n"
     "  --motor kloss|circuit  --stator-resistance-ratio R\n";
 const char* kServerOptions =
-    "server (modes, receptance, track, frf, spectra, forces, creep, stationary, stability, hopf, forced,\n"
-    "optimise, study):\n"
+    "server (every command: params, modes, receptance, track, frf, spectra, forces, creep, stationary,\n"
+    "stability, free-motion, hopf, forced, optimise, study, identify, calibrate):\n"
     "  --server HOST:PORT     run on wheelset-server; the same JSON and CSV as the local run\n"
     "  --token T              its shared token (default $WHEELSET_SERVER_TOKEN)\n"
     "  exit codes: 0 ok, 2 invalid input, 3 job failed or cancelled, 4 server unavailable\n";
@@ -35,7 +35,9 @@ const char* kExcitationOptions =
 
 std::string commandHelp(const std::string& command) {
   static const std::map<std::string, std::string> kHelp = {
-      {"params", "wheelset params [--params FILE] [--json]\n  the parameter set with units and provenance\n"},
+      {"params", std::string("wheelset params [case options] [--json]\n"
+                             "  the parameter set the case resolves to (--params FILE, or the embedded reference set, with\n"
+                             "  --set overrides), with units and provenance\n") + kCaseOptions},
       {"modes", "wheelset modes [--wear W] [--crown-position M] [--modes N] [--axle-boxes] [--json]\n"
                 "  exact torsion and bending natural frequencies\n"},
       {"receptance", "wheelset receptance [--model torsion|bending] [--method modal|exact] [--fmin HZ] [--fmax HZ]\n"

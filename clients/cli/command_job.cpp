@@ -43,7 +43,7 @@ int start(const std::vector<std::string>& argv) {
       {"optimise", runOptimise}, {"study", runStudy},     {"forced", runForced},   {"modes", runModes},       {"receptance", runReceptance},
       {"track", runTrack},       {"frf", runFrf},         {"spectra", runSpectra},   {"forces", runForces},
       {"creep", runCreep},       {"stationary", runStationary}, {"stability", runStability},
-      {"hopf", runHopf},         {"identify", runIdentify}, {"calibrate", runCalibrate}};
+      {"hopf", runHopf},         {"identify", runIdentify}, {"calibrate", runCalibrate}, {"free-motion", runFreeMotion}};
   std::string list;
   for (const auto& [k, f] : kinds) list += (list.empty() ? "" : ", ") + k;
   if (argv.size() < 2) throw ValidationError("job start", "(missing)", "job start takes a kind: " + list);

@@ -36,6 +36,8 @@ const char* rpcName(AnalysisKind k) {
     case AnalysisKind::kStationary: return "StationaryRegimes";
     case AnalysisKind::kStability: return "Stability";
     case AnalysisKind::kForced: return "LinearForcedResponse";
+    case AnalysisKind::kFreeMotion: return "StartAnalysis";  // a job (isLongAnalysis)
+    case AnalysisKind::kParameters: return "Parameters";
   }
   return "?";
 }
@@ -114,6 +116,8 @@ AnalysisReport RemoteClient::analyse(AnalysisKind kind, const AnalysisCase& c, c
     case AnalysisKind::kStationary: s = stub_->StationaryRegimes(&ctx, request, &reply); break;
     case AnalysisKind::kStability: s = stub_->Stability(&ctx, request, &reply); break;
     case AnalysisKind::kForced: s = stub_->LinearForcedResponse(&ctx, request, &reply); break;
+    case AnalysisKind::kParameters: s = stub_->Parameters(&ctx, request, &reply); break;
+    case AnalysisKind::kFreeMotion: throw RemoteError(1, "free-motion is a job");  // isLongAnalysis: not reached
   }
   if (!s.ok()) throwRemote(s, rpcName(kind));
   return proto::fromMessage(reply);

@@ -15,6 +15,7 @@ grpc::Status WheelsetService::analyse(grpc::ServerContext* ctx, const char* rpc,
     if (isLongAnalysis(kind, s.options))
       throw ValidationError("options.method", "'" + s.options.text("method", "both") + "'",
                             "options.method is linear here; the time domain is a job (StartAnalysis)");
+    // (free-motion, always in the time domain, has no quick RPC: StartAnalysis only.)
     checkCallDeadline(ctx, "before the analysis");
     const AnalysisReport r = runAnalysis(kind, s.analysis_case, s.options);
     checkCallDeadline(ctx, "during the analysis");
@@ -35,6 +36,7 @@ WHEELSET_ANALYSIS_RPC(ContactForces, AnalysisKind::kForces)
 WHEELSET_ANALYSIS_RPC(CreepCurve, AnalysisKind::kCreep)
 WHEELSET_ANALYSIS_RPC(StationaryRegimes, AnalysisKind::kStationary)
 WHEELSET_ANALYSIS_RPC(Stability, AnalysisKind::kStability)
+WHEELSET_ANALYSIS_RPC(Parameters, AnalysisKind::kParameters)
 #undef WHEELSET_ANALYSIS_RPC
 
 grpc::Status WheelsetService::LinearForcedResponse(grpc::ServerContext* ctx, const v1::AnalysisRequest* req,

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "translate.hpp"
+#include "wheelset/drive/drive_free_motion.hpp"
 #include "wheelset/optimiser/calibration_report.hpp"
 #include "wheelset/optimiser/hopf_report.hpp"
 #include "wheelset/numerics/validation.hpp"
@@ -85,6 +86,13 @@ AnalysisSpec toSpec(const v1::AnalysisRequest& r, AnalysisKind kind, const std::
   // What needs no model is checked here, so that a bad file is refused before a job starts.
   if (optimiser_analysis == optimiser::kIdentifyAnalysis) optimiser::validateIdentification(s.measurements, s.options);
   if (optimiser_analysis == optimiser::kCalibrateAnalysis) optimiser::validateCalibration(s.options);
+  if (optimiser_analysis.empty() && kind == AnalysisKind::kFreeMotion) {
+    const double duration = s.options.number("duration", FreeMotionOptions{}.duration_s);
+    const double samples = duration * FreeMotionOptions{}.output_rate_hz;
+    require(samples <= kMaxReportSeriesSamples, s.options.field("duration"), duration,
+            s.options.field("duration") + " <= " + formatValue(kMaxReportSeriesSamples / FreeMotionOptions{}.output_rate_hz) +
+                " s (the report's size limit)");
+  }
   if (optimiser_analysis.empty() && kind == AnalysisKind::kForces) {
     const double samples = s.options.number("duration", 5.0) * s.options.number("sample-rate", 10000.0);
     require(std::isfinite(samples) && samples <= kMaxReportSeriesSamples, s.options.field("duration"), samples,

@@ -25,6 +25,7 @@ SHUTDOWN_TIMEOUT_S = 15.0  # SIGTERM to exit
 
 # Small grids and coarse load lines: the comparison is exact, so size does not matter.
 COMMANDS = [
+    ["params", "--set", "drive.guidance_stiffness=3e7"],
     ["modes", "--modes", "4", "--axle-boxes"],
     ["receptance", "--model", "bending", "--points", "200"],
     ["receptance", "--model", "torsion", "--method", "exact", "--points", "100", "--crown-position", "0.8"],
@@ -35,6 +36,7 @@ COMMANDS = [
     ["creep", "--condition", "wet"],
     ["stationary"],
     ["stability", "--creepage-ratio", "1"],
+    ["free-motion", "--creepage-ratio", "2", "--duration", "2"],
     ["hopf", "--degrees", "0,0.02", "--duration", "2"],
     ["forced", "--method", "linear", "--df", "0.5", "--set", "drive.guidance_stiffness=3e7"],
     ["forced", "--method", "time", "--pads", "rigid", "--df", "0.5", "--duration", "6", "--transient", "2"],
@@ -101,7 +103,7 @@ with tempfile.TemporaryDirectory() as tmp:
             check(same_json, f"{name}: the same JSON locally and on the server")
             files = sorted(os.listdir(local_dir)) if os.path.isdir(local_dir) else []
             remote_files = sorted(os.listdir(remote_dir)) if os.path.isdir(remote_dir) else []
-            check(files == remote_files and (files or args[0] in ("modes", "stability")), f"{name}: the same CSV files {files}")
+            check(files == remote_files and (files or args[0] in ("params", "modes", "stability")), f"{name}: the same CSV files {files}")
             for f in files:
                 with open(os.path.join(local_dir, f), "rb") as a, open(os.path.join(remote_dir, f), "rb") as b:
                     check(a.read() == b.read(), f"{name}: {f} byte-identical")

@@ -10,7 +10,7 @@ from ._stubs import pb, pb_grpc
 ANALYSIS_RPCS = {"modes": "Modes", "receptance": "Receptance", "track": "TrackReceptance",
                  "frf": "VerticalFrf", "spectra": "VerticalSpectra", "forces": "ContactForces",
                  "creep": "CreepCurve", "stationary": "StationaryRegimes", "stability": "Stability",
-                 "forced": "LinearForcedResponse"}
+                 "forced": "LinearForcedResponse", "params": "Parameters"}
 # start_job kind -> (RPC, request message).
 JOB_RPCS = {"study": ("StartStudy", pb.StartStudyRequest),
             "optimisation": ("StartOptimisation", pb.StartOptimisationRequest),

@@ -31,6 +31,8 @@ const std::vector<KindInfo>& kinds() {
       {AnalysisKind::kStationary, "stationary", analyses::stationary, {}},
       {AnalysisKind::kStability, "stability", analyses::stability, {}},
       {AnalysisKind::kForced, "forced", analyses::forced, {"method", "history"}},
+      {AnalysisKind::kFreeMotion, "free-motion", analyses::freeMotion, {"duration", "perturbation"}},
+      {AnalysisKind::kParameters, "params", analyses::parameters, {}},
   };
   return k;
 }
@@ -75,7 +77,7 @@ AnalysisReport runAnalysis(AnalysisKind k, const AnalysisCase& c, const Analysis
 }
 
 bool isLongAnalysis(AnalysisKind k, const AnalysisOptions& options) {
-  return k == AnalysisKind::kForced && options.text("method", "both") != "linear";
+  return k == AnalysisKind::kFreeMotion || (k == AnalysisKind::kForced && options.text("method", "both") != "linear");
 }
 
 namespace analyses {

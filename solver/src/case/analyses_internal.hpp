@@ -16,6 +16,8 @@ AnalysisReport creep(const AnalysisCase& c, const AnalysisOptions& o);
 AnalysisReport stationary(const AnalysisCase& c, const AnalysisOptions& o);
 AnalysisReport stability(const AnalysisCase& c, const AnalysisOptions& o);
 AnalysisReport forced(const AnalysisCase& c, const AnalysisOptions& o);
+AnalysisReport freeMotion(const AnalysisCase& c, const AnalysisOptions& o);
+AnalysisReport parameters(const AnalysisCase& c, const AnalysisOptions& o);
 
 /// A frequency grid from the options fmin, fmax, points (with the analysis's defaults).
 struct GridDefaults {

@@ -1,5 +1,5 @@
-// The drive's quick analyses at a case's operating point: creep curve, stationary regimes,
-// linear stability, and the forced response (linearised, or also in the time domain).
+// The drive's analyses at a case's operating point: creep curve, stationary regimes, linear
+// stability, the forced response (linearised, or also in the time domain) and the free motion.
 #include <algorithm>
 #include <cmath>
 #include <iterator>
@@ -182,6 +182,32 @@ AnalysisReport forced(const AnalysisCase& c, const AnalysisOptions& o) {
     for (std::size_t k = 0; k < std::size(published::kForcedRmsRigidPads); ++k)
       p["published_rms"][kDriveOutputNames[k]] = pub[k];
   }
+  return r;
+}
+
+AnalysisReport freeMotion(const AnalysisCase& c, const AnalysisOptions& o) {
+  FreeMotionOptions fm;
+  fm.duration_s = o.number("duration", fm.duration_s);
+  fm.perturbation = o.number("perturbation", fm.perturbation);
+  requirePositive(o.field("duration"), fm.duration_s);
+  // The limit-cycle detection reads the last windows of a record of at least 1200 samples.
+  const double min_duration_s = 1200 / fm.output_rate_hz;
+  require(fm.duration_s >= min_duration_s, o.field("duration"), fm.duration_s,
+          o.field("duration") + " >= " + formatValue(min_duration_s) + " s (the limit-cycle windows)");
+  const OperatingPointResult op = operatingPoint(c, parameterTable(c));
+  const FreeMotionResult f = wheelset::freeMotion(op.model, op.regime, fm);
+  ReportTable table{"free_motion", "/csv", {f.integrator},
+                    {{"time_s", f.time_s, {}}, {"rebound_m", f.rebound_m, {}}, {"wheel_twist_rad", f.twist_rad, {}},
+                     {"traction_force_n", f.traction_n, {}}}};
+  AnalysisReport r;
+  r.tables.push_back(std::move(table));
+  r.summary = {{"case", c.toJson()},
+               {"model", op.model.description()},
+               {"regime", regimeJson(op.regime)},
+               {"integrator", f.integrator},
+               {"steps_accepted", f.stats.accepted},
+               {"steps_rejected", f.stats.rejected},
+               {"limit_cycle", limitCycleJson(f.cycle)}};
   return r;
 }
 

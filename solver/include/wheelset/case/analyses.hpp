@@ -26,6 +26,8 @@ enum class AnalysisKind {
   kStationary,   // stationary regimes, adhesion limit, nominal-torque speed against mu_s
   kStability,    // eigenvalues of the linearised drive at each stationary regime
   kForced,       // drive forced response at the operating point (linearised and/or time domain)
+  kFreeMotion,   // nonlinear free motion of the drive from its perturbed regime, limit cycle
+  kParameters,   // the parameter set the case resolves to (reference or file, with overrides)
 };
 std::string_view toString(AnalysisKind k);
 /// By name ("modes", ..., "forced"); ValidationError naming `field` otherwise.
@@ -40,8 +42,8 @@ const std::set<std::string>& analysisOptionNames(AnalysisKind k);
 /// is ConvergenceError.
 AnalysisReport runAnalysis(AnalysisKind k, const AnalysisCase& c, const AnalysisOptions& options);
 
-/// True when the analysis integrates in time (forced with method time or both): the server runs
-/// it as a job, not as a quick call.
+/// True when the analysis integrates in time (forced with method time or both, free-motion): the
+/// server runs it as a job, not as a quick call.
 bool isLongAnalysis(AnalysisKind k, const AnalysisOptions& options);
 
 }  // namespace wheelset
