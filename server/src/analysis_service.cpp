@@ -10,13 +10,14 @@ namespace wheelset::server {
 
 grpc::Status WheelsetService::analyse(grpc::ServerContext* ctx, const char* rpc, AnalysisKind kind,
                                       const v1::AnalysisRequest& req, v1::AnalysisReport* res) {
-  return handleCall(ctx, rpc, {{"analysis", std::string(toString(kind))}}, [&](nlohmann::json&) {
+  return handleCall(ctx, rpc, {{"analysis", std::string(toString(kind))}}, [&](nlohmann::json& detail) {
     const AnalysisSpec s = toAnalysis(req, kind);
     if (isLongAnalysis(kind, s.options))
       throw ValidationError("options.method", "'" + s.options.text("method", "both") + "'",
                             "options.method is linear here; the time domain is a job (StartAnalysis)");
     // (free-motion, always in the time domain, has no quick RPC: StartAnalysis only.)
     checkCallDeadline(ctx, "before the analysis");
+    const ComputeSlots::Slot slot = computeSlot(ctx, detail);
     const AnalysisReport r = runAnalysis(kind, s.analysis_case, s.options);
     checkCallDeadline(ctx, "during the analysis");
     proto::toMessage(r, modelVersion(), res);

@@ -19,20 +19,25 @@ std::string outputsKey(const std::vector<CaseOutput>& outputs) {
 
 }  // namespace
 
+std::optional<Evaluated> cachedOne(JobStore& store, const AnalysisCase& c, const std::vector<CaseOutput>& outputs) {
+  Evaluated r;
+  r.case_json = c.toJson().dump();
+  auto hit = store.cachedValues(modelVersion(), r.case_json, outputsKey(outputs));
+  if (!hit || !hit->count(kStaticFrictionKey) || !hit->count(kSpeedKey)) return std::nullopt;
+  r.ok = r.cached = true;
+  for (auto& [k, v] : *hit) {
+    if (k == kStaticFrictionKey) r.static_friction = v;
+    else if (k == kSpeedKey) r.speed_m_s = v;
+    else r.values[k] = v;
+  }
+  return r;
+}
+
 Evaluated evaluateOne(JobStore& store, const AnalysisCase& c, const std::vector<CaseOutput>& outputs) {
+  if (auto hit = cachedOne(store, c, outputs)) return *hit;
   Evaluated r;
   r.case_json = c.toJson().dump();
   const std::string key = outputsKey(outputs);
-  auto hit = store.cachedValues(modelVersion(), r.case_json, key);
-  if (hit && hit->count(kStaticFrictionKey) && hit->count(kSpeedKey)) {
-    r.ok = r.cached = true;
-    for (auto& [k, v] : *hit) {
-      if (k == kStaticFrictionKey) r.static_friction = v;
-      else if (k == kSpeedKey) r.speed_m_s = v;
-      else r.values[k] = v;
-    }
-    return r;
-  }
   CaseEvaluator evaluator;
   CaseEvaluation e = evaluator.evaluate(c, outputs);
   r.ok = true;

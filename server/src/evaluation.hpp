@@ -4,6 +4,7 @@
 
 #include <functional>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -22,6 +23,8 @@ struct Evaluated {
   bool cached = false;
 };
 
+/// One case from the cache, if it was evaluated before (nullopt otherwise).
+std::optional<Evaluated> cachedOne(JobStore& store, const AnalysisCase& c, const std::vector<CaseOutput>& outputs);
 /// One case; throws what the library throws (ValidationError, ConvergenceError, ...).
 Evaluated evaluateOne(JobStore& store, const AnalysisCase& c, const std::vector<CaseOutput>& outputs);
 /// Many cases over the cores (optimiser::evaluateBatch for the ones not cached); a failed case

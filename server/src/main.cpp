@@ -35,6 +35,8 @@ const char* kUsage =
     "  --workers N       jobs run at once (default 2; Ipopt solves are serialised regardless)\n"
     "  --queue N         jobs waiting for a worker before RESOURCE_EXHAUSTED (default 16)\n"
     "  --threads N       OpenMP threads per job and per BatchEvaluate (default 0 = all cores)\n"
+    "  --quick-slots N   quick calls computing at once (Evaluate on a cache miss, BatchEvaluate, the\n"
+    "                    analysis RPCs); others wait within their deadline (default 0 = the cores)\n"
     "  --token T         require metadata 'authorization: Bearer T' on every call (also from the\n"
     "                    environment variable WHEELSET_SERVER_TOKEN)\n"
     "  --help            this text\n"
@@ -71,6 +73,7 @@ int main(int argc, char** argv) {
   if (const char* t = std::getenv("WHEELSET_SERVER_TOKEN")) token = t;
   JobManagerOptions job_options;
   int threads = 0;
+  int quick_slots = 0;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto value = [&](std::string* out) {
@@ -93,6 +96,8 @@ int main(int argc, char** argv) {
     } else if (a == "--queue") {
       if (!value(&v) || !parseInt(v, 0, 100000, &job_options.queue_capacity))
         return usageError("--queue is 0..100000, got '" + v + "'");
+    } else if (a == "--quick-slots") {
+      if (!value(&v) || !parseInt(v, 0, 1024, &quick_slots)) return usageError("--quick-slots is 0..1024, got '" + v + "'");
     } else if (a == "--threads") {
       if (!value(&v) || !parseInt(v, 0, 1024, &threads)) return usageError("--threads is 0..1024, got '" + v + "'");
     } else {
@@ -118,7 +123,7 @@ int main(int argc, char** argv) {
   }
   JobManager jobs(*store, job_options);
   const auto interrupted = jobs.recover();
-  WheelsetService service(*store, jobs, ServiceOptions{token, threads});
+  WheelsetService service(*store, jobs, ServiceOptions{token, threads, quick_slots});
 
   grpc::EnableDefaultHealthCheckService(true);
   grpc::reflection::InitProtoReflectionServerBuilderPlugin();
@@ -136,7 +141,7 @@ int main(int argc, char** argv) {
   health->SetServingStatus(true);
   health->SetServingStatus(kServiceName, true);
   logLine({{"event", "listening"}, {"address", listen}, {"port", port}, {"store", store_path},
-           {"model_version", modelVersion()}, {"workers", job_options.workers}, {"queue", job_options.queue_capacity},
+           {"model_version", modelVersion()}, {"workers", job_options.workers}, {"queue", job_options.queue_capacity}, {"quick_slots", quick_slots},
            {"token", !token.empty()}, {"interrupted_at_start", interrupted}});
   if (!isLoopback(listen) && token.empty())
     logLine({{"event", "warning"}, {"message", "listening beyond loopback without --token"}});

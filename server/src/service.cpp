@@ -1,6 +1,10 @@
 #include "service.hpp"
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
+#include <optional>
+#include <thread>
 
 #include "evaluation.hpp"
 #include "log.hpp"
@@ -60,8 +64,19 @@ grpc::Status statusOfCurrentException() {
   }
 }
 
+namespace {
+int resolveSlots(int n) { return n > 0 ? n : std::max(1, static_cast<int>(std::thread::hardware_concurrency())); }
+}  // namespace
+
 WheelsetService::WheelsetService(JobStore& store, JobManager& jobs, ServiceOptions options)
-    : store_(store), jobs_(jobs), options_(std::move(options)) {}
+    : store_(store), jobs_(jobs), options_(std::move(options)), slots_(resolveSlots(options_.quick_slots)) {}
+
+ComputeSlots::Slot WheelsetService::computeSlot(grpc::ServerContext* ctx, nlohmann::json& detail) {
+  double waited_ms = 0;
+  ComputeSlots::Slot slot = slots_.acquire(ctx, &waited_ms);
+  detail["slot_wait_ms"] = std::round(waited_ms * 1000) / 1000;
+  return slot;
+}
 
 template <typename F>
 grpc::Status WheelsetService::handle(grpc::ServerContext* ctx, const char* rpc, nlohmann::json detail, F&& body) {
@@ -93,7 +108,12 @@ grpc::Status WheelsetService::Evaluate(grpc::ServerContext* ctx, const v1::Evalu
   return handle(ctx, "Evaluate", {}, [&](nlohmann::json& detail) {
     const EvaluationSpec s = toEvaluation(*req);
     checkDeadline(ctx, "before the evaluation");
-    const Evaluated e = evaluateOne(store_, s.analysis_case, s.outputs);
+    std::optional<Evaluated> hit = cachedOne(store_, s.analysis_case, s.outputs);
+    if (!hit) {  // computed: within a compute slot
+      const ComputeSlots::Slot slot = computeSlot(ctx, detail);
+      hit = evaluateOne(store_, s.analysis_case, s.outputs);
+    }
+    const Evaluated& e = *hit;
     checkDeadline(ctx, "during the evaluation");
     for (const auto& [k, v] : e.values) (*res->mutable_values())[k] = v;
     res->set_static_friction(e.static_friction);
@@ -110,6 +130,9 @@ grpc::Status WheelsetService::BatchEvaluate(grpc::ServerContext* ctx, const v1::
   return handle(ctx, "BatchEvaluate", {{"cases", req->cases_size()}}, [&](nlohmann::json& detail) {
     const BatchSpec b = toBatch(*req);
     checkDeadline(ctx, "before the evaluation");
+    // One slot, though the batch spreads over threads_per_call threads: a batch is not held back
+    // behind single evaluations, and `--threads` bounds it.
+    const ComputeSlots::Slot slot = computeSlot(ctx, detail);
     const auto results = evaluateMany(store_, b.cases, b.outputs, options_.threads_per_call);
     checkDeadline(ctx, "during the evaluation");
     int failed = 0, cached = 0;

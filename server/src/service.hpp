@@ -9,6 +9,7 @@
 #include <functional>
 #include <string>
 
+#include "compute_slots.hpp"
 #include "job_manager.hpp"
 #include "job_store.hpp"
 #include "wheelset/case/analyses.hpp"
@@ -19,6 +20,7 @@ namespace wheelset::server {
 struct ServiceOptions {
   std::string token;  // "" = no authentication; else metadata "authorization: Bearer <token>"
   int threads_per_call = 0;  // OpenMP threads of a BatchEvaluate, 0 = all cores
+  int quick_slots = 0;       // quick calls computing at once (compute_slots.hpp), 0 = the cores
 };
 
 /// DEADLINE_EXCEEDED (RpcError) when the call's deadline has passed or the client has gone.
@@ -77,10 +79,13 @@ class WheelsetService final : public v1::WheelsetService::Service {
   grpc::Status analyse(grpc::ServerContext* ctx, const char* rpc, AnalysisKind kind, const v1::AnalysisRequest& req,
                        v1::AnalysisReport* res);
   grpc::Status startJob(grpc::ServerContext* ctx, const char* rpc, const v1::JobRequest& r, v1::StartJobResponse* res);
+  /// A compute slot for this call, its wait recorded in the call's log line.
+  ComputeSlots::Slot computeSlot(grpc::ServerContext* ctx, nlohmann::json& detail);
 
   JobStore& store_;
   JobManager& jobs_;
   ServiceOptions options_;
+  ComputeSlots slots_;
   std::atomic<bool> draining_{false};
 };
 
