@@ -32,7 +32,7 @@ BENCHMARK(BM_ForcedResponseTimeDomain30s)->Arg(0)->Arg(1)->Unit(benchmark::kMill
 void BM_LinearisedRms(benchmark::State& state) {
   const auto& c = referenceCase();
   for (auto _ : state) benchmark::DoNotOptimize(linearForcedResponse(c.model, c.regime, c.loads));
-  state.SetLabel("linearise + eigen-decomposition + 4000 lines x 4 outputs");
+  state.SetLabel("linearise + eigen-decomposition + 4000 lines x 5 outputs");
 }
 BENCHMARK(BM_LinearisedRms)->Unit(benchmark::kMicrosecond);
 
@@ -40,9 +40,17 @@ void BM_LinearisedRmsPrecomputedResponse(benchmark::State& state) {
   const auto& c = referenceCase();
   const DriveFrequencyResponse h(linearise(c.model, c.regime));
   for (auto _ : state) benchmark::DoNotOptimize(linearForcedResponse(h, c.loads));
-  state.SetLabel("4000 lines x 4 outputs");
+  state.SetLabel("4000 lines x 5 outputs, lines kept");
 }
 BENCHMARK(BM_LinearisedRmsPrecomputedResponse)->Unit(benchmark::kMicrosecond);
+
+void BM_LinearisedRmsOnly(benchmark::State& state) {
+  const auto& c = referenceCase();
+  const DriveFrequencyResponse h(linearise(c.model, c.regime));
+  for (auto _ : state) benchmark::DoNotOptimize(linearForcedResponse(h, c.loads, 1.0, /*keep_lines=*/false));
+  state.SetLabel("4000 lines x 5 outputs, RMS only (an objective evaluation)");
+}
+BENCHMARK(BM_LinearisedRmsOnly)->Unit(benchmark::kMicrosecond);
 
 void BM_DriveModelConstruction(benchmark::State& state) {
   const auto& c = referenceCase();

@@ -213,6 +213,29 @@ TEST(CaseEvaluator, ComputesOnlyWhatTheOutputsNeedAndReusesTheLoads) {
   EXPECT_EQ(ev.verticalComputations(), 2);
 }
 
+TEST(CaseEvaluator, KeptExcitationAndContactOnlyLoadsChangeNoBit) {
+  // The evaluator keeps the roughness phasors across design points and computes the contact
+  // forces alone unless an axle-box output is asked for: neither may change a result.
+  const std::vector<CaseOutput> traction = {CaseOutput::kTractionForceRms, CaseOutput::kContactForceWheel1Rms};
+  CaseEvaluator ev;
+  AnalysisCase c = quickCase();
+  const auto first = ev.evaluate(c, traction).values;
+  c.seed = 9;  // another excitation: new phasors, new loads
+  const auto reseeded = ev.evaluate(c, traction).values;
+  EXPECT_NE(first.at("contact_force_wheel1_rms_n"), reseeded.at("contact_force_wheel1_rms_n"));
+  EXPECT_EQ(CaseEvaluator().evaluate(c, traction).values, reseeded);
+  c.crown_position_m = 0.9;  // another wheelset, the same excitation
+  const auto moved = ev.evaluate(c, traction).values;
+  EXPECT_EQ(CaseEvaluator().evaluate(c, traction).values, moved);
+  // Every vertical output (axle boxes too): the same traction and contact force, bit for bit.
+  const auto full = ev.evaluate(c, {CaseOutput::kTractionForceRms, CaseOutput::kContactForceWheel1Rms,
+                                    CaseOutput::kAxleBoxAccelerationWheel1Rms})
+                        .values;
+  EXPECT_EQ(full.at("traction_force_rms_n"), moved.at("traction_force_rms_n"));
+  EXPECT_EQ(full.at("contact_force_wheel1_rms_n"), moved.at("contact_force_wheel1_rms_n"));
+  EXPECT_GT(full.at("axle_box_acceleration_wheel1_rms_m_s2"), 0.0);
+}
+
 TEST(CaseEvaluator, StiffGuidanceRaisesTheReboundFrequency) {
   // Rebound ~ sqrt(2 k_y / m_w): four times the stiffness, about twice the frequency (the creep
   // and damping terms shift it by a few per cent).

@@ -387,6 +387,40 @@ std::array<double, kDriveOutputs> timeOverLinearRms(double scale) {
   return ratio;
 }
 
+TEST(ForcedResponse, LinesAtOnceEqualTheLineByLineModalSum) {
+  // Two routes to the linearised response: DriveFrequencyResponse::response per line, and the
+  // vectorised responseLines over every line; lines and RMS agree to round-off.
+  constexpr double kRoundOffRelTol = 1e-12;  // the same sums, in another order of FMAs
+  const AdhesionLimitCase c = adhesionLimitCase();
+  const DriveFrequencyResponse h(linearise(c.model, c.regime));
+  const auto& dq1 = c.loads.at(VerticalOutput::kContactForce, 0);
+  const auto& dq2 = c.loads.at(VerticalOutput::kContactForce, 1);
+  const std::size_t n = c.loads.frequency_hz.size();
+  std::array<std::vector<Complex>, kDriveOutputs> lines;
+  std::array<Complex*, kDriveOutputs> out{};
+  for (int k = 0; k < kDriveOutputs; ++k) {
+    lines[k].resize(n);
+    out[k] = lines[k].data();
+  }
+  constexpr double kScale = 0.5;
+  std::array<double, kDriveOutputs> sum{};
+  h.responseLines(c.loads.frequency_hz.data(), dq1.data(), dq2.data(), n, kScale, sum, out);
+  std::array<double, kDriveOutputs> expected_sum{};
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto z = h.response(c.loads.frequency_hz[i], dq1[i], dq2[i]);
+    for (int k = 0; k < kDriveOutputs; ++k) {
+      EXPECT_LE(std::abs(lines[k][i] - kScale * z[k]), kRoundOffRelTol * std::abs(kScale * z[k]) + 1e-300)
+          << kDriveOutputNames[k] << " line " << i;
+      expected_sum[k] += std::norm(kScale * z[k]);
+    }
+  }
+  for (int k = 0; k < kDriveOutputs; ++k) EXPECT_NEAR(sum[k] / expected_sum[k], 1.0, kRoundOffRelTol) << kDriveOutputNames[k];
+  // Without line storage the sums are the same.
+  std::array<double, kDriveOutputs> rms_only{};
+  h.responseLines(c.loads.frequency_hz.data(), dq1.data(), dq2.data(), n, kScale, rms_only, {});
+  EXPECT_EQ(rms_only, sum);
+}
+
 TEST(ForcedResponse, LinearisedAndTimeDomainAgreeForSmallExcitation) {
   // Load variations scaled to 1 %: the nonlinear terms fall with the scale, measured 1.7e-5
   // (traction force); the bound leaves a factor 3 for other platforms' round-off and small

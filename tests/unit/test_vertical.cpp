@@ -5,7 +5,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <iostream>
 #include <numbers>
+#include <utility>
 
 #include "wheelset/parameters/published.hpp"
 #include "wheelset/vertical/vertical_characteristics.hpp"
@@ -52,6 +54,49 @@ TEST(VerticalVehicle, ModalReceptanceConvergesToTheExactOne) {
     }
     std::cout << n << " elastic modes: max rel. difference " << num / den << "\n";
     EXPECT_LT(num / den, n == 2 ? kTwoModeRelTol : kTenModeRelTol);
+  }
+}
+
+TEST(VerticalVehicle, WoodburyRouteEqualsTheEliminationOfTheModalSystem) {
+  // Two routes to the same modal receptance: the diagonal-plus-rank-2 inversion and Gaussian
+  // elimination of the full dynamic stiffness, on every block, damped and undamped (where lines
+  // near an undamped wheelset mode take the elimination fallback), 0.1 Hz to 3 kHz.
+  constexpr double kRoundOffRelTol = 1e-11;  // measured <= 4e-13 (either route's round-off near resonances)
+  const SuspensionParameters s = SuspensionParameters::fromTable(ref());
+  for (bool damped : {true, false})
+    for (int n : {0, 2, 4}) {
+      const VerticalVehicle v(WheelsetParameters::reference(), s, n, damped);
+      double worst = 0;
+      for (double f = 0.1; f < 3000.0; f *= 1.003) {
+        const double omega = 2 * pi * f;
+        const VehicleReceptance a = v.receptance(omega), b = v.receptanceByElimination(omega);
+        for (const auto& [x, y] : {std::pair{a.wheels, b.wheels}, std::pair{a.axle_boxes, b.axle_boxes},
+                                   std::pair{a.bogie_above_wheels, b.bogie_above_wheels}})
+          worst = std::max(worst, (x - y).cwiseAbs().maxCoeff() / y.cwiseAbs().maxCoeff());
+        // The wheels block alone is the same arithmetic as in the full result.
+        EXPECT_EQ(v.wheelReceptance(omega), a.wheels) << f << " Hz";
+      }
+      std::cout << (damped ? "damped" : "undamped") << ", " << n << " elastic modes: max rel. difference " << worst << "\n";
+      EXPECT_LT(worst, kRoundOffRelTol) << (damped ? "damped" : "undamped") << ", " << n << " elastic modes";
+    }
+}
+
+TEST(VerticalInteraction, ContactForceOnlySpectraEqualTheFullOnes) {
+  const VerticalInteraction m = model(PadPreset::kElastic);
+  const RoughnessExcitation e = RoughnessExcitation::reference();
+  const RoughnessLines lines = roughnessLines(e, 30.0, LineGrid{0.5, 1000.0});
+  const RoughnessPhasors p = roughnessPhasors(lines, drawPhases(lines.frequency_hz.size(), PhaseOptions{3, false}));
+  const VerticalSpectra full = responseSpectra(m, p), contact = responseSpectra(m, p, /*contact_only=*/true);
+  for (int wheel : {0, 1}) {
+    EXPECT_EQ(contact.at(VerticalOutput::kContactForce, wheel), full.at(VerticalOutput::kContactForce, wheel));
+    EXPECT_TRUE(contact.at(VerticalOutput::kAxleBoxAcceleration, wheel).empty());
+  }
+  // And the line-by-line FRF (its own rail receptance call per line) gives the same lines.
+  for (std::size_t i = 0; i < p.frequency_hz.size(); i += 97) {
+    const Eigen::Vector2cd x = m.frf(2 * pi * p.frequency_hz[i])[VerticalOutput::kContactForce] *
+                               Eigen::Vector2cd(p.rail1[i], p.rail2[i]);
+    EXPECT_EQ(x[0], full.at(VerticalOutput::kContactForce, 0)[i]);
+    EXPECT_EQ(x[1], full.at(VerticalOutput::kContactForce, 1)[i]);
   }
 }
 

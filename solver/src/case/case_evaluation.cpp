@@ -84,16 +84,24 @@ CaseEvaluation CaseEvaluator::evaluate(const AnalysisCase& c, const std::vector<
                          needs(outputs, O::kCouplingTorqueRmsTime, O::kCouplingTorqueRmsTime);
   const bool need_loads = need_linear || need_time || needs(outputs, O::kContactForceWheel1Rms, O::kAxleBoxAccelerationWheel2Rms);
   if (need_loads) {
+    // The contact forces drive everything but the axle-box outputs.
+    const bool full = needs(outputs, O::kAxleBoxAccelerationWheel1Rms, O::kAxleBoxAccelerationWheel2Rms);
     const std::string key = loadsKey(c, op.speed_m_s);
-    if (loads_ && key == loads_key_) {
+    if (loads_ && key == loads_key_ && (loads_full_ || !full)) {
       ++reused_;
     } else {
-      loads_ = caseLoads(c, caseVertical(c, t, w), op.speed_m_s);
+      const std::string x_key = excitationKey(c, op.speed_m_s);
+      if (!phasors_ || x_key != phasors_key_) {
+        phasors_ = casePhasors(c, op.speed_m_s);
+        phasors_key_ = x_key;
+      }
+      loads_ = responseSpectra(caseVertical(c, t, w), *phasors_, /*contact_only=*/!full);
       loads_key_ = key;
+      loads_full_ = full;
       ++computed_;
     }
   }
-  if (need_linear) e.linear = linearForcedResponse(op.model, op.regime, *loads_);
+  if (need_linear) e.linear = linearForcedResponse(op.model, op.regime, *loads_, 1.0, keep_spectra_);
   if (need_time) e.time = forcedResponse(op.model, op.regime, *loads_, caseTimeOptions(c));
   if (needs(outputs, O::kStabilityMargin, O::kTorsionFrequency)) e.stability = linearStability(op.model, op.regime);
   for (CaseOutput o : outputs) {

@@ -155,6 +155,18 @@ CaseExcitation caseExcitation(const AnalysisCase& c, double speed_m_s) {
   return x;
 }
 
+RoughnessPhasors casePhasors(const AnalysisCase& c, double speed_m_s) {
+  const CaseExcitation x = caseExcitation(c, speed_m_s);
+  return roughnessPhasors(x.lines, x.phases);
+}
+
+std::string excitationKey(const AnalysisCase& c, double speed_m_s) {
+  // Every field caseExcitation reads; numbers in the shortest exact form.
+  return c.roughness_file + "\n" + c.roughness_column + "\n" + formatValue(c.roughness_level_offset_db) + "\n" +
+         std::to_string(c.seed) + "\n" + (c.equal_phases ? "equal" : "random") + "\n" + formatValue(c.line_spacing_hz) +
+         "\n" + formatValue(c.max_frequency_hz) + "\n" + formatValue(speed_m_s);
+}
+
 VerticalSpectra caseLoads(const AnalysisCase& c, const VerticalInteraction& vertical, double speed_m_s) {
   const CaseExcitation x = caseExcitation(c, speed_m_s);
   return responseSpectra(vertical, x.lines, x.phases);

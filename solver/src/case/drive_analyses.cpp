@@ -117,7 +117,7 @@ AnalysisReport forced(const AnalysisCase& c, const AnalysisOptions& o) {
     outputs.insert(outputs.end(), {CaseOutput::kTractionForceRmsTime, CaseOutput::kMotorTorqueRmsTime,
                                    CaseOutput::kFrictionWheel1RmsTime, CaseOutput::kFrictionWheel2RmsTime,
                                    CaseOutput::kCouplingTorqueRmsTime});
-  CaseEvaluator evaluator;
+  CaseEvaluator evaluator(/*keep_spectra=*/true);
   const CaseEvaluation e = evaluator.evaluate(c, outputs);
   AnalysisReport r;
   nlohmann::json& p = r.summary;

@@ -122,23 +122,22 @@ ForcedResponse forcedResponse(const DriveModel& m, const StationaryRegime& r, co
   return out;
 }
 
-LinearForcedResponse linearForcedResponse(const DriveFrequencyResponse& h, const VerticalSpectra& loads, double scale) {
+LinearForcedResponse linearForcedResponse(const DriveFrequencyResponse& h, const VerticalSpectra& loads, double scale,
+                                          bool keep_lines) {
   requireNonNegative("forced.load_scale", scale);
   LinearForcedResponse out;
   out.method = "frequency domain, linearised about the stationary regime; load scale " + formatValue(scale);
-  out.frequency_hz = loads.frequency_hz;
   const auto& dq1 = loads.at(VerticalOutput::kContactForce, 0);
   const auto& dq2 = loads.at(VerticalOutput::kContactForce, 1);
-  for (auto& l : out.lines) l.resize(loads.frequency_hz.size());
-  std::array<double, kDriveOutputs> sum{};
-  for (std::size_t n = 0; n < loads.frequency_hz.size(); ++n) {
-    const auto zn = h.response(loads.frequency_hz[n], dq1[n], dq2[n]);
-    for (int c = 0; c < kDriveOutputs; ++c) {
-      const Complex z = scale * zn[c];
-      out.lines[c][n] = z;
-      sum[c] += std::norm(z);
-    }
+  if (keep_lines) {
+    out.frequency_hz = loads.frequency_hz;
+    for (auto& l : out.lines) l.resize(loads.frequency_hz.size());
   }
+  std::array<double, kDriveOutputs> sum{};
+  std::array<Complex*, kDriveOutputs> lines{};
+  if (keep_lines)
+    for (int c = 0; c < kDriveOutputs; ++c) lines[c] = out.lines[c].data();
+  h.responseLines(loads.frequency_hz.data(), dq1.data(), dq2.data(), loads.frequency_hz.size(), scale, sum, lines);
   for (int c = 0; c < kDriveOutputs; ++c) {
     out.rms[c] = std::sqrt(0.5 * sum[c]);
     requireFiniteResult(kDriveOutputNames[c], out.rms[c], "RMS of the linearised response");
@@ -147,8 +146,8 @@ LinearForcedResponse linearForcedResponse(const DriveFrequencyResponse& h, const
 }
 
 LinearForcedResponse linearForcedResponse(const DriveModel& m, const StationaryRegime& r, const VerticalSpectra& loads,
-                                          double scale) {
-  return linearForcedResponse(DriveFrequencyResponse(linearise(m, r)), loads, scale);
+                                          double scale, bool keep_lines) {
+  return linearForcedResponse(DriveFrequencyResponse(linearise(m, r)), loads, scale, keep_lines);
 }
 
 }  // namespace wheelset

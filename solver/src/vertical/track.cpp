@@ -274,6 +274,12 @@ Complex RailReceptanceFunction::operator()(double omega_rad_s) const {
   return receptanceUnchecked(p_, omega_rad_s);
 }
 
+void RailReceptanceFunction::operator()(const double* omega, std::size_t n, Complex* out) const {
+  for (std::size_t i = 0; i < n; ++i)
+    if (!(omega[i] >= 0.0)) requireNonNegative("omega", omega[i]);  // the message only on failure
+  receptanceLines(p_, omega, n, out);
+}
+
 TrackFrequencies characteristicFrequencies(const TrackParameters& p) {
   p.validate();
   const double mr = p.rail_mass_per_length_kg_m, ms = p.sleeper_mass_per_length_kg_m;

@@ -60,17 +60,36 @@ VerticalInteraction VerticalInteraction::reference(PadPreset pads, VerticalOptio
                              TrackParameters::fromTable(t, pads, TrackDamping::kHysteretic), o);
 }
 
-VerticalFrfPoint VerticalInteraction::frf(double omega) const {
-  requireFinite("omega", omega);
-  require(omega > 0, "omega", omega, "omega > 0 (the free vehicle has rigid modes)");
-  const VehicleReceptance v = vehicle_.receptance(omega);
-  const Complex alpha = rail_(omega);
-  const Eigen::Matrix2cd system =
-      v.wheels + (1.0 / contact_.stiffness_n_m + alpha) * Eigen::Matrix2cd::Identity();
-  const Eigen::Matrix2cd dq = system.inverse();  // contact force per unit roughness, N/m
+namespace {
+
+// dQ = (A_w + (1/k_H + alpha) I)^-1: the contact force per unit roughness, N/m.
+Eigen::Matrix2cd contactTransfer(const Eigen::Matrix2cd& wheels, Complex alpha, double k_h, double omega) {
+  const Eigen::Matrix2cd system = wheels + (1.0 / k_h + alpha) * Eigen::Matrix2cd::Identity();
+  const Eigen::Matrix2cd dq = system.inverse();
   // The message (with its allocation) only on failure: this runs once per frequency line.
   if (!dq.allFinite())
     requireFiniteResult("contact force FRF", dq.cwiseAbs().sum(), "at " + formatValue(omega / (2 * pi)) + " Hz");
+  return dq;
+}
+
+void requireLineFrequency(double omega) {
+  if (!(omega > 0) || !std::isfinite(omega)) {  // checked without building a message on the passing path
+    requireFinite("omega", omega);
+    require(omega > 0, "omega", omega, "omega > 0 (the free vehicle has rigid modes)");
+  }
+}
+
+}  // namespace
+
+VerticalFrfPoint VerticalInteraction::frf(double omega) const {
+  requireLineFrequency(omega);
+  return frf(omega, rail_(omega));
+}
+
+VerticalFrfPoint VerticalInteraction::frf(double omega, Complex alpha) const {
+  requireLineFrequency(omega);
+  const VehicleReceptance v = vehicle_.receptance(omega);
+  const Eigen::Matrix2cd dq = contactTransfer(v.wheels, alpha, contact_.stiffness_n_m, omega);
   VerticalFrfPoint p;
   p.by_output[static_cast<int>(VerticalOutput::kContactForce)] = dq;
   p.by_output[static_cast<int>(VerticalOutput::kRailDisplacement)] = alpha * dq;
@@ -78,6 +97,15 @@ VerticalFrfPoint VerticalInteraction::frf(double omega) const {
   p.by_output[static_cast<int>(VerticalOutput::kBogieAboveWheels)] = -v.bogie_above_wheels * dq;
   p.by_output[static_cast<int>(VerticalOutput::kAxleBoxAcceleration)] = (omega * omega) * v.axle_boxes * dq;
   return p;
+}
+
+Eigen::Matrix2cd VerticalInteraction::contactForceFrf(double omega, Complex alpha) const {
+  requireLineFrequency(omega);
+  return contactTransfer(vehicle_.wheelReceptance(omega), alpha, contact_.stiffness_n_m, omega);
+}
+
+void VerticalInteraction::railReceptance(const double* omega, std::size_t n, Complex* out) const {
+  rail_(omega, n, out);
 }
 
 std::vector<VerticalFrfPoint> VerticalInteraction::frf(const FrequencyGrid& grid) const {
@@ -100,19 +128,59 @@ double VerticalSpectra::rms(VerticalOutput o, int wheel) const {
   return std::sqrt(0.5 * sum);
 }
 
-VerticalSpectra responseSpectra(const VerticalInteraction& model, const RoughnessLines& r, const RailPhases& ph) {
+RoughnessPhasors roughnessPhasors(const RoughnessLines& r, const RailPhases& ph) {
   const std::size_t n = r.frequency_hz.size();
   require(n > 0, "roughness.lines", 0.0, "at least one roughness line");
   require(r.amplitude_m.size() == n && ph.rail1_rad.size() == n && ph.rail2_rad.size() == n, "roughness.phases",
           static_cast<double>(ph.rail1_rad.size()), "one phase per line and rail");
+  RoughnessPhasors p;
+  p.frequency_hz = r.frequency_hz;
+  p.provenance = r.provenance;
+  p.rail1.resize(n);
+  p.rail2.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    p.rail1[i] = std::polar(r.amplitude_m[i], ph.rail1_rad[i]);
+    p.rail2[i] = std::polar(r.amplitude_m[i], ph.rail2_rad[i]);
+  }
+  return p;
+}
+
+VerticalSpectra responseSpectra(const VerticalInteraction& model, const RoughnessLines& r, const RailPhases& ph) {
+  return responseSpectra(model, roughnessPhasors(r, ph));
+}
+
+VerticalSpectra responseSpectra(const VerticalInteraction& model, const RoughnessPhasors& r, bool contact_only) {
+  const std::size_t n = r.frequency_hz.size();
+  require(n > 0 && r.rail1.size() == n && r.rail2.size() == n, "roughness.lines", static_cast<double>(n),
+          "at least one line, with a phasor per line and rail");
   VerticalSpectra s;
   s.description = model.description() + "; roughness: " + r.provenance;
   s.frequency_hz = r.frequency_hz;
+  // Scratch kept per thread: a design loop calls this thousands of times, and fresh buffers of
+  // this size make the allocator return and fault in their pages every call.
+  thread_local std::vector<double> omega;
+  thread_local std::vector<Complex> alpha;
+  omega.resize(n);
+  alpha.resize(n);
+  for (std::size_t i = 0; i < n; ++i) omega[i] = 2 * pi * r.frequency_hz[i];
+  for (std::size_t i = 0; i < n; ++i) requireLineFrequency(omega[i]);  // before the rail's own check
+  model.railReceptance(omega.data(), n, alpha.data());
+  if (contact_only) {
+    auto& q = s.lines[static_cast<int>(VerticalOutput::kContactForce)];
+    q[0].resize(n);
+    q[1].resize(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      const Eigen::Vector2cd x = model.contactForceFrf(omega[i], alpha[i]) * Eigen::Vector2cd(r.rail1[i], r.rail2[i]);
+      q[0][i] = x[0];
+      q[1][i] = x[1];
+    }
+    return s;
+  }
   for (auto& out : s.lines)
     for (auto& wheel : out) wheel.resize(n);
   for (std::size_t i = 0; i < n; ++i) {
-    const VerticalFrfPoint p = model.frf(2 * pi * r.frequency_hz[i]);
-    const Eigen::Vector2cd rough(std::polar(r.amplitude_m[i], ph.rail1_rad[i]), std::polar(r.amplitude_m[i], ph.rail2_rad[i]));
+    const VerticalFrfPoint p = model.frf(omega[i], alpha[i]);
+    const Eigen::Vector2cd rough(r.rail1[i], r.rail2[i]);
     for (std::size_t o = 0; o < kVerticalOutputs.size(); ++o) {
       const Eigen::Vector2cd x = p.by_output[o] * rough;
       s.lines[o][0][i] = x[0];

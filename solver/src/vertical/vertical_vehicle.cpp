@@ -53,6 +53,12 @@ VerticalVehicle::VerticalVehicle(const WheelsetParameters& w, const SuspensionPa
   mass_(nm, nm) = s_.bogie_mass_kg;
   mass_(nm + 1, nm + 1) = s_.bogie_roll_inertia_kgm2;
   const double c1 = damped ? s_.primary_damping_ns_m : 0.0;
+  diag_k_ = stiffness_.diagonal();
+  diag_c_ = damping_.diagonal();
+  diag_m_ = mass_.diagonal();
+  suspension_ = Eigen::MatrixXd::Zero(n, 2);
+  k1_ = s_.primary_stiffness_n_m;
+  c1_ = c1;
   for (int j = 0; j < 2; ++j) {
     // Suspension j stretches by w(x_box) - (z_b + y_box phi_b).
     Eigen::VectorXd g = Eigen::VectorXd::Zero(n);
@@ -63,11 +69,13 @@ VerticalVehicle::VerticalVehicle(const WheelsetParameters& w, const SuspensionPa
     }
     g[nm] = -1.0;
     g[nm + 1] = -(box_x[j] - mid);
+    suspension_.col(j) = g;
     stiffness_ += s_.primary_stiffness_n_m * g * g.transpose();
     damping_ += c1 * g * g.transpose();
     bogie_above_wheels_(nm, j) = 1.0;
     bogie_above_wheels_(nm + 1, j) = wheel_x[j] - mid;
   }
+  fillPairProducts();
 }
 
 namespace {
@@ -160,9 +168,114 @@ VehicleReceptance solveFixed(const Eigen::MatrixXd& k, const Eigen::MatrixXd& c,
   return r;
 }
 
+// The Woodbury route is taken while every diagonal entry |d_i| >= this x (k_i + omega^2 m_i): its
+// round-off grows like the largest 1/|d_i|, so an undamped wheelset mode within 0.1 % of the line
+// (the only way d_i nears 0: the damped ones keep |d_i| >= 2 zeta k_i) goes to the elimination,
+// and the error stays near 1e3 x machine precision at worst.
+constexpr double kWoodburyMinDiagonal = 1e-3;
+
 }  // namespace
 
+// Z = D + s G G^T with D = diag(k - omega^2 m + i omega c) and s = k_1 + i omega c_1, so that
+// (Woodbury) Z^-1 = E - E G T G^T E with E = D^-1 and T = (I/s + G^T E G)^-1 (2 x 2), and each
+// projection P^T Z^-1 W (W the unit forces at the wheels) is P^T E W - (P^T E G) T (G^T E W):
+// sums over the coordinates and 2 x 2 algebra, no elimination. False when a d_i is too small
+// (kWoodburyMinDiagonal). kAll: the axle boxes and the bogie too, else the wheels only; the
+// wheels block is the same arithmetic either way.
+namespace {
+// Columns of pair_products_: the sums S_pq = sum_i p_i q_i e_i, by pair.
+enum Pair {
+  kG0G0, kG0G1, kG1G1,         // G^T E G (symmetric)
+  kG0W0, kG0W1, kG1W0, kG1W1,  // G^T E W
+  kW0W0, kW0W1, kW1W1,         // W^T E W (symmetric)
+  kWheelPairs,
+  kB0W0 = kWheelPairs, kB0W1, kB1W0, kB1W1, kB0G0, kB0G1, kB1G0, kB1G1,  // axle boxes B
+  kA0W0, kA0W1, kA1W0, kA1W1, kA0G0, kA0G1, kA1G0, kA1G1,                // bogie above the wheels A
+  kAllPairs
+};
+}  // namespace
+
+void VerticalVehicle::fillPairProducts() {
+  const Eigen::Index n = diag_k_.size();
+  const Eigen::MatrixXd &g = suspension_, &w = at_wheels_, &b = at_boxes_, &a = bogie_above_wheels_;
+  pair_products_.resize(n, kAllPairs);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    auto row = pair_products_.row(i);
+    row[kG0G0] = g(i, 0) * g(i, 0), row[kG0G1] = g(i, 0) * g(i, 1), row[kG1G1] = g(i, 1) * g(i, 1);
+    row[kG0W0] = g(i, 0) * w(i, 0), row[kG0W1] = g(i, 0) * w(i, 1), row[kG1W0] = g(i, 1) * w(i, 0), row[kG1W1] = g(i, 1) * w(i, 1);
+    row[kW0W0] = w(i, 0) * w(i, 0), row[kW0W1] = w(i, 0) * w(i, 1), row[kW1W1] = w(i, 1) * w(i, 1);
+    for (int p = 0; p < 2; ++p)
+      for (int q = 0; q < 2; ++q) {
+        row[kB0W0 + 2 * p + q] = b(i, p) * w(i, q);
+        row[kB0G0 + 2 * p + q] = b(i, p) * g(i, q);
+        row[kA0W0 + 2 * p + q] = a(i, p) * w(i, q);
+        row[kA0G0 + 2 * p + q] = a(i, p) * g(i, q);
+      }
+  }
+}
+
+// Z = D + s G G^T with D = diag(k - omega^2 m + i omega c) and s = k_1 + i omega c_1, so that
+// (Woodbury) Z^-1 = E - E G T G^T E with E = D^-1 and T = (I/s + G^T E G)^-1 (2 x 2), and each
+// projection P^T Z^-1 W (W the unit forces at the wheels) is P^T E W - (P^T E G) T (G^T E W):
+// sums over the coordinates and 2 x 2 algebra, no elimination. False when a d_i is too small
+// (kWoodburyMinDiagonal). kAll: the axle boxes and the bogie too, else the wheels only; the
+// wheels block is the same arithmetic either way.
+template <bool kAll>
+bool VerticalVehicle::woodbury(double omega, VehicleReceptance& r) const {
+  constexpr int kPairs = kAll ? kAllPairs : kWheelPairs;
+  const int n = static_cast<int>(diag_k_.size());
+  const double w2 = omega * omega;
+  double s_re[kPairs] = {}, s_im[kPairs] = {};
+  for (int i = 0; i < n; ++i) {
+    const double d_re = diag_k_[i] - w2 * diag_m_[i], d_im = omega * diag_c_[i];
+    if (std::abs(d_re) + std::abs(d_im) < kWoodburyMinDiagonal * (diag_k_[i] + w2 * diag_m_[i])) return false;
+    const double inv_norm = 1.0 / (d_re * d_re + d_im * d_im);
+    const double e_re = d_re * inv_norm, e_im = -d_im * inv_norm;  // e_i = 1 / d_i
+    const double* row = pair_products_.row(i).data();
+    for (int p = 0; p < kPairs; ++p) {
+      s_re[p] += row[p] * e_re;
+      s_im[p] += row[p] * e_im;
+    }
+  }
+  auto sum = [&](int p) { return Complex(s_re[p], s_im[p]); };
+  const Complex inv_s = 1.0 / Complex(k1_, omega * c1_);
+  // T = (I/s + G^T E G)^-1 by its 2 x 2 closed form, then T (G^T E W).
+  const Complex t00 = sum(kG0G0) + inv_s, t01 = sum(kG0G1), t11 = sum(kG1G1) + inv_s;
+  const Complex inv_det = 1.0 / (t00 * t11 - t01 * t01);
+  const Complex gw00 = sum(kG0W0), gw01 = sum(kG0W1), gw10 = sum(kG1W0), gw11 = sum(kG1W1);
+  const Complex tg00 = (t11 * gw00 - t01 * gw10) * inv_det, tg01 = (t11 * gw01 - t01 * gw11) * inv_det;
+  const Complex tg10 = (t00 * gw10 - t01 * gw00) * inv_det, tg11 = (t00 * gw11 - t01 * gw01) * inv_det;
+  // W^T Z^-1 W, symmetric: (W^T E G) = (G^T E W)^T.
+  r.wheels(0, 0) = sum(kW0W0) - (gw00 * tg00 + gw10 * tg10);
+  r.wheels(0, 1) = sum(kW0W1) - (gw00 * tg01 + gw10 * tg11);
+  r.wheels(1, 1) = sum(kW1W1) - (gw01 * tg01 + gw11 * tg11);
+  r.wheels(1, 0) = r.wheels(0, 1);
+  if constexpr (kAll) {
+    auto projected = [&](int pw, int pg, Eigen::Matrix2cd& out) {  // P^T E W - (P^T E G) T (G^T E W)
+      for (int a = 0; a < 2; ++a) {
+        const Complex pg0 = sum(pg + 2 * a), pg1 = sum(pg + 2 * a + 1);
+        out(a, 0) = sum(pw + 2 * a) - (pg0 * tg00 + pg1 * tg10);
+        out(a, 1) = sum(pw + 2 * a + 1) - (pg0 * tg01 + pg1 * tg11);
+      }
+    };
+    projected(kB0W0, kB0G0, r.axle_boxes);
+    projected(kA0W0, kA0G0, r.bogie_above_wheels);
+  }
+  return true;
+}
+
+Eigen::Matrix2cd VerticalVehicle::wheelReceptance(double omega) const {
+  VehicleReceptance r;
+  if (diag_k_.size() <= kStackDofs && woodbury<false>(omega, r)) return r.wheels;
+  return receptance(omega).wheels;
+}
+
 VehicleReceptance VerticalVehicle::receptance(double omega) const {
+  if (VehicleReceptance r; diag_k_.size() <= kStackDofs && woodbury<true>(omega, r)) return r;
+  return receptanceByElimination(omega);
+}
+
+VehicleReceptance VerticalVehicle::receptanceByElimination(double omega) const {
   // The default model (2 rigid + 2 elastic wheelset modes, bogie bounce and roll): fixed size,
   // so that the elimination's loops unroll.
   constexpr int kDefaultDofs = 6;

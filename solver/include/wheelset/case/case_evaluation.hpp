@@ -60,14 +60,23 @@ struct CaseEvaluation {
 /// result (the loads are a deterministic function of the fields compared).
 class CaseEvaluator {
  public:
+  /// keep_spectra: CaseEvaluation::linear keeps its line spectra (the forced analysis's tables);
+  /// an objective needs the RMS only.
+  explicit CaseEvaluator(bool keep_spectra = false) : keep_spectra_(keep_spectra) {}
   CaseEvaluation evaluate(const AnalysisCase& c, const std::vector<CaseOutput>& outputs);
   /// How often the vertical loads were computed and reused (for tests and benchmarks).
   int verticalComputations() const { return computed_; }
   int verticalReuses() const { return reused_; }
 
  private:
+  bool keep_spectra_ = false;
   std::string loads_key_;
   std::optional<VerticalSpectra> loads_;
+  bool loads_full_ = false;  // every vertical output, not the contact force only
+  // The roughness phasors depend on the excitation fields and the speed only: a new design
+  // point (e.g. another crown position) keeps them.
+  std::string phasors_key_;
+  std::optional<RoughnessPhasors> phasors_;
   int computed_ = 0, reused_ = 0;
 };
 

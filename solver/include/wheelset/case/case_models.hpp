@@ -44,6 +44,10 @@ struct CaseExcitation {
   RailPhases phases;
 };
 CaseExcitation caseExcitation(const AnalysisCase& c, double speed_m_s);
+/// The same as complex line amplitudes per rail (what the vertical model multiplies).
+RoughnessPhasors casePhasors(const AnalysisCase& c, double speed_m_s);
+/// The fields (with the speed) the excitation depends on, as text: equal keys, equal phasors.
+std::string excitationKey(const AnalysisCase& c, double speed_m_s);
 /// The contact-force (and other vertical) response lines at speed V.
 VerticalSpectra caseLoads(const AnalysisCase& c, const VerticalInteraction& vertical, double speed_m_s);
 

@@ -59,14 +59,15 @@ ForcedResponse forcedResponse(const DriveModel& m, const StationaryRegime& r, co
 
 struct LinearForcedResponse {
   std::string method;
-  std::vector<double> frequency_hz;
-  std::array<std::vector<Complex>, kDriveOutputs> lines;
+  std::vector<double> frequency_hz;                       // empty without lines
+  std::array<std::vector<Complex>, kDriveOutputs> lines;  // empty without lines
   std::array<double, kDriveOutputs> rms{};
 };
+/// keep_lines false: the RMS only (what an objective needs), no line spectra kept.
 LinearForcedResponse linearForcedResponse(const DriveModel& m, const StationaryRegime& r, const VerticalSpectra& loads,
-                                          double load_scale = 1.0);
+                                          double load_scale = 1.0, bool keep_lines = true);
 /// The same with a precomputed frequency response (the optimiser's inner loop).
 LinearForcedResponse linearForcedResponse(const DriveFrequencyResponse& h, const VerticalSpectra& loads,
-                                          double load_scale = 1.0);
+                                          double load_scale = 1.0, bool keep_lines = true);
 
 }  // namespace wheelset

@@ -8,6 +8,7 @@
 // their indices).
 // The damping of the drive comes from dF/ds, which changes sign at the adhesion limit.
 
+#include <array>
 #include <Eigen/Core>
 #include <Eigen/Eigenvalues>
 #include <string>
@@ -64,6 +65,11 @@ class DriveFrequencyResponse {
   /// H(f) [dq1, dq2]: the output lines for one pair of load lines, without forming H.
   Eigen::Matrix<std::complex<double>, kDriveOutputs, 1> response(double f_hz, std::complex<double> dq1,
                                                                  std::complex<double> dq2) const;
+  /// The same on n lines at once (drive_response_lines.cpp): z = scale H(f_n) [dq1_n, dq2_n];
+  /// lines[c] (when not null) receives output c's lines, sum_norm[c] the sum of |z_c|^2.
+  void responseLines(const double* f_hz, const std::complex<double>* dq1, const std::complex<double>* dq2,
+                     std::size_t n, double scale, std::array<double, kDriveOutputs>& sum_norm,
+                     const std::array<std::complex<double>*, kDriveOutputs>& lines) const;
 
  private:
   Eigen::Matrix<std::complex<double>, kDriveOutputs, 9> cv_;

@@ -110,6 +110,8 @@ class RailReceptanceFunction {
  public:
   explicit RailReceptanceFunction(const TrackParameters& p);
   Complex operator()(double omega_rad_s) const;
+  /// At n circular frequencies (>= 0) in vectorised blocks: the values of the call above.
+  void operator()(const double* omega_rad_s, std::size_t n, Complex* out) const;
   const TrackParameters& parameters() const { return p_; }
 
  private:

@@ -58,6 +58,13 @@ class VerticalInteraction {
 
   VerticalFrfPoint frf(double omega_rad_s) const;
   std::vector<VerticalFrfPoint> frf(const FrequencyGrid& grid) const;
+  /// The same for a rail receptance computed beforehand (railReceptance below), omega > 0.
+  VerticalFrfPoint frf(double omega_rad_s, Complex rail_receptance) const;
+  /// Its contact-force entry alone (what the drive's loads need): the same values.
+  Eigen::Matrix2cd contactForceFrf(double omega_rad_s, Complex rail_receptance) const;
+  /// The rail receptance at n circular frequencies (>= 0), in vectorised blocks: the values of
+  /// the line-by-line call.
+  void railReceptance(const double* omega_rad_s, std::size_t n, Complex* out) const;
 
   const HertzContact& contact() const { return contact_; }
   const TrackParameters& track() const { return track_; }
@@ -88,6 +95,18 @@ struct VerticalSpectra {
 };
 VerticalSpectra responseSpectra(const VerticalInteraction& model, const RoughnessLines& roughness,
                                 const RailPhases& phases);
+
+/// The complex roughness line amplitudes a_n e^{i phi_kn} of rail k = 1, 2.
+struct RoughnessPhasors {
+  std::vector<double> frequency_hz;
+  std::vector<Complex> rail1, rail2;
+  std::string provenance;
+};
+RoughnessPhasors roughnessPhasors(const RoughnessLines& roughness, const RailPhases& phases);
+/// The response lines for phasors; contact_only: the contact force alone (the other outputs
+/// left empty), the same values as with every output.
+VerticalSpectra responseSpectra(const VerticalInteraction& model, const RoughnessPhasors& roughness,
+                                bool contact_only = false);
 
 /// Q_j(t) = Q0 + sum_n |dQ_jn| cos(2 pi f_n t + arg dQ_jn), sampled on `grid`.
 /// Loss of wheel-rail contact in a wheel-load series. The vertical model is linear and assumes

@@ -40,8 +40,15 @@ class VerticalVehicle {
   /// n_elastic elastic wheelset modes (>= 0); `damped` = false drops c_1 and the modal damping.
   VerticalVehicle(const WheelsetParameters& w, const SuspensionParameters& s, int n_elastic = 2, bool damped = true);
 
-  /// By modal superposition of the wheelset coupled with the bogie (4 + 2 DOF by default).
+  /// By modal superposition of the wheelset coupled with the bogie (4 + 2 DOF by default): the
+  /// modal dynamic stiffness is diagonal plus the suspension's rank 2, inverted by the Woodbury
+  /// identity (or by elimination, where a modal term nears zero).
   VehicleReceptance receptance(double omega_rad_s) const;
+  /// The same modal system solved by Gaussian elimination of its dynamic stiffness: the
+  /// independent route that checks the Woodbury one.
+  VehicleReceptance receptanceByElimination(double omega_rad_s) const;
+  /// Its `wheels` block alone (the contact-force problem needs no other), the same values.
+  Eigen::Matrix2cd wheelReceptance(double omega_rad_s) const;
   /// Exactly: the wheelset's dynamic stiffness (all modes, hysteretic loss factor 2 zeta_t on
   /// EI when damped) coupled with the bogie; for checking the modal truncation.
   VehicleReceptance exactReceptance(double omega_rad_s) const;
@@ -65,6 +72,18 @@ class VerticalVehicle {
   // Modal system: q = [wheelset modal coordinates, z_b, phi_b].
   Eigen::MatrixXd mass_, stiffness_, damping_;
   Eigen::MatrixXd at_wheels_, at_boxes_, bogie_above_wheels_;  // (n_dof x 2) projections
+  // The same system as diagonal + rank 2: K = diag(k) + k_1 G G^T, C = diag(c) + c_1 G G^T,
+  // M = diag(m), G = [g_1 g_2] the suspension stretch per unit coordinate: the receptance by the
+  // Woodbury identity (vertical_vehicle.cpp).
+  Eigen::VectorXd diag_k_, diag_c_, diag_m_;
+  Eigen::MatrixXd suspension_;  // G, n_dof x 2
+  double k1_ = 0, c1_ = 0;
+  // Row i: the products p_i q_i of every pair of projections the Woodbury sums need (the wheels'
+  // pairs first), so that one pass over the coordinates forms every sum.
+  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> pair_products_;
+  void fillPairProducts();
+  template <bool kAll>
+  bool woodbury(double omega, VehicleReceptance& r) const;
 };
 
 }  // namespace wheelset
