@@ -42,7 +42,7 @@ endforeach()
 file(GLOB WHEELSET_BENCHMARKS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/benchmarks/bench_*.cpp)
 foreach(src ${WHEELSET_BENCHMARKS})
   get_filename_component(name ${src} NAME_WE)
-  add_executable(${name} ${src})
+  add_executable(${name} ${src} ${CMAKE_CURRENT_SOURCE_DIR}/benchmarks/allocator_setup.cpp)
   target_link_libraries(${name} PRIVATE wheelset_solver wheelset_optimiser benchmark::benchmark_main)
 endforeach()
 

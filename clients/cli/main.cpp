@@ -29,6 +29,7 @@
 #include "remote_client.hpp"
 #include "wheelset/numerics/scalar_root.hpp"
 #include "wheelset/numerics/validation.hpp"
+#include "wheelset/numerics/allocator_tuning.hpp"
 
 namespace {
 
@@ -59,6 +60,7 @@ const char* kUsage =
 }  // namespace
 
 int main(int argc, char** argv) {
+  wheelset::tuneAllocatorForLargeResults();  // large results reuse their pages (allocator_tuning.hpp)
   using Command = int (*)(const std::vector<std::string>&);
   const std::map<std::string, Command> commands = {
       {"params", wheelset::cli::runParams},

@@ -14,6 +14,7 @@
 #include "study_options.hpp"
 #include "wheelset/optimiser/parallel_for.hpp"
 #include "wheelset/numerics/validation.hpp"
+#include "wheelset/numerics/allocator_tuning.hpp"
 
 namespace {
 
@@ -99,6 +100,7 @@ int run(int argc, char** argv, int rank, int size) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  wheelset::tuneAllocatorForLargeResults();  // large results reuse their pages (allocator_tuning.hpp)
   MPI_Init(&argc, &argv);
   int rank = 0, size = 1;
   MPI_Comm_rank(MPI_COMM_WORLD, &rank);

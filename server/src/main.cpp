@@ -15,6 +15,7 @@
 #include "log.hpp"
 #include "service.hpp"
 #include "translate.hpp"
+#include "wheelset/numerics/allocator_tuning.hpp"
 
 namespace {
 
@@ -69,6 +70,7 @@ bool isLoopback(const std::string& address) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  wheelset::tuneAllocatorForLargeResults();  // large results reuse their pages (allocator_tuning.hpp)
   std::string listen = "127.0.0.1:50051", store_path, token;
   if (const char* t = std::getenv("WHEELSET_SERVER_TOKEN")) token = t;
   JobManagerOptions job_options;
