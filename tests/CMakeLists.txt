@@ -52,7 +52,7 @@ set_tests_properties(e2e.cli_smoke PROPERTIES LABELS "e2e" TIMEOUT 300)
 add_test(NAME e2e.cli_optimise COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/e2e/cli_optimise.py $<TARGET_FILE:wheelset>)
 set_tests_properties(e2e.cli_optimise PROPERTIES LABELS "e2e" TIMEOUT 600)
 add_test(NAME e2e.mpi_study COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/e2e/mpi_study.py
-         $<TARGET_FILE:wheelset> $<TARGET_FILE:wheelset-mpi-study>)
+         $<TARGET_FILE:wheelset> $<TARGET_FILE:wheelset-mpi-study> $<TARGET_FILE:wheelset-server>)
 set_tests_properties(e2e.mpi_study PROPERTIES LABELS "e2e;mpi" TIMEOUT 600)
 add_test(NAME e2e.cli_validity COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/e2e/cli_validity.py $<TARGET_FILE:wheelset>)
 set_tests_properties(e2e.cli_validity PROPERTIES LABELS "e2e" TIMEOUT 300)

@@ -8,6 +8,7 @@
 #include "analysis_translate.hpp"
 #include "evaluation.hpp"
 #include "log.hpp"
+#include "mpi_study.hpp"
 #include "report_message.hpp"
 #include "wheelset/optimiser/calibration_report.hpp"
 #include "wheelset/optimiser/hopf_report.hpp"
@@ -47,6 +48,7 @@ struct JobContext {
   std::function<bool()> cancelled;
   std::function<void(v1::JobEvent)> progress;
   int threads = 0;
+  std::string mpi_study_command;  // "" = studies in this process
 };
 
 void fillCaseResult(v1::CaseResult* out, const Evaluated& e) {
@@ -57,9 +59,43 @@ void fillCaseResult(v1::CaseResult* out, const Evaluated& e) {
   out->set_cached(e.cached);
 }
 
+// A study on the configured MPI launch command: one event when it starts and one when its rows
+// are back (the ranks report nothing in between); the evaluation cache is not consulted.
+v1::JobResult runStudyOnMpi(const optimiser::StudySpec& spec, std::size_t cases, const JobContext& ctx) {
+  v1::JobEvent started;
+  started.set_evaluations_total(static_cast<std::int64_t>(cases));
+  started.set_message("on MPI: " + ctx.mpi_study_command);
+  ctx.progress(started);
+  logLine({{"event", "mpi_study"}, {"command", ctx.mpi_study_command}, {"cases", cases}});
+  const optimiser::StudyResult r = runMpiStudy(ctx.mpi_study_command, spec, ctx.threads, ctx.cancelled);
+  v1::JobResult result;
+  auto* study = result.mutable_study();
+  for (const auto& row : r.rows) {
+    auto* out = study->add_rows();
+    for (double x : row.inputs) out->add_inputs(x);
+    Evaluated e;
+    e.ok = row.outcome.ok;
+    e.error = row.outcome.error;
+    e.values = row.outcome.values;
+    AnalysisCase c = spec.base;
+    for (std::size_t i = 0; i < spec.variables.size(); ++i) c.set(spec.variables[i].name, row.inputs[i]);
+    e.case_json = c.toJson().dump();
+    fillCaseResult(out->mutable_result(), e);
+  }
+  study->set_failed(r.failed);
+  if (!r.rows.empty()) {
+    v1::JobEvent done;
+    done.set_evaluations_done(static_cast<std::int64_t>(cases));
+    done.set_evaluations_total(static_cast<std::int64_t>(cases));
+    ctx.progress(done);
+  }
+  return result;
+}
+
 v1::JobResult runStudy(JobStore& store, const v1::StartStudyRequest& r, const JobContext& ctx) {
   optimiser::StudySpec spec = toStudySpec(r);
   const auto points = optimiser::studyPoints(spec);
+  if (!ctx.mpi_study_command.empty() && mpiCanRun(spec)) return runStudyOnMpi(spec, points.size(), ctx);
   v1::JobResult result;
   auto* study = result.mutable_study();
   const std::size_t chunk = studyChunk(spec.outputs, ctx.threads);
@@ -314,6 +350,7 @@ void JobManager::run(const std::string& job_id) {
   notify();
   JobContext ctx;
   ctx.threads = options_.threads_per_job;
+  ctx.mpi_study_command = options_.mpi_study_command;
   ctx.cancelled = [&] { return flags->cancel.load() || flags->interrupt.load(); };
   ctx.progress = [&](v1::JobEvent e) {
     store_.appendEvent(job_id, std::move(e));

@@ -36,6 +36,9 @@ const char* kUsage =
     "  --workers N       jobs run at once (default 2; Ipopt solves are serialised regardless)\n"
     "  --queue N         jobs waiting for a worker before RESOURCE_EXHAUSTED (default 16)\n"
     "  --threads N       OpenMP threads per job and per BatchEvaluate (default 0 = all cores)\n"
+    "  --mpi-study CMD   run design-study jobs as CMD followed by the study's options, e.g.\n"
+    "                    \"mpirun -np 8 --hostfile hosts build/clients/mpi/wheelset-mpi-study\"\n"
+    "                    (its ranks and threads; the evaluation cache is not used for them)\n"
     "  --quick-slots N   quick calls computing at once (Evaluate on a cache miss, BatchEvaluate, the\n"
     "                    analysis RPCs); others wait within their deadline (default 0 = the cores)\n"
     "  --token T         require metadata 'authorization: Bearer T' on every call (also from the\n"
@@ -98,6 +101,9 @@ int main(int argc, char** argv) {
     } else if (a == "--queue") {
       if (!value(&v) || !parseInt(v, 0, 100000, &job_options.queue_capacity))
         return usageError("--queue is 0..100000, got '" + v + "'");
+    } else if (a == "--mpi-study") {
+      if (!value(&job_options.mpi_study_command) || job_options.mpi_study_command.empty())
+        return usageError("--mpi-study needs a command");
     } else if (a == "--quick-slots") {
       if (!value(&v) || !parseInt(v, 0, 1024, &quick_slots)) return usageError("--quick-slots is 0..1024, got '" + v + "'");
     } else if (a == "--threads") {
@@ -143,7 +149,7 @@ int main(int argc, char** argv) {
   health->SetServingStatus(true);
   health->SetServingStatus(kServiceName, true);
   logLine({{"event", "listening"}, {"address", listen}, {"port", port}, {"store", store_path},
-           {"model_version", modelVersion()}, {"workers", job_options.workers}, {"queue", job_options.queue_capacity}, {"quick_slots", quick_slots},
+           {"model_version", modelVersion()}, {"workers", job_options.workers}, {"queue", job_options.queue_capacity}, {"quick_slots", quick_slots}, {"mpi_study", job_options.mpi_study_command},
            {"token", !token.empty()}, {"interrupted_at_start", interrupted}});
   if (!isLoopback(listen) && token.empty())
     logLine({{"event", "warning"}, {"message", "listening beyond loopback without --token"}});

@@ -245,7 +245,7 @@ class JobManagerTest : public ::testing::Test {
 
 TEST_F(JobManagerTest, AFullQueueIsResourceExhaustedAndTheRefusedJobIsNotKept) {
   ws::JobStore store(path_);
-  ws::JobManager jobs(store, ws::JobManagerOptions{1, 1, 1});
+  ws::JobManager jobs(store, ws::JobManagerOptions{1, 1, 1, ""});
   // One worker and one waiting place: among three quick submissions at least one is refused
   // (the worker may or may not have taken the first yet).
   int refused = 0, accepted = 0;
@@ -264,7 +264,7 @@ TEST_F(JobManagerTest, AFullQueueIsResourceExhaustedAndTheRefusedJobIsNotKept) {
 
 TEST_F(JobManagerTest, ACancelledQueuedJobFreesItsPlaceInTheQueue) {
   ws::JobStore store(path_);
-  ws::JobManager jobs(store, ws::JobManagerOptions{1, 1, 1});
+  ws::JobManager jobs(store, ws::JobManagerOptions{1, 1, 1, ""});
   // A linearised study far longer than the test (cancellable between chunks of cases).
   v1::JobRequest long_study;
   auto* study = long_study.mutable_study();
@@ -288,7 +288,7 @@ TEST_F(JobManagerTest, ACancelledQueuedJobFreesItsPlaceInTheQueue) {
 
 TEST_F(JobManagerTest, JobsRunCancelAndRerunWithTheRightCodes) {
   ws::JobStore store(path_);
-  ws::JobManager jobs(store, ws::JobManagerOptions{1, 4, 1});
+  ws::JobManager jobs(store, ws::JobManagerOptions{1, 4, 1, ""});
   EXPECT_EQ(statusOf([&] { jobs.get("job-none"); }).error_code(), grpc::StatusCode::NOT_FOUND);
   EXPECT_EQ(statusOf([&] { jobs.cancel("job-none"); }).error_code(), grpc::StatusCode::NOT_FOUND);
   v1::JobRequest bad = forced();
@@ -315,7 +315,7 @@ TEST_F(JobManagerTest, JobsRunCancelAndRerunWithTheRightCodes) {
 
 TEST_F(JobManagerTest, AnIdentificationJobReportsItsFitAndACancelledCalibrationStopsInsideItsFit) {
   ws::JobStore store(path_);
-  ws::JobManager jobs(store, ws::JobManagerOptions{1, 4, 1});
+  ws::JobManager jobs(store, ws::JobManagerOptions{1, 4, 1, ""});
   auto wait = [&](const std::string& id, auto&& on_event) {
     std::int64_t after = 0;
     bool finished = false;
