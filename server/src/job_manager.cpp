@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <future>
+#include <memory>
 #include <random>
 #include <thread>
 
@@ -254,13 +256,27 @@ v1::Job JobManager::start(const v1::JobRequest& request, const std::string& reru
   job.set_created_unix_ms(nowUnixMs());
   job.set_rerun_of(rerun_of);
   job.set_model_version(modelVersion());
-  job = store_.insert(job);
   const std::string id = job.job_id();
-  if (!executor_.trySubmit([this, id] { run(id); }, id)) {
-    store_.erase(id);
+  // The place in the queue first, the store after, so that a refused job never appears in the
+  // store. A worker may take the task at once: it waits for the insert, and does nothing when
+  // the insert failed.
+  auto inserted = std::make_shared<std::promise<bool>>();
+  const std::shared_future<bool> stored = inserted->get_future().share();
+  if (!executor_.trySubmit(
+          [this, id, stored] {
+            if (stored.get()) run(id);
+          },
+          id))
     throw RpcError(grpc::StatusCode::RESOURCE_EXHAUSTED,
                    "the job queue is full (" + std::to_string(executor_.capacity()) + " jobs waiting); retry later");
+  try {
+    job = store_.insert(job);
+  } catch (...) {
+    executor_.remove(id);
+    inserted->set_value(false);
+    throw;
   }
+  inserted->set_value(true);
   logTransition(id, v1::JOB_STATE_QUEUED, rerun_of.empty() ? "accepted" : "accepted, re-run of " + rerun_of);
   notify();
   return job;
