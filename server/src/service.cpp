@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <optional>
+#include <string_view>
 #include <thread>
 
 #include "evaluation.hpp"
@@ -44,6 +45,15 @@ const char* codeName(grpc::StatusCode c) {
 void checkDeadline(grpc::ServerContext* ctx, const char* when) {
   if (ctx->IsCancelled() || std::chrono::system_clock::now() >= ctx->deadline())
     throw RpcError(grpc::StatusCode::DEADLINE_EXCEEDED, std::string("the call's deadline passed ") + when);
+}
+
+// Compares a presented token with the expected one in time independent of where they differ
+// (a byte-by-byte early exit would let a client find the token one byte at a time).
+bool sameSecret(std::string_view presented, std::string_view expected) {
+  unsigned char diff = presented.size() == expected.size() ? 0 : 1;
+  for (std::size_t i = 0; i < expected.size(); ++i)
+    diff |= static_cast<unsigned char>(expected[i] ^ (i < presented.size() ? presented[i] : 0));
+  return diff == 0;
 }
 
 }  // namespace
@@ -87,7 +97,7 @@ grpc::Status WheelsetService::handle(grpc::ServerContext* ctx, const char* rpc, 
       const auto& md = ctx->client_metadata();
       auto it = md.find("authorization");
       const std::string expected = "Bearer " + options_.token;
-      if (it == md.end() || std::string(it->second.data(), it->second.size()) != expected)
+      if (it == md.end() || !sameSecret(std::string_view(it->second.data(), it->second.size()), expected))
         throw RpcError(grpc::StatusCode::UNAUTHENTICATED, "metadata 'authorization: Bearer <token>' is required");
     }
     body(detail);

@@ -291,6 +291,10 @@ def main():
     ok = tsrv.stub.GetModelInfo(pb.GetModelInfoRequest(), timeout=RPC_TIMEOUT_S,
                                 metadata=(("authorization", "Bearer " + token),))
     check(ok.model_version == info.model_version, "--token: a call with 'authorization: Bearer <token>'")
+    for wrong in (token[:-1], token + "x", token[:-1] + "X"):  # a prefix, an extension, one byte off
+        expect_code(grpc.StatusCode.UNAUTHENTICATED, f"--token: the wrong token {wrong!r}",
+                    lambda: tsrv.stub.GetModelInfo(pb.GetModelInfoRequest(), timeout=RPC_TIMEOUT_S,
+                                                   metadata=(("authorization", "Bearer " + wrong),)))
     tsrv.close_channel()
     tsrv.proc.send_signal(signal.SIGTERM)
     check(tsrv.proc.wait(timeout=SHUTDOWN_TIMEOUT_S) == 0, "token server: SIGTERM exit 0")
