@@ -162,7 +162,11 @@ int main(int argc, char** argv) {
     health->SetServingStatus(kServiceName, false);
     service.beginShutdown();
     jobs.shutdown();  // running jobs interrupted (they stop at their next iteration), workers joined
-    server->Shutdown(std::chrono::system_clock::now() + kShutdownGrace);
+    // In-flight calls get the grace period to finish (watchers end at their next poll); then the
+    // server stops at once, closing idle client connections too (service.hpp, waitIdle).
+    const bool idle = service.waitIdle(std::chrono::steady_clock::now() + kShutdownGrace);
+    logLine({{"event", "drained"}, {"calls_in_flight_cancelled", !idle}});
+    server->Shutdown(std::chrono::system_clock::now());
   });
   server->Wait();
   signal_thread.join();

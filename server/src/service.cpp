@@ -81,6 +81,15 @@ int resolveSlots(int n) { return n > 0 ? n : std::max(1, static_cast<int>(std::t
 WheelsetService::WheelsetService(JobStore& store, JobManager& jobs, ServiceOptions options)
     : store_(store), jobs_(jobs), options_(std::move(options)), slots_(resolveSlots(options_.quick_slots)) {}
 
+bool WheelsetService::waitIdle(std::chrono::steady_clock::time_point deadline) const {
+  constexpr auto kIdlePoll = std::chrono::milliseconds(10);
+  while (in_flight_.load() > 0) {
+    if (std::chrono::steady_clock::now() >= deadline) return false;
+    std::this_thread::sleep_for(kIdlePoll);
+  }
+  return true;
+}
+
 ComputeSlots::Slot WheelsetService::computeSlot(grpc::ServerContext* ctx, nlohmann::json& detail) {
   double waited_ms = 0;
   ComputeSlots::Slot slot = slots_.acquire(ctx, &waited_ms);
@@ -91,6 +100,11 @@ ComputeSlots::Slot WheelsetService::computeSlot(grpc::ServerContext* ctx, nlohma
 template <typename F>
 grpc::Status WheelsetService::handle(grpc::ServerContext* ctx, const char* rpc, nlohmann::json detail, F&& body) {
   const auto t0 = std::chrono::steady_clock::now();
+  ++in_flight_;
+  struct Leave {
+    std::atomic<int>& n;
+    ~Leave() { --n; }
+  } leave{in_flight_};
   grpc::Status status;
   try {
     if (!options_.token.empty()) {

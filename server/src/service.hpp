@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include <atomic>
+#include <chrono>
 #include <functional>
 #include <string>
 
@@ -32,6 +33,11 @@ class WheelsetService final : public v1::WheelsetService::Service {
 
   /// Shutting down: new jobs are refused and watchers are told to reconnect (UNAVAILABLE).
   void beginShutdown() { draining_ = true; }
+  /// Waits until no call of this service is in flight, or until `deadline`; true when idle.
+  /// (gRPC's Shutdown(deadline) also waits for idle client connections to close, which a client
+  /// that makes no call never does: the server then waits for in-flight calls itself and
+  /// shuts down with an immediate deadline.)
+  bool waitIdle(std::chrono::steady_clock::time_point deadline) const;
 
   grpc::Status Evaluate(grpc::ServerContext* ctx, const v1::EvaluateRequest* req, v1::EvaluateResponse* res) override;
   grpc::Status BatchEvaluate(grpc::ServerContext* ctx, const v1::BatchEvaluateRequest* req,
@@ -87,6 +93,7 @@ class WheelsetService final : public v1::WheelsetService::Service {
   ServiceOptions options_;
   ComputeSlots slots_;
   std::atomic<bool> draining_{false};
+  std::atomic<int> in_flight_{0};  // calls inside handle()
 };
 
 /// Maps the library's exceptions to a status (ValidationError: INVALID_ARGUMENT, ConvergenceError:

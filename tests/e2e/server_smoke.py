@@ -37,6 +37,9 @@ from wheelset.v1 import wheelset_pb2_grpc as pb_grpc  # noqa: E402
 STARTUP_TIMEOUT_S = 10.0      # the server logs its port
 RPC_TIMEOUT_S = 20.0          # deadline of a quick call
 JOB_TIMEOUT_S = 30.0          # a watched job reaches its final state
+# An idle connected client holds no call: the server exits at once (it waited the whole 5 s grace
+# for the connection before), well under this.
+IDLE_CLIENT_SHUTDOWN_MAX_S = 2.0
 CANCEL_TIMEOUT_S = 15.0       # a cancelled running job stops (at the next chunk of study cases)
 SHUTDOWN_TIMEOUT_S = 15.0     # SIGTERM to exit
 TINY_DEADLINE_S = 0.001       # a deadline no time-domain evaluation can meet
@@ -295,9 +298,13 @@ def main():
         expect_code(grpc.StatusCode.UNAUTHENTICATED, f"--token: the wrong token {wrong!r}",
                     lambda: tsrv.stub.GetModelInfo(pb.GetModelInfoRequest(), timeout=RPC_TIMEOUT_S,
                                                    metadata=(("authorization", "Bearer " + wrong),)))
-    tsrv.close_channel()
+    # The channel stays open and idle: SIGTERM must not wait out the 5 s grace for it.
+    t0 = time.monotonic()
     tsrv.proc.send_signal(signal.SIGTERM)
     check(tsrv.proc.wait(timeout=SHUTDOWN_TIMEOUT_S) == 0, "token server: SIGTERM exit 0")
+    idle_exit_s = time.monotonic() - t0
+    check(idle_exit_s < IDLE_CLIENT_SHUTDOWN_MAX_S, f"SIGTERM with an idle client connected: exit in {idle_exit_s:.2f} s")
+    tsrv.close_channel()
 
     rpc_lines = [ln for ln in open(log).read().splitlines() if '"event":"rpc"' in ln]
     check(len(rpc_lines) > 20, f"one JSON log line per RPC ({len(rpc_lines)})")
