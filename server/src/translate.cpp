@@ -136,8 +136,9 @@ AnalysisCase toCase(const v1::AnalysisCase& m, const AnalysisCase& base, const s
 #undef WHEELSET_COPY
   try {
     AnalysisCase c = AnalysisCase::fromJson(j);  // strict reader + every rule of every field
-    // The overrides must name keys of the parameter set: checked here, at the boundary.
-    if (!c.overrides.empty()) (void)parameterTable(c);
+    // The overrides must name keys of the parameter set and give values its models accept:
+    // checked here, at the boundary, so that a job is not accepted to fail later.
+    if (!c.overrides.empty()) validateCaseParameters(c);
     return c;
   } catch (const ValidationError& e) {
     if (message_field == "case") throw;

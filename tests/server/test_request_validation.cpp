@@ -66,6 +66,10 @@ TEST(RequestValidation, ABadCaseFieldIsInvalidArgumentNamingTheFieldValueAndRule
   const auto s = statusOf([&] { ws::toCase(bad_key); });
   EXPECT_EQ(s.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
   EXPECT_NE(s.error_message().find("drive.no_such_key"), std::string::npos) << s.error_message();
+  // An override's value is checked by the parameter rules at the boundary, not at evaluation.
+  v1::AnalysisCase bad_value;
+  (*bad_value.mutable_overrides())["drive.rotor_inertia"] = -1.0;
+  expectInvalid(statusOf([&] { ws::toCase(bad_value); }), "drive.rotor_inertia", "-1");
 }
 
 TEST(RequestValidation, TheFieldIsNamedByItsPlaceInTheRequest) {

@@ -39,6 +39,17 @@ WheelsetParameters caseWheelset(const AnalysisCase& c, const ParameterTable& t) 
   return w;
 }
 
+void validateCaseParameters(const AnalysisCase& c) {
+  const ParameterTable t = parameterTable(c);
+  (void)caseWheelset(c, t);
+  (void)DriveParameters::fromTable(t);
+  (void)MotorParameters::fromTable(t);
+  (void)PolachParameters::fromTable(t, c.rail_condition);
+  (void)ContactParameters::fromTable(t);
+  (void)SuspensionParameters::fromTable(t);
+  (void)TrackParameters::fromTable(t, c.pads, c.track_damping);
+}
+
 DriveModel caseDriveBase(const AnalysisCase& c, const ParameterTable& t, const WheelsetParameters& w) {
   DriveParameters d = DriveParameters::fromTable(t);
   d.coupling_damping_degree = c.coupling_damping_degree.value_or(d.coupling_damping_degree);

@@ -18,6 +18,11 @@ ParameterTable baseParameterTable(const AnalysisCase& c);
 /// optional viscous track damping keys of track_damping_keys.hpp are added when absent).
 ParameterTable parameterTable(const AnalysisCase& c);
 
+/// Every parameter struct of the case built and checked (wheelset, drive, motor, creep, contact,
+/// suspension, track): a bad parameter value is a ValidationError naming the parameter, before
+/// any model is solved (the server checks a request's overrides with it).
+void validateCaseParameters(const AnalysisCase& c);
+
 /// Wheelset of the case: the set's, with the case's wear and crown position (and, when the drive
 /// is undamped, no torsion modal damping).
 WheelsetParameters caseWheelset(const AnalysisCase& c, const ParameterTable& t);
