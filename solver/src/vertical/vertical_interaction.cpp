@@ -88,7 +88,10 @@ VerticalFrfPoint VerticalInteraction::frf(double omega) const {
 
 VerticalFrfPoint VerticalInteraction::frf(double omega, Complex alpha) const {
   requireLineFrequency(omega);
-  const VehicleReceptance v = vehicle_.receptance(omega);
+  return frfWith(omega, alpha, vehicle_.receptance(omega));
+}
+
+VerticalFrfPoint VerticalInteraction::frfWith(double omega, Complex alpha, const VehicleReceptance& v) const {
   const Eigen::Matrix2cd dq = contactTransfer(v.wheels, alpha, contact_.stiffness_n_m, omega);
   VerticalFrfPoint p;
   p.by_output[static_cast<int>(VerticalOutput::kContactForce)] = dq;
@@ -109,9 +112,23 @@ void VerticalInteraction::railReceptance(const double* omega, std::size_t n, Com
 }
 
 std::vector<VerticalFrfPoint> VerticalInteraction::frf(const FrequencyGrid& grid) const {
+  // Rail and wheel receptances of every line at once; the values of frf(omega) line by line.
+  const std::size_t n = grid.size();
+  std::vector<double> omega(n);
+  for (std::size_t i = 0; i < n; ++i) omega[i] = 2 * pi * grid[i];
+  std::vector<Complex> alpha(n);
+  rail_(omega.data(), n, alpha.data());
+  return frf(omega.data(), alpha.data(), n);
+}
+
+std::vector<VerticalFrfPoint> VerticalInteraction::frf(const double* omega, const Complex* alpha, std::size_t n) const {
+  for (std::size_t i = 0; i < n; ++i) requireLineFrequency(omega[i]);
+  thread_local std::vector<Eigen::Matrix2cd> wheels;
+  wheels.resize(n);
+  vehicle_.wheelReceptanceLines(omega, n, wheels.data());
   std::vector<VerticalFrfPoint> out;
-  out.reserve(grid.size());
-  for (double f : grid.hz()) out.push_back(frf(2 * pi * f));
+  out.reserve(n);
+  for (std::size_t i = 0; i < n; ++i) out.push_back(frfWith(omega[i], alpha[i], vehicle_.receptance(omega[i], wheels[i])));
   return out;
 }
 
@@ -169,8 +186,13 @@ VerticalSpectra responseSpectra(const VerticalInteraction& model, const Roughnes
     auto& q = s.lines[static_cast<int>(VerticalOutput::kContactForce)];
     q[0].resize(n);
     q[1].resize(n);
+    // The vehicle's wheel receptance of every line at once (the values of contactForceFrf's).
+    thread_local std::vector<Eigen::Matrix2cd> wheels;
+    wheels.resize(n);
+    model.vehicle().wheelReceptanceLines(omega.data(), n, wheels.data());
     for (std::size_t i = 0; i < n; ++i) {
-      const Eigen::Vector2cd x = model.contactForceFrf(omega[i], alpha[i]) * Eigen::Vector2cd(r.rail1[i], r.rail2[i]);
+      const Eigen::Matrix2cd dq = contactTransfer(wheels[i], alpha[i], model.contact().stiffness_n_m, omega[i]);
+      const Eigen::Vector2cd x = dq * Eigen::Vector2cd(r.rail1[i], r.rail2[i]);
       q[0][i] = x[0];
       q[1][i] = x[1];
     }
@@ -178,8 +200,9 @@ VerticalSpectra responseSpectra(const VerticalInteraction& model, const Roughnes
   }
   for (auto& out : s.lines)
     for (auto& wheel : out) wheel.resize(n);
+  const std::vector<VerticalFrfPoint> points = model.frf(omega.data(), alpha.data(), n);
   for (std::size_t i = 0; i < n; ++i) {
-    const VerticalFrfPoint p = model.frf(omega[i], alpha[i]);
+    const VerticalFrfPoint& p = points[i];
     const Eigen::Vector2cd rough(r.rail1[i], r.rail2[i]);
     for (std::size_t o = 0; o < kVerticalOutputs.size(); ++o) {
       const Eigen::Vector2cd x = p.by_output[o] * rough;

@@ -5,11 +5,13 @@
 #include <utility>
 #include <numbers>
 
+#include "vehicle_woodbury.hpp"
 #include "wheelset/numerics/validation.hpp"
 
 namespace wheelset {
 
 using std::numbers::pi;
+using namespace woodbury_terms;
 
 void SuspensionParameters::validate() const {
   requirePositive("bogie.mass_per_wheelset", bogie_mass_kg);
@@ -83,6 +85,7 @@ namespace {
 // Up to this many degrees of freedom (4 elastic wheelset modes) the dynamic stiffness and its
 // LU live on the stack: a frequency line then allocates nothing.
 constexpr int kStackDofs = 8;
+static_assert(kStackDofs == kMaxCoordinates, "the Woodbury route and the stack elimination cover the same sizes");
 using StackMatrix = Eigen::Matrix<Complex, Eigen::Dynamic, Eigen::Dynamic, Eigen::ColMajor, kStackDofs, kStackDofs>;
 using StackLoads = Eigen::Matrix<Complex, Eigen::Dynamic, 2, Eigen::ColMajor, kStackDofs, 2>;
 
@@ -168,11 +171,6 @@ VehicleReceptance solveFixed(const Eigen::MatrixXd& k, const Eigen::MatrixXd& c,
   return r;
 }
 
-// The Woodbury route is taken while every diagonal entry |d_i| >= this x (k_i + omega^2 m_i): its
-// round-off grows like the largest 1/|d_i|, so an undamped wheelset mode within 0.1 % of the line
-// (the only way d_i nears 0: the damped ones keep |d_i| >= 2 zeta k_i) goes to the elimination,
-// and the error stays near 1e3 x machine precision at worst.
-constexpr double kWoodburyMinDiagonal = 1e-3;
 
 }  // namespace
 
@@ -180,20 +178,8 @@ constexpr double kWoodburyMinDiagonal = 1e-3;
 // (Woodbury) Z^-1 = E - E G T G^T E with E = D^-1 and T = (I/s + G^T E G)^-1 (2 x 2), and each
 // projection P^T Z^-1 W (W the unit forces at the wheels) is P^T E W - (P^T E G) T (G^T E W):
 // sums over the coordinates and 2 x 2 algebra, no elimination. False when a d_i is too small
-// (kWoodburyMinDiagonal). kAll: the axle boxes and the bogie too, else the wheels only; the
-// wheels block is the same arithmetic either way.
-namespace {
-// Columns of pair_products_: the sums S_pq = sum_i p_i q_i e_i, by pair.
-enum Pair {
-  kG0G0, kG0G1, kG1G1,         // G^T E G (symmetric)
-  kG0W0, kG0W1, kG1W0, kG1W1,  // G^T E W
-  kW0W0, kW0W1, kW1W1,         // W^T E W (symmetric)
-  kWheelPairs,
-  kB0W0 = kWheelPairs, kB0W1, kB1W0, kB1W1, kB0G0, kB0G1, kB1G0, kB1G1,  // axle boxes B
-  kA0W0, kA0W1, kA1W0, kA1W1, kA0G0, kA0G1, kA1G0, kA1G1,                // bogie above the wheels A
-  kAllPairs
-};
-}  // namespace
+// (kWoodburyMinDiagonal). kAll: the axle boxes and the bogie too. (receptance() takes the wheels
+// block from wheelReceptanceLines, which every wheels-only result goes through.)
 
 void VerticalVehicle::fillPairProducts() {
   const Eigen::Index n = diag_k_.size();
@@ -218,8 +204,8 @@ void VerticalVehicle::fillPairProducts() {
 // (Woodbury) Z^-1 = E - E G T G^T E with E = D^-1 and T = (I/s + G^T E G)^-1 (2 x 2), and each
 // projection P^T Z^-1 W (W the unit forces at the wheels) is P^T E W - (P^T E G) T (G^T E W):
 // sums over the coordinates and 2 x 2 algebra, no elimination. False when a d_i is too small
-// (kWoodburyMinDiagonal). kAll: the axle boxes and the bogie too, else the wheels only; the
-// wheels block is the same arithmetic either way.
+// (kWoodburyMinDiagonal). kAll: the axle boxes and the bogie too. (receptance() takes the wheels
+// block from wheelReceptanceLines, which every wheels-only result goes through.)
 template <bool kAll>
 bool VerticalVehicle::woodbury(double omega, VehicleReceptance& r) const {
   constexpr int kPairs = kAll ? kAllPairs : kWheelPairs;
@@ -265,14 +251,22 @@ bool VerticalVehicle::woodbury(double omega, VehicleReceptance& r) const {
 }
 
 Eigen::Matrix2cd VerticalVehicle::wheelReceptance(double omega) const {
-  VehicleReceptance r;
-  if (diag_k_.size() <= kStackDofs && woodbury<false>(omega, r)) return r.wheels;
-  return receptance(omega).wheels;
+  Eigen::Matrix2cd r;
+  wheelReceptanceLines(&omega, 1, &r);
+  return r;
 }
 
 VehicleReceptance VerticalVehicle::receptance(double omega) const {
-  if (VehicleReceptance r; diag_k_.size() <= kStackDofs && woodbury<true>(omega, r)) return r;
-  return receptanceByElimination(omega);
+  // The wheels block by the lines kernel: the same bits as the contact-force-only route.
+  return receptance(omega, wheelReceptance(omega));
+}
+
+VehicleReceptance VerticalVehicle::receptance(double omega, const Eigen::Matrix2cd& wheels) const {
+  VehicleReceptance r;
+  // (Where the Woodbury route fails, wheelReceptanceLines has taken the elimination too.)
+  if (diag_k_.size() > kStackDofs || !woodbury<true>(omega, r)) return receptanceByElimination(omega);
+  r.wheels = wheels;
+  return r;
 }
 
 VehicleReceptance VerticalVehicle::receptanceByElimination(double omega) const {

@@ -60,6 +60,8 @@ class VerticalInteraction {
   std::vector<VerticalFrfPoint> frf(const FrequencyGrid& grid) const;
   /// The same for a rail receptance computed beforehand (railReceptance below), omega > 0.
   VerticalFrfPoint frf(double omega_rad_s, Complex rail_receptance) const;
+  /// At n lines at once (omega > 0, with their rail receptances): the values of the call above.
+  std::vector<VerticalFrfPoint> frf(const double* omega_rad_s, const Complex* rail_receptance, std::size_t n) const;
   /// Its contact-force entry alone (what the drive's loads need): the same values.
   Eigen::Matrix2cd contactForceFrf(double omega_rad_s, Complex rail_receptance) const;
   /// The rail receptance at n circular frequencies (>= 0), in vectorised blocks: the values of
@@ -80,6 +82,7 @@ class VerticalInteraction {
   VerticalOptions options_;
   VerticalVehicle vehicle_;
   HertzContact contact_;
+  VerticalFrfPoint frfWith(double omega, Complex alpha, const VehicleReceptance& v) const;
 };
 
 /// Response lines for a roughness line spectrum with its rail phases: for each output and wheel

@@ -44,11 +44,16 @@ class VerticalVehicle {
   /// modal dynamic stiffness is diagonal plus the suspension's rank 2, inverted by the Woodbury
   /// identity (or by elimination, where a modal term nears zero).
   VehicleReceptance receptance(double omega_rad_s) const;
+  /// The same with its wheels block computed beforehand (wheelReceptanceLines at omega).
+  VehicleReceptance receptance(double omega_rad_s, const Eigen::Matrix2cd& wheels) const;
   /// The same modal system solved by Gaussian elimination of its dynamic stiffness: the
   /// independent route that checks the Woodbury one.
   VehicleReceptance receptanceByElimination(double omega_rad_s) const;
   /// Its `wheels` block alone (the contact-force problem needs no other), the same values.
   Eigen::Matrix2cd wheelReceptance(double omega_rad_s) const;
+  /// The same at n circular frequencies at once (vehicle_wheel_lines.cpp: the Woodbury sums laid
+  /// out over the lines, so that they vectorise), the values of the call above line by line.
+  void wheelReceptanceLines(const double* omega_rad_s, std::size_t n, Eigen::Matrix2cd* out) const;
   /// Exactly: the wheelset's dynamic stiffness (all modes, hysteretic loss factor 2 zeta_t on
   /// EI when damped) coupled with the bogie; for checking the modal truncation.
   VehicleReceptance exactReceptance(double omega_rad_s) const;
