@@ -102,11 +102,6 @@ VerticalFrfPoint VerticalInteraction::frfWith(double omega, Complex alpha, const
   return p;
 }
 
-Eigen::Matrix2cd VerticalInteraction::contactForceFrf(double omega, Complex alpha) const {
-  requireLineFrequency(omega);
-  return contactTransfer(vehicle_.wheelReceptance(omega), alpha, contact_.stiffness_n_m, omega);
-}
-
 void VerticalInteraction::railReceptance(const double* omega, std::size_t n, Complex* out) const {
   rail_(omega, n, out);
 }
@@ -186,7 +181,7 @@ VerticalSpectra responseSpectra(const VerticalInteraction& model, const Roughnes
     auto& q = s.lines[static_cast<int>(VerticalOutput::kContactForce)];
     q[0].resize(n);
     q[1].resize(n);
-    // The vehicle's wheel receptance of every line at once (the values of contactForceFrf's).
+    // The vehicle's wheel receptance of every line at once (the values frf(omega) uses).
     thread_local std::vector<Eigen::Matrix2cd> wheels;
     wheels.resize(n);
     model.vehicle().wheelReceptanceLines(omega.data(), n, wheels.data());

@@ -204,11 +204,10 @@ void VerticalVehicle::fillPairProducts() {
 // (Woodbury) Z^-1 = E - E G T G^T E with E = D^-1 and T = (I/s + G^T E G)^-1 (2 x 2), and each
 // projection P^T Z^-1 W (W the unit forces at the wheels) is P^T E W - (P^T E G) T (G^T E W):
 // sums over the coordinates and 2 x 2 algebra, no elimination. False when a d_i is too small
-// (kWoodburyMinDiagonal). kAll: the axle boxes and the bogie too. (receptance() takes the wheels
-// block from wheelReceptanceLines, which every wheels-only result goes through.)
-template <bool kAll>
-bool VerticalVehicle::woodbury(double omega, VehicleReceptance& r) const {
-  constexpr int kPairs = kAll ? kAllPairs : kWheelPairs;
+// (kWoodburyMinDiagonal). Here the axle-box and bogie blocks; the wheels block comes from
+// wheelReceptanceLines, which every wheels block goes through.
+bool VerticalVehicle::woodburyBoxesAndBogie(double omega, VehicleReceptance& r) const {
+  constexpr int kPairs = kAllPairs;
   const int n = static_cast<int>(diag_k_.size());
   const double w2 = omega * omega;
   double s_re[kPairs] = {}, s_im[kPairs] = {};
@@ -231,22 +230,15 @@ bool VerticalVehicle::woodbury(double omega, VehicleReceptance& r) const {
   const Complex gw00 = sum(kG0W0), gw01 = sum(kG0W1), gw10 = sum(kG1W0), gw11 = sum(kG1W1);
   const Complex tg00 = (t11 * gw00 - t01 * gw10) * inv_det, tg01 = (t11 * gw01 - t01 * gw11) * inv_det;
   const Complex tg10 = (t00 * gw10 - t01 * gw00) * inv_det, tg11 = (t00 * gw11 - t01 * gw01) * inv_det;
-  // W^T Z^-1 W, symmetric: (W^T E G) = (G^T E W)^T.
-  r.wheels(0, 0) = sum(kW0W0) - (gw00 * tg00 + gw10 * tg10);
-  r.wheels(0, 1) = sum(kW0W1) - (gw00 * tg01 + gw10 * tg11);
-  r.wheels(1, 1) = sum(kW1W1) - (gw01 * tg01 + gw11 * tg11);
-  r.wheels(1, 0) = r.wheels(0, 1);
-  if constexpr (kAll) {
-    auto projected = [&](int pw, int pg, Eigen::Matrix2cd& out) {  // P^T E W - (P^T E G) T (G^T E W)
-      for (int a = 0; a < 2; ++a) {
-        const Complex pg0 = sum(pg + 2 * a), pg1 = sum(pg + 2 * a + 1);
-        out(a, 0) = sum(pw + 2 * a) - (pg0 * tg00 + pg1 * tg10);
-        out(a, 1) = sum(pw + 2 * a + 1) - (pg0 * tg01 + pg1 * tg11);
-      }
-    };
-    projected(kB0W0, kB0G0, r.axle_boxes);
-    projected(kA0W0, kA0G0, r.bogie_above_wheels);
-  }
+  auto projected = [&](int pw, int pg, Eigen::Matrix2cd& out) {  // P^T E W - (P^T E G) T (G^T E W)
+    for (int a = 0; a < 2; ++a) {
+      const Complex pg0 = sum(pg + 2 * a), pg1 = sum(pg + 2 * a + 1);
+      out(a, 0) = sum(pw + 2 * a) - (pg0 * tg00 + pg1 * tg10);
+      out(a, 1) = sum(pw + 2 * a + 1) - (pg0 * tg01 + pg1 * tg11);
+    }
+  };
+  projected(kB0W0, kB0G0, r.axle_boxes);
+  projected(kA0W0, kA0G0, r.bogie_above_wheels);
   return true;
 }
 
@@ -264,7 +256,7 @@ VehicleReceptance VerticalVehicle::receptance(double omega) const {
 VehicleReceptance VerticalVehicle::receptance(double omega, const Eigen::Matrix2cd& wheels) const {
   VehicleReceptance r;
   // (Where the Woodbury route fails, wheelReceptanceLines has taken the elimination too.)
-  if (diag_k_.size() > kStackDofs || !woodbury<true>(omega, r)) return receptanceByElimination(omega);
+  if (diag_k_.size() > kStackDofs || !woodburyBoxesAndBogie(omega, r)) return receptanceByElimination(omega);
   r.wheels = wheels;
   return r;
 }

@@ -62,8 +62,6 @@ class VerticalInteraction {
   VerticalFrfPoint frf(double omega_rad_s, Complex rail_receptance) const;
   /// At n lines at once (omega > 0, with their rail receptances): the values of the call above.
   std::vector<VerticalFrfPoint> frf(const double* omega_rad_s, const Complex* rail_receptance, std::size_t n) const;
-  /// Its contact-force entry alone (what the drive's loads need): the same values.
-  Eigen::Matrix2cd contactForceFrf(double omega_rad_s, Complex rail_receptance) const;
   /// The rail receptance at n circular frequencies (>= 0), in vectorised blocks: the values of
   /// the line-by-line call.
   void railReceptance(const double* omega_rad_s, std::size_t n, Complex* out) const;

@@ -87,8 +87,7 @@ class VerticalVehicle {
   // pairs first), so that one pass over the coordinates forms every sum.
   Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> pair_products_;
   void fillPairProducts();
-  template <bool kAll>
-  bool woodbury(double omega, VehicleReceptance& r) const;
+  bool woodburyBoxesAndBogie(double omega, VehicleReceptance& r) const;
 };
 
 }  // namespace wheelset
