@@ -4,7 +4,6 @@
 #include <algorithm>
 #include <fstream>
 #include <iostream>
-#include <sstream>
 
 #include "case_options.hpp"
 #include "commands.hpp"
@@ -58,14 +57,6 @@ void writeText(const std::string& path, const std::string& option, const std::fu
   if (!f) throw ValidationError("--" + option, "'" + path + "'", "the path can be written");
 }
 
-std::string readText(const std::string& kind, const std::string& path) {
-  std::ifstream f(path);
-  if (!f) throw ValidationError("measurement " + kind, "'" + path + "'", "the file exists and is readable");
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return ss.str();
-}
-
 }  // namespace
 
 std::string identifyUsage() { return kIdentifyUsage; }
@@ -100,8 +91,7 @@ int runIdentify(const std::vector<std::string>& argv) {
     const auto eq = m.find('=');
     if (eq == std::string::npos || eq == 0 || eq + 1 == m.size())
       throw ValidationError("--measurement", "'" + m + "'", "--measurement is KIND=FILE");
-    const std::string kind = m.substr(0, eq), path = m.substr(eq + 1);
-    data.push_back({kind, path, readText(kind, path)});
+    data.push_back(optimiser::readMeasurementText(m.substr(0, eq), m.substr(eq + 1)));
   }
   if (data.empty()) throw ValidationError("--measurement", "(missing)", "at least one --measurement KIND=FILE");
 

@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
-#include <fstream>
 #include <map>
 #include <set>
 #include <sstream>
@@ -294,12 +293,5 @@ Measurement parseMeasurement(std::string_view text, const std::string& kind, con
   return m;
 }
 
-Measurement loadMeasurement(const std::string& kind, const std::string& path, double default_sigma_rel) {
-  std::ifstream f(path);
-  if (!f) throw ValidationError("measurement " + kind, "'" + path + "'", "the file exists and is readable");
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return parseMeasurement(ss.str(), kind, path, default_sigma_rel);
-}
 
 }  // namespace wheelset::optimiser

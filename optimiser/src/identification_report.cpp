@@ -1,6 +1,7 @@
 #include "wheelset/optimiser/identification_report.hpp"
 
 #include <cmath>
+#include <fstream>
 #include <sstream>
 
 #include "wheelset/numerics/validation.hpp"
@@ -30,6 +31,14 @@ std::vector<FreeParameter> parseFreeList(const AnalysisOptions& o) {
 std::string cell(double v) { return std::isnan(v) ? std::string() : formatValue(v); }
 
 }  // namespace
+
+MeasurementText readMeasurementText(const std::string& kind, const std::string& path) {
+  std::ifstream f(path);
+  if (!f) throw ValidationError("measurement " + kind, "'" + path + "'", "the file exists and is readable");
+  std::stringstream ss;
+  ss << f.rdbuf();
+  return {kind, path, ss.str()};
+}
 
 bool usable(FitStatus s) { return s == FitStatus::kConverged || s == FitStatus::kMaxIterations; }
 

@@ -152,7 +152,6 @@ struct Measurement {
 /// Parses the text of a measurement file. `default_sigma_rel` (> 0) fills a missing sigma_rel.
 Measurement parseMeasurement(std::string_view text, const std::string& kind, const std::string& origin,
                              double default_sigma_rel = 0.05);
-Measurement loadMeasurement(const std::string& kind, const std::string& path, double default_sigma_rel = 0.05);
 
 /// The model's counterpart of each row of a measurement at case c: FRF rows carry the complex
 /// value in the file's quantity and unit; frequency and RMS rows carry their value (real part).
@@ -182,7 +181,7 @@ struct IdentificationOptions {
   /// accurate to round-off), or 1e-3 when a located frequency (peak or anti-resonance found by a
   /// search) is fitted: its location noise (~1e-6 Hz) needs a larger step.
   std::optional<double> fd_relative_step;
-  double default_sigma_rel = 0.05;  ///< for files without sigma_rel (used by loadMeasurement callers)
+  double default_sigma_rel = 0.05;  ///< for files without sigma_rel
   /// Called after every iteration; return false to cancel.
   std::function<bool(const FitProgress&)> progress;
   void validate() const;

@@ -26,6 +26,10 @@ struct MeasurementText {
   std::string kind, origin, text;
 };
 
+/// A measurement file read as text (ValidationError naming "measurement KIND" and the path when
+/// it cannot be read); origin = path.
+MeasurementText readMeasurementText(const std::string& kind, const std::string& path);
+
 /// The progress of a fit, labelled ("" for identify, "stage <name>" for calibrate); returning
 /// false cancels the fit at that iteration (Ceres' iteration callback).
 using FitMonitor = std::function<bool(const std::string& label, const FitProgress&)>;
