@@ -409,7 +409,7 @@ TEST(ForcedResponse, LinesAtOnceEqualTheLineByLineModalSum) {
   for (std::size_t i = 0; i < n; ++i) {
     const auto z = h.response(c.loads.frequency_hz[i], dq1[i], dq2[i]);
     for (int k = 0; k < kDriveOutputs; ++k) {
-      EXPECT_LE(std::abs(lines[k][i] - kScale * z[k]), kRoundOffRelTol * std::abs(kScale * z[k]) + 1e-300)
+      EXPECT_LE(std::abs(lines[k][i] - kScale * z[k]), kRoundOffRelTol * std::abs(kScale * z[k]))
           << kDriveOutputNames[k] << " line " << i;
       expected_sum[k] += std::norm(kScale * z[k]);
     }
