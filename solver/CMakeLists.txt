@@ -23,7 +23,7 @@ add_custom_command(
 # Every solver/src/<family>/*.cpp is part of the library (one file per submodel). The families,
 # with the include tree matching (wheelset/<family>/...):
 #   numerics    complex and dual numbers, roots, extrema, quadrature, integrators, FFT synthesis,
-#               signal analysis, input validation
+#               signal analysis, input validation, cooperative cancellation
 #   parameters  the parameter set, its file format, writer and the thesis's published figures
 #   wheelset    the 1-D continuum chain: torsion and bending models, receptances
 #   contact     Hertz contact, Kalker coefficients, creep-force law

@@ -2,9 +2,12 @@
 
 #include <omp.h>
 
+#include <atomic>
 #include <exception>
 #include <mutex>
+#include <optional>
 
+#include "wheelset/numerics/cancellation.hpp"
 #include "wheelset/optimiser/parallel_for.hpp"
 
 namespace wheelset::optimiser {
@@ -16,17 +19,27 @@ std::vector<CaseOutcome> evaluateBatch(const std::vector<AnalysisCase>& cases, c
   const long total = static_cast<long>(cases.size());
   std::mutex progress_mutex;
   std::size_t done = 0;
+  // The caller's cancellation in every thread; a stopped case stops the batch (parallel_for.hpp).
+  const CancellationToken* token = currentCancellation();
+  std::atomic<bool> stopped{false};
+  std::optional<CancelledError> stop;
 #pragma omp parallel num_threads(n)
   {
+    const CancellationScope scope(token);
     // One evaluator per thread: its vertical-load cache is private, and reuse never changes a
     // result, so which thread takes which case does not matter.
     CaseEvaluator evaluator;
 #pragma omp for schedule(dynamic, 1)
     for (long k = 0; k < total; ++k) {
+      if (stopped.load()) continue;
       CaseOutcome& o = out[static_cast<std::size_t>(k)];
       try {
         o.values = evaluator.evaluate(cases[static_cast<std::size_t>(k)], outputs).values;
         o.ok = true;
+      } catch (const CancelledError& e) {
+        const std::lock_guard<std::mutex> lock(progress_mutex);
+        if (!stopped.exchange(true)) stop.emplace(e);
+        continue;
       } catch (const std::exception& e) {
         o.error = e.what();
       } catch (...) {
@@ -38,6 +51,7 @@ std::vector<CaseOutcome> evaluateBatch(const std::vector<AnalysisCase>& cases, c
       }
     }
   }
+  if (stop) throw *stop;
   return out;
 }
 

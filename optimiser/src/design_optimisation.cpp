@@ -159,7 +159,15 @@ DesignResult optimiseDesign(const DesignProblem& p, const DesignOptions& o) {
   out.message = r.message;
   out.iterations = r.iterations;
   out.history = r.history;
-  if (r.evaluated) out.optimum = point(r.x);
+  if (r.evaluated && r.status == NlpStatus::kCancelled) {
+    // Stopped: the best point as the solver last evaluated it (linearised), no re-check (new
+    // evaluations are what a cancel stops).
+    for (std::size_t i = 0; i < r.x.size(); ++i) out.optimum.variables[p.variables[i].name] = r.x[i];
+    out.optimum.objective = r.objective;
+    out.optimum.scenario_objectives = r.objectives;
+  } else if (r.evaluated) {
+    out.optimum = point(r.x);
+  }
   out.evaluations = case_evaluations;
   return out;
 }

@@ -15,6 +15,7 @@
 #pragma GCC diagnostic pop
 
 #include "nlp_detail.hpp"
+#include "wheelset/numerics/cancellation.hpp"
 
 namespace wheelset::optimiser {
 namespace {
@@ -25,9 +26,20 @@ using Ipopt::Number;
 // Ipopt treats |bound| >= 1e19 (nlp_*_bound_inf) as no bound.
 constexpr double kIpoptInf = 1e20;
 
-std::mutex& ipoptMutex() {
-  static std::mutex m;  // MUMPS is not thread-safe: one Ipopt solve per process at a time
+std::timed_mutex& ipoptMutex() {
+  static std::timed_mutex m;  // MUMPS is not thread-safe: one Ipopt solve per process at a time
   return m;
+}
+
+// How often a solve waiting for another's checks its cancellation: a cancelled job waiting behind
+// a long solve stops within this.
+constexpr auto kIpoptWaitPoll = std::chrono::milliseconds(50);
+
+// The process's Ipopt lock, waited for cancellably.
+std::unique_lock<std::timed_mutex> lockIpopt() {
+  std::unique_lock<std::timed_mutex> lock(ipoptMutex(), std::defer_lock);
+  while (!lock.try_lock_for(kIpoptWaitPoll)) checkCancelled("the wait for another Ipopt solve");
+  return lock;
 }
 
 double finiteOr(double v) { return std::isfinite(v) ? v : std::copysign(kIpoptInf, v); }
@@ -264,7 +276,7 @@ NlpStartResult solveStart(const NlpProblem& p, const NlpOptions& options, Scaled
   Ipopt::ApplicationReturnStatus status;
   int iterations = 0;
   {
-    std::lock_guard<std::mutex> lock(ipoptMutex());
+    const std::unique_lock<std::timed_mutex> lock = lockIpopt();
     Ipopt::SmartPtr<Ipopt::IpoptApplication> app = new Ipopt::IpoptApplication();
     app->RethrowNonIpoptException(true);  // the caller's exceptions reach the caller
     setOptions(*app->Options(), options);
@@ -272,13 +284,24 @@ NlpStartResult solveStart(const NlpProblem& p, const NlpOptions& options, Scaled
     if (status != Ipopt::Solve_Succeeded)
       throw std::runtime_error(std::string("Ipopt Initialize: ") + statusName(status));
     Ipopt::SmartPtr<Ipopt::TNLP> tnlp = new DesignTnlp(p, model, u0, s0.objective, ctx);
-    status = app->OptimizeTNLP(tnlp);
+    try {
+      status = app->OptimizeTNLP(tnlp);
+    } catch (const CancelledError&) {
+      // Stopped inside an evaluation (RethrowNonIpoptException): as a stop at the callback, at
+      // the last accepted iterate, whose sample the model still holds.
+      status = Ipopt::User_Requested_Stop;
+      ctx.cancelled = true;
+      ctx.final_u = model.latestDerivativePoint();
+    }
     if (Ipopt::IsValid(app->Statistics())) iterations = app->Statistics()->IterationCount();
     else if (!ctx.history->empty() && ctx.history->back().start == ctx.start)
       iterations = ctx.history->back().iteration;
   }
 
-  const std::vector<double> u = ctx.final_u.empty() ? u0 : detail::snapToBounds(ctx.final_u, model, options);
+  // No snapping after a cancel: it would evaluate new points.
+  const std::vector<double> u = ctx.final_u.empty() ? u0
+                                : ctx.cancelled   ? ctx.final_u
+                                                  : detail::snapToBounds(ctx.final_u, model, options);
   r.x = model.toNatural(u);
   detail::fill(r, model.at(u), options);
   r.status = mapStatus(status, r.feasible);

@@ -58,6 +58,10 @@ class ProgressCallback final : public ceres::IterationCallback {
     // last accepted one.
     history.push_back(summary.step_is_successful || history.empty() ? summary.cost : history.back());
     if (evaluator_.fatal()) return ceres::SOLVER_ABORT;
+    if (evaluator_.cancelled()) {
+      cancelled = true;
+      return ceres::SOLVER_ABORT;
+    }
     if (!progress_) return ceres::SOLVER_CONTINUE;
     try {
       const FitProgress p{summary.iteration, evaluator_.evaluations(), history.back(), space_.toNatural(x_)};
@@ -96,6 +100,7 @@ std::unique_ptr<ceres::LossFunction> makeLoss(const LeastSquaresOptions& o) {
 }
 
 FitStatus statusOf(const ceres::Solver::Summary& s, const ProgressCallback& cb, const detail::BatchEvaluator& ev) {
+  if (ev.cancelled()) return FitStatus::kCancelled;  // whatever Ceres made of the failed evaluations
   switch (s.termination_type) {
     case ceres::CONVERGENCE:
     case ceres::USER_SUCCESS: return FitStatus::kConverged;

@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "least_squares_internal.hpp"
+#include "wheelset/numerics/cancellation.hpp"
 #include "wheelset/numerics/validation.hpp"
 
 namespace wheelset::optimiser::detail {
@@ -161,6 +162,7 @@ bool BatchEvaluator::runBatch(const std::vector<std::vector<double>>& points,
   natural.reserve(points.size());
   for (const auto& p : points) natural.push_back(space_.toNatural(p.data()));
   std::vector<ResidualValues> values;
+  if (cancelled_) return false;
   try {
     ++batches_;
     evaluations_ += static_cast<int>(points.size());
@@ -173,6 +175,9 @@ bool BatchEvaluator::runBatch(const std::vector<std::vector<double>>& points,
                 indexedField("evaluate(points)", k) + ".residuals.size()",
                 static_cast<double>(values[k].residuals.size()),
                 "residual_count (= " + std::to_string(problem_.residual_count) + ") for an ok result");
+  } catch (const CancelledError&) {
+    cancelled_ = true;  // not fatal: the fit ends cancelled with its current point
+    return false;
   } catch (...) {
     setFatal(std::current_exception());
     return false;

@@ -53,6 +53,9 @@ class BatchEvaluator {
   /// A contract error or exception from the caller's batch; the fit stops and rethrows it.
   std::exception_ptr fatal() const { return fatal_; }
   void setFatal(std::exception_ptr e) { if (!fatal_) fatal_ = e; }
+  /// The caller's cancellation stopped an evaluation (numerics/cancellation.hpp): every later
+  /// evaluation fails at once and the fit ends cancelled at its next callback.
+  bool cancelled() const { return cancelled_; }
 
  private:
   /// Evaluates internal points; false if any fails (the first failure is recorded).
@@ -70,6 +73,7 @@ class BatchEvaluator {
   int evaluations_ = 0, batches_ = 0;
   std::string last_failure_;
   std::exception_ptr fatal_;
+  bool cancelled_ = false;
 };
 
 /// Identifiability and covariance from the internal Jacobian at the solution.

@@ -2,8 +2,11 @@
 
 #include <omp.h>
 
+#include <atomic>
 #include <exception>
+#include <optional>
 
+#include "wheelset/numerics/cancellation.hpp"
 #include "wheelset/numerics/validation.hpp"
 
 namespace wheelset::optimiser {
@@ -19,12 +22,22 @@ std::vector<std::string> parallelFor(std::size_t count, int threads, const std::
   std::vector<std::string> errors(count);
   const int n = resolveThreads(threads);
   const long total = static_cast<long>(count);
+  // The caller's cancellation reaches every task (the OpenMP threads have no token of their own);
+  // once one task is stopped by it, the remaining tasks are skipped and the loop rethrows.
+  const CancellationToken* token = currentCancellation();
+  std::atomic<bool> stopped{false};
+  std::optional<CancelledError> stop;
   // Each index writes only its own slot: no reduction across threads, so the results do not
   // depend on the number of threads or the schedule.
 #pragma omp parallel for schedule(dynamic, 1) num_threads(n)
   for (long k = 0; k < total; ++k) {
+    if (stopped.load()) continue;
+    const CancellationScope scope(token);
     try {
       task(static_cast<std::size_t>(k));
+    } catch (const CancelledError& e) {
+#pragma omp critical(wheelset_parallel_for_stop)
+      if (!stopped.exchange(true)) stop.emplace(e);
     } catch (const std::exception& e) {
       errors[static_cast<std::size_t>(k)] = e.what();
       if (errors[static_cast<std::size_t>(k)].empty()) errors[static_cast<std::size_t>(k)] = "unknown error";
@@ -32,6 +45,7 @@ std::vector<std::string> parallelFor(std::size_t count, int threads, const std::
       errors[static_cast<std::size_t>(k)] = "unknown error";
     }
   }
+  if (stop) throw *stop;
   return errors;
 }
 

@@ -1,3 +1,4 @@
+#include "wheelset/numerics/cancellation.hpp"
 #include "wheelset/case/case_evaluation.hpp"
 
 #include <algorithm>
@@ -69,6 +70,7 @@ std::string loadsKey(const AnalysisCase& c, double speed) {
 
 CaseEvaluation CaseEvaluator::evaluate(const AnalysisCase& c, const std::vector<CaseOutput>& outputs) {
   using O = CaseOutput;
+  checkCancelled("the case evaluator");
   c.validate();
   const ParameterTable t = parameterTable(c);
   const WheelsetParameters w = caseWheelset(c, t);

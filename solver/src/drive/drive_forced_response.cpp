@@ -5,6 +5,7 @@
 #include <limits>
 #include <sstream>
 
+#include "wheelset/numerics/cancellation.hpp"
 #include "wheelset/numerics/integrators.hpp"
 #include "wheelset/numerics/validation.hpp"
 
@@ -85,6 +86,7 @@ ForcedResponse forcedResponse(const DriveModel& m, const StationaryRegime& r, co
   // step's first stage.
   State k1 = m.derivative(y, terms[0][0], terms[1][0], &z);
   for (long k = 0; k < steps; ++k) {
+    if (k % kCancellationStride == 0) checkCancelled("the time-domain forced response");
     const double t = k * h;
     y = rk4StepFromSlope(f, t, y, k1, h);
     const std::size_t end = sample((k + 1) * h);

@@ -22,7 +22,8 @@ struct CaseOutcome {
 /// Called after each finished case with the number done so far (from one thread at a time).
 using BatchProgress = std::function<void(std::size_t done, std::size_t total)>;
 
-/// threads: 0 = all cores.
+/// threads: 0 = all cores. The caller's cancellation token reaches every case; when it stops one,
+/// the batch throws that CancelledError (the cases are not failures).
 std::vector<CaseOutcome> evaluateBatch(const std::vector<AnalysisCase>& cases, const std::vector<CaseOutput>& outputs,
                                        int threads = 0, const BatchProgress& progress = {});
 

@@ -12,6 +12,7 @@
 #include <limits>
 #include <stdexcept>
 
+#include "wheelset/numerics/cancellation.hpp"
 #include "wheelset/numerics/scalar_root.hpp"
 
 namespace wheelset {
@@ -70,6 +71,7 @@ AdaptiveStats dormandPrince45(const System& f, double t0, State y, double t1, co
   double t = t0, h = std::min(o.initial_step_s, t1 - t0);
   State k1 = f(t, y);
   while (t < t1) {
+    if ((stats.accepted + stats.rejected) % kCancellationStride == 0) checkCancelled("the Dormand-Prince integration");
     h = std::min(h, t1 - t);
     const State k2 = f(t + c2 * h, State(y + h * a21 * k1));
     const State k3 = f(t + c3 * h, State(y + h * (a31 * k1 + a32 * k2)));
