@@ -8,6 +8,7 @@
 #include <random>
 #include <unsupported/Eigen/FFT>
 
+#include "dft_error_bound.hpp"
 #include "wheelset/vertical/roughness.hpp"
 #include "wheelset/numerics/time_synthesis.hpp"
 #include "wheelset/numerics/validation.hpp"
@@ -251,6 +252,39 @@ TEST(Roughness, FftPhasorAndDirectSynthesisAgree) {
     EXPECT_NEAR(xp[k], xd_off[k], kAgreeRel * (zsum + kMean));
   }
   EXPECT_THROW(synthesise(f_off, z, phi, kMean, tg, SynthesisMethod::kFft), ValidationError);
+}
+
+TEST(Roughness, AutoSynthesisUsesTheFftOnBinsAtAPrimeRecordLength) {
+  // 2017 samples (a prime) over 2 s, lines on the bins: kAuto takes the inverse FFT (Bluestein
+  // here) rather than the phasor recursion, and it agrees with the sum of cosines.
+  std::vector<double> f;
+  std::vector<Complex> z;
+  for (int i = 1; i <= 120; ++i) {
+    f.push_back(2.0 * i);
+    z.push_back(std::polar(1.0 / i, 0.1 * i));
+  }
+  const std::vector<double> phi = drawPhases(f.size(), {5, false}).rail1_rad;
+  const TimeGrid tg{1008.5, 2.0};
+  ASSERT_EQ(tg.samples(), 2017u);
+  ASSERT_TRUE(usesBluestein(tg.samples()));
+  constexpr double kMean = 1e5;  // a static wheel load, N
+  const auto xf = synthesise(f, z, phi, kMean, tg, SynthesisMethod::kFft);
+  EXPECT_EQ(synthesise(f, z, phi, kMean, tg), xf);
+  const auto xd = synthesise(f, z, phi, kMean, tg, SynthesisMethod::kDirect);
+  // FFT: per sample at most its normwise error, bound * sqrt(N) * ||X||. The sum of cosines: each
+  // line's phase f t rounded relative to its f T cycles and its cosine rounded,
+  // |Z| (2 pi f T + 2) u, and each of its additions onto the mean rounded, u (mean + sum |Z|).
+  constexpr double kU = std::numeric_limits<double>::epsilon() / 2;
+  double zsum = 0.0, z2 = 0.0, phase_error = 0.0;
+  for (std::size_t i = 0; i < f.size(); ++i) {
+    zsum += std::abs(z[i]);
+    z2 += std::norm(z[i]);
+    phase_error += std::abs(z[i]) * (2.0 * pi * f[i] * tg.duration_s + 2.0) * kU;
+  }
+  const double n = static_cast<double>(tg.samples());
+  const double kTolerance = dftErrorBound(tg.samples()) * std::sqrt(n * z2) + phase_error +
+                            static_cast<double>(f.size() + 1) * kU * (kMean + zsum);
+  for (std::size_t k = 0; k < xf.size(); ++k) EXPECT_NEAR(xf[k], xd[k], kTolerance) << k;
 }
 
 TEST(Roughness, SeedsAndEqualPhaseOptionInTheSeries) {

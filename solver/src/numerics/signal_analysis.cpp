@@ -3,29 +3,11 @@
 #include <cmath>
 #include <complex>
 #include <numbers>
-#include <unsupported/Eigen/FFT>
 
+#include "wheelset/numerics/any_length_fft.hpp"
 #include "wheelset/numerics/validation.hpp"
 
 namespace wheelset {
-
-namespace {
-
-// An FFT object keeps its plans (twiddle factors, a cos/sin per point) between calls: building
-// them costs about as much as the transform. One object per thread, holding the plans of the
-// last length only (a new length starts a fresh object, so the cache cannot grow without
-// bound); the spectra of the channels of one record share a length.
-Eigen::FFT<double>& cachedFft(std::size_t n) {
-  thread_local Eigen::FFT<double> fft;
-  thread_local std::size_t planned = 0;
-  if (n != planned) {
-    fft = Eigen::FFT<double>();
-    planned = n;
-  }
-  return fft;
-}
-
-}  // namespace
 
 double mean(const std::vector<double>& x) {
   double s = 0;
@@ -43,8 +25,8 @@ double rmsVariation(const std::vector<double>& x) {
 AmplitudeSpectrum amplitudeSpectrum(const std::vector<double>& x, double fs) {
   requirePositive("sample_rate", fs);
   require(x.size() >= 2, "signal.samples", static_cast<double>(x.size()), "at least 2 samples");
-  std::vector<std::complex<double>> spec;
-  cachedFft(x.size()).fwd(spec, x);
+  // Any record length in O(n log n), the plan cached per thread: the channels of one record share it.
+  const std::vector<Complex> spec = forwardDft(x);
   const std::size_t n = x.size();
   AmplitudeSpectrum a;
   a.frequency_hz.resize(n / 2 + 1);
@@ -66,9 +48,7 @@ double dominantFrequency(const std::vector<double>& x, double fs, double f_min) 
   std::vector<double> w(padded, 0.0);
   for (std::size_t k = 0; k < n; ++k)
     w[k] = (x[k] - m) * 0.5 * (1 - std::cos(2 * std::numbers::pi * static_cast<double>(k) / static_cast<double>(n - 1)));
-  Eigen::FFT<double> fft;
-  std::vector<std::complex<double>> spec;
-  fft.fwd(spec, w);
+  const std::vector<Complex> spec = forwardDft(w);
   const double df = fs / static_cast<double>(padded);
   std::size_t best = 0;
   double best_mag = 0;

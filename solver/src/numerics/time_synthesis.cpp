@@ -5,8 +5,8 @@
 #include <numbers>
 #include <string>
 #include <string_view>
-#include <unsupported/Eigen/FFT>
 
+#include "wheelset/numerics/any_length_fft.hpp"
 #include "wheelset/numerics/validation.hpp"
 
 namespace wheelset {
@@ -16,16 +16,7 @@ using std::numbers::pi;
 namespace {
 constexpr double kBinTolerance = 1e-6;  // |f T - m| for a line to count as on bin m
 constexpr std::size_t kReseedEvery = 256;  // phasor recursion: exact re-seed interval, samples
-constexpr std::size_t kMaxFftPrime = 64;
 constexpr std::size_t kGroup = 8;  // phasor recursion: lines advanced together
-
-std::size_t largestPrimeFactor(std::size_t n) {
-  std::size_t largest = 1;
-  for (std::size_t p = 2; p * p <= n; ++p) {
-    while (n % p == 0) largest = p, n /= p;
-  }
-  return n > 1 ? n : largest;
-}
 
 // 2 pi * fractional part of (f t): keeps the phase argument small for long records.
 double cyclePhase(double f_hz, double t_s) {
@@ -81,8 +72,7 @@ std::vector<double> synthesise(const std::vector<double>& f, const std::vector<C
 
   const bool on_bins = linesOnFftBins(f, grid);
   if (method == SynthesisMethod::kAuto) {
-    method = on_bins && largestPrimeFactor(n) <= kMaxFftPrime ? SynthesisMethod::kFft
-                                                             : SynthesisMethod::kPhasorRecursion;
+    method = on_bins ? SynthesisMethod::kFft : SynthesisMethod::kPhasorRecursion;
   }
   std::vector<double> x(n, mean);
   switch (method) {
@@ -94,10 +84,7 @@ std::vector<double> synthesise(const std::vector<double>& f, const std::vector<C
         const auto m = static_cast<std::size_t>(std::llround(f[i] * grid.duration_s));
         spectrum[m] += z[i] * std::polar(1.0, phase[i]);
       }
-      Eigen::FFT<double> fft;
-      fft.SetFlag(Eigen::FFT<double>::Unscaled);
-      std::vector<Complex> series;
-      fft.inv(series, spectrum);  // sum_m X[m] e^{+2 pi i m k / N}
+      const std::vector<Complex> series = inverseDftUnscaled(spectrum);  // sum_m X[m] e^{+2 pi i m k / N}
       for (std::size_t k = 0; k < n; ++k) x[k] += series[k].real();
       break;
     }

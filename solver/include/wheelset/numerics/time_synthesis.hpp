@@ -7,16 +7,15 @@
 // Methods:
 //  - kFft: when every line lies on an FFT bin of the record (f_n T = m_n integer, within
 //    1e-6 of a bin), the spectrum X[m_n] = Z_n e^{i phi_n} is placed on the bins and one
-//    unscaled inverse FFT of length N gives the series exactly (O(N log N)). The record is then
-//    periodic with period 1/df.
+//    unscaled inverse FFT of length N gives the series exactly (O(N log N) for any N:
+//    numerics/any_length_fft.hpp). The record is then periodic with period 1/df.
 //  - kPhasorRecursion: any line frequencies; each line is a phasor z <- z e^{i 2 pi f_n / fs}
 //    advanced sample by sample (one complex multiply per line and sample, no cos calls), re-seeded
 //    exactly every 256 samples so that rounding does not accumulate; lines are advanced in
 //    groups of 8 within a cache-resident block. Still O(N_lines N) multiplies: 30 s at 10 kHz
 //    with 5000 lines, two rails, takes ~4.5 s against ~70 ms for kFft (bench_roughness).
 //  - kDirect: the sum of cosines (O(N_lines N) cos calls), for checking only.
-//  - kAuto: kFft when the lines are on bins and N has no prime factor above 64 (the FFT of
-//    Eigen/kissfft is slow for large prime factors), else kPhasorRecursion.
+//  - kAuto: kFft when the lines are on bins (whatever the factors of N), else kPhasorRecursion.
 
 #include <vector>
 
