@@ -45,6 +45,9 @@ foreach(src ${WHEELSET_BENCHMARKS})
   add_executable(${name} ${src} ${CMAKE_CURRENT_SOURCE_DIR}/benchmarks/allocator_setup.cpp)
   target_link_libraries(${name} PRIVATE wheelset_solver wheelset_optimiser benchmark::benchmark_main)
 endforeach()
+# The work-budget estimator against measurement (a benchmark program with its own main).
+add_executable(work_estimate_check ${CMAKE_CURRENT_SOURCE_DIR}/benchmarks/work_estimate_check.cpp)
+target_link_libraries(work_estimate_check PRIVATE wheelset_solver wheelset_optimiser)
 
 # End-to-end: the command-line program on the embedded reference set.
 add_test(NAME e2e.cli_smoke COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/e2e/cli_smoke.py $<TARGET_FILE:wheelset>)

@@ -13,7 +13,6 @@ namespace wheelset::optimiser {
 namespace {
 
 // The thesis's coupling sweep around its Hopf point 0.01.
-constexpr const char* kDefaultDegrees = "0,0.005,0.01,0.015,0.02,0.03,0.05";
 constexpr double kDefaultCreepageRatio = 2.0;
 
 std::vector<double> parseList(const std::string& text, const std::string& field) {
@@ -45,7 +44,7 @@ AnalysisReport hopfReport(const AnalysisCase& c, const AnalysisOptions& o, int t
   const std::string which = o.text("parameter", "coupling");
   if (which != "coupling" && which != "guidance")
     throw ValidationError(o.field("parameter"), "'" + which + "'", o.field("parameter") + " is coupling or guidance");
-  const std::vector<double> degrees = parseList(o.text("degrees", kDefaultDegrees), o.field("degrees"));
+  const std::vector<double> degrees = parseList(o.text("degrees", kDefaultHopfDegrees), o.field("degrees"));
   // The diagram finds its own speed for kappa: the case supplies the drive, not the point.
   if (c.operating_point != OperatingPointKind::kAdhesionLimit && c.operating_point != OperatingPointKind::kCreepageRatio)
     throw ValidationError("case.operating_point", std::string(toString(c.operating_point)),

@@ -26,6 +26,14 @@ struct GridDefaults {
 };
 FrequencyGrid gridFromOptions(const AnalysisOptions& o, GridDefaults d);
 
+// The analyses' default grids and series (shared with their work estimates, work_estimate.cpp).
+inline constexpr GridDefaults kTrackGrid{1.0, 700.0, 2000};
+inline constexpr GridDefaults kFrfGrid{0.5, 700.0, 4000};
+inline constexpr GridDefaults kReceptanceGrid{1.0, 1000.0, 2000};
+inline constexpr double kForcesSampleRate_hz = 10000.0;
+inline constexpr double kForcesDuration_s = 5.0;
+inline constexpr double kForcedHistory_s = 2.0;  // seconds of the record written as time histories
+
 /// The loss-of-contact warning every vertical analysis gives (fractions 0..1 of the time).
 void warnContactLoss(AnalysisReport& r, const std::string& what, double fraction1, double fraction2);
 

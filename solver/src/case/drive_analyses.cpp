@@ -152,7 +152,7 @@ AnalysisReport forced(const AnalysisCase& c, const AnalysisOptions& o) {
     }
     r.tables.push_back(std::move(t));
     // The first seconds of the record as time histories (the whole record is 26 s at 4 kHz).
-    const double history_s = o.number("history", 2.0);
+    const double history_s = o.number("history", kForcedHistory_s);
     require(history_s >= 0, o.field("history"), history_s, o.field("history") + " >= 0 (seconds of the record)");
     const std::size_t rows = std::min(tr.channels[0].series.size(),
                                       static_cast<std::size_t>(std::floor(history_s * tr.sample_rate_hz + 0.5)));

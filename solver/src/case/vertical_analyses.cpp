@@ -64,7 +64,7 @@ VerticalSetup verticalSetup(const AnalysisCase& c) {
 
 AnalysisReport track(const AnalysisCase& c, const AnalysisOptions& o) {
   const ParameterTable t = parameterTable(c);
-  const FrequencyGrid grid = gridFromOptions(o, {1.0, 700.0, 2000});
+  const FrequencyGrid grid = gridFromOptions(o, kTrackGrid);
   const TrackParameters tp = TrackParameters::fromTable(t, c.pads, c.track_damping);
   const auto alpha = railReceptance(tp, grid);
   AnalysisReport r;
@@ -93,7 +93,7 @@ AnalysisReport track(const AnalysisCase& c, const AnalysisOptions& o) {
 AnalysisReport frf(const AnalysisCase& c, const AnalysisOptions& o) {
   const ParameterTable t = parameterTable(c);
   const WheelsetParameters w = caseWheelset(c, t);
-  const FrequencyGrid grid = gridFromOptions(o, {0.5, 700.0, 4000});
+  const FrequencyGrid grid = gridFromOptions(o, kFrfGrid);
   const VerticalInteraction m = caseVertical(c, t, w);
   // Excitations reported: equal roughness on both rails (sign +1) and opposite roughness (-1).
   ReportTable table{"vertical_frf_" + padsName(c), "/csv",
@@ -172,7 +172,7 @@ AnalysisReport spectra(const AnalysisCase& c, const AnalysisOptions&) {
 }
 
 AnalysisReport forces(const AnalysisCase& c, const AnalysisOptions& o) {
-  const TimeGrid grid{o.number("sample-rate", 10000.0), o.number("duration", 5.0)};
+  const TimeGrid grid{o.number("sample-rate", kForcesSampleRate_hz), o.number("duration", kForcesDuration_s)};
   grid.validate();
   const VerticalSetup v = verticalSetup(c);
   const ContactForceSeries q = contactForceSeries(v.spectra, v.model.staticWheelLoad(), grid);

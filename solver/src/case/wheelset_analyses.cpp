@@ -106,7 +106,7 @@ AnalysisReport receptance(const AnalysisCase& c, const AnalysisOptions& o) {
     throw ValidationError(o.field("loss-factor"), o.text("loss-factor", ""), "applies to method exact (modal uses zeta_t)");
   const int n = o.integer("modes", 2);
   require(n >= 0 && n <= 50, o.field("modes"), n, "0 <= " + o.field("modes") + " <= 50");
-  const FrequencyGrid grid = gridFromOptions(o, {1.0, 1000.0, 2000});
+  const FrequencyGrid grid = gridFromOptions(o, kReceptanceGrid);
   // Hysteretic loss factor equal to the viscous modal damping at resonance: eta = 2 zeta.
   const double eta = o.number("loss-factor", 2.0 * p.modal_damping_ratio);
 

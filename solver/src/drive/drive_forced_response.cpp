@@ -37,17 +37,30 @@ double lineSpacing(const VerticalSpectra& s) {
 
 }  // namespace
 
+ForcedResponseSize forcedResponseSize(const ForcedResponseOptions& o, double df) {
+  ForcedResponseSize z;
+  z.transient_s = wholePeriods(o.transient_s, df);
+  z.record_s = wholePeriods(o.record_s, df);
+  const double period = 1.0 / df;
+  z.step_s = period / std::ceil(period / o.time_step_s - 1e-9);
+  z.steps = std::lround((z.transient_s + z.record_s) / z.step_s);
+  z.recorded_steps = z.steps - std::lround(z.transient_s / z.step_s);
+  z.load_samples = static_cast<std::size_t>(std::lround(2.0 * period / z.step_s));
+  return z;
+}
+
 ForcedResponse forcedResponse(const DriveModel& m, const StationaryRegime& r, const VerticalSpectra& loads,
                               const ForcedResponseOptions& o) {
   o.validate();
   const double df = lineSpacing(loads);
   ForcedResponse out;
-  out.transient_s = wholePeriods(o.transient_s, df);
-  out.record_s = wholePeriods(o.record_s, df);
   // The step is rounded down to a whole number of steps per load period 1/df, so that the
   // loads' period, the transient and the record are whole numbers of steps.
+  const ForcedResponseSize size = forcedResponseSize(o, df);
+  out.transient_s = size.transient_s;
+  out.record_s = size.record_s;
   const double period = 1.0 / df;
-  const double h = period / std::ceil(period / o.time_step_s - 1e-9), q0 = m.staticLoad();
+  const double h = size.step_s, q0 = m.staticLoad();
   out.sample_rate_hz = 1.0 / h;
   // Loads on the RK4 stage times t, t + h/2, t + h: sampled at 2/h. They repeat every load
   // period 1/df (the lines are multiples of df), so one period is synthesised and read
@@ -73,8 +86,8 @@ ForcedResponse forcedResponse(const DriveModel& m, const StationaryRegime& r, co
     const std::size_t k = sample(t);
     return m.derivative(y, terms[0][k], terms[1][k]);
   };
-  const long steps = std::lround((out.transient_s + out.record_s) / h);
-  const long first_recorded = std::lround(out.transient_s / h);
+  const long steps = size.steps;
+  const long first_recorded = steps - size.recorded_steps;
   for (int c = 0; c < kDriveOutputs; ++c) {
     out.channels[c].name = kDriveOutputNames[c];
     out.channels[c].unit = kDriveOutputUnits[c];

@@ -16,6 +16,7 @@
 namespace wheelset::optimiser {
 
 inline constexpr const char* kHopfAnalysis = "hopf";
+inline constexpr const char* kDefaultHopfDegrees = "0,0.005,0.01,0.015,0.02,0.03,0.05";
 const std::set<std::string>& hopfOptionNames();
 /// threads: 0 = all cores.
 AnalysisReport hopfReport(const AnalysisCase& c, const AnalysisOptions& o, int threads = 0);

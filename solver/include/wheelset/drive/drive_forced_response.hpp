@@ -37,6 +37,17 @@ struct ForcedResponseOptions {
   void validate() const;
 };
 
+/// The time-domain run's size, as forcedResponse lays it out for load lines spaced df: the step
+/// rounded down to whole steps per load period 1/df, the transient and the record rounded up to
+/// whole periods. Known before any work (the work budget, case/work_estimate.hpp).
+struct ForcedResponseSize {
+  double step_s = 0, transient_s = 0, record_s = 0;
+  long steps = 0;              // transient + record
+  long recorded_steps = 0;     // the record's samples per output
+  std::size_t load_samples = 0;  // one load period on the RK4 stage grid (2 per step)
+};
+ForcedResponseSize forcedResponseSize(const ForcedResponseOptions& o, double line_spacing_hz);
+
 struct DriveChannel {
   std::string name, unit;
   double mean = 0;          // over the record
