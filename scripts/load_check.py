@@ -181,7 +181,7 @@ class Client(threading.Thread):
         elif rpc == "GetJob":
             stub.GetJob(pb.GetJobRequest(job_id=self.job_id), timeout=RPC_TIMEOUT_S)
         else:
-            stub.ListJobs(pb.ListJobsRequest(page_size=20, summary_only=True), timeout=RPC_TIMEOUT_S)
+            stub.ListJobs(pb.ListJobsRequest(page_size=20), timeout=RPC_TIMEOUT_S)
         return rpc
 
     def run(self):

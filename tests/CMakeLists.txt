@@ -69,6 +69,11 @@ add_test(NAME e2e.server_smoke
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/e2e/server_smoke.py $<TARGET_FILE:wheelset-server>
                  ${WHEELSET_PROTO_PYTHON_DIR})
 set_tests_properties(e2e.server_smoke PROPERTIES LABELS "e2e;server" TIMEOUT 120)
+# The store end to end: results over the message limit, DeleteJob, one server per store, a full store.
+add_test(NAME e2e.server_store
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/e2e/server_store.py $<TARGET_FILE:wheelset-server>
+                 $<TARGET_FILE:wheelset> ${WHEELSET_PROTO_PYTHON_DIR})
+set_tests_properties(e2e.server_store PROPERTIES LABELS "e2e;server" TIMEOUT 120)
 # The program's --server route against its local run: the same JSON and CSV.
 add_test(NAME e2e.cli_remote
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/e2e/cli_remote.py $<TARGET_FILE:wheelset>

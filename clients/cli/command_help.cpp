@@ -68,7 +68,8 @@ std::string commandHelp(const std::string& command) {
                        kCaseOptions + kExcitationOptions},
       {"job", std::string("wheelset job start KIND [KIND's options] --server HOST:PORT [--json]   (prints the job id)\n"
                           "wheelset job watch ID --server HOST:PORT [--out-dir DIR] [--json]  (live progress, then the result)\n"
-                          "wheelset job get ID | cancel ID --server HOST:PORT [--json]\n"
+                          "wheelset job get ID | cancel ID | delete ID --server HOST:PORT [--json]\n"
+                          "  (get: a result of any size, streamed; delete: a finished job with its events and result)\n"
                           "wheelset job list --server HOST:PORT [--state queued|running|succeeded|failed|cancelled|interrupted] [--json]\n"
                           "  KIND: optimise, study, hopf, forced and the analysis commands (one job per command: give --pads\n"
                           "  for forced). watch exits 3 when the job failed or was cancelled.\n") + kServerOptions},

@@ -1,4 +1,4 @@
-// wheelset job start KIND [options] | watch ID | get ID | list | cancel ID: the server's jobs from
+// wheelset job start KIND [options] | watch ID | get ID | list | cancel ID | delete ID: the server's jobs from
 // the command line. `start` runs KIND's own command with --server and stops once its job is
 // accepted; `watch` follows a job with a live progress line and prints its result.
 #include <google/protobuf/util/json_util.h>
@@ -68,7 +68,7 @@ int start(const std::vector<std::string>& argv) {
 }  // namespace
 
 int runJob(const std::vector<std::string>& argv) {
-  if (argv.empty()) throw ValidationError("job", "(missing)", "job takes start, watch, get, list or cancel");
+  if (argv.empty()) throw ValidationError("job", "(missing)", "job takes start, watch, get, list, cancel or delete");
   const std::string verb = argv[0];
   if (verb == "start") return start(argv);
   const std::string id = verb == "list" ? "" : requireId(argv, verb.c_str());
@@ -80,6 +80,15 @@ int runJob(const std::vector<std::string>& argv) {
     const v1::Job j = verb == "get" ? client.getJob(id) : client.cancelJob(id);
     if (a.flag("json")) std::cout << jobJson(j).dump(2) << '\n';
     else printJobLine(j);
+    return 0;
+  }
+  if (verb == "delete") {
+    const v1::DeleteJobResponse d = client.deleteJob(id);
+    if (a.flag("json"))
+      std::cout << nlohmann::json{{"deleted", jobJson(d.job())}, {"events_deleted", d.events_deleted()}}.dump(2) << '\n';
+    else
+      std::printf("deleted %s (%s, %lld events)\n", id.c_str(), stateName(d.job().state()).c_str(),
+                  static_cast<long long>(d.events_deleted()));
     return 0;
   }
   if (verb == "list") {
@@ -120,7 +129,7 @@ int runJob(const std::vector<std::string>& argv) {
     else printJobLine(j);
     return j.state() == v1::JOB_STATE_SUCCEEDED ? 0 : kExitJobFailed;
   }
-  throw ValidationError("job", "'" + verb + "'", "job takes start, watch, get, list or cancel");
+  throw ValidationError("job", "'" + verb + "'", "job takes start, watch, get, list, cancel or delete");
 }
 
 }  // namespace wheelset::cli

@@ -9,6 +9,7 @@
 #include <thread>
 
 #include "report_message.hpp"
+#include "result_assembly.hpp"
 
 namespace wheelset::cli {
 
@@ -20,6 +21,12 @@ constexpr double kQuickCallDeadline_s = 300.0;
 constexpr double kControlCallDeadline_s = 30.0;
 // A watch stream is re-opened this often (and after a dropped connection).
 constexpr double kWatchStreamDeadline_s = 3600.0;
+// A report may be up to the server's message limit (16 MiB; reports are bounded below it, and a
+// job's result of any size comes in chunks below it).
+constexpr int kMaxReceiveMessageBytes = 16 * 1024 * 1024;
+// A job's result streamed (GetJobResult): bounded only by its size, at a pace of well over
+// 10 MB/s even on a slow link, so 144 MB in well under this.
+constexpr double kResultStreamDeadline_s = 600.0;
 // Reconnect attempts of a watcher whose stream dropped (the server restarting, say).
 constexpr int kWatchReconnects = 20;
 constexpr std::chrono::milliseconds kReconnectPause{500};
@@ -61,18 +68,21 @@ void throwRemote(const grpc::Status& s, const std::string& what) {
     case grpc::StatusCode::FAILED_PRECONDITION:
     case grpc::StatusCode::UNAUTHENTICATED:
       throw RemoteError(kExitInvalidInput, s.error_message());
+    case grpc::StatusCode::RESOURCE_EXHAUSTED:
+      // gRPC's own refusal of a reply over the receive limit carries this code too: not the
+      // server's state, and no retry helps (results come in chunks: GetJobResult).
+      if (s.error_message().find("larger than max") != std::string::npos)
+        throw RemoteError(1, what + ": the server's reply is larger than this client's message limit (" +
+                                 std::to_string(kMaxReceiveMessageBytes >> 20) + " MiB): " + s.error_message());
+      throw RemoteError(kExitServerUnavailable, "server busy: " + msg);
     case grpc::StatusCode::UNAVAILABLE:
     case grpc::StatusCode::DEADLINE_EXCEEDED:
-    case grpc::StatusCode::RESOURCE_EXHAUSTED:
       throw RemoteError(kExitServerUnavailable, "server unavailable: " + msg);
     default: throw RemoteError(1, msg);
   }
 }
 
 namespace {
-
-// A report may be up to the server's message limit (16 MiB; reports are bounded below it).
-constexpr int kMaxReceiveMessageBytes = 16 * 1024 * 1024;
 
 std::shared_ptr<grpc::Channel> channel(const std::string& address) {
   grpc::ChannelArguments args;
@@ -162,26 +172,55 @@ v1::Job RemoteClient::startJobNow(const v1::JobRequest& request) {
   return reply.job();
 }
 
-v1::Job RemoteClient::getJob(const std::string& id) {
+template <typename Request, typename Reply>
+Reply RemoteClient::jobCall(grpc::Status (v1::WheelsetService::Stub::*rpc)(grpc::ClientContext*, const Request&, Reply*),
+                            const char* name, const std::string& id) {
   grpc::ClientContext ctx;
   prepare(ctx, kControlCallDeadline_s);
-  v1::GetJobRequest req;
+  Request req;
   req.set_job_id(id);
-  v1::GetJobResponse reply;
-  const grpc::Status s = stub_->GetJob(&ctx, req, &reply);
-  if (!s.ok()) throwRemote(s, "GetJob " + id);
-  return reply.job();
+  Reply reply;
+  const grpc::Status s = (stub_.get()->*rpc)(&ctx, req, &reply);
+  if (!s.ok()) throwRemote(s, std::string(name) + " " + id);
+  return reply;
+}
+
+v1::Job RemoteClient::getJob(const std::string& id) {
+  v1::Job job = jobCall(&v1::WheelsetService::Stub::GetJob, "GetJob", id).job();
+  if (job.result_bytes() > 0 && !job.has_result()) *job.mutable_result() = getJobResult(id);
+  return job;
+}
+
+v1::JobResult RemoteClient::getJobResult(const std::string& id) {
+  grpc::ClientContext ctx;
+  prepare(ctx, kResultStreamDeadline_s);
+  v1::GetJobResultRequest req;
+  req.set_job_id(id);
+  auto reader = stub_->GetJobResult(&ctx, req);
+  proto::ResultAssembler assembler;
+  v1::JobResultChunk chunk;
+  try {
+    while (reader->Read(&chunk)) assembler.add(chunk);
+  } catch (const std::exception& e) {
+    ctx.TryCancel();
+    reader->Finish();
+    throw RemoteError(1, "GetJobResult " + id + ": " + e.what());
+  }
+  const grpc::Status s = reader->Finish();
+  if (!s.ok()) throwRemote(s, "GetJobResult " + id);
+  try {
+    return assembler.result();
+  } catch (const std::exception& e) {
+    throw RemoteError(1, "GetJobResult " + id + ": " + e.what());
+  }
+}
+
+v1::DeleteJobResponse RemoteClient::deleteJob(const std::string& id) {
+  return jobCall(&v1::WheelsetService::Stub::DeleteJob, "DeleteJob", id);
 }
 
 v1::Job RemoteClient::cancelJob(const std::string& id) {
-  grpc::ClientContext ctx;
-  prepare(ctx, kControlCallDeadline_s);
-  v1::CancelJobRequest req;
-  req.set_job_id(id);
-  v1::CancelJobResponse reply;
-  const grpc::Status s = stub_->CancelJob(&ctx, req, &reply);
-  if (!s.ok()) throwRemote(s, "CancelJob " + id);
-  return reply.job();
+  return jobCall(&v1::WheelsetService::Stub::CancelJob, "CancelJob", id).job();
 }
 
 v1::ListJobsResponse RemoteClient::listJobs(v1::JobState state, int page_size, const std::string& page_token) {
@@ -190,8 +229,7 @@ v1::ListJobsResponse RemoteClient::listJobs(v1::JobState state, int page_size, c
   v1::ListJobsRequest req;
   req.set_state(state);
   req.set_page_size(page_size);
-  req.set_page_token(page_token);
-  req.set_summary_only(true);
+  req.set_page_token(page_token);  // summaries (with_payload unset): a page stays small
   v1::ListJobsResponse reply;
   const grpc::Status s = stub_->ListJobs(&ctx, req, &reply);
   if (!s.ok()) throwRemote(s, "ListJobs");

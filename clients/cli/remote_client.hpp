@@ -56,7 +56,13 @@ class RemoteClient {
                          const std::function<void(const v1::JobEvent&)>& on_event = {});
 
   v1::Job startJob(const v1::JobRequest& request);
+  /// The job with its result, however large: a result left out of GetJob (Job.result_bytes set)
+  /// is streamed with GetJobResult and put in place.
   v1::Job getJob(const std::string& id);
+  /// A job's result through GetJobResult, reassembled (proto/convert/result_assembly.hpp).
+  v1::JobResult getJobResult(const std::string& id);
+  /// Deletes a finished job (DeleteJob); the exit codes as every call's.
+  v1::DeleteJobResponse deleteJob(const std::string& id);
   v1::Job cancelJob(const std::string& id);
   v1::ListJobsResponse listJobs(v1::JobState state, int page_size, const std::string& page_token);
   /// Streams the events after `after` to `on_event` until the job is final (reconnecting after a
@@ -68,12 +74,19 @@ class RemoteClient {
  private:
   v1::Job startJobNow(const v1::JobRequest& request);
   void prepare(grpc::ClientContext& ctx, double deadline_s) const;
+  /// A unary job-control call by job id (GetJob, CancelJob, DeleteJob) with its deadline and
+  /// the exit-code mapping of a failure.
+  template <typename Request, typename Reply>
+  Reply jobCall(grpc::Status (v1::WheelsetService::Stub::*rpc)(grpc::ClientContext*, const Request&, Reply*),
+                const char* name, const std::string& id);
   std::shared_ptr<grpc::Channel> channel_;
   std::unique_ptr<v1::WheelsetService::Stub> stub_;
   std::string token_;
 };
 
-/// The exit code and message of a failed call (INVALID_ARGUMENT -> 2, UNAVAILABLE/DEADLINE -> 4).
+/// The exit code and message of a failed call (INVALID_ARGUMENT -> 2, UNAVAILABLE/DEADLINE -> 4,
+/// RESOURCE_EXHAUSTED -> 4 "server busy" for a full queue, but 1 for a reply larger than the
+/// client's message limit, which no retry fixes).
 [[noreturn]] void throwRemote(const grpc::Status& s, const std::string& what);
 
 /// "RUNNING", "SUCCEEDED", ... without the JOB_STATE_ prefix, lower case.

@@ -242,6 +242,7 @@ std::vector<std::string> JobManager::recover() {
     executor_.forceSubmit([this, id] { run(id); }, id);
     logTransition(id, v1::JOB_STATE_QUEUED, "queued again at start-up");
   }
+  applyRetention();
   return interrupted;
 }
 
@@ -358,12 +359,10 @@ void JobManager::run(const std::string& job_id) {
     }
     cv_.notify_all();
   };
-  if (!store_.transition(job_id, {v1::JOB_STATE_QUEUED}, v1::JOB_STATE_RUNNING, "running")) {
-    done();  // cancelled while queued
+  if (!beginRun(job_id)) {
+    done();  // cancelled while queued, or the start could not be stored (beginRun logs which)
     return;
   }
-  logTransition(job_id, v1::JOB_STATE_RUNNING, "running");
-  notify();
   JobContext ctx;
   ctx.threads = options_.threads_per_job;
   ctx.mpi_study_command = options_.mpi_study_command;
@@ -405,14 +404,9 @@ void JobManager::run(const std::string& job_id) {
     error = "cancelled while running (the result holds what was done)";
   }
   if (final_state != v1::JOB_STATE_SUCCEEDED) message = error;
-  try {
-    store_.transition(job_id, {v1::JOB_STATE_RUNNING}, final_state, message, error.empty() ? nullptr : &error,
-                      has_result ? &result : nullptr);
-    logTransition(job_id, final_state, message);
-  } catch (const std::exception& e) {
-    logLine({{"event", "job"}, {"job_id", job_id}, {"error", std::string("cannot record the outcome: ") + e.what()}});
-  }
+  recordOutcome(job_id, final_state, message, error, has_result ? &result : nullptr);
   done();
+  afterJob();
 }
 
 void JobManager::shutdown() {
@@ -424,6 +418,143 @@ void JobManager::shutdown() {
   const std::size_t left = executor_.shutdown();
   logLine({{"event", "jobs_stopped"}, {"queued_kept", left}});
   notify();
+}
+
+// ---------------------------------------------------------------------------------------------
+// The store's side of a run: its start and outcome recorded, every failure acted on (a job never
+// stays RUNNING in the store while nothing runs it, short of the store refusing every write), and
+// the store's bounds applied after each job.
+
+namespace {
+
+std::string actualState(JobStore& store, const std::string& job_id) {
+  try {
+    const auto j = store.get(job_id, false);
+    return j ? v1::JobState_Name(j->state()) : "deleted";
+  } catch (const std::exception& e) {
+    return std::string("unreadable: ") + e.what();
+  }
+}
+
+}  // namespace
+
+bool JobManager::beginRun(const std::string& job_id) {
+  std::string why;
+  try {
+    if (store_.transition(job_id, {v1::JOB_STATE_QUEUED}, v1::JOB_STATE_RUNNING, "running")) {
+      logTransition(job_id, v1::JOB_STATE_RUNNING, "running");
+      notify();
+      return true;
+    }
+    // Not QUEUED any more: cancelled while it waited (the one other writer of a queued job).
+    logLine({{"event", "job"}, {"job_id", job_id}, {"state", actualState(store_, job_id)},
+             {"message", "not started: the job is no longer QUEUED"}});
+    return false;
+  } catch (const RpcError& e) {
+    if (e.code() == grpc::StatusCode::NOT_FOUND) {  // deleted after a cancel, before a worker took it
+      logLine({{"event", "job"}, {"job_id", job_id}, {"state", "deleted"}, {"message", "not started: the job was deleted"}});
+      return false;
+    }
+    why = e.what();
+  } catch (const std::exception& e) {
+    why = e.what();
+  }
+  // The start could not be written (a full store): the job does not run. It is FAILED, saying
+  // why; if even that cannot be written it stays QUEUED and is queued again at the next start-up.
+  const std::string error = "the store could not record the job's start (" + why + "); RerunJob re-runs it";
+  try {
+    if (store_.transition(job_id, {v1::JOB_STATE_QUEUED}, v1::JOB_STATE_FAILED, error, &error)) {
+      logTransition(job_id, v1::JOB_STATE_FAILED, error);
+      notify();
+      return false;
+    }
+  } catch (const std::exception& e) {
+    why += "; recording FAILED: " + std::string(e.what());
+  }
+  logLine({{"event", "job"}, {"job_id", job_id}, {"state", actualState(store_, job_id)},
+           {"error", "not started and not recorded (" + why + "); a QUEUED job is queued again at the next start-up"}});
+  return false;
+}
+
+void JobManager::recordFinal(const std::string& job_id, v1::JobState state, const std::string& message,
+                             const std::string& error, const v1::JobResult* result) {
+  if (store_.transition(job_id, {v1::JOB_STATE_RUNNING}, state, message, error.empty() ? nullptr : &error, result)) {
+    logTransition(job_id, state, message);
+    return;
+  }
+  // Only this worker moves a RUNNING job (and the store has one owner): a different state here is
+  // a bug or an outside edit of the store, never silently ignored.
+  logLine({{"event", "job"}, {"job_id", job_id}, {"state", actualState(store_, job_id)},
+           {"error", "outcome " + v1::JobState_Name(state) + " not recorded: the job is no longer RUNNING"}});
+}
+
+void JobManager::recordOutcome(const std::string& job_id, v1::JobState state, const std::string& message,
+                               const std::string& error, const v1::JobResult* result) {
+  std::string first;
+  try {
+    recordFinal(job_id, state, message, error, result);
+    return;
+  } catch (const std::exception& e) {
+    first = e.what();
+  }
+  // The outcome did not fit (a full disk, or a result beyond SQLite's 1e9-byte limit): FAILED,
+  // without the result, saying why. The events written so far stay.
+  const std::string reason =
+      "the outcome (" + v1::JobState_Name(state) +
+      (result ? ", a result of " + std::to_string(result->ByteSizeLong()) + " bytes" : std::string()) +
+      ") could not be stored: " + first;
+  try {
+    recordFinal(job_id, v1::JOB_STATE_FAILED, reason, reason, nullptr);
+    return;
+  } catch (const std::exception& e) {
+    logLine({{"event", "job"}, {"job_id", job_id}, {"state", "RUNNING"},
+             {"error", reason + "; recording FAILED failed too (" + e.what() +
+                           "): retried after the next job; at the next start-up it becomes INTERRUPTED"}});
+  }
+  std::lock_guard lock(mutex_);
+  unrecorded_[job_id] = reason;
+}
+
+void JobManager::afterJob() {
+  std::map<std::string, std::string> pending;
+  {
+    std::lock_guard lock(mutex_);
+    pending.swap(unrecorded_);
+  }
+  for (const auto& [id, reason] : pending) {
+    try {
+      recordFinal(id, v1::JOB_STATE_FAILED, reason, reason, nullptr);
+      notify();
+    } catch (const std::exception&) {
+      std::lock_guard lock(mutex_);
+      unrecorded_.emplace(id, reason);  // still not writable: the next job, or the next start-up
+    }
+  }
+  applyRetention();
+}
+
+void JobManager::applyRetention() {
+  const JobStore::Retention r = store_.applyRetention(nowUnixMs());
+  const std::size_t deleted = r.deleted_by_age.size() + r.deleted_by_size.size();
+  if (deleted == 0 && !r.over_bound) return;
+  constexpr std::size_t kIdsLogged = 20;  // a first start after a long time may delete thousands
+  std::vector<std::string> ids = r.deleted_by_age;
+  ids.insert(ids.end(), r.deleted_by_size.begin(), r.deleted_by_size.end());
+  if (ids.size() > kIdsLogged) ids.resize(kIdsLogged);
+  nlohmann::json line = {{"event", "retention"}, {"deleted_by_age", r.deleted_by_age.size()},
+                         {"deleted_by_size", r.deleted_by_size.size()}, {"job_ids", ids},
+                         {"store_bytes", r.store_bytes}, {"max_store_bytes", store_.options().max_store_bytes}};
+  if (r.over_bound) line["warning"] = "the store is over --max-store-mb with no finished job left to delete";
+  logLine(std::move(line));
+  if (deleted > 0) notify();
+}
+
+JobStore::Deleted JobManager::remove(const std::string& job_id) {
+  JobStore::Deleted d = store_.remove(job_id);
+  logLine({{"event", "job"}, {"job_id", job_id}, {"state", "deleted"},
+           {"message", "deleted (was " + v1::JobState_Name(d.job.state()) + ", " + std::to_string(d.events) + " events)"}});
+  notify();  // a watcher of it ends (NOT_FOUND)
+  return d;
 }
 
 }  // namespace wheelset::server

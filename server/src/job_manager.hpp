@@ -50,6 +50,12 @@ class JobManager {
   v1::Job cancel(const std::string& job_id);
   /// A new job from a finished job's request; FAILED_PRECONDITION if it is queued or running.
   v1::Job rerun(const std::string& job_id);
+  /// Deletes a finished job with its events (JobStore::remove: NOT_FOUND, FAILED_PRECONDITION).
+  JobStore::Deleted remove(const std::string& job_id);
+  /// The store's retention and size bounds (JobStore::applyRetention), logged; run at start-up
+  /// (recover) and after each job.
+  void applyRetention();
+
 
   /// Events after `after`, waiting up to `timeout` for one when there is none yet. `finished`
   /// says that the job is in a final state and every event up to it has been returned.
@@ -69,6 +75,15 @@ class JobManager {
     std::atomic<bool> interrupt{false};
   };
   void run(const std::string& job_id);
+  // The store's side of run() (the end of job_manager.cpp): QUEUED -> RUNNING, false when the
+  // job is not to run; the final state, FAILED without the result when that does not fit, kept
+  // for a retry when nothing can be written; after each job, the retries and the retention.
+  bool beginRun(const std::string& job_id);
+  void recordOutcome(const std::string& job_id, v1::JobState state, const std::string& message,
+                     const std::string& error, const v1::JobResult* result);
+  void recordFinal(const std::string& job_id, v1::JobState state, const std::string& message,
+                   const std::string& error, const v1::JobResult* result);
+  void afterJob();
   void notify();
   void logTransition(const std::string& job_id, v1::JobState state, const std::string& message);
 
@@ -78,6 +93,7 @@ class JobManager {
   std::condition_variable cv_;
   std::uint64_t generation_ = 0;  // bumped on every event written
   std::map<std::string, std::shared_ptr<Flags>> running_;
+  std::map<std::string, std::string> unrecorded_;  // job id -> why its outcome is not stored yet
   std::atomic<bool> stopping_{false};
   Executor executor_;  // last: its workers stop before the rest is destroyed
 };

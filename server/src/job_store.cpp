@@ -1,14 +1,18 @@
+// The job store's jobs and events (job_store.hpp); the schema is in store_schema.cpp, the
+// evaluation cache in store_cache.cpp, retention and the size bounds in store_maintenance.cpp.
 #include "job_store.hpp"
 
 #include <sqlite3.h>
 
 #include <chrono>
-#include <cstdio>
 #include <cstdlib>
-#include <sstream>
 #include <stdexcept>
 
+#include "log.hpp"
+#include "result_chunks.hpp"
+#include "result_reader.hpp"
 #include "rpc_error.hpp"
+#include "sqlite_statement.hpp"
 
 namespace wheelset::server {
 
@@ -24,150 +28,35 @@ bool isTerminal(v1::JobState s) {
 
 namespace {
 
-constexpr int kBusyTimeoutMs = 5000;  // another process (or a checkpoint) holding the lock
-constexpr int kSchemaVersion = 1;
+using sqlite::Stmt;
+using sqlite::Transaction;
 
-// A prepared statement, finalised on scope exit.
-class Stmt {
- public:
-  Stmt(sqlite3* db, const char* sql) : db_(db) {
-    if (sqlite3_prepare_v2(db, sql, -1, &s_, nullptr) != SQLITE_OK)
-      throw std::runtime_error(std::string("job store: ") + sqlite3_errmsg(db) + " in: " + sql);
-  }
-  ~Stmt() { sqlite3_finalize(s_); }
-  Stmt(const Stmt&) = delete;
-  Stmt& operator=(const Stmt&) = delete;
-  Stmt& bind(int i, const std::string& v) {
-    check(sqlite3_bind_text(s_, i, v.data(), static_cast<int>(v.size()), SQLITE_TRANSIENT));
-    return *this;
-  }
-  Stmt& blob(int i, const std::string& v) {
-    check(sqlite3_bind_blob(s_, i, v.data(), static_cast<int>(v.size()), SQLITE_TRANSIENT));
-    return *this;
-  }
-  Stmt& bind(int i, std::int64_t v) {
-    check(sqlite3_bind_int64(s_, i, v));
-    return *this;
-  }
-  Stmt& null(int i) {
-    check(sqlite3_bind_null(s_, i));
-    return *this;
-  }
-  /// true: a row is available; false: done.
-  bool step() {
-    const int rc = sqlite3_step(s_);
-    if (rc == SQLITE_ROW) return true;
-    if (rc == SQLITE_DONE) return false;
-    throw std::runtime_error(std::string("job store: ") + sqlite3_errmsg(db_));
-  }
-  std::int64_t integer(int col) { return sqlite3_column_int64(s_, col); }
-  std::string text(int col) {
-    const void* p = sqlite3_column_blob(s_, col);
-    const int n = sqlite3_column_bytes(s_, col);
-    return p ? std::string(static_cast<const char*>(p), static_cast<std::size_t>(n)) : std::string();
-  }
-  bool isNull(int col) { return sqlite3_column_type(s_, col) == SQLITE_NULL; }
-  sqlite3_stmt* get() { return s_; }
-
- private:
-  void check(int rc) {
-    if (rc != SQLITE_OK) throw std::runtime_error(std::string("job store: ") + sqlite3_errmsg(db_));
-  }
-  sqlite3* db_;
-  sqlite3_stmt* s_ = nullptr;
-};
-
-// BEGIN IMMEDIATE ... COMMIT, rolled back when an exception leaves the scope.
-class Transaction {
- public:
-  explicit Transaction(sqlite3* db) : db_(db) { run("BEGIN IMMEDIATE"); }
-  ~Transaction() {
-    if (!done_) sqlite3_exec(db_, "ROLLBACK", nullptr, nullptr, nullptr);
-  }
-  void commit() {
-    run("COMMIT");
-    done_ = true;
-  }
-
- private:
-  void run(const char* sql) {
-    char* err = nullptr;
-    if (sqlite3_exec(db_, sql, nullptr, nullptr, &err) != SQLITE_OK) {
-      std::string m = err ? err : "?";
-      sqlite3_free(err);
-      throw std::runtime_error("job store: " + m);
-    }
-  }
-  sqlite3* db_;
-  bool done_ = false;
-};
-
+// The columns readJob reads, in order. The payloads are NULL unless asked for (:with_request,
+// :max_result bytes), so that a summary never loads a result of 100 MB.
 constexpr const char* kJobColumns =
-    "job_id, kind, state, request, result, error_message, created_unix_ms, started_unix_ms, finished_unix_ms, "
-    "last_sequence, rerun_of, model_version, ordinal";
+    "job_id, kind, state, CASE WHEN :with_request THEN request END, "
+    "CASE WHEN length(result) <= :max_result THEN result END, error_message, created_unix_ms, started_unix_ms, "
+    "finished_unix_ms, last_sequence, rerun_of, model_version, ordinal, length(request), length(result)";
+constexpr int kOrdinalColumn = 12, kRequestBytesColumn = 13, kResultBytesColumn = 14;
+
+// A result larger than this makes its transition checkpoint the WAL at once (TRUNCATE), rather
+// than leaving a WAL of its size until the next automatic checkpoint.
+constexpr std::int64_t kLargeWriteBytes = 8LL << 20;
+
+std::string stateText(v1::JobState s) { return v1::JobState_Name(s); }
 
 }  // namespace
 
-JobStore::JobStore(const std::string& path) {
-  if (sqlite3_open_v2(path.c_str(), &db_, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE | SQLITE_OPEN_FULLMUTEX,
-                      nullptr) != SQLITE_OK) {
-    const std::string m = db_ ? sqlite3_errmsg(db_) : "out of memory";
-    sqlite3_close(db_);
-    db_ = nullptr;
-    throw std::runtime_error("job store: cannot open '" + path + "': " + m);
-  }
-  sqlite3_busy_timeout(db_, kBusyTimeoutMs);
-  {
-    Stmt wal(db_, "PRAGMA journal_mode=WAL");
-    if (!wal.step() || wal.text(0) != "wal") throw std::runtime_error("job store: '" + path + "' cannot use WAL mode");
-  }
-  exec("PRAGMA synchronous=NORMAL");
-  exec("PRAGMA foreign_keys=ON");
-  exec(
-      "CREATE TABLE IF NOT EXISTS meta(key TEXT PRIMARY KEY, value TEXT NOT NULL);"
-      "CREATE TABLE IF NOT EXISTS jobs("
-      " ordinal INTEGER PRIMARY KEY AUTOINCREMENT, job_id TEXT NOT NULL UNIQUE, kind INTEGER NOT NULL,"
-      " state INTEGER NOT NULL, request BLOB NOT NULL, result BLOB, error_message TEXT NOT NULL DEFAULT '',"
-      " created_unix_ms INTEGER NOT NULL, started_unix_ms INTEGER NOT NULL DEFAULT 0,"
-      " finished_unix_ms INTEGER NOT NULL DEFAULT 0, last_sequence INTEGER NOT NULL DEFAULT 0,"
-      " rerun_of TEXT NOT NULL DEFAULT '', model_version TEXT NOT NULL);"
-      "CREATE INDEX IF NOT EXISTS jobs_by_state ON jobs(state, ordinal);"
-      "CREATE TABLE IF NOT EXISTS job_events(job_id TEXT NOT NULL REFERENCES jobs(job_id) ON DELETE CASCADE,"
-      " sequence INTEGER NOT NULL, event BLOB NOT NULL, PRIMARY KEY(job_id, sequence)) WITHOUT ROWID;"
-      "CREATE TABLE IF NOT EXISTS evaluations(cache_key TEXT PRIMARY KEY, model_version TEXT NOT NULL,"
-      " case_json TEXT NOT NULL, outputs TEXT NOT NULL, output_values TEXT NOT NULL, created_unix_ms INTEGER NOT NULL);");
-  Stmt v(db_, "SELECT value FROM meta WHERE key = 'schema_version'");
-  if (v.step()) {
-    if (v.text(0) != std::to_string(kSchemaVersion))
-      throw std::runtime_error("job store: '" + path + "' has schema version " + v.text(0) + ", this server reads " +
-                               std::to_string(kSchemaVersion));
-  } else {
-    Stmt(db_, "INSERT INTO meta(key, value) VALUES('schema_version', ?)").bind(1, std::to_string(kSchemaVersion)).step();
-  }
-}
-
-JobStore::~JobStore() { sqlite3_close(db_); }
-
-void JobStore::exec(const char* sql) {
-  char* err = nullptr;
-  if (sqlite3_exec(db_, sql, nullptr, nullptr, &err) != SQLITE_OK) {
-    std::string m = err ? err : "?";
-    sqlite3_free(err);
-    throw std::runtime_error("job store: " + m);
-  }
-}
-
-v1::Job JobStore::readJob(void* stmt, bool with_payload) {
+v1::Job JobStore::readJob(void* stmt, bool with_request, bool with_result) {
   auto& s = *static_cast<Stmt*>(stmt);
   v1::Job j;
   j.set_job_id(s.text(0));
   j.set_kind(static_cast<v1::JobKind>(s.integer(1)));
   j.set_state(static_cast<v1::JobState>(s.integer(2)));
-  if (with_payload) {
-    if (!j.mutable_request()->ParseFromString(s.text(3))) throw std::runtime_error("job store: unreadable request of " + j.job_id());
-    if (!s.isNull(4) && !j.mutable_result()->ParseFromString(s.text(4)))
-      throw std::runtime_error("job store: unreadable result of " + j.job_id());
-  }
+  if (with_request && !s.isNull(3) && !j.mutable_request()->ParseFromString(s.text(3)))
+    throw std::runtime_error("job store: unreadable request of " + j.job_id());
+  if (with_result && !s.isNull(4) && !j.mutable_result()->ParseFromString(s.text(4)))
+    throw std::runtime_error("job store: unreadable result of " + j.job_id());
   j.set_error_message(s.text(5));
   j.set_created_unix_ms(s.integer(6));
   j.set_started_unix_ms(s.integer(7));
@@ -175,6 +64,7 @@ v1::Job JobStore::readJob(void* stmt, bool with_payload) {
   j.set_last_sequence(s.integer(9));
   j.set_rerun_of(s.text(10));
   j.set_model_version(s.text(11));
+  if (!s.isNull(kResultBytesColumn)) j.set_result_bytes(s.integer(kResultBytesColumn));
   return j;
 }
 
@@ -225,6 +115,20 @@ std::vector<std::string> JobStore::queuedJobs() {
 
 v1::Job JobStore::insert(v1::Job job) {
   std::lock_guard lock(mutex_);
+  constexpr const char* kStillServing = "; new jobs are refused, quick calls are still served (free disk space or delete finished jobs)";
+  const std::int64_t room = roomBytesLocked();
+  if (room < kMinRoomForJobBytes)
+    throw RpcError(grpc::StatusCode::UNAVAILABLE, "job store '" + path_ + "' is full: " + std::to_string(room) +
+                                                      " bytes of room left, under the " +
+                                                      std::to_string(kMinRoomForJobBytes) + " a new job needs" + kStillServing);
+  try {
+    return insertLocked(job);
+  } catch (const StoreFullError& e) {
+    throw RpcError(grpc::StatusCode::UNAVAILABLE, e.what() + std::string(kStillServing));
+  }
+}
+
+v1::Job JobStore::insertLocked(v1::Job job) {
   Transaction t(db_);
   Stmt(db_,
        "INSERT INTO jobs(job_id, kind, state, request, created_unix_ms, rerun_of, model_version) "
@@ -250,10 +154,11 @@ void JobStore::erase(const std::string& job_id) {
 
 std::optional<v1::Job> JobStore::get(const std::string& job_id, bool with_payload) {
   std::lock_guard lock(mutex_);
-  Stmt q(db_, (std::string("SELECT ") + kJobColumns + " FROM jobs WHERE job_id = ?").c_str());
-  q.bind(1, job_id);
+  Stmt q(db_, (std::string("SELECT ") + kJobColumns + " FROM jobs WHERE job_id = :job_id").c_str());
+  q.bind(":job_id", job_id);
+  q.bind(":with_request", with_payload ? 1 : 0).bind(":max_result", with_payload ? kMaxInlineResultBytes : -1);
   if (!q.step()) return std::nullopt;
-  return readJob(&q, with_payload);
+  return readJob(&q, with_payload, with_payload);
 }
 
 bool JobStore::transition(const std::string& job_id, std::initializer_list<v1::JobState> from, v1::JobState to,
@@ -274,23 +179,33 @@ bool JobStore::transition(const std::string& job_id, std::initializer_list<v1::J
   if (isTerminal(to))
     Stmt(db_, "UPDATE jobs SET finished_unix_ms = ? WHERE job_id = ?").bind(1, now).bind(2, job_id).step();
   if (error) Stmt(db_, "UPDATE jobs SET error_message = ? WHERE job_id = ?").bind(1, *error).bind(2, job_id).step();
-  if (result)
-    Stmt(db_, "UPDATE jobs SET result = ? WHERE job_id = ?").blob(1, result->SerializeAsString()).bind(2, job_id).step();
+  std::int64_t result_bytes = 0;
+  if (result) {
+    const std::string bytes = result->SerializeAsString();
+    result_bytes = static_cast<std::int64_t>(bytes.size());
+    Stmt(db_, "UPDATE jobs SET result = ? WHERE job_id = ?").blob(1, bytes).bind(2, job_id).step();
+  }
   v1::JobEvent e;
   e.set_state(to);
   e.set_unix_ms(now);
   e.set_message(message);
   appendEventLocked(job_id, e);
   t.commit();
+  if (result_bytes > kLargeWriteBytes) checkpointLocked();
   return true;
 }
 
 v1::JobEvent JobStore::appendEvent(const std::string& job_id, v1::JobEvent event) {
-  std::lock_guard lock(mutex_);
-  Transaction t(db_);
-  event.set_state(v1::JOB_STATE_UNSPECIFIED);  // the job's current state
-  appendEventLocked(job_id, event);
-  t.commit();
+  try {
+    std::lock_guard lock(mutex_);
+    Transaction t(db_);
+    event.set_state(v1::JOB_STATE_UNSPECIFIED);  // the job's current state
+    appendEventLocked(job_id, event);
+    t.commit();
+  } catch (const StoreFullError& e) {
+    noteDroppedWrite("progress event", e);
+    event.set_sequence(0);
+  }
   return event;
 }
 
@@ -317,77 +232,87 @@ JobStore::Page JobStore::list(v1::JobState state, int page_size, const std::stri
                      "Invalid input. page_token = '" + page_token + "'. Violated constraint: a token from ListJobs");
   }
   std::lock_guard lock(mutex_);
-  std::string sql = std::string("SELECT ") + kJobColumns + " FROM jobs WHERE ordinal < ?" +
-                    (state == v1::JOB_STATE_UNSPECIFIED ? "" : " AND state = ?") + " ORDER BY ordinal DESC LIMIT ?";
+  std::string sql = std::string("SELECT ") + kJobColumns + " FROM jobs WHERE ordinal < :before" +
+                    (state == v1::JOB_STATE_UNSPECIFIED ? "" : " AND state = :state") +
+                    " ORDER BY ordinal DESC LIMIT :limit";
   Stmt q(db_, sql.c_str());
-  int i = 1;
-  q.bind(i++, before);
-  if (state != v1::JOB_STATE_UNSPECIFIED) q.bind(i++, static_cast<std::int64_t>(state));
-  q.bind(i, static_cast<std::int64_t>(page_size) + 1);  // one more: is there a next page?
+  q.bind(":before", before).bind(":state", static_cast<std::int64_t>(state));
+  q.bind(":limit", static_cast<std::int64_t>(page_size) + 1);  // one more: is there a next page?
+  q.bind(":with_request", with_payload ? 1 : 0).bind(":max_result", with_payload ? kMaxInlineResultBytes : -1);
   Page p;
-  std::int64_t last = 0;
+  std::int64_t last = 0, payload = 0;
   while (q.step()) {
+    const std::int64_t request_bytes = q.integer(kRequestBytesColumn);
+    const std::int64_t inline_result = q.isNull(4) ? 0 : q.integer(kResultBytesColumn);
+    bool with_result = with_payload;
+    if (with_payload && payload + request_bytes + inline_result > kMaxPagePayloadBytes) {
+      if (!p.jobs.empty()) {  // the page is full: this job starts the next one
+        p.next_page_token = std::to_string(last);
+        break;
+      }
+      with_result = request_bytes + inline_result <= kMaxPagePayloadBytes;  // the first job: its request at least
+    }
     if (static_cast<int>(p.jobs.size()) == page_size) {
       p.next_page_token = std::to_string(last);
       break;
     }
-    p.jobs.push_back(readJob(&q, with_payload));
-    last = q.integer(12);
+    p.jobs.push_back(readJob(&q, with_payload, with_result));
+    payload += with_payload ? request_bytes + (with_result ? inline_result : 0) : 0;
+    last = q.integer(kOrdinalColumn);
   }
   return p;
 }
 
-std::string JobStore::cacheKey(const std::string& model_version, const std::string& case_json, const std::string& outputs) {
-  std::uint64_t h = 14695981039346656037ull;  // FNV-1a 64
-  auto mix = [&](const std::string& s) {
-    for (unsigned char c : s) {
-      h ^= c;
-      h *= 1099511628211ull;
+JobStore::Deleted JobStore::remove(const std::string& job_id) {
+  std::lock_guard lock(mutex_);
+  Deleted d = removeLocked(job_id);
+  try {  // the deleted result's pages back to the file system, the WAL cut back
+    sqlite::exec(db_, "PRAGMA incremental_vacuum");
+    checkpointLocked();
+  } catch (const std::exception& e) {
+    noteDroppedWrite("giving back the space of a deleted job", e);  // the job is deleted regardless
+  }
+  return d;
+}
+
+JobStore::Deleted JobStore::removeLocked(const std::string& job_id) {
+  Transaction t(db_);
+  Deleted d;
+  {
+    Stmt q(db_, (std::string("SELECT ") + kJobColumns + " FROM jobs WHERE job_id = :job_id").c_str());
+    q.bind(":job_id", job_id);
+    q.bind(":with_request", 0).bind(":max_result", -1);
+    if (!q.step()) throw RpcError(grpc::StatusCode::NOT_FOUND, "no job '" + job_id + "'");
+    d.job = readJob(&q, false, false);
+  }
+  if (!isTerminal(d.job.state()))
+    throw RpcError(grpc::StatusCode::FAILED_PRECONDITION,
+                   "job " + job_id + " is " + stateText(d.job.state()) +
+                       "; only a finished job (succeeded, failed, cancelled or interrupted) can be deleted: cancel it first");
+  Stmt(db_, "DELETE FROM job_events WHERE job_id = ?").bind(1, job_id).step();
+  d.events = sqlite3_changes(db_);
+  Stmt(db_, "DELETE FROM jobs WHERE job_id = ?").bind(1, job_id).step();
+  t.commit();
+  return d;
+}
+
+std::unique_ptr<ResultReader> JobStore::openResult(const std::string& job_id) {
+  std::int64_t rowid = 0;
+  {
+    std::lock_guard lock(mutex_);
+    Stmt q(db_, "SELECT ordinal, state, result IS NULL FROM jobs WHERE job_id = ?");
+    q.bind(1, job_id);
+    if (!q.step()) throw RpcError(grpc::StatusCode::NOT_FOUND, "no job '" + job_id + "'");
+    if (q.integer(2) != 0) {
+      const auto state = static_cast<v1::JobState>(q.integer(1));
+      throw RpcError(grpc::StatusCode::FAILED_PRECONDITION,
+                     "job " + job_id + " is " + stateText(state) + " and has no result" +
+                         (isTerminal(state) ? "" : " yet; watch it to its end (WatchJob)"));
     }
-    h ^= 0xff;  // separator (never a byte of UTF-8 text)
-    h *= 1099511628211ull;
-  };
-  mix(model_version);
-  mix(case_json);
-  mix(outputs);
-  char buf[17];
-  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
-  return buf;
-}
-
-std::optional<std::map<std::string, double>> JobStore::cachedValues(const std::string& model_version,
-                                                                     const std::string& case_json,
-                                                                     const std::string& outputs) {
-  std::lock_guard lock(mutex_);
-  Stmt q(db_, "SELECT model_version, case_json, outputs, output_values FROM evaluations WHERE cache_key = ?");
-  q.bind(1, cacheKey(model_version, case_json, outputs));
-  if (!q.step()) return std::nullopt;
-  if (q.text(0) != model_version || q.text(1) != case_json || q.text(2) != outputs) return std::nullopt;  // collision
-  std::map<std::string, double> values;
-  std::istringstream in(q.text(3));
-  std::string line;
-  while (std::getline(in, line)) {
-    const auto eq = line.find('=');
-    if (eq == std::string::npos) return std::nullopt;
-    values[line.substr(0, eq)] = std::strtod(line.c_str() + eq + 1, nullptr);
+    rowid = q.integer(0);
   }
-  return values;
-}
-
-void JobStore::storeValues(const std::string& model_version, const std::string& case_json, const std::string& outputs,
-                           const std::map<std::string, double>& values) {
-  std::string text;
-  char buf[64];
-  for (const auto& [k, v] : values) {
-    std::snprintf(buf, sizeof buf, "%.17g", v);
-    text += k + "=" + buf + "\n";
-  }
-  std::lock_guard lock(mutex_);
-  Stmt(db_,
-       "INSERT OR REPLACE INTO evaluations(cache_key, model_version, case_json, outputs, output_values, created_unix_ms) "
-       "VALUES(?, ?, ?, ?, ?, ?)")
-      .bind(1, cacheKey(model_version, case_json, outputs)).bind(2, model_version).bind(3, case_json).bind(4, outputs)
-      .bind(5, text).bind(6, nowUnixMs()).step();
+  // Its own connection: the stream reads without holding the store's mutex.
+  return std::make_unique<ResultReader>(path_, rowid, job_id);
 }
 
 }  // namespace wheelset::server

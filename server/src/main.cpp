@@ -41,10 +41,20 @@ const char* kUsage =
     "                    (its ranks and threads; the evaluation cache is not used for them)\n"
     "  --quick-slots N   quick calls computing at once (Evaluate on a cache miss, BatchEvaluate, the\n"
     "                    analysis RPCs); others wait within their deadline (default 0 = the cores)\n"
+    "  --retain-days D   finished jobs are deleted D days after they finished (default 30; at start-up\n"
+    "                    and after each job)\n"
+    "  --max-store-mb M  while the store (pages in use + WAL) is over M MiB the oldest finished jobs\n"
+    "                    are deleted, not those finished in the last 10 minutes (default 4096)\n"
+    "  --cache-entries N evaluation-cache entries kept; the least recently used beyond are evicted\n"
+    "                    (default 100000, about a kilobyte each)\n"
+    "  --store-max-pages N  test hook: SQLite's max_page_count (4 KiB pages) for the store, so that a\n"
+    "                    test can fill it as a full disk would (default: SQLite's limit)\n"
     "  --token T         require metadata 'authorization: Bearer T' on every call (also from the\n"
     "                    environment variable WHEELSET_SERVER_TOKEN)\n"
     "  --help            this text\n"
     "\n"
+    "One server per store: FILE.lock is locked (flock) for the server's life; a second server on the\n"
+    "store exits 1 naming the holder's pid.\n"
     "Logs one JSON line per RPC and per job transition on stderr. SIGTERM or SIGINT: health\n"
     "NOT_SERVING, running jobs interrupted (re-runnable), in-flight calls drained, exit 0.\n";
 
@@ -65,6 +75,18 @@ bool parseInt(const std::string& text, int lo, int hi, int* out) {
   }
 }
 
+bool parseNumber(const std::string& text, double lo, double hi, double* out) {
+  try {
+    std::size_t used = 0;
+    const double v = std::stod(text, &used);
+    if (used != text.size() || !(v >= lo && v <= hi)) return false;
+    *out = v;
+    return true;
+  } catch (...) {
+    return false;
+  }
+}
+
 bool isLoopback(const std::string& address) {
   return address.rfind("127.", 0) == 0 || address.rfind("localhost:", 0) == 0 || address.rfind("[::1]:", 0) == 0 ||
          address.rfind("unix:", 0) == 0;
@@ -77,6 +99,7 @@ int main(int argc, char** argv) {
   std::string listen = "127.0.0.1:50051", store_path, token;
   if (const char* t = std::getenv("WHEELSET_SERVER_TOKEN")) token = t;
   JobManagerOptions job_options;
+  StoreOptions store_options;
   int threads = 0;
   int quick_slots = 0;
   for (int i = 1; i < argc; ++i) {
@@ -106,6 +129,22 @@ int main(int argc, char** argv) {
         return usageError("--mpi-study needs a command");
     } else if (a == "--quick-slots") {
       if (!value(&v) || !parseInt(v, 0, 1024, &quick_slots)) return usageError("--quick-slots is 0..1024, got '" + v + "'");
+    } else if (a == "--retain-days") {
+      double days = 0;
+      if (!value(&v) || !parseNumber(v, 1e-3, 36500, &days)) return usageError("--retain-days is 0.001..36500, got '" + v + "'");
+      store_options.retain_ms = static_cast<std::int64_t>(days * StoreOptions::kDayMs);
+    } else if (a == "--max-store-mb") {
+      int mb = 0;
+      if (!value(&v) || !parseInt(v, 1, 10000000, &mb)) return usageError("--max-store-mb is 1..10000000, got '" + v + "'");
+      store_options.max_store_bytes = mb * StoreOptions::kMiB;
+    } else if (a == "--cache-entries") {
+      int n = 0;
+      if (!value(&v) || !parseInt(v, 1, 100000000, &n)) return usageError("--cache-entries is 1..100000000, got '" + v + "'");
+      store_options.cache_entries = n;
+    } else if (a == "--store-max-pages") {
+      int n = 0;
+      if (!value(&v) || !parseInt(v, 1, 2147483647, &n)) return usageError("--store-max-pages is 1..2147483647, got '" + v + "'");
+      store_options.max_pages = n;
     } else if (a == "--threads") {
       if (!value(&v) || !parseInt(v, 0, 1024, &threads)) return usageError("--threads is 0..1024, got '" + v + "'");
     } else {
@@ -124,11 +163,18 @@ int main(int argc, char** argv) {
 
   std::unique_ptr<JobStore> store;
   try {
-    store = std::make_unique<JobStore>(store_path);
+    store = std::make_unique<JobStore>(store_path, store_options);
   } catch (const std::exception& e) {
     std::cerr << "wheelset-server: " << e.what() << "\n";
     return 1;
   }
+  logLine({{"event", "store"}, {"store", store_path}, {"schema_version", JobStore::kSchemaVersion},
+           {"store_bytes", store->sizeBytes()}, {"cache_entries", store->cacheEntries()},
+           {"retain_days", static_cast<double>(store_options.retain_ms) / StoreOptions::kDayMs},
+           {"max_store_mb", store_options.max_store_bytes / StoreOptions::kMiB},
+           {"max_cache_entries", store_options.cache_entries}, {"max_pages", store_options.max_pages}});
+  const ServerLimits limits = ServerLimits::fromFlags(call_seconds, job_seconds, request_memory_mb, job_result_mb);
+  job_options.limits = limits;
   JobManager jobs(*store, job_options);
   const auto interrupted = jobs.recover();
   WheelsetService service(*store, jobs, ServiceOptions{token, threads, quick_slots});

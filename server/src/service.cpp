@@ -9,6 +9,8 @@
 
 #include "evaluation.hpp"
 #include "log.hpp"
+#include "result_chunks.hpp"
+#include "result_reader.hpp"
 #include "rpc_error.hpp"
 #include "translate.hpp"
 #include "wheelset/numerics/scalar_root.hpp"
@@ -231,7 +233,7 @@ grpc::Status WheelsetService::ListJobs(grpc::ServerContext* ctx, const v1::ListJ
     require(size >= 1 && size <= kMaxPageSize, "page_size", req->page_size(),
             "0 (default " + std::to_string(kDefaultPageSize) + ") or 1 <= page_size <= " + std::to_string(kMaxPageSize));
     require(v1::JobState_IsValid(req->state()), "state", req->state(), "state is a known JobState");
-    auto page = store_.list(req->state(), size, req->page_token(), !req->summary_only());
+    auto page = store_.list(req->state(), size, req->page_token(), req->with_payload());
     for (auto& j : page.jobs) *res->add_jobs() = std::move(j);
     res->set_next_page_token(page.next_page_token);
     detail["jobs"] = res->jobs_size();
@@ -291,5 +293,39 @@ grpc::Status WheelsetService::handleCall(grpc::ServerContext* ctx, const char* r
 }
 
 void checkCallDeadline(grpc::ServerContext* ctx, const char* when) { checkDeadline(ctx, when); }
+
+}  // namespace wheelset::server
+
+namespace wheelset::server {
+
+// A result of any size, in chunks below the message limit (result_chunks.hpp), read from the
+// store piece by piece (result_reader.hpp) as the client takes them.
+grpc::Status WheelsetService::GetJobResult(grpc::ServerContext* ctx, const v1::GetJobResultRequest* req,
+                                           grpc::ServerWriter<v1::JobResultChunk>* writer) {
+  return handle(ctx, "GetJobResult", {{"job_id", req->job_id()}}, [&](nlohmann::json& detail) {
+    const int chunk = chunkBytes(req->max_chunk_bytes());
+    const std::unique_ptr<ResultReader> reader = store_.openResult(req->job_id());
+    detail["result_bytes"] = reader->size();
+    int sent = 0;
+    const bool whole = streamChunks(
+        reader->size(), chunk, [&](std::int64_t offset, int n) { return reader->read(offset, n); },
+        [&](const v1::JobResultChunk& c) {
+          if (ctx->IsCancelled() || !writer->Write(c)) return false;
+          ++sent;
+          return true;
+        });
+    detail["chunks"] = sent;
+    if (!whole) throw RpcError(grpc::StatusCode::CANCELLED, "the client went away after " + std::to_string(sent) + " chunks");
+  });
+}
+
+grpc::Status WheelsetService::DeleteJob(grpc::ServerContext* ctx, const v1::DeleteJobRequest* req, v1::DeleteJobResponse* res) {
+  return handle(ctx, "DeleteJob", {{"job_id", req->job_id()}}, [&](nlohmann::json& detail) {
+    const JobStore::Deleted d = jobs_.remove(req->job_id());
+    *res->mutable_job() = d.job;
+    res->set_events_deleted(d.events);
+    detail["state"] = v1::JobState_Name(d.job.state());
+  });
+}
 
 }  // namespace wheelset::server

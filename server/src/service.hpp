@@ -71,6 +71,10 @@ class WheelsetService final : public v1::WheelsetService::Service {
   grpc::Status WatchJob(grpc::ServerContext* ctx, const v1::WatchJobRequest* req,
                         grpc::ServerWriter<v1::JobEvent>* writer) override;
   grpc::Status RerunJob(grpc::ServerContext* ctx, const v1::RerunJobRequest* req, v1::StartJobResponse* res) override;
+  grpc::Status GetJobResult(grpc::ServerContext* ctx, const v1::GetJobResultRequest* req,
+                            grpc::ServerWriter<v1::JobResultChunk>* writer) override;
+  grpc::Status DeleteJob(grpc::ServerContext* ctx, const v1::DeleteJobRequest* req, v1::DeleteJobResponse* res) override;
+
 
   /// How long a watcher waits for new events before it checks the call and the server again.
   static constexpr std::chrono::milliseconds kWatchPoll{250};

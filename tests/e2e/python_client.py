@@ -221,6 +221,17 @@ class PythonClient(unittest.TestCase):
         with self.assertRaises(ServerError) as e:
             c.cancel(job)
         self.assertEqual(e.exception.code, "FAILED_PRECONDITION")
+        # The result streamed (GetJobResult) is the one GetJob carries inline for a small result.
+        streamed = c.get_job_result(job)
+        self.assertEqual([list(r.inputs) for r in streamed.study.rows], [[1e7], [2e7]])
+        self.assertEqual(c.get_job(job)["result_bytes"], streamed.ByteSize())
+        self.assertEqual(c.list_jobs(with_payload=True)[0]["result"]["rows"][1]["inputs"], {"guidance_stiffness_n_m": 2e7})
+        gone = c.delete_job(job)
+        self.assertEqual((gone["job_id"], gone["state"], gone["events_deleted"]), (job, "succeeded", len(events)))
+        self.assertNotIn(job, [j["job_id"] for j in c.list_jobs()])
+        with self.assertRaises(ServerError) as e:
+            c.delete_job(job)
+        self.assertEqual(e.exception.code, "NOT_FOUND")
         # An identification: a closed-form frequency the model meets exactly at one ballast stiffness.
         fit = c.start_identification([("frequencies", "lab.csv", "quantity,value_hz,sigma_hz\n"
                                        "sleeper_antiresonance_elastic,150,3\n")], ["track.ballast_stiffness=1e7:1e10"],

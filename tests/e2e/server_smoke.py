@@ -15,9 +15,7 @@ store: no accepted job is lost, the running one is INTERRUPTED, the queued one r
 interrupted one is re-run (then cancelled while running); SIGTERM stops it cleanly; --help and
 a bad option; a server started with --token refuses a call without it (UNAUTHENTICATED).
 """
-import json
 import os
-import shutil
 import signal
 import subprocess
 import sys
@@ -32,6 +30,8 @@ from grpc_health.v1 import health_pb2, health_pb2_grpc  # noqa: E402
 from grpc_reflection.v1alpha import reflection_pb2, reflection_pb2_grpc  # noqa: E402
 from wheelset.v1 import wheelset_pb2 as pb  # noqa: E402
 from wheelset.v1 import wheelset_pb2_grpc as pb_grpc  # noqa: E402
+
+from rpc_checks import check, expect_code, finish, start_server  # noqa: E402
 
 # Every timeout of this test, in seconds (the whole test stays well under a minute).
 STARTUP_TIMEOUT_S = 10.0      # the server logs its port
@@ -54,44 +54,10 @@ TOTAL_BUDGET_S = 60.0
 QUICK = pb.AnalysisCase(line_spacing_hz=0.5)
 OPT_ITERATIONS = 3
 
-failures = []
-
-
-def check(ok, what):
-    print(("ok   " if ok else "FAIL ") + what, flush=True)
-    if not ok:
-        failures.append(what)
-
-
-def expect_code(code, what, fn):
-    try:
-        fn()
-    except grpc.RpcError as e:
-        check(e.code() == code, f"{what}: {code.name} (got {e.code().name}: {e.details()})")
-        return e.details() or ""
-    check(False, f"{what}: {code.name} (the call succeeded)")
-    return ""
-
-
 class Server:
     def __init__(self, store, log, extra=()):
-        offset = os.path.getsize(log) if os.path.exists(log) else 0  # earlier runs' lines
-        self.proc = subprocess.Popen([SERVER, "--listen", "127.0.0.1:0", "--store", store,
-                                      "--workers", "1", "--queue", "2", *extra],
-                                     stdout=subprocess.DEVNULL, stderr=open(log, "ab"))
-        self.port = None
-        deadline = time.monotonic() + STARTUP_TIMEOUT_S
-        while self.port is None and time.monotonic() < deadline:
-            with open(log, "rb") as f:
-                f.seek(offset)
-                for line in f.read().decode(errors="replace").splitlines():
-                    if line.startswith("{") and json.loads(line).get("event") == "listening":
-                        self.port = json.loads(line)["port"]
-            if self.proc.poll() is not None:
-                break
-            time.sleep(0.05)
-        if self.port is None:
-            sys.exit(f"the server did not start: {open(log).read()[-2000:]}")
+        self.proc, self.port = start_server([SERVER, "--listen", "127.0.0.1:0", "--store", store,
+                                             "--workers", "1", "--queue", "2", *extra], log, STARTUP_TIMEOUT_S)
         self.channel = grpc.insecure_channel(f"127.0.0.1:{self.port}")
         grpc.channel_ready_future(self.channel).result(timeout=STARTUP_TIMEOUT_S)
         self.stub = pb_grpc.WheelsetServiceStub(self.channel)
@@ -246,7 +212,7 @@ def main():
     s = srv.stub
     listed, token = [], ""
     while True:
-        page = s.ListJobs(pb.ListJobsRequest(page_size=2, page_token=token, summary_only=True), timeout=RPC_TIMEOUT_S)
+        page = s.ListJobs(pb.ListJobsRequest(page_size=2, page_token=token), timeout=RPC_TIMEOUT_S)
         listed += page.jobs
         token = page.next_page_token
         if not token:
@@ -308,12 +274,7 @@ def main():
 
     rpc_lines = [ln for ln in open(log).read().splitlines() if '"event":"rpc"' in ln]
     check(len(rpc_lines) > 20, f"one JSON log line per RPC ({len(rpc_lines)})")
-    elapsed = time.monotonic() - t0
-    check(elapsed < TOTAL_BUDGET_S, f"within {TOTAL_BUDGET_S:.0f} s ({elapsed:.1f} s)")
-    print(f"{len(failures)} failures")
-    if not failures:
-        shutil.rmtree(work, ignore_errors=True)  # kept for a look when something failed
-    return 1 if failures else 0
+    return finish(work, t0, TOTAL_BUDGET_S)
 
 
 if __name__ == "__main__":

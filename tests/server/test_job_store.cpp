@@ -1,46 +1,31 @@
 // The job store (server/src/job_store.hpp): jobs, their requests, events and results survive a
 // reopen (a restart), running jobs become INTERRUPTED at start-up, queued ones are found again,
-// transitions are guarded by the state, pages and the evaluation cache.
+// transitions are guarded by the state, pages (bounded with payloads), large results left out
+// of a get, deletion and the evaluation cache.
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <cmath>
-#include <filesystem>
 #include <memory>
 #include <string>
 
 #include "job_store.hpp"
+#include "result_chunks.hpp"
+#include "rpc_error.hpp"
+#include "store_fixtures.hpp"
+#include "temp_store.hpp"
 
 namespace ws = wheelset::server;
 namespace v1 = wheelset::v1;
+using wheelset::test::codeOf;
+using wheelset::test::finishWithResult;
 
 namespace {
 
 class JobStoreTest : public ::testing::Test {
  protected:
-  void SetUp() override {
-    path_ = (std::filesystem::temp_directory_path() /
-             ("wheelset_store_" + std::to_string(::getpid()) + "_" +
-              ::testing::UnitTest::GetInstance()->current_test_info()->name() + ".db"))
-                .string();
-    removeFiles();
-  }
-  void TearDown() override { removeFiles(); }
-  void removeFiles() {
-    for (const char* suffix : {"", "-wal", "-shm"}) std::filesystem::remove(path_ + suffix);
-  }
-  v1::Job newJob(const std::string& id) {
-    v1::Job j;
-    j.set_job_id(id);
-    j.set_kind(v1::JOB_KIND_FORCED);
-    j.set_state(v1::JOB_STATE_QUEUED);
-    j.mutable_request()->mutable_forced()->mutable_case_()->set_line_spacing_hz(0.5);
-    j.mutable_request()->mutable_forced()->add_outputs("traction_force_rms_time_n");
-    j.set_created_unix_ms(ws::nowUnixMs());
-    j.set_model_version("test-model");
-    return j;
-  }
-  std::string path_;
+  static v1::Job newJob(const std::string& id) { return wheelset::test::queuedJob(id); }
+  wheelset::test::TempStorePath temp_{"wheelset_store"};
+  const std::string& path_ = temp_.path();
 };
 
 TEST_F(JobStoreTest, JobsRequestsEventsAndResultsSurviveAReopen) {
@@ -154,6 +139,73 @@ TEST_F(JobStoreTest, EvaluationCacheIsKeyedByModelCaseAndOutputsAndSurvivesAReop
   EXPECT_FALSE(store.cachedValues("m1", R"({"seed":2})", "a,b").has_value());  // another case
   EXPECT_FALSE(store.cachedValues("m1", R"({"seed":1})", "a").has_value());    // other outputs
   EXPECT_NE(ws::JobStore::cacheKey("m1", "ab", "c"), ws::JobStore::cacheKey("m1", "a", "bc"));
+}
+
+TEST_F(JobStoreTest, AResultOverTheInlineLimitIsLeftOutOfGetWithItsSizeSet) {
+  ws::JobStore store(path_);
+  const std::size_t large = ws::kMaxInlineResultBytes + 1, small = 1000;
+  finishWithResult(store, "job-large", large);
+  finishWithResult(store, "job-small", small);
+  const auto l = store.get("job-large");
+  EXPECT_FALSE(l->has_result());  // GetJob stays small: the client streams it (GetJobResult)
+  EXPECT_EQ(l->result_bytes(), static_cast<std::int64_t>(large));
+  EXPECT_TRUE(l->has_request());
+  const auto s = store.get("job-small");
+  EXPECT_EQ(s->result().ByteSizeLong(), small);
+  EXPECT_EQ(s->result_bytes(), static_cast<std::int64_t>(small));
+  EXPECT_EQ(store.get("job-small", false)->result_bytes(), static_cast<std::int64_t>(small));  // a summary too
+  store.insert(newJob("job-queued"));
+  EXPECT_EQ(store.get("job-queued")->result_bytes(), 0);  // no result
+}
+
+TEST_F(JobStoreTest, APageWithPayloadsStaysWithinItsByteBudget) {
+  ws::JobStore store(path_);
+  // Three results that are each inline-sized, but only two fit one page's payload budget.
+  const std::size_t each = ws::kMaxPagePayloadBytes * 3 / 8;
+  for (const char* id : {"job-0", "job-1", "job-2"}) finishWithResult(store, id, each);
+  const auto p1 = store.list(v1::JOB_STATE_UNSPECIFIED, 50, "", true);
+  ASSERT_EQ(p1.jobs.size(), 2u);  // the page ends early, before the job that would exceed it
+  EXPECT_EQ(p1.jobs[0].job_id(), "job-2");
+  EXPECT_TRUE(p1.jobs[0].has_result() && p1.jobs[1].has_result() && p1.jobs[1].has_request());
+  ASSERT_FALSE(p1.next_page_token.empty());
+  const auto p2 = store.list(v1::JOB_STATE_UNSPECIFIED, 50, p1.next_page_token, true);
+  ASSERT_EQ(p2.jobs.size(), 1u);
+  EXPECT_EQ(p2.jobs[0].job_id(), "job-0");
+  EXPECT_TRUE(p2.jobs[0].has_result());
+  EXPECT_TRUE(p2.next_page_token.empty());
+  const auto summaries = store.list(v1::JOB_STATE_UNSPECIFIED, 50, "", false);  // no budget needed
+  ASSERT_EQ(summaries.jobs.size(), 3u);
+  for (const auto& j : summaries.jobs) {
+    EXPECT_FALSE(j.has_request() || j.has_result());
+    EXPECT_EQ(j.result_bytes(), static_cast<std::int64_t>(each));
+  }
+}
+
+TEST_F(JobStoreTest, DeleteRemovesAFinishedJobWithItsEventsAndRefusesUnfinishedOnes) {
+  ws::JobStore store(path_);
+  finishWithResult(store, "job-done", 1000);
+  store.insert(newJob("job-other"));
+  store.insert(newJob("job-running"));
+  ASSERT_TRUE(store.transition("job-running", {v1::JOB_STATE_QUEUED}, v1::JOB_STATE_RUNNING, "running"));
+  const auto d = store.remove("job-done");
+  EXPECT_EQ(d.job.state(), v1::JOB_STATE_SUCCEEDED);
+  EXPECT_FALSE(d.job.has_result());
+  EXPECT_EQ(d.events, 3);  // accepted, running, succeeded
+  EXPECT_FALSE(store.get("job-done").has_value());
+  EXPECT_TRUE(store.events("job-done", 0).empty());
+  EXPECT_EQ(store.events("job-other", 0).size(), 1u);  // another job's events untouched
+  EXPECT_EQ(codeOf([&] { store.remove("job-done"); }), grpc::StatusCode::NOT_FOUND);
+  for (const char* id : {"job-other", "job-running"}) {
+    try {
+      store.remove(id);
+      ADD_FAILURE() << id << " was deleted unfinished";
+    } catch (const ws::RpcError& e) {
+      EXPECT_EQ(e.code(), grpc::StatusCode::FAILED_PRECONDITION);
+      const std::string state = id == std::string("job-other") ? "JOB_STATE_QUEUED" : "JOB_STATE_RUNNING";
+      EXPECT_NE(std::string(e.what()).find(state), std::string::npos) << e.what();  // names the state
+    }
+    EXPECT_TRUE(store.get(id).has_value());
+  }
 }
 
 }  // namespace

@@ -233,7 +233,7 @@ class JobManagerTest : public ::testing::Test {
   }
   void TearDown() override { removeFiles(); }
   void removeFiles() {
-    for (const char* suffix : {"", "-wal", "-shm"}) std::filesystem::remove(path_ + suffix);
+    for (const char* suffix : {"", "-wal", "-shm", ".lock"}) std::filesystem::remove(path_ + suffix);
   }
   // A short forced response (2 s after a 1 s transient, coarse lines): about 0.1 s.
   static v1::JobRequest forced() {

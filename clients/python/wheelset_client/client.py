@@ -18,8 +18,11 @@ JOB_RPCS = {"study": ("StartStudy", pb.StartStudyRequest),
             "analysis": ("StartAnalysis", pb.StartAnalysisRequest)}
 
 
-# The server's message-size limit; its reports are bounded below it.
+# The server's message-size limit; its reports are bounded below it, and a job's result of any
+# size comes in chunks below it (GetJobResult).
 MAX_MESSAGE_BYTES = 16 * 1024 * 1024
+# A job's result streamed: bounded by its size only (144 MB takes seconds on loopback).
+RESULT_STREAM_TIMEOUT_S = 600.0
 
 class ServerError(Exception):
     """A call the server refused or failed: `code` is the gRPC status name (e.g.
@@ -114,8 +117,43 @@ class Client:
                               request={"case": m.fill(pb.AnalysisCase(), case), "options": opts, "measurements": files})
 
     def get_job(self, job_id):
-        """The job as a dict; its result as a Report (analysis) or a dict (study, optimisation, forced)."""
-        return m.job(self._call("GetJob", pb.GetJobRequest(job_id=job_id)).job, pb)
+        """The job as a dict; its result as a Report (analysis) or a dict (study, optimisation, forced).
+        A result too large for GetJob (result_bytes set, result left out) is streamed with
+        GetJobResult and put in place, so the result is there whatever its size."""
+        job = self._call("GetJob", pb.GetJobRequest(job_id=job_id)).job
+        if job.result_bytes > 0 and not job.HasField("result"):
+            job.result.CopyFrom(self.get_job_result(job_id))
+        return m.job(job, pb)
+
+    def get_job_result(self, job_id, max_chunk_bytes=0):
+        """The job's JobResult message, streamed in chunks (GetJobResult; max_chunk_bytes 0 = the
+        server's default 1 MiB) and checked: every chunk continues the last, the total adds up."""
+        data, total = bytearray(), None
+        try:
+            stream = self._stub.GetJobResult(pb.GetJobResultRequest(job_id=job_id, max_chunk_bytes=max_chunk_bytes),
+                                             timeout=RESULT_STREAM_TIMEOUT_S, metadata=self._metadata)
+            for c in stream:
+                total = c.total_bytes if total is None else total
+                if c.offset != len(data) or c.total_bytes != total or len(data) + len(c.data) > total:
+                    raise ServerError("DATA_LOSS", f"result of {job_id}: chunk at {c.offset} of {len(c.data)} bytes "
+                                                   f"(total {c.total_bytes}) after {len(data)} bytes of {total}")
+                data += c.data
+                if c.last:
+                    break
+        except grpc.RpcError as e:
+            raise ServerError(e.code().name, e.details()) from None
+        if total is None or len(data) != total:
+            raise ServerError("DATA_LOSS", f"result of {job_id}: {len(data)} bytes of {total}")
+        result = pb.JobResult()
+        result.ParseFromString(bytes(data))
+        return result
+
+    def delete_job(self, job_id):
+        """Deletes a finished job with its events and result -> the job as it was (without
+        request and result). ServerError FAILED_PRECONDITION for a queued or running job,
+        NOT_FOUND for an unknown one."""
+        r = self._call("DeleteJob", pb.DeleteJobRequest(job_id=job_id))
+        return dict(m.job(r.job, pb), events_deleted=r.events_deleted)
 
     def cancel(self, job_id):
         return m.job(self._call("CancelJob", pb.CancelJobRequest(job_id=job_id)).job, pb)
@@ -123,13 +161,15 @@ class Client:
     def rerun(self, job_id):
         return self._call("RerunJob", pb.RerunJobRequest(job_id=job_id)).job.job_id
 
-    def list_jobs(self, state=None, page_size=100, summary_only=True):
-        """Every job (newest first), optionally in one state ("running", ...), all pages."""
+    def list_jobs(self, state=None, page_size=100, with_payload=False):
+        """Every job (newest first), optionally in one state ("running", ...), all pages. Summaries
+        unless with_payload: then requests and results up to 2 MiB (a larger result is None with
+        result_bytes set: get_job fetches it)."""
         jobs, token = [], ""
         st = m.enum_value(pb.JobState.DESCRIPTOR, state) if state else 0
         while True:
             r = self._call("ListJobs", pb.ListJobsRequest(state=st, page_size=page_size, page_token=token,
-                                                          summary_only=summary_only))
+                                                          with_payload=with_payload))
             jobs += [m.job(j, pb) for j in r.jobs]
             token = r.next_page_token
             if not token:

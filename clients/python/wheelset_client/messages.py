@@ -153,7 +153,7 @@ def job(msg, pb):
             "state": enum_name(pb.JobState.DESCRIPTOR, msg.state), "error_message": msg.error_message,
             "created_unix_ms": msg.created_unix_ms, "started_unix_ms": msg.started_unix_ms,
             "finished_unix_ms": msg.finished_unix_ms, "last_sequence": msg.last_sequence,
-            "rerun_of": msg.rerun_of, "model_version": msg.model_version,
+            "rerun_of": msg.rerun_of, "model_version": msg.model_version, "result_bytes": msg.result_bytes,
             "request": json_format.MessageToDict(msg.request, preserving_proto_field_name=True),
             "result": job_result(msg)}
 
