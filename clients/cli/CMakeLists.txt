@@ -4,6 +4,7 @@ add_library(wheelset_cli_common STATIC
   args.cpp
   common.cpp
   option_names.cpp
+  local_budget.cpp
   case_options.cpp
   design_options.cpp
   study_options.cpp

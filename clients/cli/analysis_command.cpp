@@ -1,3 +1,4 @@
+#include "local_budget.hpp"
 #include "analysis_command.hpp"
 
 #include <fstream>
@@ -75,6 +76,8 @@ int runAnalysisCommand(const AnalysisCommand& command, const std::vector<std::st
   if (a.has("server")) remote = std::make_unique<RemoteClient>(RemoteClient::fromArgs(a));
 
   nlohmann::json out;
+  for (const AnalysisCase& c : cases)
+    if (!remote) checkLocalBudget(estimateAnalysis(command.kind, c, analysis), "the " + std::string(toString(command.kind)) + " analysis");
   for (const AnalysisCase& c : cases) {
     AnalysisReport r = remote ? remote->analyse(command.kind, c, analysis) : runAnalysis(command.kind, c, analysis);
     writeTables(a, r);

@@ -2,6 +2,8 @@
 #include <iostream>
 #include <sstream>
 
+#include "local_budget.hpp"
+#include "wheelset/optimiser/work_estimate.hpp"
 #include "commands.hpp"
 #include "analysis_command.hpp"
 #include "drive_common.hpp"
@@ -106,6 +108,7 @@ int runHopf(const std::vector<std::string>& argv) {
     if (a.has(o)) values[o] = a.text(o, "");
   const AnalysisOptions options(values, "--");
   // The points are independent: spread over the cores (--threads, default all), or the server's.
+  if (!a.has("server")) checkLocalBudget(optimiser::estimateHopf(c, options, a.integer("threads", 0)), "this Hopf diagram");
   AnalysisReport r = a.has("server") ? RemoteClient::fromArgs(a).analyse(optimiser::kHopfAnalysis, c, options)
                                      : optimiser::hopfReport(c, options, a.integer("threads", 0));
   writeTables(a, r);

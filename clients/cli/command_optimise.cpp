@@ -4,6 +4,8 @@
 #include <fstream>
 #include <iostream>
 
+#include "local_budget.hpp"
+#include "wheelset/optimiser/work_estimate.hpp"
 #include "case_options.hpp"
 #include "commands.hpp"
 #include "common.hpp"
@@ -96,6 +98,7 @@ int runOptimise(const std::vector<std::string>& argv) {
     line.update(buf);
     return true;
   };
+  if (!a.has("server")) checkLocalBudget(optimiser::estimateDesign(p, o), "this optimisation");
   const optimiser::DesignResult r = a.has("server") ? optimiseOnServer(a, p, o, line) : optimiser::optimiseDesign(p, o);
   line.finish();
   nlohmann::json history = nlohmann::json::array();

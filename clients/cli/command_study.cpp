@@ -3,6 +3,8 @@
 #include <cstdio>
 #include <iostream>
 
+#include "local_budget.hpp"
+#include "wheelset/optimiser/work_estimate.hpp"
 #include "commands.hpp"
 #include "common.hpp"
 #include "progress_line.hpp"
@@ -41,6 +43,7 @@ int runStudy(const std::vector<std::string>& argv) {
     std::snprintf(buf, sizeof buf, "%zu / %zu cases (%.0f/s)", done, total, done / std::max(1e-9, line.elapsedSeconds()));
     line.update(buf, done == total);
   };
+  if (!a.has("server")) checkLocalBudget(optimiser::estimateStudy(s), "this study");
   const optimiser::StudyResult r = a.has("server") ? studyOnServer(a, s, progress) : optimiser::runStudy(s, progress);
   line.finish();
   const std::string path = outputFile(a, "study.csv");

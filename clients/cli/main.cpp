@@ -23,6 +23,7 @@
 #include <string>
 #include <vector>
 
+#include "wheelset/case/work_estimate.hpp"
 #include "commands.hpp"
 #include "command_help.hpp"
 #include "option_names.hpp"
@@ -102,6 +103,10 @@ int main(int argc, char** argv) {
   } catch (const wheelset::cli::RemoteError& e) {
     std::cerr << "error: " << e.what() << '\n';
     return e.exitCode();
+  } catch (const wheelset::BudgetError& e) {
+    // Over this machine's resources: the request must change, like invalid input.
+    std::cerr << "error: " << e.what() << '\n';
+    return 2;
   } catch (const wheelset::ValidationError& e) {
     std::cerr << "error: " << wheelset::cli::withOptionName(e).what() << '\n';
     return 2;

@@ -16,6 +16,7 @@ grpc::Status WheelsetService::analyse(grpc::ServerContext* ctx, const char* rpc,
       throw ValidationError("options.method", "'" + s.options.text("method", "both") + "'",
                             "options.method is linear here; the time domain is a job (StartAnalysis)");
     // (free-motion, always in the time domain, has no quick RPC: StartAnalysis only.)
+    checkBudget(estimateAnalysis(kind, s.analysis_case, s.options), options_.limits.call, "this analysis");
     checkCallDeadline(ctx, "before the analysis");
     const ComputeSlots::Slot slot = computeSlot(ctx, detail);
     const AnalysisReport r = runAnalysis(kind, s.analysis_case, s.options);

@@ -32,7 +32,10 @@ bool Executor::submit(Task task, bool force) {
   {
     std::lock_guard lock(mutex_);
     if (stopping_) return false;
-    if (!force && queue_.size() >= static_cast<std::size_t>(capacity_)) return false;
+    // A task an idle worker will take at once does not wait: `capacity` bounds the tasks that
+    // wait for a busy worker (so --queue 0 means "run now or refuse", not "refuse everything").
+    const std::size_t idle = threads_.size() - running_;
+    if (!force && queue_.size() >= static_cast<std::size_t>(capacity_) + idle) return false;
     queue_.push_back(std::move(task));
   }
   cv_.notify_one();

@@ -1,5 +1,6 @@
 #pragma once
-// A bounded executor: N worker threads and a queue of at most `capacity` waiting tasks. Jobs
+// A bounded executor: N worker threads and a queue of at most `capacity` tasks waiting for a busy
+// worker (a task an idle worker takes at once is not counted). Jobs
 // run here, never on RPC threads. trySubmit refuses a task when the queue is full (the service
 // answers RESOURCE_EXHAUSTED); force-submitted tasks (jobs re-queued after a restart, already
 // accepted) may exceed the capacity. A waiting task submitted with a key can be removed (a

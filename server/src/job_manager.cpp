@@ -33,10 +33,10 @@ std::string newJobId() {
   return buf;
 }
 
-// Cases per chunk of a study: cancellation (and shutdown) is checked between chunks. Linearised
-// cases take milliseconds: 2 per core keeps the per-chunk overhead (each chunk starts its
-// evaluators afresh) small. A time-domain case takes about a second: one per core, so that a
-// cancel waits for one case at most.
+// Cases per chunk of a study: one progress event per chunk (a cancel stops a chunk inside its
+// cases, through the job's token). Linearised cases take milliseconds: 2 per core keeps the
+// per-chunk overhead (each chunk starts its evaluators afresh) small. A time-domain case takes
+// about a tenth of a second: one per core, so that progress comes often.
 std::size_t studyChunk(const std::vector<CaseOutput>& outputs, int threads) {
   const int cores = threads > 0 ? threads : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
   const bool time_domain = std::any_of(outputs.begin(), outputs.end(), [](CaseOutput o) {
@@ -107,7 +107,13 @@ v1::JobResult runStudy(JobStore& store, const v1::StartStudyRequest& r, const Jo
     std::vector<AnalysisCase> cases(end - begin, spec.base);
     for (std::size_t k = begin; k < end; ++k)
       for (std::size_t i = 0; i < spec.variables.size(); ++i) cases[k - begin].set(spec.variables[i].name, points[k][i]);
-    const auto evaluated = evaluateMany(store, cases, spec.outputs, ctx.threads);
+    std::vector<Evaluated> evaluated;
+    try {
+      evaluated = evaluateMany(store, cases, spec.outputs, ctx.threads);
+    } catch (const CancelledError&) {
+      (void)ctx.cancelled();  // records the stop; the rows done so far are the result
+      break;
+    }
     for (std::size_t k = begin; k < end; ++k) {
       auto* row = study->add_rows();
       for (double x : points[k]) row->add_inputs(x);
@@ -191,8 +197,8 @@ optimiser::FitMonitor fitEvents(const JobContext& ctx) {
 }
 
 // Any analysis of one case (e.g. forced in the time domain), the Hopf diagram, an identification
-// or the calibration. The fits stop at a cancellation (Ceres' iteration callback); the others
-// have no hook inside the library, so a cancellation takes effect before they start only.
+// or the calibration. A cancellation stops the fits at their next Ceres iteration (they keep the
+// partial report) and the others inside their integrators and loops (no result).
 v1::JobResult runAnalysisJob(const v1::StartAnalysisRequest& r, const JobContext& ctx) {
   const AnalysisSpec spec = toAnalysis(r);
   v1::JobResult result;
@@ -249,6 +255,7 @@ std::vector<std::string> JobManager::recover() {
 v1::Job JobManager::start(const v1::JobRequest& request, const std::string& rerun_of) {
   if (stopping_) throw RpcError(grpc::StatusCode::UNAVAILABLE, "the server is shutting down");
   validateJobRequest(request);
+  checkJobBudget(request, options_.limits);  // estimated before any work: RESOURCE_EXHAUSTED over it
   v1::Job job;
   job.set_job_id(newJobId());
   job.set_kind(jobKind(request));
@@ -299,6 +306,7 @@ v1::Job JobManager::cancel(const std::string& job_id) {
     auto it = running_.find(job_id);
     if (it == running_.end()) return false;
     it->second->cancel = true;
+    it->second->token.cancel("the job was cancelled");
     return true;
   };
   bool flagged = flag();
@@ -324,7 +332,8 @@ v1::Job JobManager::rerun(const std::string& job_id) {
 }
 
 std::vector<v1::JobEvent> JobManager::waitEvents(const std::string& job_id, std::int64_t after,
-                                                 std::chrono::milliseconds timeout, bool* finished) {
+                                                 std::chrono::milliseconds timeout, bool* finished,
+                                                 std::uint64_t* seen_generation) {
   *finished = false;
   const auto deadline = std::chrono::steady_clock::now() + timeout;
   for (;;) {
@@ -333,12 +342,17 @@ std::vector<v1::JobEvent> JobManager::waitEvents(const std::string& job_id, std:
       std::lock_guard lock(mutex_);
       seen = generation_;
     }
-    const v1::Job j = get(job_id, false);
-    auto events = store_.events(job_id, after);
-    const bool final_state = isTerminal(j.state());
-    if (final_state && (events.empty() ? after >= j.last_sequence() : events.back().sequence() >= j.last_sequence()))
-      *finished = true;
-    if (!events.empty() || *finished) return events;
+    if (seen_generation == nullptr || *seen_generation != seen) {
+      if (seen_generation) *seen_generation = seen;
+      const v1::Job j = get(job_id, false);
+      const bool final_state = isTerminal(j.state());
+      // A watch resumed at or beyond a finished job's last event gets that event again: it
+      // carries the final state, which the watcher may not have seen.
+      auto events = store_.events(job_id, final_state && after >= j.last_sequence() ? j.last_sequence() - 1 : after);
+      if (final_state && (events.empty() ? after >= j.last_sequence() : events.back().sequence() >= j.last_sequence()))
+        *finished = true;
+      if (!events.empty() || *finished) return events;
+    }
     std::unique_lock lock(mutex_);
     if (!cv_.wait_until(lock, deadline, [&] { return generation_ != seen; })) return {};
   }
@@ -366,7 +380,15 @@ void JobManager::run(const std::string& job_id) {
   JobContext ctx;
   ctx.threads = options_.threads_per_job;
   ctx.mpi_study_command = options_.mpi_study_command;
-  ctx.cancelled = [&] { return flags->cancel.load() || flags->interrupt.load(); };
+  // Whether the work stopped short: a job whose work saw no cancellation completed, and keeps
+  // SUCCEEDED even when a cancel or the shutdown came after its last step.
+  bool stopped_early = false;
+  ctx.cancelled = [&] {
+    const bool c = flags->token.cancelled();
+    stopped_early = stopped_early || c;
+    return c;
+  };
+  const CancellationScope scope(&flags->token);
   ctx.progress = [&](v1::JobEvent e) {
     store_.appendEvent(job_id, std::move(e));
     notify();
@@ -386,6 +408,8 @@ void JobManager::run(const std::string& job_id) {
       default: throw std::runtime_error("the stored request has no kind");
     }
     has_result = result.kind_case() != v1::JobResult::KIND_NOT_SET;
+  } catch (const CancelledError&) {
+    stopped_early = true;  // stopped inside the models: no result
   } catch (const ValidationError& e) {
     final_state = v1::JOB_STATE_FAILED;
     error = e.what();
@@ -396,10 +420,10 @@ void JobManager::run(const std::string& job_id) {
     final_state = v1::JOB_STATE_FAILED;
     error = e.what();
   }
-  if (final_state == v1::JOB_STATE_SUCCEEDED && flags->interrupt) {
+  if (final_state == v1::JOB_STATE_SUCCEEDED && stopped_early && flags->interrupt) {
     final_state = v1::JOB_STATE_INTERRUPTED;
     error = "the server shut down while the job ran; RerunJob re-runs it";
-  } else if (final_state == v1::JOB_STATE_SUCCEEDED && flags->cancel) {
+  } else if (final_state == v1::JOB_STATE_SUCCEEDED && stopped_early) {
     final_state = v1::JOB_STATE_CANCELLED;
     error = "cancelled while running (the result holds what was done)";
   }
@@ -413,7 +437,10 @@ void JobManager::shutdown() {
   if (stopping_.exchange(true)) return;
   {
     std::lock_guard lock(mutex_);
-    for (auto& [id, f] : running_) f->interrupt = true;
+    for (auto& [id, f] : running_) {
+      f->interrupt = true;
+      f->token.cancel("the server is shutting down");
+    }
   }
   const std::size_t left = executor_.shutdown();
   logLine({{"event", "jobs_stopped"}, {"queued_kept", left}});

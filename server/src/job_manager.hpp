@@ -1,9 +1,10 @@
 #pragma once
 // Jobs: accepted into the store, queued on the bounded executor, run there (never on an RPC
 // thread), their progress appended to the store as events, watched through it. Cancellation
-// reaches the solvers: the optimiser's progress callback returns false (Ipopt stops at its next
-// iteration); a study stops between chunks of cases; a forced response (one case, no hook in
-// the library) stops before it starts only.
+// reaches inside the models: each running job has a CancellationToken installed on its thread
+// (numerics/cancellation.hpp), checked by the integrators, the evaluator, the batch and study
+// loops and the Ipopt and Ceres iterations, so a cancel or a shutdown stops any job within
+// milliseconds. A job that completed before the cancel or the signal keeps SUCCEEDED.
 
 #include <atomic>
 #include <chrono>
@@ -14,8 +15,10 @@
 #include <string>
 #include <vector>
 
+#include "budget.hpp"
 #include "executor.hpp"
 #include "job_store.hpp"
+#include "wheelset/numerics/cancellation.hpp"
 
 namespace wheelset::server {
 
@@ -26,6 +29,7 @@ struct JobManagerOptions {
   // Design studies go to this MPI launch command (mpi_study.hpp) when set, e.g.
   // "mpirun -np 8 --hostfile hosts build/clients/mpi/wheelset-mpi-study".
   std::string mpi_study_command;
+  ServerLimits limits = ServerLimits::defaults();  // a job over limits.job is refused (budget.hpp)
 };
 
 class JobManager {
@@ -56,11 +60,14 @@ class JobManager {
   /// (recover) and after each job.
   void applyRetention();
 
-
   /// Events after `after`, waiting up to `timeout` for one when there is none yet. `finished`
   /// says that the job is in a final state and every event up to it has been returned.
+  /// `seen_generation` (optional, start it at kNoGeneration): the event generation the caller
+  /// last read at; while no event has been written since, the store is not read again, so an
+  /// idle watcher costs a wait on a condition variable, not a store query per poll.
   std::vector<v1::JobEvent> waitEvents(const std::string& job_id, std::int64_t after, std::chrono::milliseconds timeout,
-                                       bool* finished);
+                                       bool* finished, std::uint64_t* seen_generation = nullptr);
+  static constexpr std::uint64_t kNoGeneration = ~std::uint64_t{0};
 
   /// Stops accepting jobs, interrupts the running ones (they end INTERRUPTED; the queued ones
   /// stay QUEUED in the store for the next start) and waits for the workers.
@@ -73,6 +80,7 @@ class JobManager {
   struct Flags {
     std::atomic<bool> cancel{false};
     std::atomic<bool> interrupt{false};
+    CancellationToken token;  // installed on the job's thread; cancelled by cancel() and shutdown()
   };
   void run(const std::string& job_id);
   // The store's side of run() (the end of job_manager.cpp): QUEUED -> RUNNING, false when the

@@ -25,6 +25,9 @@ using namespace wheelset::server;
 constexpr int kMaxReceiveMessageBytes = 16 * 1024 * 1024;
 // After SIGTERM: in-flight calls get this long to finish before they are cancelled.
 constexpr auto kShutdownGrace = std::chrono::seconds(5);
+// After the grace, cancelled calls stop within milliseconds (numerics/cancellation.hpp); this
+// bounds the wait for them to unwind.
+constexpr auto kCancelledCallsUnwind = std::chrono::milliseconds(500);
 constexpr const char* kServiceName = "wheelset.v1.WheelsetService";
 
 const char* kUsage =
@@ -41,6 +44,14 @@ const char* kUsage =
     "                    (its ranks and threads; the evaluation cache is not used for them)\n"
     "  --quick-slots N   quick calls computing at once (Evaluate on a cache miss, BatchEvaluate, the\n"
     "                    analysis RPCs); others wait within their deadline (default 0 = the cores)\n"
+    "  --max-watchers N  WatchJob streams at once, RESOURCE_EXHAUSTED beyond (default 64)\n"
+    "  --max-call-seconds S      work budget of a quick call, core-seconds (default 30)\n"
+    "  --max-job-seconds S       work budget of a job, core-seconds (default 7200)\n"
+    "  --max-request-memory-mb M memory one request may need at its peak, MiB (default 4096)\n"
+    "  --max-job-result-mb M     a job's stored result, MiB (default 512; a quick call's reply is\n"
+    "                    at most 15 MiB, one message). Every request is estimated before any work\n"
+    "                    and refused over these (RESOURCE_EXHAUSTED naming the field to change);\n"
+    "                    GetModelInfo reports them\n"
     "  --retain-days D   finished jobs are deleted D days after they finished (default 30; at start-up\n"
     "                    and after each job)\n"
     "  --max-store-mb M  while the store (pages in use + WAL) is over M MiB the oldest finished jobs\n"
@@ -102,6 +113,11 @@ int main(int argc, char** argv) {
   StoreOptions store_options;
   int threads = 0;
   int quick_slots = 0;
+  int max_watchers = ServiceOptions{}.max_watchers;
+  const ServerLimits defaults = ServerLimits::defaults();
+  constexpr double kMiB = 1 << 20;
+  double call_seconds = defaults.call.max_cpu_seconds, job_seconds = defaults.job.max_cpu_seconds;
+  double request_memory_mb = defaults.job.max_memory_bytes / kMiB, job_result_mb = defaults.job.max_result_bytes / kMiB;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto value = [&](std::string* out) {
@@ -129,6 +145,18 @@ int main(int argc, char** argv) {
         return usageError("--mpi-study needs a command");
     } else if (a == "--quick-slots") {
       if (!value(&v) || !parseInt(v, 0, 1024, &quick_slots)) return usageError("--quick-slots is 0..1024, got '" + v + "'");
+    } else if (a == "--max-watchers") {
+      if (!value(&v) || !parseInt(v, 1, 10000, &max_watchers)) return usageError("--max-watchers is 1..10000, got '" + v + "'");
+    } else if (a == "--max-call-seconds") {
+      if (!value(&v) || !parseNumber(v, 1e-3, 1e7, &call_seconds)) return usageError("--max-call-seconds is 0.001..1e7, got '" + v + "'");
+    } else if (a == "--max-job-seconds") {
+      if (!value(&v) || !parseNumber(v, 1e-3, 1e9, &job_seconds)) return usageError("--max-job-seconds is 0.001..1e9, got '" + v + "'");
+    } else if (a == "--max-request-memory-mb") {
+      if (!value(&v) || !parseNumber(v, 1, 1e7, &request_memory_mb))
+        return usageError("--max-request-memory-mb is 1..1e7, got '" + v + "'");
+    } else if (a == "--max-job-result-mb") {
+      // One SQLite value holds it: SQLite's default limit is 1e9 bytes.
+      if (!value(&v) || !parseNumber(v, 1, 900, &job_result_mb)) return usageError("--max-job-result-mb is 1..900, got '" + v + "'");
     } else if (a == "--retain-days") {
       double days = 0;
       if (!value(&v) || !parseNumber(v, 1e-3, 36500, &days)) return usageError("--retain-days is 0.001..36500, got '" + v + "'");
@@ -177,7 +205,7 @@ int main(int argc, char** argv) {
   job_options.limits = limits;
   JobManager jobs(*store, job_options);
   const auto interrupted = jobs.recover();
-  WheelsetService service(*store, jobs, ServiceOptions{token, threads, quick_slots});
+  WheelsetService service(*store, jobs, ServiceOptions{token, threads, quick_slots, max_watchers, limits});
 
   grpc::EnableDefaultHealthCheckService(true);
   grpc::reflection::InitProtoReflectionServerBuilderPlugin();
@@ -211,6 +239,10 @@ int main(int argc, char** argv) {
     // In-flight calls get the grace period to finish (watchers end at their next poll); then the
     // server stops at once, closing idle client connections too (service.hpp, waitIdle).
     const bool idle = service.waitIdle(std::chrono::steady_clock::now() + kShutdownGrace);
+    if (!idle) {
+      service.cancelInFlight();  // they stop inside their computation and answer UNAVAILABLE
+      service.waitIdle(std::chrono::steady_clock::now() + kCancelledCallsUnwind);
+    }
     logLine({{"event", "drained"}, {"calls_in_flight_cancelled", !idle}});
     server->Shutdown(std::chrono::system_clock::now());
   });

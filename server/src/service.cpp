@@ -13,6 +13,7 @@
 #include "result_reader.hpp"
 #include "rpc_error.hpp"
 #include "translate.hpp"
+#include "wheelset/optimiser/parallel_for.hpp"
 #include "wheelset/numerics/scalar_root.hpp"
 #include "wheelset/numerics/validation.hpp"
 
@@ -49,6 +50,20 @@ void checkDeadline(grpc::ServerContext* ctx, const char* when) {
     throw RpcError(grpc::StatusCode::DEADLINE_EXCEEDED, std::string("the call's deadline passed ") + when);
 }
 
+// The call's own cancellation: its deadline (system clock in gRPC, steady here), its client's
+// presence, and the server's shutdown as the parent.
+CancellationToken callToken(grpc::ServerContext* ctx, const CancellationToken& shutdown) {
+  CancellationToken t = CancellationToken::childOf(shutdown);
+  const auto deadline = ctx->deadline();
+  if (deadline != std::chrono::system_clock::time_point::max()) {
+    const auto left = deadline - std::chrono::system_clock::now();
+    t.setDeadline(std::chrono::steady_clock::now() + std::chrono::duration_cast<std::chrono::steady_clock::duration>(left),
+                  "the call's deadline passed");
+  }
+  t.setProbe([ctx] { return ctx->IsCancelled(); }, "the client went away");
+  return t;
+}
+
 // Compares a presented token with the expected one in time independent of where they differ
 // (a byte-by-byte early exit would let a client find the token one byte at a time).
 bool sameSecret(std::string_view presented, std::string_view expected) {
@@ -65,6 +80,8 @@ grpc::Status statusOfCurrentException() {
     throw;
   } catch (const RpcError& e) {
     return e.status();
+  } catch (const BudgetError& e) {
+    return grpc::Status(grpc::StatusCode::RESOURCE_EXHAUSTED, e.what());
   } catch (const ValidationError& e) {
     return grpc::Status(grpc::StatusCode::INVALID_ARGUMENT, e.what());
   } catch (const ConvergenceError& e) {
@@ -108,6 +125,8 @@ grpc::Status WheelsetService::handle(grpc::ServerContext* ctx, const char* rpc, 
     ~Leave() { --n; }
   } leave{in_flight_};
   grpc::Status status;
+  const CancellationToken cancellation = callToken(ctx, shutdown_token_);
+  const CancellationScope scope(&cancellation);
   try {
     if (!options_.token.empty()) {
       const auto& md = ctx->client_metadata();
@@ -117,6 +136,12 @@ grpc::Status WheelsetService::handle(grpc::ServerContext* ctx, const char* rpc, 
         throw RpcError(grpc::StatusCode::UNAUTHENTICATED, "metadata 'authorization: Bearer <token>' is required");
     }
     body(detail);
+  } catch (const CancelledError& e) {
+    // Stopped inside the computation: by the deadline, the client's leaving or the shutdown.
+    status = grpc::Status(draining_                                 ? grpc::StatusCode::UNAVAILABLE
+                          : e.cause() == CancelCause::kDeadline ? grpc::StatusCode::DEADLINE_EXCEEDED
+                                                                  : grpc::StatusCode::CANCELLED,
+                          e.what());
   } catch (...) {
     status = statusOfCurrentException();
   }
@@ -135,7 +160,8 @@ grpc::Status WheelsetService::Evaluate(grpc::ServerContext* ctx, const v1::Evalu
     const EvaluationSpec s = toEvaluation(*req);
     checkDeadline(ctx, "before the evaluation");
     std::optional<Evaluated> hit = cachedOne(store_, s.analysis_case, s.outputs);
-    if (!hit) {  // computed: within a compute slot
+    if (!hit) {  // computed: within its budget and a compute slot
+      checkBudget(estimateEvaluation(s.analysis_case, s.outputs), options_.limits.call, "this evaluation");
       const ComputeSlots::Slot slot = computeSlot(ctx, detail);
       hit = evaluateOne(store_, s.analysis_case, s.outputs);
     }
@@ -155,6 +181,12 @@ grpc::Status WheelsetService::BatchEvaluate(grpc::ServerContext* ctx, const v1::
                                             v1::BatchEvaluateResponse* res) {
   return handle(ctx, "BatchEvaluate", {{"cases", req->cases_size()}}, [&](nlohmann::json& detail) {
     const BatchSpec b = toBatch(*req);
+    WorkEstimate budget;
+    for (std::size_t i = 0; i < b.cases.size(); ++i)
+      budget = then(budget, estimateEvaluation(b.cases[i], b.outputs, indexedField("cases", i)));
+    // One case at a time per thread: the peak is one case's times the threads.
+    budget.peak_bytes *= std::min<double>(b.cases.size(), optimiser::resolveThreads(options_.threads_per_call));
+    checkBudget(budget, options_.limits.call, "this batch");
     checkDeadline(ctx, "before the evaluation");
     // One slot, though the batch spreads over threads_per_call threads: a batch is not held back
     // behind single evaluations, and `--threads` bounds it.
@@ -192,6 +224,12 @@ grpc::Status WheelsetService::GetModelInfo(grpc::ServerContext* ctx, const v1::G
     for (const auto& f : AnalysisCase::numericFields()) res->add_numeric_case_fields(f);
     res->set_default_case_json(AnalysisCase{}.toJson().dump());
     res->set_server_version(WHEELSET_SERVER_VERSION);
+    auto* l = res->mutable_limits();
+    l->set_max_call_cpu_seconds(options_.limits.call.max_cpu_seconds);
+    l->set_max_job_cpu_seconds(options_.limits.job.max_cpu_seconds);
+    l->set_max_request_memory_bytes(options_.limits.job.max_memory_bytes);
+    l->set_max_call_result_bytes(options_.limits.call.max_result_bytes);
+    l->set_max_job_result_bytes(options_.limits.job.max_result_bytes);
   });
 }
 
@@ -262,6 +300,18 @@ grpc::Status WheelsetService::WatchJob(grpc::ServerContext* ctx, const v1::Watch
     require(req->after_sequence() >= 0, "after_sequence", static_cast<double>(req->after_sequence()), "after_sequence >= 0");
     std::int64_t after = req->after_sequence();
     (void)jobs_.get(req->job_id(), false);  // NOT_FOUND before streaming anything
+    // Each watcher holds a server thread while it streams: bounded, the rest are refused.
+    if (++watchers_ > options_.max_watchers) {
+      --watchers_;
+      throw RpcError(grpc::StatusCode::RESOURCE_EXHAUSTED,
+                     "too many jobs watched at once (" + std::to_string(options_.max_watchers) +
+                         " streams, --max-watchers); retry later or poll GetJob");
+    }
+    struct Leave {
+      std::atomic<int>& n;
+      ~Leave() { --n; }
+    } leave{watchers_};
+    std::uint64_t seen = JobManager::kNoGeneration;
     int sent = 0;
     for (;;) {
       if (ctx->IsCancelled()) throw RpcError(grpc::StatusCode::CANCELLED, "the watcher went away");
@@ -269,7 +319,7 @@ grpc::Status WheelsetService::WatchJob(grpc::ServerContext* ctx, const v1::Watch
         throw RpcError(grpc::StatusCode::UNAVAILABLE,
                        "the server is shutting down; reconnect and resume after sequence " + std::to_string(after));
       bool finished = false;
-      const auto events = jobs_.waitEvents(req->job_id(), after, kWatchPoll, &finished);
+      const auto events = jobs_.waitEvents(req->job_id(), after, kWatchPoll, &finished, &seen);
       for (const auto& e : events) {
         if (!writer->Write(e)) throw RpcError(grpc::StatusCode::CANCELLED, "the watcher went away");
         after = e.sequence();

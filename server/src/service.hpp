@@ -10,10 +10,12 @@
 #include <functional>
 #include <string>
 
+#include "budget.hpp"
 #include "compute_slots.hpp"
 #include "job_manager.hpp"
 #include "job_store.hpp"
 #include "wheelset/case/analyses.hpp"
+#include "wheelset/numerics/cancellation.hpp"
 #include "wheelset/v1/wheelset.grpc.pb.h"
 
 namespace wheelset::server {
@@ -22,6 +24,10 @@ struct ServiceOptions {
   std::string token;  // "" = no authentication; else metadata "authorization: Bearer <token>"
   int threads_per_call = 0;  // OpenMP threads of a BatchEvaluate, 0 = all cores
   int quick_slots = 0;       // quick calls computing at once (compute_slots.hpp), 0 = the cores
+  // WatchJob streams at once (each holds a server thread while it streams); RESOURCE_EXHAUSTED
+  // beyond. 64 leaves gRPC's thread pool room for the quick calls on a small machine.
+  int max_watchers = 64;
+  ServerLimits limits = ServerLimits::defaults();  // quick calls over limits.call are refused
 };
 
 /// DEADLINE_EXCEEDED (RpcError) when the call's deadline has passed or the client has gone.
@@ -38,6 +44,11 @@ class WheelsetService final : public v1::WheelsetService::Service {
   /// that makes no call never does: the server then waits for in-flight calls itself and
   /// shuts down with an immediate deadline.)
   bool waitIdle(std::chrono::steady_clock::time_point deadline) const;
+  /// Stops every in-flight call inside its computation (after the shutdown grace): each call runs
+  /// under a token that is a child of this one (numerics/cancellation.hpp), with the call's
+  /// deadline and its client's presence as well, so a call past its deadline or whose client
+  /// went away stops computing within milliseconds and frees its compute slot.
+  void cancelInFlight() { shutdown_token_.cancel("the server is shutting down"); }
 
   grpc::Status Evaluate(grpc::ServerContext* ctx, const v1::EvaluateRequest* req, v1::EvaluateResponse* res) override;
   grpc::Status BatchEvaluate(grpc::ServerContext* ctx, const v1::BatchEvaluateRequest* req,
@@ -75,7 +86,6 @@ class WheelsetService final : public v1::WheelsetService::Service {
                             grpc::ServerWriter<v1::JobResultChunk>* writer) override;
   grpc::Status DeleteJob(grpc::ServerContext* ctx, const v1::DeleteJobRequest* req, v1::DeleteJobResponse* res) override;
 
-
   /// How long a watcher waits for new events before it checks the call and the server again.
   static constexpr std::chrono::milliseconds kWatchPoll{250};
   static constexpr int kDefaultPageSize = 50;
@@ -98,6 +108,8 @@ class WheelsetService final : public v1::WheelsetService::Service {
   ComputeSlots slots_;
   std::atomic<bool> draining_{false};
   std::atomic<int> in_flight_{0};  // calls inside handle()
+  CancellationToken shutdown_token_;  // parent of every call's token
+  std::atomic<int> watchers_{0};      // WatchJob streams open
 };
 
 /// Maps the library's exceptions to a status (ValidationError: INVALID_ARGUMENT, ConvergenceError:

@@ -67,6 +67,16 @@ TEST(Executor, AFullQueueRefusesAndAcceptsAgainOnceItDrains) {
   EXPECT_TRUE(ex.trySubmit([] {}));
 }
 
+TEST(Executor, ACapacityOfZeroRunsOnIdleWorkersAndRefusesOnlyWhenAllAreBusy) {
+  Gate gate;
+  ws::Executor ex(2, 0);
+  ASSERT_TRUE(ex.trySubmit([&] { gate.wait(); }));  // an idle worker takes it
+  ASSERT_TRUE(ex.trySubmit([&] { gate.wait(); }));  // and the other idle worker this one
+  ASSERT_TRUE(gate.waitEntered(2));
+  EXPECT_FALSE(ex.trySubmit([] {}));  // both busy, nothing may wait
+  gate.release();
+}
+
 TEST(Executor, ARemovedWaitingTaskGivesItsPlaceBackAndNeverRuns) {
   Gate gate;
   std::atomic<int> removed_ran{0};
