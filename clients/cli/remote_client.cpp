@@ -10,6 +10,7 @@
 
 #include "report_message.hpp"
 #include "result_assembly.hpp"
+#include "wheelset/case/work_estimate.hpp"
 
 namespace wheelset::cli {
 
@@ -27,9 +28,23 @@ constexpr int kMaxReceiveMessageBytes = 16 * 1024 * 1024;
 // A job's result streamed (GetJobResult): bounded only by its size, at a pace of well over
 // 10 MB/s even on a slow link, so 144 MB in well under this.
 constexpr double kResultStreamDeadline_s = 600.0;
+// A report estimated larger than this (work_estimate.hpp, within 2x) runs as a job, its result
+// streamed in chunks (GetJobResult), instead of a unary reply that must fit the 16 MiB message
+// limit: `spectra --df 0.005` is some 40 MB. 2x the bound stays well under the limit.
+constexpr double kMaxUnaryReportBytes = 4 << 20;
 // Reconnect attempts of a watcher whose stream dropped (the server restarting, say).
 constexpr int kWatchReconnects = 20;
 constexpr std::chrono::milliseconds kReconnectPause{500};
+
+// An estimate that cannot be made (an option the server will refuse, say) leaves the call unary:
+// the server names the error.
+bool largeReport(AnalysisKind kind, const AnalysisCase& c, const AnalysisOptions& options) {
+  try {
+    return estimateAnalysis(kind, c, options).result_bytes > kMaxUnaryReportBytes;
+  } catch (const std::exception&) {
+    return false;
+  }
+}
 
 const char* rpcName(AnalysisKind k) {
   switch (k) {
@@ -110,7 +125,8 @@ void RemoteClient::prepare(grpc::ClientContext& ctx, double deadline_s) const {
 
 AnalysisReport RemoteClient::analyse(AnalysisKind kind, const AnalysisCase& c, const AnalysisOptions& options) {
   const v1::AnalysisRequest request = proto::toRequest(c, options);
-  if (isLongAnalysis(kind, options) || detach_jobs) return analyse(std::string(toString(kind)), c, options);
+  if (isLongAnalysis(kind, options) || detach_jobs || largeReport(kind, c, options))
+    return analyse(std::string(toString(kind)), c, options);
   grpc::ClientContext ctx;
   prepare(ctx, kQuickCallDeadline_s);
   v1::AnalysisReport reply;

@@ -91,17 +91,27 @@ std::vector<std::string> JobStore::interruptRunning(const std::string& reason) {
     q.bind(1, static_cast<std::int64_t>(v1::JOB_STATE_RUNNING));
     while (q.step()) ids.push_back(q.text(0));
   }
+  std::vector<std::string> interrupted;
   for (const auto& id : ids) {
-    Transaction t(db_);
-    Stmt(db_, "UPDATE jobs SET state = ?, error_message = ?, finished_unix_ms = ? WHERE job_id = ?")
-        .bind(1, static_cast<std::int64_t>(v1::JOB_STATE_INTERRUPTED)).bind(2, reason).bind(3, nowUnixMs()).bind(4, id).step();
-    v1::JobEvent e;
-    e.set_state(v1::JOB_STATE_INTERRUPTED);
-    e.set_message(reason);
-    appendEventLocked(id, e);
-    t.commit();
+    try {
+      Transaction t(db_);
+      Stmt(db_, "UPDATE jobs SET state = ?, error_message = ?, finished_unix_ms = ? WHERE job_id = ?")
+          .bind(1, static_cast<std::int64_t>(v1::JOB_STATE_INTERRUPTED)).bind(2, reason).bind(3, nowUnixMs()).bind(4, id).step();
+      v1::JobEvent e;
+      e.set_state(v1::JOB_STATE_INTERRUPTED);
+      e.set_message(reason);
+      appendEventLocked(id, e);
+      t.commit();
+      interrupted.push_back(id);
+    } catch (const std::exception& e) {
+      // A full disk at start-up: the job stays RUNNING in the store (nothing runs it; the lock
+      // keeps any other server away) and is interrupted at the next start-up.
+      logLine({{"event", "job"}, {"job_id", id}, {"state", "JOB_STATE_RUNNING"},
+               {"error", std::string("found running at start-up; INTERRUPTED could not be stored (") + e.what() +
+                             "); retried at the next start-up"}});
+    }
   }
-  return ids;
+  return interrupted;
 }
 
 std::vector<std::string> JobStore::queuedJobs() {

@@ -93,7 +93,8 @@ class JobStore {
   const StoreOptions& options() const { return options_; }
 
   /// Start-up recovery: every RUNNING job becomes INTERRUPTED (with an event saying so).
-  /// Returns the ids of the jobs interrupted.
+  /// Returns the ids of the jobs interrupted; one whose change cannot be stored (a full disk) is
+  /// logged and stays RUNNING until the next start-up.
   std::vector<std::string> interruptRunning(const std::string& reason);
   /// Ids of the QUEUED jobs, oldest first (to be queued again after a restart).
   std::vector<std::string> queuedJobs();

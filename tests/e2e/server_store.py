@@ -9,7 +9,8 @@ Checks, on loopback servers with fresh stores:
   with 86 s of time histories): GetJob leaves it out and says its size; GetJobResult streams it
   in chunks of at most the asked size, in order, adding up; `wheelset job get --json` and the
   Python client's get_job both come back with the whole result; ListJobs carries no payloads by
-  default and leaves the large result out with them;
+  default and leaves the large result out with them; `wheelset spectra --df 0.005 --server`
+  (a ~35 MB report) runs as a job and writes the local run's CSV;
 - DeleteJob: FAILED_PRECONDITION naming the state for a running and a queued job, NOT_FOUND for
   an unknown one; `wheelset job delete` (exit 0, then 2) and Client.delete_job; the store file
   shrinks once the large job is gone;
@@ -56,6 +57,8 @@ PAGE_BYTES = 4096                # SQLite's page size, which the store keeps
 # The large job: 86 s of time histories (6 columns at 4 kHz) and the spectra of the 86 s record
 # serialise to ~20.7 MB.
 LARGE_DURATION_S, LARGE_HISTORY_S, RECORD_RATE_HZ = 90, 86, 4000
+# Load lines 0.005 Hz apart up to 1000 Hz: a spectra report of ~35 MB, over the message limit.
+FINE_LINE_SPACING_HZ = 0.005
 # The full store: room for a job (over the 4 MiB a job needs) but not for the large result.
 ROOM_FOR_A_JOB_PAGES = 1300
 # The whole test on 2 busy cores.
@@ -196,6 +199,19 @@ def large_results(work):
             check(e.code == "NOT_FOUND", f"Client.delete_job of a deleted job: {e.code}")
     check(wait_state(s, running.job_id) == pb.JOB_STATE_CANCELLED, "the running study stopped (CANCELLED)")
 
+    # A quick analysis whose report exceeds the message limit runs as a job (its estimate says
+    # so) and comes back whole: the same CSV as the local run.
+    local, remote = os.path.join(work, "spectra_local"), os.path.join(work, "spectra_remote")
+    fine = ["spectra", "--df", str(FINE_LINE_SPACING_HZ), "--pads", "elastic", "--json"]
+    r_local = cli(*fine, "--out-dir", local)
+    r_remote = cli(*fine, "--out-dir", remote, "--server", srv.address)
+    csv = "vertical_spectra_elastic.csv"
+    same = (r_local.returncode == 0 and r_remote.returncode == 0 and
+            open(os.path.join(local, csv), "rb").read() == open(os.path.join(remote, csv), "rb").read())
+    check(same and os.path.getsize(os.path.join(remote, csv)) > MESSAGE_LIMIT_BYTES,
+          f"spectra --df {FINE_LINE_SPACING_HZ} --server: exit {r_remote.returncode}, the local run's CSV "
+          f"{r_remote.stderr.strip()[-200:]}")
+
     # One owner per store.
     second = subprocess.run([SERVER, "--listen", "127.0.0.1:0", "--store", store], capture_output=True, text=True,
                             timeout=STARTUP_TIMEOUT_S)
@@ -206,7 +222,8 @@ def large_results(work):
     srv.proc.wait(timeout=SHUTDOWN_TIMEOUT_S)
     again = Server(store, log)  # the kernel dropped the killed server's lock
     kept = {j.job_id for j in again.stub.ListJobs(pb.ListJobsRequest(), timeout=RPC_TIMEOUT_S).jobs}
-    check(kept == {running.job_id}, f"after SIGKILL the store opens again with its jobs ({len(kept)})")
+    check(running.job_id in kept and job.job_id not in kept and queued.job_id not in kept,
+          f"after SIGKILL the store opens again with its jobs, the deleted ones gone ({len(kept)})")
     check(again.stop() == 0, "SIGTERM: exit 0")
 
 

@@ -25,14 +25,16 @@ inline wheelset::v1::Job queuedJob(const std::string& id) {
   return j;
 }
 
-/// A result exactly `bytes` long serialised (a resolved-case text filling it; no maps, so its
-/// serialisation is one byte string).
+/// A result of at least `bytes` serialised, at most 2 more (a resolved-case text filling it; no
+/// maps, so its serialisation is one byte string). Not always exact: where a length's varint
+/// grows by a byte the size skips a value.
 inline wheelset::v1::JobResult resultOfSize(std::size_t bytes) {
   wheelset::v1::JobResult r;
   std::string* text = r.mutable_forced()->mutable_case_json();
   text->assign(bytes, 'c');
   text->resize(bytes - (r.ByteSizeLong() - bytes));  // less the tags and lengths around it
-  EXPECT_EQ(r.ByteSizeLong(), bytes);
+  while (r.ByteSizeLong() < bytes) text->push_back('c');
+  EXPECT_LE(r.ByteSizeLong(), bytes + 2);
   return r;
 }
 
@@ -45,8 +47,11 @@ inline void finishWithResult(wheelset::server::JobStore& store, const std::strin
                                nullptr, &result));
 }
 
-inline void finishWithResult(wheelset::server::JobStore& store, const std::string& id, std::size_t bytes) {
-  finishWithResult(store, id, resultOfSize(bytes));
+/// The same with a result of about `bytes` (resultOfSize); returns its exact size.
+inline std::int64_t finishWithResult(wheelset::server::JobStore& store, const std::string& id, std::size_t bytes) {
+  const wheelset::v1::JobResult r = resultOfSize(bytes);
+  finishWithResult(store, id, r);
+  return static_cast<std::int64_t>(r.ByteSizeLong());
 }
 
 /// The code of the RpcError `f` throws (OK when it throws none).

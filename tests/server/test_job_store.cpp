@@ -143,17 +143,17 @@ TEST_F(JobStoreTest, EvaluationCacheIsKeyedByModelCaseAndOutputsAndSurvivesAReop
 
 TEST_F(JobStoreTest, AResultOverTheInlineLimitIsLeftOutOfGetWithItsSizeSet) {
   ws::JobStore store(path_);
-  const std::size_t large = ws::kMaxInlineResultBytes + 1, small = 1000;
-  finishWithResult(store, "job-large", large);
-  finishWithResult(store, "job-small", small);
+  const std::int64_t large = finishWithResult(store, "job-large", ws::kMaxInlineResultBytes + 1);
+  const std::int64_t small = finishWithResult(store, "job-small", 1000);
+  ASSERT_GT(large, ws::kMaxInlineResultBytes);
   const auto l = store.get("job-large");
   EXPECT_FALSE(l->has_result());  // GetJob stays small: the client streams it (GetJobResult)
-  EXPECT_EQ(l->result_bytes(), static_cast<std::int64_t>(large));
+  EXPECT_EQ(l->result_bytes(), large);
   EXPECT_TRUE(l->has_request());
   const auto s = store.get("job-small");
-  EXPECT_EQ(s->result().ByteSizeLong(), small);
-  EXPECT_EQ(s->result_bytes(), static_cast<std::int64_t>(small));
-  EXPECT_EQ(store.get("job-small", false)->result_bytes(), static_cast<std::int64_t>(small));  // a summary too
+  EXPECT_EQ(static_cast<std::int64_t>(s->result().ByteSizeLong()), small);
+  EXPECT_EQ(s->result_bytes(), small);
+  EXPECT_EQ(store.get("job-small", false)->result_bytes(), small);  // a summary too
   store.insert(newJob("job-queued"));
   EXPECT_EQ(store.get("job-queued")->result_bytes(), 0);  // no result
 }
@@ -161,8 +161,9 @@ TEST_F(JobStoreTest, AResultOverTheInlineLimitIsLeftOutOfGetWithItsSizeSet) {
 TEST_F(JobStoreTest, APageWithPayloadsStaysWithinItsByteBudget) {
   ws::JobStore store(path_);
   // Three results that are each inline-sized, but only two fit one page's payload budget.
-  const std::size_t each = ws::kMaxPagePayloadBytes * 3 / 8;
-  for (const char* id : {"job-0", "job-1", "job-2"}) finishWithResult(store, id, each);
+  std::int64_t each = 0;
+  for (const char* id : {"job-0", "job-1", "job-2"}) each = finishWithResult(store, id, ws::kMaxPagePayloadBytes * 3 / 8);
+  ASSERT_LE(each, ws::kMaxInlineResultBytes);
   const auto p1 = store.list(v1::JOB_STATE_UNSPECIFIED, 50, "", true);
   ASSERT_EQ(p1.jobs.size(), 2u);  // the page ends early, before the job that would exceed it
   EXPECT_EQ(p1.jobs[0].job_id(), "job-2");
@@ -177,7 +178,7 @@ TEST_F(JobStoreTest, APageWithPayloadsStaysWithinItsByteBudget) {
   ASSERT_EQ(summaries.jobs.size(), 3u);
   for (const auto& j : summaries.jobs) {
     EXPECT_FALSE(j.has_request() || j.has_result());
-    EXPECT_EQ(j.result_bytes(), static_cast<std::int64_t>(each));
+    EXPECT_EQ(j.result_bytes(), each);
   }
 }
 

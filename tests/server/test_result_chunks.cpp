@@ -51,8 +51,8 @@ v1::JobResultChunk chunkOf(std::int64_t offset, std::int64_t total, const std::s
 TEST_F(ResultChunksTest, AResultLargerThanAChunkComesBackInOrderedChunksAsTheBytesStored) {
   ws::JobStore store(path_);
   // Over 16 chunks of the smallest size and not a multiple of it: a short last chunk.
-  const std::size_t bytes = 16 * ws::kMinChunkBytes + 12345;
-  const v1::JobResult original = wheelset::test::resultOfSize(bytes);
+  const v1::JobResult original = wheelset::test::resultOfSize(16 * ws::kMinChunkBytes + 12345);
+  const std::size_t bytes = original.ByteSizeLong();
   finishWithResult(store, "job-big", original);
   const auto reader = store.openResult("job-big");
   ASSERT_EQ(reader->size(), static_cast<std::int64_t>(bytes));
