@@ -5,7 +5,7 @@ find_package(SQLite3 REQUIRED)
 
 # Everything but main(), so that the tests (tests/server) link the same code.
 add_library(wheelset_server_core
-  src/translate.cpp src/evaluation.cpp src/job_store.cpp src/executor.cpp src/job_manager.cpp
+  src/translate.cpp src/evaluation.cpp src/job_store.cpp src/executor.cpp src/job_manager.cpp src/job_runner.cpp
   src/service.cpp src/log.cpp src/analysis_translate.cpp src/analysis_service.cpp src/compute_slots.cpp src/mpi_study.cpp src/budget.cpp
   src/sqlite_statement.cpp src/store_schema.cpp src/store_cache.cpp src/store_maintenance.cpp src/store_lock.cpp
   src/result_reader.cpp src/result_chunks.cpp)
