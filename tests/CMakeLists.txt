@@ -74,6 +74,11 @@ add_test(NAME e2e.server_store
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/e2e/server_store.py $<TARGET_FILE:wheelset-server>
                  $<TARGET_FILE:wheelset> ${WHEELSET_PROTO_PYTHON_DIR})
 set_tests_properties(e2e.server_store PROPERTIES LABELS "e2e;server" TIMEOUT 120)
+# Work budgets and cancellation end to end: refusals, deadlines, CancelJob, SIGTERM, watch caps.
+add_test(NAME e2e.server_limits
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/e2e/server_limits.py $<TARGET_FILE:wheelset-server>
+                 $<TARGET_FILE:wheelset> ${WHEELSET_PROTO_PYTHON_DIR})
+set_tests_properties(e2e.server_limits PROPERTIES LABELS "e2e;server" TIMEOUT 120)
 # The program's --server route against its local run: the same JSON and CSV.
 add_test(NAME e2e.cli_remote
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/e2e/cli_remote.py $<TARGET_FILE:wheelset>

@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "rpc_error.hpp"
+#include "wheelset/numerics/cancellation.hpp"
 
 namespace wheelset::server {
 
@@ -29,6 +30,11 @@ ComputeSlots::Slot ComputeSlots::acquire(grpc::ServerContext* ctx, double* waite
       if (ctx->IsCancelled() || std::chrono::system_clock::now() >= ctx->deadline()) {
         waiting_.erase(std::find(waiting_.begin(), waiting_.end(), &me));
         throw RpcError(grpc::StatusCode::DEADLINE_EXCEEDED, "the call's deadline passed while it waited for a compute slot");
+      }
+      // The call's own token (service.cpp) also stops the wait: the shutdown cancels it.
+      if (const CancellationToken* t = currentCancellation(); t && t->cancelled()) {
+        waiting_.erase(std::find(waiting_.begin(), waiting_.end(), &me));
+        t->throwIfCancelled("the wait for a compute slot");
       }
       me.cv.wait_for(lock, kClientCheck);
     }

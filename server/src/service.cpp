@@ -138,9 +138,11 @@ grpc::Status WheelsetService::handle(grpc::ServerContext* ctx, const char* rpc, 
     body(detail);
   } catch (const CancelledError& e) {
     // Stopped inside the computation: by the deadline, the client's leaving or the shutdown.
-    status = grpc::Status(draining_                                 ? grpc::StatusCode::UNAVAILABLE
-                          : e.cause() == CancelCause::kDeadline ? grpc::StatusCode::DEADLINE_EXCEEDED
-                                                                  : grpc::StatusCode::CANCELLED,
+    // gRPC marks a call cancelled when its deadline passes, so the probe may see it first.
+    const bool late = e.cause() == CancelCause::kDeadline || std::chrono::system_clock::now() >= ctx->deadline();
+    status = grpc::Status(draining_ ? grpc::StatusCode::UNAVAILABLE
+                          : late    ? grpc::StatusCode::DEADLINE_EXCEEDED
+                                    : grpc::StatusCode::CANCELLED,
                           e.what());
   } catch (...) {
     status = statusOfCurrentException();

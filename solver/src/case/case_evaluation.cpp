@@ -104,7 +104,11 @@ CaseEvaluation CaseEvaluator::evaluate(const AnalysisCase& c, const std::vector<
     }
   }
   if (need_linear) e.linear = linearForcedResponse(op.model, op.regime, *loads_, 1.0, keep_spectra_);
-  if (need_time) e.time = forcedResponse(op.model, op.regime, *loads_, caseTimeOptions(c));
+  if (need_time) {
+    ForcedResponseOptions time_options = caseTimeOptions(c);
+    time_options.spectra = keep_spectra_;  // an output needs the RMS only
+    e.time = forcedResponse(op.model, op.regime, *loads_, time_options);
+  }
   if (needs(outputs, O::kStabilityMargin, O::kTorsionFrequency)) e.stability = linearStability(op.model, op.regime);
   for (CaseOutput o : outputs) {
     double v = 0;

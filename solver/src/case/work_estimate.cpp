@@ -9,6 +9,7 @@
 #include "analyses_internal.hpp"
 #include "wheelset/case/case_models.hpp"
 #include "wheelset/drive/drive_free_motion.hpp"
+#include "wheelset/numerics/any_length_fft.hpp"
 #include "wheelset/numerics/validation.hpp"
 
 namespace wheelset {
@@ -33,7 +34,14 @@ constexpr double kLinearBytesPerLine = 5 * 16.0;  // the line spectra of 5 outpu
 // RK4 time domain per step (three right-hand sides and the outputs) and per recorded step (the
 // series of 5 outputs, their spectra and the FFT's work arrays).
 constexpr double kRk4SecondsPerStep = 0.55e-6;
-constexpr double kRecordBytesPerStep = 100.0;
+constexpr double kRecordBytesPerStep = 5 * 8.0;
+// The outputs' amplitude spectra (the forced analysis): five FFTs of the record, n log2 n each,
+// Bluestein's three transforms of twice the length where n has large prime factors
+// (any_length_fft.hpp), and their work arrays per recorded step.
+constexpr double kSpectrumSecondsPerSampleLog2 = 2.0e-9;
+constexpr double kBluesteinFactor = 12.0;  // measured at 8e6 samples (memory-bound: 3 transforms of 2n)
+constexpr double kSpectraBytesPerStep = 60.0;
+constexpr double kBluesteinBytesPerStep = 96.0;
 // The loads on the stage grid per sample (two wheels: load, creep-law terms, synthesis).
 constexpr double kLoadBytesPerSample = 2 * (8.0 + 48.0) + 16.0;
 // A report's numbers as built (vectors) and sent (protobuf), per cell; and what a report carries
@@ -95,13 +103,19 @@ WorkEstimate verticalLines(const AnalysisCase& c, const std::string& case_field,
   return {kVerticalSecondsPerLine * lines, bytes_per_line * lines, 0.0, case_field + ".line_spacing_hz"};
 }
 
-// The time-domain forced response of the case: RK4 steps, record and loads.
-WorkEstimate timeDomainRun(const AnalysisCase& c, const std::string& case_field) {
+// The time-domain forced response of the case: RK4 steps, record and loads, and the outputs'
+// spectra when they are asked for.
+WorkEstimate timeDomainRun(const AnalysisCase& c, const std::string& case_field, bool spectra) {
   const ForcedResponseSize z = forcedResponseSize(caseTimeOptions(c), c.line_spacing_hz);
+  const double n = static_cast<double>(z.recorded_steps);
   WorkEstimate e;
   e.cpu_seconds = kRk4SecondsPerStep * static_cast<double>(z.steps);
-  e.peak_bytes = kRecordBytesPerStep * static_cast<double>(z.recorded_steps) +
-                 kLoadBytesPerSample * static_cast<double>(z.load_samples);
+  e.peak_bytes = kRecordBytesPerStep * n + kLoadBytesPerSample * static_cast<double>(z.load_samples);
+  if (spectra && n > 1) {
+    const bool bluestein = usesBluestein(static_cast<std::size_t>(z.recorded_steps));
+    e.cpu_seconds += kDriveOutputs * kSpectrumSecondsPerSampleLog2 * n * std::log2(n) * (bluestein ? kBluesteinFactor : 1.0);
+    e.peak_bytes += (kSpectraBytesPerStep + (bluestein ? kBluesteinBytesPerStep : 0.0)) * n;
+  }
   // A step shorter than the default multiplies the steps as the duration does: name both.
   e.driver = c.time_step_s < AnalysisCase{}.time_step_s ? case_field + ".duration_s or " + case_field + ".time_step_s"
                                                         : case_field + ".duration_s";
@@ -131,7 +145,7 @@ WorkEstimate estimateForced(const AnalysisCase& c, const AnalysisOptions& o, con
     e = then(e, reportCells(6 * lines, case_field + ".line_spacing_hz"));
   }
   if (time) {
-    const WorkEstimate run = timeDomainRun(c, case_field);
+    const WorkEstimate run = timeDomainRun(c, case_field, /*spectra=*/true);
     const ForcedResponseSize z = forcedResponseSize(caseTimeOptions(c), c.line_spacing_hz);
     // Spectrum rows up to the highest load line; the history's first seconds.
     const double spectrum_rows = std::min(static_cast<double>(z.recorded_steps) / 2, c.max_frequency_hz * z.record_s);
@@ -266,7 +280,7 @@ WorkEstimate estimateEvaluation(const AnalysisCase& c, const std::vector<CaseOut
     e.cpu_seconds += kLinearSecondsPerLine * lineCount(c);
   }
   if (time) {
-    WorkEstimate run = timeDomainRun(c, case_field);
+    WorkEstimate run = timeDomainRun(c, case_field, /*spectra=*/false);  // an output is an RMS
     run.peak_bytes += e.peak_bytes;  // the loads stay while the drive integrates
     e = then(e, run);
   }

@@ -127,6 +127,8 @@ ForcedResponse forcedResponse(const DriveModel& m, const StationaryRegime& r, co
     c.mean = mean(c.series);
     c.rms = rmsVariation(c.series);
     requireFiniteResult(c.name, c.rms, "RMS of the time-domain response");
+    if (!o.spectra) continue;
+    checkCancelled("the time-domain spectra");
     c.spectrum = amplitudeSpectrum(c.series, out.sample_rate_hz);  // one FFT plan for every channel (cached)
   }
   std::ostringstream d;

@@ -1,4 +1,5 @@
 #include "wheelset/numerics/any_length_fft.hpp"
+#include "wheelset/numerics/cancellation.hpp"
 
 #include <algorithm>
 #include <array>
@@ -93,8 +94,11 @@ template <class Input>
 void bluestein(Plan& p, const Input* x, Complex* out, bool inverse) {
   std::vector<Complex> a(p.m, Complex(0.0, 0.0)), spectrum;
   for (std::size_t j = 0; j < p.n; ++j) a[j] = (inverse ? std::conj(Complex(x[j])) : Complex(x[j])) * p.chirp[j];
+  // A long record's transforms take up to a second each: a cancelled computation stops between them.
+  checkCancelled("an FFT (Bluestein)");
   p.fft.fwd(spectrum, a);
   for (std::size_t i = 0; i < p.m; ++i) spectrum[i] *= p.kernel_spectrum[i];
+  checkCancelled("an FFT (Bluestein)");
   p.fft.inv(a, spectrum);
   for (std::size_t k = 0; k < p.n; ++k) {
     const Complex v = a[k] * p.chirp[k];

@@ -30,6 +30,9 @@ struct ForcedResponseOptions {
   double transient_s = 4.0;   // discarded, rounded up to whole periods 1/df of the load lines
   double record_s = 10.0;     // analysed, rounded up to whole periods 1/df
   double load_scale = 1.0;    // multiplies the load variations (small-excitation checks), >= 0
+  /// The outputs' amplitude spectra (the forced analysis's tables): an RMS needs none, and a long
+  /// record's five FFTs cost as much as its integration.
+  bool spectra = true;
   /// 4 steps per period of a 1000 Hz load line (the highest by default; the outputs, sampled
   /// at every step, then resolve it below their Nyquist frequency) and about 9 per period of
   /// the second torsion mode (423 Hz), well inside RK4's stability limit (|lambda h| < 2.8).
@@ -52,7 +55,7 @@ struct DriveChannel {
   std::string name, unit;
   double mean = 0;          // over the record
   double rms = 0;           // RMS of the variation about the mean
-  AmplitudeSpectrum spectrum;
+  AmplitudeSpectrum spectrum;  // empty unless ForcedResponseOptions::spectra
   std::vector<double> series;  // the record, sampled at every RK4 step
 };
 
