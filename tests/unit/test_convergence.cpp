@@ -8,6 +8,7 @@
 
 #include "wheelset/numerics/dual.hpp"
 #include "wheelset/numerics/extremum.hpp"
+#include "wheelset/numerics/numerical_error.hpp"
 #include "wheelset/numerics/scalar_root.hpp"
 #include "wheelset/drive/stationary_regime.hpp"
 #include "wheelset/numerics/validation.hpp"
@@ -36,10 +37,54 @@ TEST(BracketedRoot, ReportsNonConvergenceInsteadOfReturningAnUnconvergedValue) {
   }
 }
 
-TEST(BracketedRoot, RejectsEndsWithoutASignChangeAndNonFiniteValues) {
-  EXPECT_THROW(bracketedRoot([](double v) { return v * v + 1.0; }, -1.0, 1.0, 1e-12, "no root"), ValidationError);
+TEST(BracketedRoot, EndsWithoutASignChangeAndNonFiniteValuesAreNumericalFailuresNotInvalidInput) {
+  // Valid arguments the method cannot solve: a NumericalError naming what was solved for.
+  try {
+    bracketedRoot([](double v) { return v * v + 1.0; }, -1.0, 1.0, 1e-12, "no root");
+    FAIL();
+  } catch (const ValidationError& e) {
+    FAIL() << "a numerical failure reported as invalid input: " << e.what();
+  } catch (const NumericalError& e) {
+    EXPECT_EQ(e.failed(), "no root");
+    EXPECT_NE(e.why().find("no sign change"), std::string::npos) << e.what();
+    EXPECT_EQ(std::string(e.what()).rfind(kNumericalErrorPrefix, 0), 0u) << e.what();
+  }
   EXPECT_THROW(bracketedRoot([](double v) { return v > 0.5 ? NAN : v - 0.7; }, 0.0, 1.0, 1e-12, "nan"),
-               ValidationError);
+               NumericalError);
+  // The bracket itself is the caller's argument: still a ValidationError.
+  EXPECT_THROW(bracketedRoot([](double v) { return v; }, 1.0, -1.0, 1e-12, "reversed"), ValidationError);
+}
+
+TEST(BracketedRoot, NonConvergenceIsANumericalErrorCarryingItsToleranceAndIterations) {
+  constexpr double kTol = 1e-14;
+  constexpr int kIterations = 3;  // too few to shrink [0, 4] to kTol
+  try {
+    bracketedRoot([](double v) { return v * v - 2.0; }, 0.0, 4.0, kTol, "sqrt 2", kIterations);
+    FAIL();
+  } catch (const NumericalError& e) {
+    ASSERT_NE(dynamic_cast<const ConvergenceError*>(&e), nullptr) << e.what();
+    ASSERT_TRUE(e.tolerance().has_value());
+    EXPECT_EQ(*e.tolerance(), kTol);
+    ASSERT_TRUE(e.iterations().has_value());
+    EXPECT_EQ(*e.iterations(), kIterations);
+  }
+}
+
+TEST(NumericalError, AContextAddedOnTheWayUpIsKeptByARethrowAndTheFirstOneWins) {
+  try {
+    try {
+      requireFiniteResult("RMS", NAN, "of the response");
+    } catch (NumericalError& e) {
+      e.addContext("at 20 m/s");
+      e.addContext("at another point");  // an outer layer does not overwrite the inner one
+      throw;
+    }
+  } catch (const NumericalError& e) {
+    EXPECT_EQ(e.context(), "at 20 m/s");
+    EXPECT_NE(std::string(e.what()).find("RMS of the response = nan"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("(at 20 m/s)"), std::string::npos) << e.what();
+  }
+  EXPECT_NO_THROW(requireFiniteResult("RMS", 1.0, "of the response"));
 }
 
 TEST(Extremum, AnUnreachableToleranceIsRejectedNotLoopedOn) {

@@ -93,6 +93,53 @@ TEST(ValidationMessage, NamesFieldValueAndRule) {
   }
 }
 
+TEST(ValidationMessage, AnEchoedValueFieldAndRuleAreCutSoAMegabyteNeverReachesTheMessage) {
+  const std::string huge(1 << 20, 'x');  // a 1 MB value, as a request may carry
+  const ValidationError e("case.overrides." + huge, "'" + huge + "'", "a key of the parameter set: " + huge);
+  EXPECT_LE(e.value().size(), kMaxEchoedValueChars);
+  EXPECT_LE(e.field().size(), kMaxEchoedFieldChars);
+  EXPECT_LE(e.rule().size(), kMaxEchoedRuleChars);
+  EXPECT_NE(e.value().find("(1048578 characters)"), std::string::npos) << e.value();
+  EXPECT_EQ(e.field().rfind("case.overrides.xxx", 0), 0u) << e.field();  // the field's start is kept
+  // Below the 8 KiB a gRPC client accepts for the status message, with room for a prefix.
+  constexpr std::size_t kMetadataLimitBytes = 8192;
+  EXPECT_LT(std::string(e.what()).size(), kMetadataLimitBytes / 2);
+  // A short value is left as it is, and cutting a cut text changes nothing (renaming re-cuts).
+  EXPECT_EQ(cutForMessage("0.25", kMaxEchoedValueChars), "0.25");
+  EXPECT_EQ(cutForMessage(e.value(), kMaxEchoedValueChars), e.value());
+}
+
+TEST(ValidationMessage, ACutNeverSplitsAUtf8Character) {
+  std::string text;
+  for (int i = 0; i < 300; ++i) text += "\xc3\xa9";  // e-acute, two bytes each
+  const std::string cut = cutForMessage(text, kMaxEchoedValueChars);
+  EXPECT_LE(cut.size(), kMaxEchoedValueChars);
+  const std::string kept = cut.substr(0, cut.find("..."));
+  ASSERT_FALSE(kept.empty());
+  EXPECT_EQ(kept.size() % 2, 0u) << "a character was split: " << kept.size() << " bytes kept";
+}
+
+TEST(ValidationMessage, ADomainErrorKeepsItsKindWhenRenamedAsTheUserTypedIt) {
+  try {
+    requireInDomain(false, "drive.speed", 100, "the motor drives at this speed");
+    FAIL();
+  } catch (const ValidationError& e) {
+    EXPECT_TRUE(e.outsideDomain());
+    EXPECT_EQ(std::string(e.what()).rfind("Outside the model's domain. drive.speed = 100.", 0), 0u) << e.what();
+    const ValidationError r = e.renamed("case.speed_m_s");
+    EXPECT_TRUE(r.outsideDomain());
+    EXPECT_EQ(r.value(), "100");
+    EXPECT_EQ(r.rule(), e.rule());
+  }
+  // Library names replaced in the field and the rule, the kind (input) kept.
+  const ValidationError e("time.duration", "5", "time.sample_rate * time.duration <= 1e8 samples");
+  const ValidationError t = withTypedNames(e, {{"time.sample_rate", "--sample-rate"}, {"time.duration", "--duration"}});
+  EXPECT_EQ(t.field(), "--duration");
+  EXPECT_EQ(t.rule(), "--sample-rate * --duration <= 1e8 samples");
+  EXPECT_FALSE(t.outsideDomain());
+  EXPECT_EQ(withTypedNames(e, {{"time.", ""}}).rule(), "sample_rate * duration <= 1e8 samples");
+}
+
 TEST(WearState, ParsesTheThreeStatesAndRejectsOthers) {
   EXPECT_EQ(parseWearState("half-worn"), WearState::kHalfWorn);
   expectRejected([] { parseWearState("medium", "--wear"); }, "--wear", "new, half-worn, worn");

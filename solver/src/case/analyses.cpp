@@ -2,6 +2,7 @@
 
 #include <cstdio>
 #include <map>
+#include <optional>
 
 #include "analyses_internal.hpp"
 #include "wheelset/numerics/frequency_grid.hpp"
@@ -85,7 +86,11 @@ namespace analyses {
 FrequencyGrid gridFromOptions(const AnalysisOptions& o, GridDefaults d) {
   const int points = o.integer("points", d.points);
   require(points >= 2 && points <= 1000000, o.field("points"), points, "2 <= " + o.field("points") + " <= 1000000");
-  return FrequencyGrid::linear(o.number("fmin", d.fmin_hz), o.number("fmax", d.fmax_hz), points);
+  const double fmin = o.number("fmin", d.fmin_hz), fmax = o.number("fmax", d.fmax_hz);
+  std::optional<FrequencyGrid> grid;  // the grid's own rules, named by the options
+  namingAsTyped([&] { grid.emplace(FrequencyGrid::linear(fmin, fmax, points)); },
+                {{"f_min", o.field("fmin")}, {"f_max", o.field("fmax")}});
+  return std::move(*grid);
 }
 
 // Below one part in a million of the time (a Gaussian estimate's far tail) loss of contact is

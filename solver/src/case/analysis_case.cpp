@@ -93,6 +93,10 @@ void AnalysisCase::validate() const {
   requirePositive("case.max_frequency_hz", max_frequency_hz);
   require(max_frequency_hz >= line_spacing_hz, "case.max_frequency_hz", max_frequency_hz,
           "case.max_frequency_hz >= case.line_spacing_hz");
+  // The excitation's line grid (LineGrid::validate), named by the case's fields.
+  require(max_frequency_hz / line_spacing_hz <= LineGrid::kMaxLines, "case.max_frequency_hz", max_frequency_hz,
+          "case.max_frequency_hz / case.line_spacing_hz <= " + formatValue(LineGrid::kMaxLines) + " lines (= " +
+              formatValue(LineGrid::kMaxLines * line_spacing_hz) + " Hz at this spacing)");
   if (coupling_damping_degree) requireInClosedRange("case.coupling_damping_degree", *coupling_damping_degree, 0.0, 0.99);
   if (guidance_damping_degree) requireInClosedRange("case.guidance_damping_degree", *guidance_damping_degree, 0.0, 0.99);
   if (guidance_stiffness_n_m) requirePositive("case.guidance_stiffness_n_m", *guidance_stiffness_n_m);

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 
+#include "wheelset/numerics/numerical_error.hpp"
 #include "wheelset/numerics/validation.hpp"
 
 namespace wheelset {
@@ -69,12 +70,24 @@ std::string loadsKey(const AnalysisCase& c, double speed) {
 }  // namespace
 
 CaseEvaluation CaseEvaluator::evaluate(const AnalysisCase& c, const std::vector<CaseOutput>& outputs) {
-  using O = CaseOutput;
   checkCancelled("the case evaluator");
   c.validate();
+  std::string context = "operating point " + std::string(toString(c.operating_point));
+  try {
+    return evaluateValid(c, outputs, context);
+  } catch (NumericalError& e) {
+    e.addContext(context);  // which case: a study's or a batch's row says which one failed and where
+    throw;
+  }
+}
+
+CaseEvaluation CaseEvaluator::evaluateValid(const AnalysisCase& c, const std::vector<CaseOutput>& outputs,
+                                            std::string& context) {
+  using O = CaseOutput;
   const ParameterTable t = parameterTable(c);
   const WheelsetParameters w = caseWheelset(c, t);
   const OperatingPointResult op = resolveOperatingPoint(c, caseDriveBase(c, t, w));
+  context += " at " + formatValue(op.speed_m_s) + " m/s, mu_s " + formatValue(op.static_friction);
   CaseEvaluation e;
   e.static_friction = op.static_friction;
   e.speed_m_s = op.speed_m_s;
@@ -129,8 +142,12 @@ CaseEvaluation CaseEvaluator::evaluate(const AnalysisCase& c, const std::vector<
       case O::kStabilityMargin: v = e.stability->max_real_part; break;
       case O::kReboundFrequency:
       case O::kTorsionFrequency: {
-        const DriveEigenmode* m = e.stability->mode(o == O::kReboundFrequency ? "rebound" : "torsion 1");
-        require(m != nullptr, info(o).name, 0.0, "the linearised drive has an oscillatory mode of this kind");
+        const char* kind = o == O::kReboundFrequency ? "rebound" : "torsion 1";
+        const DriveEigenmode* m = e.stability->mode(kind);
+        if (m == nullptr)
+          throw NumericalError(std::string(info(o).name),
+                               std::string("does not exist: the linearised drive has no oscillatory ") + kind +
+                                   " mode at this operating point (its eigenvalues are real: overdamped)");
         v = m->frequency_hz;
         break;
       }

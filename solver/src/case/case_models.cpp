@@ -68,6 +68,15 @@ DriveModel caseDriveBase(const AnalysisCase& c, const ParameterTable& t, const W
     auto circuit = EquivalentCircuitMotor::matchingKloss(m.motor(), kPolePairs, kPhaseVoltage_v);
     circuit.stator_resistance_ohm = c.stator_resistance_ratio * circuit.leakage_reactance_ohm;
     m = m.withMotorCircuit(circuit);
+    // The circuit must carry the nominal torque (the model checks it when it first needs the
+    // nominal speed): said here of the case's field, which sets R1.
+    try {
+      (void)m.nominalRotorSpeed();
+    } catch (const ValidationError& e) {
+      if (e.field() != "motor.circuit") throw;
+      throw ValidationError("case.stator_resistance_ratio", formatValue(c.stator_resistance_ratio),
+                            e.rule() + " (R1 = case.stator_resistance_ratio x X)", e.kind());
+    }
   }
   return m;
 }
@@ -77,7 +86,7 @@ namespace {
 // The balanced regime nearest a target creepage.
 StationaryRegime regimeNearest(const DriveModel& m, double target, const char* field, double value) {
   const auto regimes = stationaryRegimes(m);
-  require(!regimes.empty(), field, value, "a stationary regime exists at this operating point");
+  requireInDomain(!regimes.empty(), field, value, "a stationary regime exists at this operating point");
   const StationaryRegime* best = &regimes.front();
   for (const auto& g : regimes)
     if (std::abs(g.creepage - target) < std::abs(best->creepage - target)) best = &g;
@@ -93,9 +102,8 @@ DriveModel atSpeed(const DriveModel& m, double v) {
 // The nominal-torque regimes' default static friction (the thesis's stable-branch cases).
 constexpr double kNominalTorqueDefaultMu = 0.55;
 
-}  // namespace
-
-OperatingPointResult resolveOperatingPoint(const AnalysisCase& c, const DriveModel& base) {
+// The operating point as the case defines it (resolveOperatingPoint names its errors).
+OperatingPointResult resolveGivenOperatingPoint(const AnalysisCase& c, const DriveModel& base) {
   switch (c.operating_point) {
     case OperatingPointKind::kAdhesionLimit: {
       const double mu = c.static_friction ? *c.static_friction : staticFrictionForNominalAdhesionLimit(base);
@@ -108,7 +116,7 @@ OperatingPointResult resolveOperatingPoint(const AnalysisCase& c, const DriveMod
       const double mu = c.static_friction.value_or(kNominalTorqueDefaultMu);
       const DriveModel at_mu = base.withStaticFriction(mu);
       const NominalTorquePoint p = nominalTorqueSpeed(at_mu);
-      require(p.achievable, "case.static_friction", mu,
+      requireInDomain(p.achievable, "case.static_friction", mu,
               "the adhesion limit carries the nominal torque at this static friction (nominal-torque point)");
       const DriveModel m = atSpeed(at_mu, p.speed_m_s);
       return OperatingPointResult{mu, m.speed(), m, regimeNearest(m, p.creepage, "case.static_friction", mu)};
@@ -127,6 +135,25 @@ OperatingPointResult resolveOperatingPoint(const AnalysisCase& c, const DriveMod
     }
   }
   throw ValidationError("case.operating_point", "?", "a known operating point");
+}
+
+}  // namespace
+
+OperatingPointResult resolveOperatingPoint(const AnalysisCase& c, const DriveModel& base) {
+  try {
+    return resolveGivenOperatingPoint(c, base);
+  } catch (const ValidationError& e) {
+    // The drive names its own inputs (drive.speed, creepage_ratio) where it finds the point
+    // outside its domain: name the case's field that placed the point there instead.
+    if (!e.outsideDomain()) throw;
+    if (e.field() == "drive.speed" && c.operating_point == OperatingPointKind::kSpeed) throw e.renamed("case.speed_m_s");
+    if (e.field() == "creepage_ratio" && c.operating_point == OperatingPointKind::kCreepageRatio)
+      throw e.renamed("case.creepage_ratio");
+    if (e.field() == "creepage_ratio" && c.operating_point == OperatingPointKind::kAdhesionLimit)
+      throw ValidationError("case.operating_point", "adhesion-limit",
+                            "the motor reaches the adhesion-limit creepage below its breakdown torque", e.kind());
+    throw;
+  }
 }
 
 VerticalInteraction caseVertical(const AnalysisCase& c, const ParameterTable& t, const WheelsetParameters& w) {

@@ -173,7 +173,12 @@ AnalysisReport spectra(const AnalysisCase& c, const AnalysisOptions&) {
 
 AnalysisReport forces(const AnalysisCase& c, const AnalysisOptions& o) {
   const TimeGrid grid{o.number("sample-rate", kForcesSampleRate_hz), o.number("duration", kForcesDuration_s)};
-  grid.validate();
+  namingAsTyped([&] { grid.validate(); },
+                {{"time.sample_rate", o.field("sample-rate")}, {"time.duration", o.field("duration")}});
+  // The synthesis needs every line below the Nyquist frequency: said here in the user's names.
+  require(c.max_frequency_hz < grid.sample_rate_hz / 2, o.field("sample-rate"), grid.sample_rate_hz,
+          o.field("sample-rate") + " > 2 case.max_frequency_hz (= " + formatValue(2 * c.max_frequency_hz) +
+              " Hz: every roughness line below the Nyquist frequency)");
   const VerticalSetup v = verticalSetup(c);
   const ContactForceSeries q = contactForceSeries(v.spectra, v.model.staticWheelLoad(), grid);
   ReportTable table{"contact_forces_" + padsName(c), "/csv", {v.spectra.description},

@@ -107,6 +107,7 @@ AnalysisReport receptance(const AnalysisCase& c, const AnalysisOptions& o) {
   const int n = o.integer("modes", 2);
   require(n >= 0 && n <= 50, o.field("modes"), n, "0 <= " + o.field("modes") + " <= 50");
   const FrequencyGrid grid = gridFromOptions(o, kReceptanceGrid);
+  namingAsTyped([&] { requireAxleFrequencyRange(grid); }, {{"frequency_grid.max", o.field("fmax")}});
   // Hysteretic loss factor equal to the viscous modal damping at resonance: eta = 2 zeta.
   const double eta = o.number("loss-factor", 2.0 * p.modal_damping_ratio);
 

@@ -7,6 +7,7 @@
 
 #include "wheelset/numerics/cancellation.hpp"
 #include "wheelset/numerics/integrators.hpp"
+#include "wheelset/numerics/numerical_error.hpp"
 #include "wheelset/numerics/validation.hpp"
 
 namespace wheelset {
@@ -126,7 +127,7 @@ ForcedResponse forcedResponse(const DriveModel& m, const StationaryRegime& r, co
   for (auto& c : out.channels) {
     c.mean = mean(c.series);
     c.rms = rmsVariation(c.series);
-    requireFiniteResult(c.name, c.rms, "RMS of the time-domain response");
+    requireFiniteResult(c.name, c.rms, "RMS of the time-domain response (RK4, fixed step " + formatValue(h) + " s)");
     if (!o.spectra) continue;
     checkCancelled("the time-domain spectra");
     c.spectrum = amplitudeSpectrum(c.series, out.sample_rate_hz);  // one FFT plan for every channel (cached)

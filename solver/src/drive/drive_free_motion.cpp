@@ -127,11 +127,16 @@ EnergyBalance energyBalance(const DriveModel& m, const DriveModel::State<double>
   return e;
 }
 
-void requireHopfDegrees(const std::vector<double>& degrees) {
-  require(!degrees.empty(), "hopf.degrees", 0.0, "at least one damping degree");
-  for (std::size_t k = 1; k < degrees.size(); ++k)
-    require(degrees[k] > degrees[k - 1], indexedField("hopf.degrees", k), degrees[k],
-            "hopf.degrees strictly increasing (the crossing is interpolated between neighbours)");
+void requireHopfDegrees(const std::vector<double>& degrees, std::string_view field) {
+  const std::string f(field);
+  require(!degrees.empty(), f, 0.0, "at least one damping degree");
+  for (std::size_t k = 0; k < degrees.size(); ++k) {
+    // As DriveParameters::validate for the damping degree the diagram sets.
+    require(degrees[k] >= 0 && degrees[k] < 1, indexedField(f, k), degrees[k], "0 <= " + f + " < 1 (damping degrees)");
+    if (k > 0)
+      require(degrees[k] > degrees[k - 1], indexedField(f, k), degrees[k],
+              f + " strictly increasing (the crossing is interpolated between neighbours)");
+  }
 }
 
 double hopfSpeed(const DriveModel& base, double kappa) { return speedAtCreepageRatio(base, kappa); }
@@ -146,7 +151,7 @@ HopfPoint hopfPoint(const DriveModel& base, HopfParameter param, double z, doubl
   dp.guidance_damping_ns_m.reset();
   const DriveModel m = base.withDrive(dp);
   const auto regimes = stationaryRegimes(m);
-  require(!regimes.empty(), "hopf.creepage_ratio", kappa, "a stationary regime exists at this creepage ratio");
+  requireInDomain(!regimes.empty(), "case.creepage_ratio", kappa, "a stationary regime exists at this creepage ratio");
   const StationaryRegime* r = &regimes.front();
   for (const auto& g : regimes)
     if (std::abs(g.creepage - s_target) < std::abs(r->creepage - s_target)) r = &g;

@@ -1,6 +1,7 @@
 #include "wheelset/drive/drive_linear.hpp"
 
 #include "wheelset/numerics/scalar_root.hpp"
+#include "wheelset/numerics/numerical_error.hpp"
 #include "wheelset/numerics/validation.hpp"
 
 #include <cmath>
@@ -121,6 +122,8 @@ Eigen::Matrix<std::complex<double>, kDriveOutputs, 2> directResponse(const Linea
 
 DriveFrequencyResponse::DriveFrequencyResponse(const LinearDrive& lin) : d_(lin.d), lin_(lin) {
   Eigen::EigenSolver<Eigen::Matrix<double, 9, 9>> es(lin.a);
+  if (es.info() != Eigen::Success)
+    throw ConvergenceError("eigen-decomposition of the linearised drive for its frequency response (Eigen's QR iteration)");
   const Eigen::Matrix<std::complex<double>, 9, 9> v = es.eigenvectors();
   lambda_ = es.eigenvalues();
   cv_ = lin.c.cast<std::complex<double>>() * v;

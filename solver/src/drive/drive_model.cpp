@@ -77,6 +77,8 @@ std::vector<double> couplingFrequencies(const CrownModes& modes, double jm, doub
   }
   k += ka * g * g.transpose();
   Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> es(k, m, Eigen::EigenvaluesOnly);
+  if (es.info() != Eigen::Success)
+    throw ConvergenceError("eigenvalues of the rotor, coupling and wheelset (Eigen's generalised self-adjoint solver)");
   std::vector<double> f;
   const double scale = es.eigenvalues().cwiseAbs().maxCoeff();
   for (int q = 0; q < n; ++q)

@@ -95,7 +95,7 @@ StationaryRegime regimeAtCreepage(const DriveModel& m, double s) {
 
 std::vector<StationaryRegime> stationaryRegimes(const DriveModel& m) {
   const double s_sync = synchronousCreepage(m);
-  require(s_sync > kMinCreepage, "drive.speed", m.speed(),
+  requireInDomain(s_sync > kMinCreepage, "drive.speed", m.speed(),
           "the motor drives at this speed (rotor below synchronous speed at ideal rolling)");
   auto g = [&](double s) {
     return motorTorqueAtWheelset(m, s, m.speed()) - 2.0 * m.wheelRadius() * m.creep().force(s, m.speed(), m.staticLoad());
@@ -171,7 +171,7 @@ double searchSpeedAtCreepageRatio(const DriveModel& m, double kappa) {
   const double v_breakdown = v_sync * (1 - m.motorBreakdownSlip());
   const double s_guess = kappa * m.creep().requireAdhesionLimit(v_breakdown, q0).creepage;
   double lo = v_breakdown / (1 + s_guess), hi = v_sync;
-  require(imbalance(lo) > 0, "creepage_ratio", kappa,
+  requireInDomain(imbalance(lo) > 0, "creepage_ratio", kappa,
           "the motor reaches this creepage below its breakdown torque (adhesion torque < i C_k)");
   return bracketedRoot(imbalance, lo, hi, kSpeedTol * hi, "speed at the creepage ratio");
 }
@@ -244,7 +244,8 @@ double searchStaticFrictionForNominalAdhesionLimit(const DriveModel& base) {
   };
   constexpr double kMuLow = 0.02, kMuHigh = 1.0;  // the creep model's admissible range of mu_s
   constexpr double kMuTol = 1e-12;                // absolute, far below any physical meaning
-  require(margin(kMuHigh) > 0, "nominal torque", cn, "the nominal torque is transmissible with mu_s <= 1");
+  requireInDomain(margin(kMuHigh) > 0, "drive.nominal_wheelset_torque", cn,
+                  "the nominal torque is transmissible with mu_s <= 1 (the adhesion-limit point without a static friction)");
   return bracketedRoot(margin, kMuLow, kMuHigh, kMuTol, "static friction for the nominal adhesion limit");
 }
 

@@ -7,13 +7,14 @@
 namespace wheelset {
 
 ConvergenceError::ConvergenceError(std::string what_iterated, double tolerance, double reached, int iterations)
-    : std::runtime_error("No convergence. " + what_iterated + ": tolerance " + formatValue(tolerance) +
-                         " not reached after " + std::to_string(iterations) + " iterations (reached " +
-                         formatValue(reached) + ")"),
+    : NumericalError("no convergence of " + what_iterated,
+                     "(tolerance " + formatValue(tolerance) + " not reached after " + std::to_string(iterations) +
+                         " iterations; reached " + formatValue(reached) + ")",
+                     tolerance, iterations),
       what_(std::move(what_iterated)) {}
 
 ConvergenceError::ConvergenceError(std::string what_iterated)
-    : std::runtime_error("No convergence. " + what_iterated), what_(std::move(what_iterated)) {}
+    : NumericalError("no convergence of " + what_iterated, "", std::nullopt, std::nullopt), what_(std::move(what_iterated)) {}
 
 double bracketedRoot(const std::function<double(double)>& g, double lo, double hi, double x_tol, std::string_view what,
                      int max_iterations) {
@@ -25,7 +26,10 @@ double bracketedRoot(const std::function<double(double)>& g, double lo, double h
   requireFiniteResult(what, gb, "at the upper end of the bracket");
   if (ga == 0) return a;
   if (gb == 0) return b;
-  require((ga > 0) != (gb > 0), std::string(what) + " bracket", lo, "the function changes sign between the ends");
+  if ((ga > 0) == (gb > 0))
+    throw NumericalError(std::string(what), "has no root bracketed in [" + formatValue(lo) + ", " + formatValue(hi) +
+                                                "]: no sign change (" + formatValue(ga) + " and " + formatValue(gb) +
+                                                " at the ends)");
   int side = 0;  // which end was kept twice in a row (Illinois halving)
   for (int it = 0; it < max_iterations; ++it) {
     if (b - a <= x_tol) return 0.5 * (a + b);

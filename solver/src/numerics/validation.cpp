@@ -10,12 +10,46 @@
 
 namespace wheelset {
 
-ValidationError::ValidationError(std::string field, std::string value, std::string rule)
-    : std::invalid_argument("Invalid input. " + field + " = " + value +
-                            ". Violated constraint: " + rule),
-      field_(std::move(field)),
-      value_(std::move(value)),
-      rule_(std::move(rule)) {}
+std::string cutForMessage(std::string_view text, std::size_t max) {
+  if (text.size() <= max) return std::string(text);
+  const std::string tail = "... (" + std::to_string(text.size()) + " characters)";
+  std::size_t keep = max > tail.size() ? max - tail.size() : 0;
+  // Back off to the start of a UTF-8 character: continuation bytes are 10xxxxxx.
+  while (keep > 0 && (static_cast<unsigned char>(text[keep]) & 0xC0) == 0x80) --keep;
+  return std::string(text.substr(0, keep)) + tail;
+}
+
+namespace {
+std::string messageOf(ValidationError::Kind kind, const std::string& field, const std::string& value,
+                      const std::string& rule) {
+  const char* what = kind == ValidationError::Kind::kOutsideDomain ? "Outside the model's domain. " : "Invalid input. ";
+  return what + field + " = " + value + ". Violated constraint: " + rule;
+}
+}  // namespace
+
+ValidationError::ValidationError(std::string field, std::string value, std::string rule, Kind kind)
+    : std::invalid_argument(messageOf(kind, cutForMessage(field, kMaxEchoedFieldChars),
+                                      cutForMessage(value, kMaxEchoedValueChars), cutForMessage(rule, kMaxEchoedRuleChars))),
+      field_(cutForMessage(field, kMaxEchoedFieldChars)),
+      value_(cutForMessage(value, kMaxEchoedValueChars)),
+      rule_(cutForMessage(rule, kMaxEchoedRuleChars)),
+      kind_(kind) {}
+
+ValidationError ValidationError::renamed(std::string field, std::string rule) const {
+  return ValidationError(std::move(field), value_, std::move(rule), kind_);
+}
+
+ValidationError withTypedNames(const ValidationError& e, std::initializer_list<TypedName> names) {
+  auto rename = [&](std::string t) {
+    for (const TypedName& n : names) {
+      if (n.library.empty()) continue;
+      for (auto at = t.find(n.library); at != std::string::npos; at = t.find(n.library, at + n.typed.size()))
+        t.replace(at, n.library.size(), n.typed);
+    }
+    return t;
+  };
+  return e.renamed(rename(e.field()), rename(e.rule()));
+}
 
 std::string formatValue(double v) {
   if (std::isnan(v)) return "nan";
@@ -70,10 +104,9 @@ void require(bool ok, std::string_view field, double v, std::string_view rule) {
   if (!ok) fail(field, v, std::string(rule));
 }
 
-void requireFiniteResult(std::string_view what, double value, std::string_view where) {
-  if (!std::isfinite(value))
-    throw ValidationError(std::string(what) + " " + std::string(where), formatValue(value),
-                          "the result is finite (inputs outside the model's numerical range?)");
+void requireInDomain(bool ok, std::string_view field, double v, std::string_view rule) {
+  if (!ok)
+    throw ValidationError(std::string(field), formatValue(v), std::string(rule), ValidationError::Kind::kOutsideDomain);
 }
 
 void requireFinite(std::string_view field, double v) {

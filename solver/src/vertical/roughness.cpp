@@ -139,8 +139,8 @@ void LineGrid::validate() const {
   requirePositive("lines.f_max", f_max_hz);
   require(f_max_hz >= df_hz, "lines.f_max", f_max_hz,
           "lines.f_max >= lines.df (= " + formatValue(df_hz) + ")");
-  // 1e6 lines: far finer than any 1/3-octave spectrum needs, and bounded memory and time.
-  require(f_max_hz / df_hz <= 1e6, "lines.df", df_hz, "lines.f_max / lines.df <= 1e6 lines");
+  require(f_max_hz / df_hz <= kMaxLines, "lines.df", df_hz,
+          "lines.f_max / lines.df <= " + formatValue(kMaxLines) + " lines");
 }
 
 std::size_t LineGrid::size() const {

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "wheelset/numerics/numerical_error.hpp"
 #include "wheelset/numerics/validation.hpp"
 
 namespace wheelset {

@@ -277,6 +277,9 @@ std::vector<ChainMode> ContinuumChain<Field>::modes(int n_elastic) const {
     while (j < omegas.size() && omegas[j] - omegas[i] < 1e-9 * omegas[i]) ++j;
     const Eigen::MatrixXd k = dynamicStiffness<double>(omegas[i], 1.0);
     Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(k);
+    if (es.info() != Eigen::Success)
+      throw ConvergenceError("null vectors of the dynamic stiffness at mode " + std::to_string(i + 1) +
+                             " (Eigen's self-adjoint solver)");
     std::vector<int> order(static_cast<std::size_t>(n));
     for (int q = 0; q < n; ++q) order[static_cast<std::size_t>(q)] = q;
     std::sort(order.begin(), order.end(), [&](int p, int q) {

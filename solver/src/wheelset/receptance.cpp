@@ -3,6 +3,7 @@
 #include <numbers>
 #include <stdexcept>
 
+#include "wheelset/numerics/numerical_error.hpp"
 #include "wheelset/numerics/validation.hpp"
 
 #include "wheelset/wheelset/bending_field.hpp"

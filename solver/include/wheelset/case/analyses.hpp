@@ -38,8 +38,9 @@ const std::vector<AnalysisKind>& analysisKinds();
 const std::set<std::string>& analysisOptionNames(AnalysisKind k);
 
 /// Runs an analysis of a case. Unknown options, bad values and invalid cases are
-/// ValidationError (named with the options' prefix or "case."); a case the model cannot solve
-/// is ConvergenceError.
+/// ValidationError (named with the options' prefix or "case."; outsideDomain() for a case with no
+/// stationary regime at its operating point); a case the model cannot solve is NumericalError
+/// (ConvergenceError among them).
 AnalysisReport runAnalysis(AnalysisKind k, const AnalysisCase& c, const AnalysisOptions& options);
 
 /// True when the analysis integrates in time (forced with method time or both, free-motion): the

@@ -63,12 +63,16 @@ class CaseEvaluator {
   /// keep_spectra: CaseEvaluation::linear keeps its line spectra (the forced analysis's tables);
   /// an objective needs the RMS only.
   explicit CaseEvaluator(bool keep_spectra = false) : keep_spectra_(keep_spectra) {}
+  /// Throws ValidationError for a bad case, NumericalError (with the operating point as its
+  /// context) for a case the model could not solve.
   CaseEvaluation evaluate(const AnalysisCase& c, const std::vector<CaseOutput>& outputs);
   /// How often the vertical loads were computed and reused (for tests and benchmarks).
   int verticalComputations() const { return computed_; }
   int verticalReuses() const { return reused_; }
 
  private:
+  // evaluate() on a validated case; `context` gains the resolved operating point.
+  CaseEvaluation evaluateValid(const AnalysisCase& c, const std::vector<CaseOutput>& outputs, std::string& context);
   bool keep_spectra_ = false;
   std::string loads_key_;
   std::optional<VerticalSpectra> loads_;

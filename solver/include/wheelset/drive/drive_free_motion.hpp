@@ -4,6 +4,7 @@
 // balance of a trajectory, and Hopf diagrams (limit-cycle amplitude against a damping degree).
 
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "wheelset/drive/drive_linear.hpp"
@@ -83,7 +84,8 @@ HopfPoint hopfPoint(const DriveModel& base, HopfParameter p, double degree, doub
                     const FreeMotionOptions& o = {});
 /// Sets hopf_point and crossing from d.points (increasing degrees).
 void locateHopfCrossing(HopfDiagram& d);
-/// ValidationError unless the degrees are non-empty and strictly increasing.
-void requireHopfDegrees(const std::vector<double>& degrees);
+/// ValidationError naming `field` (or its element) unless the degrees are non-empty, strictly
+/// increasing and damping degrees (0 <= z < 1).
+void requireHopfDegrees(const std::vector<double>& degrees, std::string_view field = "hopf.degrees");
 
 }  // namespace wheelset

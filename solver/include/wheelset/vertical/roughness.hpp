@@ -57,6 +57,8 @@ struct ErriB176Psd {
 
 /// Uniform line grid f_n = n df, n = 1 .. floor(f_max/df + 1e-9): df > 0, f_max >= df, Hz.
 struct LineGrid {
+  // Far finer than any 1/3-octave spectrum needs, and bounded memory and time.
+  static constexpr double kMaxLines = 1e6;
   double df_hz = 0.2;
   double f_max_hz = 1000.0;
 
