@@ -1,5 +1,6 @@
 #include "wheelset/optimiser/design_study.hpp"
 
+#include <algorithm>
 #include <fstream>
 
 #include "wheelset/optimiser/latin_hypercube.hpp"
@@ -14,6 +15,55 @@ StudyDesign parseStudyDesign(std::string_view text, std::string_view field) {
   if (text == "lhs") return StudyDesign::kLatinHypercube;
   throw ValidationError(std::string(field), "'" + std::string(text) + "'", std::string(field) + " is grid or lhs");
 }
+
+namespace {
+
+double levelValue(const StudyVariable& v, int level) {
+  // As the grid has always placed its points (bit for bit): lower + u (upper - lower).
+  return v.levels == 1 ? v.lower : v.lower + static_cast<double>(level) / (v.levels - 1) * (v.upper - v.lower);
+}
+
+// A Latin-hypercube coordinate strictly inside the range and not at a round fraction of it: a
+// field that takes only some values (the seed: integers) is refused by it.
+constexpr double kInteriorProbeFraction = 0.3183098861837907;  // 1/pi
+
+// Every value the study gives the variable is one its field takes and leaves the case valid,
+// so that a study is refused before it runs rather than failing in every row. A parameter key
+// takes any number here (its value is checked with the case's models, per row); case fields
+// are checked level by level (grid) or at the ends and inside the range (Latin hypercube).
+void requireExpandable(const AnalysisCase& base, const StudyVariable& v, const std::string& f, StudyDesign design) {
+  if (v.name != "seed" && std::find(AnalysisCase::numericFields().begin(), AnalysisCase::numericFields().end(), v.name) ==
+                              AnalysisCase::numericFields().end())
+    return;
+  auto check = [&](double x, const std::string& field, const std::string& value, const std::string& which) {
+    AnalysisCase probe = base;
+    try {
+      probe.set(v.name, x);
+      probe.validate();
+    } catch (const ValidationError& e) {
+      throw ValidationError(field, value, which + ": " + e.rule());
+    }
+  };
+  if (design == StudyDesign::kGrid) {
+    for (int l = 0; l < v.levels; ++l) {
+      const double x = levelValue(v, l);
+      check(x, f + ".levels", formatValue(x),
+            "every level is a value " + v.name + " takes (level " + std::to_string(l + 1) + " of " +
+                std::to_string(v.levels) + ")");
+    }
+    return;
+  }
+  check(v.lower, f + ".lower", formatValue(v.lower), "the lower end is a value " + v.name + " takes");
+  check(v.upper, f + ".upper", formatValue(v.upper), "the upper end is a value " + v.name + " takes");
+  if (v.upper > v.lower) {
+    const double x = v.lower + kInteriorProbeFraction * (v.upper - v.lower);
+    check(x, f + ".name", "'" + v.name + "'",
+          "a Latin hypercube samples anywhere in the range (e.g. " + formatValue(x) + "), each a value " + v.name +
+              " takes (use a grid of such values)");
+  }
+}
+
+}  // namespace
 
 void StudySpec::validate() const {
   base.validate();
@@ -30,6 +80,7 @@ void StudySpec::validate() const {
     require(v.levels >= 1, f + ".levels", v.levels, f + ".levels >= 1");
     AnalysisCase probe = base;
     probe.set(v.name, v.lower);  // the name must be a case field or a parameter key
+    requireExpandable(base, v, f, design);
     if (design == StudyDesign::kGrid) cases *= v.levels;
   }
   if (design == StudyDesign::kLatinHypercube) require(samples >= 1, "study.samples", samples, "study.samples >= 1");
@@ -52,10 +103,7 @@ std::vector<std::vector<double>> studyPoints(const StudySpec& s) {
   std::vector<int> index(n, 0);
   while (true) {
     std::vector<double> x(n);
-    for (std::size_t i = 0; i < n; ++i) {
-      const int levels = s.variables[i].levels;
-      x[i] = levels == 1 ? s.variables[i].lower : at(i, static_cast<double>(index[i]) / (levels - 1));
-    }
+    for (std::size_t i = 0; i < n; ++i) x[i] = levelValue(s.variables[i], index[i]);
     points.push_back(x);
     std::size_t i = n;
     while (i > 0 && ++index[i - 1] == s.variables[i - 1].levels) index[--i] = 0;
@@ -67,10 +115,23 @@ std::vector<std::vector<double>> studyPoints(const StudySpec& s) {
 StudyResult runStudy(const StudySpec& s, const BatchProgress& progress) {
   s.validate();
   const auto points = studyPoints(s);
-  std::vector<AnalysisCase> cases(points.size(), s.base);
-  for (std::size_t k = 0; k < points.size(); ++k)
-    for (std::size_t i = 0; i < s.variables.size(); ++i) cases[k].set(s.variables[i].name, points[k][i]);
-  std::vector<CaseOutcome> outcomes = evaluateBatch(cases, s.outputs, s.threads, progress);
+  // A point that cannot be expanded into a case is that row's error: the study goes on.
+  std::vector<CaseOutcome> outcomes(points.size());
+  std::vector<AnalysisCase> cases;
+  std::vector<std::size_t> row_of_case;
+  for (std::size_t k = 0; k < points.size(); ++k) {
+    AnalysisCase c = s.base;
+    try {
+      for (std::size_t i = 0; i < s.variables.size(); ++i) c.set(s.variables[i].name, points[k][i]);
+    } catch (const ValidationError& e) {
+      outcomes[k].error = e.what();
+      continue;
+    }
+    cases.push_back(std::move(c));
+    row_of_case.push_back(k);
+  }
+  std::vector<CaseOutcome> evaluated = evaluateBatch(cases, s.outputs, s.threads, progress);
+  for (std::size_t j = 0; j < evaluated.size(); ++j) outcomes[row_of_case[j]] = std::move(evaluated[j]);
   StudyResult r;
   for (std::size_t k = 0; k < points.size(); ++k) {
     if (!outcomes[k].ok) ++r.failed;

@@ -4,6 +4,7 @@
 
 #include "wheelset/case/case_models.hpp"
 #include "wheelset/case/result_json.hpp"
+#include "wheelset/drive/drive_free_motion.hpp"
 #include "wheelset/drive/adhesion_limit_case.hpp"
 #include "wheelset/numerics/validation.hpp"
 #include "wheelset/optimiser/hopf_study.hpp"
@@ -38,26 +39,52 @@ const std::set<std::string>& hopfOptionNames() {
   return names;
 }
 
-AnalysisReport hopfReport(const AnalysisCase& c, const AnalysisOptions& o, int threads) {
+namespace {
+
+struct HopfInput {
+  std::string which;  // coupling or guidance
+  std::vector<double> degrees;
+  FreeMotionOptions free_motion;
+};
+
+HopfInput parseHopf(const AnalysisCase& c, const AnalysisOptions& o) {
   o.requireKnown(hopfOptionNames());
   c.validate();
-  const std::string which = o.text("parameter", "coupling");
-  if (which != "coupling" && which != "guidance")
-    throw ValidationError(o.field("parameter"), "'" + which + "'", o.field("parameter") + " is coupling or guidance");
-  const std::vector<double> degrees = parseList(o.text("degrees", kDefaultHopfDegrees), o.field("degrees"));
+  HopfInput in;
+  in.which = o.text("parameter", "coupling");
+  if (in.which != "coupling" && in.which != "guidance")
+    throw ValidationError(o.field("parameter"), "'" + in.which + "'", o.field("parameter") + " is coupling or guidance");
+  in.degrees = parseList(o.text("degrees", kDefaultHopfDegrees), o.field("degrees"));
+  requireHopfDegrees(in.degrees, o.field("degrees"));
   // The diagram finds its own speed for kappa: the case supplies the drive, not the point.
   if (c.operating_point != OperatingPointKind::kAdhesionLimit && c.operating_point != OperatingPointKind::kCreepageRatio)
     throw ValidationError("case.operating_point", std::string(toString(c.operating_point)),
                           "adhesion-limit or creepage-ratio (the Hopf diagram sets its own speed)");
+  in.free_motion.duration_s = o.number("duration", in.free_motion.duration_s);
+  in.free_motion.perturbation = o.number("perturbation", in.free_motion.perturbation);
+  return in;
+}
+
+}  // namespace
+
+void validateHopf(const AnalysisCase& c, const AnalysisOptions& o) { (void)parseHopf(c, o); }
+
+AnalysisReport hopfReport(const AnalysisCase& c, const AnalysisOptions& o, int threads) {
+  const HopfInput in = parseHopf(c, o);
+  const std::string& which = in.which;
   const double kappa = c.creepage_ratio.value_or(kDefaultCreepageRatio);
   const ParameterTable t = parameterTable(c);
   DriveModel base = caseDriveBase(c, t, caseWheelset(c, t));
   if (!c.static_friction) base = base.withStaticFriction(staticFrictionForNominalAdhesionLimit(base));
-  FreeMotionOptions fm;
-  fm.duration_s = o.number("duration", fm.duration_s);
-  fm.perturbation = o.number("perturbation", fm.perturbation);
-  const HopfDiagram h = hopfDiagramParallel(base, which == "coupling" ? HopfParameter::kCoupling : HopfParameter::kGuidance,
-                                            degrees, kappa, fm, threads);
+  HopfDiagram h;
+  try {
+    h = hopfDiagramParallel(base, which == "coupling" ? HopfParameter::kCoupling : HopfParameter::kGuidance, in.degrees,
+                            kappa, in.free_motion, threads);
+  } catch (const ValidationError& e) {
+    // The drive names kappa by its own name where it finds no regime: the case's field sets it.
+    if (e.outsideDomain() && e.field() == "creepage_ratio") throw e.renamed("case.creepage_ratio");
+    throw;
+  }
   AnalysisReport r;
   r.analysis = kHopfAnalysis;
   ReportTable table{"hopf_" + which, "/csv", {},

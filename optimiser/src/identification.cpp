@@ -55,7 +55,7 @@ bool usesLocatedFrequency(const std::vector<Measurement>& data) {
 }
 
 FitParameter resolve(const AnalysisCase& base, const FreeParameter& f) {
-  const std::string field = "--free " + f.name;
+  const std::string field = f.field + " " + f.name;
   require(f.name != "seed", field, 0.0, "a continuous parameter (the seed is an integer)");
   // A viscous coefficient acts only with viscous damping: with hysteretic damping it would be a
   // parameter no data can see.
@@ -63,7 +63,12 @@ FitParameter resolve(const AnalysisCase& base, const FreeParameter& f) {
           "a viscous track damping key is fitted with viscous track damping (case track_damping viscous, --damping viscous)");
   FitParameter p;
   p.name = f.name;
-  p.start = base.get(f.name);  // ValidationError for a name that is neither a field nor a key
+  try {
+    p.start = base.get(f.name);
+  } catch (const ValidationError& e) {
+    if (e.field() != f.name) throw;  // the name is neither a case field nor a key: say where it came from
+    throw ValidationError(f.field, "'" + f.name + "'", "each " + f.field + " key is " + e.rule());
+  }
   AnalysisCase probe = base;
   probe.set(f.name, p.start);
   const bool positive = p.start > 0;
@@ -159,6 +164,24 @@ AnalysisCase withValues(const AnalysisCase& base, const std::vector<FitParameter
 
 }  // namespace
 
+namespace {
+
+std::vector<FitParameter> resolveAll(const AnalysisCase& base, const std::vector<FreeParameter>& free) {
+  std::vector<FitParameter> out;
+  std::set<std::string> names;
+  for (const FreeParameter& f : free) {
+    require(names.insert(f.name).second, f.field + " " + f.name, 0.0, "each free parameter is named once");
+    out.push_back(resolve(base, f));
+  }
+  return out;
+}
+
+}  // namespace
+
+void validateFreeParameters(const AnalysisCase& base, const std::vector<FreeParameter>& free) {
+  (void)resolveAll(base, free);
+}
+
 void IdentificationOptions::validate() const {
   requirePositive("identification.loss_scale", loss_scale);
   resolveThreads(threads);
@@ -175,11 +198,7 @@ IdentificationResult identify(const AnalysisCase& base, const std::vector<Measur
   require(!data.empty(), "identification.measurements", 0.0, "at least one measurement");
   require(!free.empty(), "identification.free", 0.0, "at least one free parameter");
   LeastSquaresProblem problem;
-  std::set<std::string> names;
-  for (const FreeParameter& f : free) {
-    require(names.insert(f.name).second, "--free " + f.name, 0.0, "each free parameter is named once");
-    problem.parameters.push_back(resolve(base, f));
-  }
+  problem.parameters = resolveAll(base, free);
   for (const Measurement& m : data) problem.residual_count += m.residualCount();
   problem.residual_names = residualNames(data);
   const int threads = options.threads;

@@ -119,6 +119,7 @@ std::size_t Measurement::residualCount() const {
 
 FreeParameter parseFreeParameter(const std::string& text, const std::string& field) {
   FreeParameter p;
+  p.field = field;
   const auto eq = text.find('=');
   p.name = trimCsvCell(text.substr(0, eq));
   if (p.name.empty()) throw ValidationError(field, "'" + text + "'", field + " is KEY or KEY=LO:HI");

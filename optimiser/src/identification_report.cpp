@@ -134,8 +134,11 @@ IdentificationInput parseInput(const std::vector<MeasurementText>& data, const A
 
 }  // namespace
 
-void validateIdentification(const std::vector<MeasurementText>& data, const AnalysisOptions& options) {
-  (void)parseInput(data, options, 0);
+void validateIdentification(const AnalysisCase& base, const std::vector<MeasurementText>& data,
+                            const AnalysisOptions& options) {
+  const IdentificationInput in = parseInput(data, options, 0);
+  base.validate();
+  validateFreeParameters(base, in.free);
 }
 
 AnalysisReport identificationReport(const AnalysisCase& base, const std::vector<MeasurementText>& data,

@@ -84,7 +84,14 @@ AnalysisSpec toSpec(const v1::AnalysisRequest& r, AnalysisKind kind, const std::
             s.options.field("points") + " <= " + std::to_string(kMaxReportGridPoints) + " (the report's size limit)");
   }
   // What needs no model is checked here, so that a bad file is refused before a job starts.
-  if (optimiser_analysis == optimiser::kIdentifyAnalysis) optimiser::validateIdentification(s.measurements, s.options);
+  // Their case fields named by the case's place in the request.
+  namingAsTyped(
+      [&] {
+        if (optimiser_analysis == optimiser::kIdentifyAnalysis)
+          optimiser::validateIdentification(s.analysis_case, s.measurements, s.options);
+        if (optimiser_analysis == optimiser::kHopfAnalysis) optimiser::validateHopf(s.analysis_case, s.options);
+      },
+      {{"case.", prefix + "case."}});
   if (optimiser_analysis == optimiser::kCalibrateAnalysis) optimiser::validateCalibration(s.options);
   if (optimiser_analysis.empty() && kind == AnalysisKind::kFreeMotion) {
     const double duration = s.options.number("duration", FreeMotionOptions{}.duration_s);

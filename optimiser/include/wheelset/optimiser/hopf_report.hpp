@@ -18,6 +18,9 @@ namespace wheelset::optimiser {
 inline constexpr const char* kHopfAnalysis = "hopf";
 inline constexpr const char* kDefaultHopfDegrees = "0,0.005,0.01,0.015,0.02,0.03,0.05";
 const std::set<std::string>& hopfOptionNames();
+/// Every check that needs no model (options, degrees, the case's operating point), so that a
+/// bad request is refused before its job starts; ValidationError naming the option.
+void validateHopf(const AnalysisCase& c, const AnalysisOptions& o);
 /// threads: 0 = all cores.
 AnalysisReport hopfReport(const AnalysisCase& c, const AnalysisOptions& o, int threads = 0);
 

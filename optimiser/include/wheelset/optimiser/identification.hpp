@@ -168,9 +168,14 @@ struct FreeParameter {
   std::string name;
   std::optional<double> lower, upper;
   std::optional<bool> log_scale;
+  std::string field = "--free";  ///< the option that gave it, as its user typed it (errors name it)
 };
 /// "KEY" or "KEY=LO:HI" (either bound may be empty: "KEY=:HI"); ValidationError naming `field`.
 FreeParameter parseFreeParameter(const std::string& text, const std::string& field = "--free");
+/// Each free parameter resolved against `base` as identify() does (a numeric case field or a
+/// key of the parameter set, named once, continuous, its start inside its bounds), without a
+/// fit: ValidationError naming the parameter's field and its key.
+void validateFreeParameters(const AnalysisCase& base, const std::vector<FreeParameter>& free);
 
 struct IdentificationOptions {
   RobustLoss loss = RobustLoss::kNone;

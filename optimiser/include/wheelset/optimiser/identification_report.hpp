@@ -46,9 +46,11 @@ const std::set<std::string>& identifyOptionNames();
 AnalysisReport identificationReport(const AnalysisCase& base, const std::vector<MeasurementText>& data,
                                     const AnalysisOptions& options, int threads = 0, const FitMonitor& monitor = {});
 
-/// The checks of identificationReport that need no model (options, free list, measurement
-/// files): ValidationError naming the option or file, as the report would.
-void validateIdentification(const std::vector<MeasurementText>& data, const AnalysisOptions& options);
+/// The checks of identificationReport that need no fit (options, measurement files, each free
+/// parameter resolved against `base`: a known key, its bounds, its start inside them):
+/// ValidationError naming the option or file, as the report would.
+void validateIdentification(const AnalysisCase& base, const std::vector<MeasurementText>& data,
+                            const AnalysisOptions& options);
 
 /// A finite number, or null.
 nlohmann::json finiteOrNull(double v);
