@@ -15,8 +15,10 @@
 //   wheelset forced      [--pads ...] [--condition] [--mu-s] [--method time|linear|both] [--duration S]
 //                        [--seed N] [--df HZ]
 //   wheelset calibrate   [--out-dir DIR] [--stage 1|all] [--threads N] [--json]
-// Exit codes: 0 success, 2 invalid input (message names the field and the rule), 3 a server job failed
-// or was cancelled, 4 the server is unavailable (--server), 1 internal error.
+// Exit codes: 0 success, 2 invalid input (message names the field and the rule; also a case
+// outside the model's domain), 3 a server job failed or was cancelled, 4 the server is
+// unavailable (--server), 1 the model could not solve the case (a numerical failure) or an
+// internal error.
 
 #include <iostream>
 #include <map>
@@ -28,7 +30,7 @@
 #include "command_help.hpp"
 #include "option_names.hpp"
 #include "remote_client.hpp"
-#include "wheelset/numerics/scalar_root.hpp"
+#include "wheelset/numerics/numerical_error.hpp"
 #include "wheelset/numerics/validation.hpp"
 #include "wheelset/numerics/allocator_tuning.hpp"
 
@@ -110,8 +112,9 @@ int main(int argc, char** argv) {
   } catch (const wheelset::ValidationError& e) {
     std::cerr << "error: " << wheelset::cli::withOptionName(e).what() << '\n';
     return 2;
-  } catch (const wheelset::ConvergenceError& e) {
-    // Valid input, but a numerical method failed: an internal error, reported as such.
+  } catch (const wheelset::NumericalError& e) {
+    // Valid input, but the model could not solve the case (ConvergenceError too): the message
+    // says what failed and where.
     std::cerr << "error: " << e.what() << '\n';
     return 1;
   } catch (const std::exception& e) {

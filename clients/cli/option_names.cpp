@@ -40,6 +40,7 @@ std::string optionForField(const std::string& field) {
       {"case.roughness_level_offset_db", "--roughness-offset"},
       {"case.stator_resistance_ratio", "--stator-resistance-ratio"},
       {"case.elastic_modes", "--modes"},
+      {"study.variables", "--variable"},
   };
   // List elements keep their index: hopf.degrees[3] -> --degrees[3].
   const auto bracket = field.find('[');
@@ -52,7 +53,7 @@ std::string optionForField(const std::string& field) {
 ValidationError withOptionName(const ValidationError& e) {
   const std::string option = optionForField(e.field());
   if (option.empty()) return e;
-  return ValidationError(option + " (" + e.field() + ")", e.value(), e.rule());
+  return e.renamed(option + " (" + e.field() + ")");
 }
 
 }  // namespace wheelset::cli

@@ -11,6 +11,7 @@
 #include "report_message.hpp"
 #include "result_assembly.hpp"
 #include "wheelset/case/work_estimate.hpp"
+#include "wheelset/numerics/numerical_error.hpp"
 
 namespace wheelset::cli {
 
@@ -78,9 +79,14 @@ std::set<std::string> remoteOptionNames() { return {"server", "token"}; }
 void throwRemote(const grpc::Status& s, const std::string& what) {
   const std::string msg = what + ": " + s.error_message() + " (" + std::to_string(s.error_code()) + ")";
   switch (s.error_code()) {
-    case grpc::StatusCode::INVALID_ARGUMENT:
-    case grpc::StatusCode::NOT_FOUND:
     case grpc::StatusCode::FAILED_PRECONDITION:
+      // The model could not solve the case: exit 1, as the same failure locally; otherwise a
+      // job in the wrong state, which the user's request must change.
+      if (s.error_message().rfind(kNumericalErrorPrefix, 0) == 0) throw RemoteError(1, s.error_message());
+      throw RemoteError(kExitInvalidInput, s.error_message());
+    case grpc::StatusCode::INVALID_ARGUMENT:
+    case grpc::StatusCode::OUT_OF_RANGE:  // a case outside the model's domain: invalid input, as locally
+    case grpc::StatusCode::NOT_FOUND:
     case grpc::StatusCode::UNAUTHENTICATED:
       throw RemoteError(kExitInvalidInput, s.error_message());
     case grpc::StatusCode::RESOURCE_EXHAUSTED:

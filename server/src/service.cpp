@@ -14,6 +14,7 @@
 #include "rpc_error.hpp"
 #include "translate.hpp"
 #include "wheelset/optimiser/parallel_for.hpp"
+#include "wheelset/numerics/numerical_error.hpp"
 #include "wheelset/numerics/scalar_root.hpp"
 #include "wheelset/numerics/validation.hpp"
 
@@ -75,21 +76,30 @@ bool sameSecret(std::string_view presented, std::string_view expected) {
 
 }  // namespace
 
+namespace {
+grpc::Status statusOf(grpc::StatusCode code, std::string_view message) {
+  return grpc::Status(code, cutForMessage(message, kMaxStatusMessageChars));
+}
+}  // namespace
+
 grpc::Status statusOfCurrentException() {
   try {
     throw;
   } catch (const RpcError& e) {
-    return e.status();
+    if (e.status().error_message().size() <= kMaxStatusMessageChars) return e.status();
+    return statusOf(e.status().error_code(), e.status().error_message());
   } catch (const BudgetError& e) {
-    return grpc::Status(grpc::StatusCode::RESOURCE_EXHAUSTED, e.what());
+    return statusOf(grpc::StatusCode::RESOURCE_EXHAUSTED, e.what());
   } catch (const ValidationError& e) {
-    return grpc::Status(grpc::StatusCode::INVALID_ARGUMENT, e.what());
-  } catch (const ConvergenceError& e) {
-    return grpc::Status(grpc::StatusCode::OUT_OF_RANGE, std::string("the model could not solve this case: ") + e.what());
+    // Outside the model's domain: no stated rule broken, but no solution there (proto: OUT_OF_RANGE).
+    return statusOf(e.outsideDomain() ? grpc::StatusCode::OUT_OF_RANGE : grpc::StatusCode::INVALID_ARGUMENT, e.what());
+  } catch (const NumericalError& e) {
+    // ConvergenceError included; the message starts with kNumericalErrorPrefix.
+    return statusOf(grpc::StatusCode::FAILED_PRECONDITION, e.what());
   } catch (const std::exception& e) {
-    return grpc::Status(grpc::StatusCode::INTERNAL, e.what());
+    return statusOf(grpc::StatusCode::INTERNAL, std::string("internal error: ") + e.what());
   } catch (...) {
-    return grpc::Status(grpc::StatusCode::INTERNAL, "unknown error");
+    return statusOf(grpc::StatusCode::INTERNAL, "internal error: unknown exception");
   }
 }
 

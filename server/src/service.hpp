@@ -112,8 +112,13 @@ class WheelsetService final : public v1::WheelsetService::Service {
   std::atomic<int> watchers_{0};      // WatchJob streams open
 };
 
-/// Maps the library's exceptions to a status (ValidationError: INVALID_ARGUMENT, ConvergenceError:
-/// OUT_OF_RANGE, RpcError: its code, anything else: INTERNAL). Call inside a catch block.
+/// A status message is carried in a header: gRPC clients refuse headers over 8 KiB (the call
+/// then fails RESOURCE_EXHAUSTED instead of with its error), so every message is cut to half that.
+inline constexpr std::size_t kMaxStatusMessageChars = 4096;
+/// Maps the library's exceptions to a status: ValidationError INVALID_ARGUMENT (outside the
+/// model's domain: OUT_OF_RANGE), NumericalError (ConvergenceError too) FAILED_PRECONDITION,
+/// BudgetError RESOURCE_EXHAUSTED, RpcError its code, anything else INTERNAL; the message cut to
+/// kMaxStatusMessageChars. Call inside a catch block.
 grpc::Status statusOfCurrentException();
 
 }  // namespace wheelset::server

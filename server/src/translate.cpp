@@ -18,9 +18,7 @@ const std::string& modelVersion() {
   return v;
 }
 
-void rethrowPrefixed(const ValidationError& e, const std::string& prefix) {
-  throw ValidationError(prefix + e.field(), e.value(), e.rule());
-}
+void rethrowPrefixed(const ValidationError& e, const std::string& prefix) { throw e.renamed(prefix + e.field()); }
 
 namespace {
 
@@ -42,8 +40,8 @@ namespace {
 // "case.x" -> message_field + ".x" (the case's position in the request).
 [[noreturn]] void rethrowAs(const ValidationError& e, const std::string& message_field) {
   const std::string& f = e.field();
-  if (f.rfind("case", 0) == 0) throw ValidationError(message_field + f.substr(4), e.value(), e.rule());
-  throw ValidationError(message_field + "." + f, e.value(), e.rule());
+  if (f.rfind("case", 0) == 0) throw e.renamed(message_field + f.substr(4));
+  throw e.renamed(message_field + "." + f);
 }
 
 // A study or design variable: its name a numeric case field or a parameter key, its bounds
@@ -72,11 +70,7 @@ void validateAs(F&& validate, const std::string& prefix) {
     validate();
   } catch (const ValidationError& e) {
     if (e.field().rfind(prefix, 0) != 0) throw;
-    auto strip = [&](std::string t) {
-      for (auto at = t.find(prefix); at != std::string::npos; at = t.find(prefix, at)) t.erase(at, prefix.size());
-      return t;
-    };
-    throw ValidationError(strip(e.field()), e.value(), strip(e.rule()));
+    throw withTypedNames(e, {{prefix, ""}});
   }
 }
 

@@ -14,11 +14,14 @@
 #include <thread>
 
 #include "analysis_translate.hpp"
+#include "evaluation.hpp"
 #include "job_manager.hpp"
 #include "log.hpp"
 #include "rpc_error.hpp"
 #include "service.hpp"
 #include "translate.hpp"
+#include "wheelset/numerics/numerical_error.hpp"
+#include "wheelset/numerics/scalar_root.hpp"
 
 namespace ws = wheelset::server;
 namespace v1 = wheelset::v1;
@@ -151,7 +154,7 @@ TEST(RequestValidation, AnUnknownDesignVariableIsNamedAsVariablesName) {
 TEST(RequestValidation, ASeedVariableHasIntegerBoundsBelow2To64) {
   // A seed bound of 1e300 reached a cast to uint64 (undefined behaviour) and was accepted.
   expectInvalid(statusOf([&] { ws::toStudySpec(studyOver("seed", 1, 1e300)); }), "variables[0].upper", "1e+300");
-  EXPECT_TRUE(statusOf([&] { ws::toStudySpec(studyOver("seed", 1, 4)); }).ok());
+  EXPECT_TRUE(statusOf([&] { ws::toStudySpec(studyOver("seed", 1, 5)); }).ok());  // 5 levels: 1, 2, ..., 5
   expectInvalid(statusOf([&] { ws::toDesignProblem(optimisationOver("seed", -1, 3)); }), "variables[0].lower", "-1");
 }
 
@@ -219,6 +222,99 @@ TEST(RequestValidation, AnIdentificationsFilesAndOptionsAreCheckedBeforeItsJobSt
   calibrate.mutable_request()->clear_case_();
   (*calibrate.mutable_request()->mutable_options())["stage"] = "3";
   expectInvalid(statusOf([&] { ws::toAnalysis(calibrate); }), "request.options.stage", "'3'");
+}
+
+// Issue 15: everything checkable is checked before a job is accepted, and named as typed.
+TEST(RequestValidation, AnIdentifysUnknownFreeKeyIsRefusedBeforeItsJobNamingTheOptionAndTheKey) {
+  auto r = identifyRequest(kFrequencyFile);
+  (*r.mutable_request()->mutable_options())["free"] = "track.ballast_stiffness,track.no_such_key";
+  const auto s = statusOf([&] { ws::toAnalysis(r); });
+  expectInvalid(s, "request.options.free", "'track.no_such_key'");
+  // A key the fit cannot take (the seed is an integer) is refused there too.
+  (*r.mutable_request()->mutable_options())["free"] = "seed";
+  expectInvalid(statusOf([&] { ws::toAnalysis(r); }), "request.options.free seed", "0");
+}
+
+TEST(RequestValidation, HopfDegreesMustIncreaseAndAreNamedAsTheRequestsOption) {
+  v1::StartAnalysisRequest r;
+  r.set_analysis("hopf");
+  (*r.mutable_request()->mutable_options())["degrees"] = "0,0.02,0.01";
+  expectInvalid(statusOf([&] { ws::toAnalysis(r); }), "request.options.degrees[2]", "0.01");
+  (*r.mutable_request()->mutable_options())["degrees"] = "0,1.5";  // not a damping degree
+  expectInvalid(statusOf([&] { ws::toAnalysis(r); }), "request.options.degrees[1]", "1.5");
+  (*r.mutable_request()->mutable_options())["degrees"] = "0,0.01,0.02";
+  EXPECT_TRUE(statusOf([&] { ws::toAnalysis(r); }).ok());
+  // The case's operating point too, named by the case's place in the request.
+  r.mutable_request()->mutable_case_()->set_operating_point(v1::OPERATING_POINT_NOMINAL_TORQUE);
+  expectInvalid(statusOf([&] { ws::toAnalysis(r); }), "request.case.operating_point", "nominal-torque");
+}
+
+TEST(RequestValidation, AStudyLevelItsFieldCannotTakeIsRefusedNamingTheLevel) {
+  // seed over [1, 3] in 3 levels: 1, 2, 3 are seeds; in 5 levels 1.5 is not. The study used
+  // to be accepted and then abort as a whole at run time.
+  auto r = studyOver("seed", 1, 3);
+  r.mutable_variables(0)->set_levels(3);
+  EXPECT_TRUE(statusOf([&] { ws::toStudySpec(r); }).ok());
+  r.mutable_variables(0)->set_levels(5);
+  expectInvalid(statusOf([&] { ws::toStudySpec(r); }), "variables[0].levels", "1.5");
+  // A Latin hypercube samples inside the range: an integer field cannot be one of its variables.
+  r.set_design(v1::STUDY_DESIGN_LATIN_HYPERCUBE);
+  expectInvalid(statusOf([&] { ws::toStudySpec(r); }), "variables[0].name", "'seed'");
+  // A level the case's rules refuse (a crown position of 0 m).
+  auto crown = studyOver("crown_position_m", 0, 1);
+  expectInvalid(statusOf([&] { ws::toStudySpec(crown); }), "variables[0].levels", "0");
+}
+
+TEST(RequestValidation, AMaxFrequencyBeyondTheLineLimitNamesTheCaseFieldNotTheLibrarys) {
+  // Accepted, then refused at evaluation as "lines.df = 0.25": now refused at the boundary.
+  v1::AnalysisCase c;
+  c.set_max_frequency_hz(1e12);
+  const auto s = statusOf([&] { ws::toCase(c, {}, "cases[1]"); });
+  expectInvalid(s, "cases[1].max_frequency_hz", "1e+12");
+  EXPECT_EQ(s.error_message().find("lines."), std::string::npos) << s.error_message();
+}
+
+TEST(RequestValidation, AnAnalysisOptionIsNamedAsTheRequestsOptionNotTheLibrarysField) {
+  // ContactForces' sample rate reached the user as "time.sample_rate".
+  v1::AnalysisRequest r;
+  (*r.mutable_options())["sample-rate"] = "0";
+  const auto spec = ws::toAnalysis(r, wheelset::AnalysisKind::kForces);
+  const auto s = statusOf([&] { wheelset::runAnalysis(spec.kind, spec.analysis_case, spec.options); });
+  expectInvalid(s, "options.sample-rate", "0");
+  EXPECT_EQ(s.error_message().find("time."), std::string::npos) << s.error_message();
+  (*r.mutable_options())["sample-rate"] = "1000";  // below twice the case's 1000 Hz lines
+  const auto low = ws::toAnalysis(r, wheelset::AnalysisKind::kForces);
+  expectInvalid(statusOf([&] { wheelset::runAnalysis(low.kind, low.analysis_case, low.options); }),
+                "options.sample-rate", "1000");
+}
+
+TEST(RequestValidation, AMegabyteValueIsEchoedCutSoTheErrorReachesTheClient) {
+  // A 1 MB override key came back as RESOURCE_EXHAUSTED: the message overflowed the client's
+  // 8 KiB metadata limit. Now the error itself arrives, naming the field.
+  v1::AnalysisCase c;
+  (*c.mutable_overrides())[std::string(1 << 20, 'k')] = 1.0;
+  const auto s = statusOf([&] { ws::toCase(c); });
+  EXPECT_EQ(s.error_code(), grpc::StatusCode::INVALID_ARGUMENT) << s.error_message().substr(0, 300);
+  EXPECT_NE(s.error_message().find("case.overrides.kkk"), std::string::npos) << s.error_message().substr(0, 300);
+  EXPECT_LE(s.error_message().size(), ws::kMaxStatusMessageChars);
+  // Any error's message is bounded, whatever threw it.
+  const auto internal = statusOf([] { throw std::logic_error(std::string(1 << 20, 'z')); });
+  EXPECT_EQ(internal.error_code(), grpc::StatusCode::INTERNAL);
+  EXPECT_LE(internal.error_message().size(), ws::kMaxStatusMessageChars);
+}
+
+TEST(StatusCodes, NumericalFailuresDomainErrorsAndBugsHaveTheirOwnCodes) {
+  // The model could not solve a valid case: FAILED_PRECONDITION, the message saying so.
+  const auto numerical = statusOf([] { wheelset::requireFiniteResult("RMS", NAN, "of the response"); });
+  EXPECT_EQ(numerical.error_code(), grpc::StatusCode::FAILED_PRECONDITION) << numerical.error_message();
+  EXPECT_EQ(numerical.error_message().rfind(wheelset::kNumericalErrorPrefix, 0), 0u) << numerical.error_message();
+  const auto convergence = statusOf([] { throw wheelset::ConvergenceError("an iteration", 1e-12, 1e-3, 50); });
+  EXPECT_EQ(convergence.error_code(), grpc::StatusCode::FAILED_PRECONDITION) << convergence.error_message();
+  // Outside the model's domain (no stationary regime there): OUT_OF_RANGE, as the proto says.
+  const auto domain = statusOf([] { wheelset::requireInDomain(false, "case.speed_m_s", 100, "a regime exists"); });
+  EXPECT_EQ(domain.error_code(), grpc::StatusCode::OUT_OF_RANGE) << domain.error_message();
+  // A bug: INTERNAL.
+  EXPECT_EQ(statusOf([] { throw std::logic_error("an invariant"); }).error_code(), grpc::StatusCode::INTERNAL);
 }
 
 class JobManagerTest : public ::testing::Test {
@@ -359,6 +455,33 @@ TEST_F(JobManagerTest, AnIdentificationJobReportsItsFitAndACancelledCalibrationS
   EXPECT_EQ(stopped.state(), v1::JOB_STATE_CANCELLED) << stopped.error_message();
   ASSERT_TRUE(stopped.result().has_analysis());
   EXPECT_EQ(nlohmann::json::parse(stopped.result().analysis().summary_json())["status"], "cancelled");
+}
+
+// Issue 15's reproduction: at 19.8333 m/s the first torsion mode is overdamped, so its frequency
+// does not exist. An Evaluate is FAILED_PRECONDITION saying why; in a BatchEvaluate that case
+// records it and the others go on (19 m/s evaluates, 21 m/s is above the motor's synchronous
+// speed: outside the model's domain).
+TEST_F(JobManagerTest, ANumericalFailureIsFailedPreconditionAndStaysInItsRowOfABatch) {
+  ws::JobStore store(path_);
+  auto atSpeed = [](double v) {
+    wheelset::AnalysisCase c;
+    c.operating_point = wheelset::OperatingPointKind::kSpeed;
+    c.speed_m_s = v;
+    return c;
+  };
+  const std::vector<wheelset::CaseOutput> torsion = {wheelset::CaseOutput::kTorsionFrequency};
+  const auto one = statusOf([&] { ws::evaluateOne(store, atSpeed(19.8333), torsion); });
+  EXPECT_EQ(one.error_code(), grpc::StatusCode::FAILED_PRECONDITION) << one.error_message();
+  EXPECT_NE(one.error_message().find("torsion_frequency_hz"), std::string::npos) << one.error_message();
+  EXPECT_EQ(one.error_message().find("Invalid input"), std::string::npos) << one.error_message();
+  const auto rows = ws::evaluateMany(store, {atSpeed(19.0), atSpeed(19.8333), atSpeed(21.0)}, torsion, 1);
+  ASSERT_EQ(rows.size(), 3u);
+  EXPECT_TRUE(rows[0].ok) << rows[0].error;
+  EXPECT_FALSE(rows[1].ok);
+  EXPECT_EQ(rows[1].error.rfind(wheelset::kNumericalErrorPrefix, 0), 0u) << rows[1].error;
+  EXPECT_NE(rows[1].error.find("19.8333 m/s"), std::string::npos) << rows[1].error;  // the case's context
+  EXPECT_FALSE(rows[2].ok);
+  EXPECT_NE(rows[2].error.find("Outside the model's domain. case.speed_m_s = 21"), std::string::npos) << rows[2].error;
 }
 
 }  // namespace
