@@ -90,6 +90,8 @@ void throwRemote(const grpc::Status& s, const std::string& what) {
     case grpc::StatusCode::UNAUTHENTICATED:
       throw RemoteError(kExitInvalidInput, s.error_message());
     case grpc::StatusCode::RESOURCE_EXHAUSTED:
+      // Over the server's work budget: the request must change, like invalid input.
+      if (s.error_message().rfind("Over budget.", 0) == 0) throw RemoteError(kExitInvalidInput, s.error_message());
       // gRPC's own refusal of a reply over the receive limit carries this code too: not the
       // server's state, and no retry helps (results come in chunks: GetJobResult).
       if (s.error_message().find("larger than max") != std::string::npos)

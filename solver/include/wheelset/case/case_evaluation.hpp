@@ -60,8 +60,8 @@ struct CaseEvaluation {
 /// result (the loads are a deterministic function of the fields compared).
 class CaseEvaluator {
  public:
-  /// keep_spectra: CaseEvaluation::linear keeps its line spectra (the forced analysis's tables);
-  /// an objective needs the RMS only.
+  /// keep_spectra: CaseEvaluation::linear keeps its line spectra and CaseEvaluation::time its
+  /// amplitude spectra (the forced analysis's tables); an objective needs the RMS only.
   explicit CaseEvaluator(bool keep_spectra = false) : keep_spectra_(keep_spectra) {}
   /// Throws ValidationError for a bad case, NumericalError (with the operating point as its
   /// context) for a case the model could not solve.
