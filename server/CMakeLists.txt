@@ -3,19 +3,41 @@ find_package(Threads REQUIRED)
 find_package(gRPC CONFIG REQUIRED)  # gRPC::grpc++_reflection (imported targets are per directory)
 find_package(SQLite3 REQUIRED)
 
-# Everything but main(), so that the tests (tests/server) link the same code.
-add_library(wheelset_server_core
-  src/translate.cpp src/evaluation.cpp src/job_store.cpp src/executor.cpp src/job_manager.cpp src/job_runner.cpp
-  src/service.cpp src/log.cpp src/analysis_translate.cpp src/analysis_service.cpp src/compute_slots.cpp src/mpi_study.cpp src/budget.cpp
-  src/sqlite_statement.cpp src/store_schema.cpp src/store_cache.cpp src/store_maintenance.cpp src/store_lock.cpp
-  src/result_reader.cpp src/result_chunks.cpp)
-target_include_directories(wheelset_server_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(wheelset_server_core PUBLIC wheelset_proto wheelset_proto_convert wheelset_optimiser wheelset_solver SQLite::SQLite3)
+# The job bodies and the workers' side of the frames: no store, no gRPC (the job workers link
+# this; object files are taken from a static library only when referenced, so the Ceres side,
+# job_runner.cpp, and the Ipopt side, job_optimise.cpp, each reach one worker only).
+add_library(wheelset_job_runner
+  src/translate.cpp src/analysis_translate.cpp src/evaluation.cpp src/job_runner.cpp src/job_optimise.cpp
+  src/job_frame.cpp src/job_failure.cpp src/worker_session.cpp src/mpi_study.cpp src/child_process.cpp)
+target_include_directories(wheelset_job_runner PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(wheelset_job_runner PUBLIC wheelset_proto wheelset_proto_convert wheelset_optimiser wheelset_solver)
 # The model version: part of every evaluation-cache key and of every result. Bump the project
 # version when the physics changes, so that cached evaluations of the old model are not reused.
-target_compile_definitions(wheelset_server_core PRIVATE
-  WHEELSET_MODEL_VERSION="wheelset-solver ${PROJECT_VERSION}"
-  WHEELSET_SERVER_VERSION="wheelset-server ${PROJECT_VERSION}")
+target_compile_definitions(wheelset_job_runner PRIVATE WHEELSET_MODEL_VERSION="wheelset-solver ${PROJECT_VERSION}")
+
+# Everything but main(), so that the tests (tests/server) link the same code.
+add_library(wheelset_server_core
+  src/job_store.cpp src/executor.cpp src/job_manager.cpp src/job_request.cpp src/job_cache.cpp src/store_evaluation_cache.cpp
+  src/worker_process.cpp src/service.cpp src/analysis_service.cpp src/compute_slots.cpp src/budget.cpp
+  src/sqlite_statement.cpp src/store_schema.cpp src/store_cache.cpp src/store_maintenance.cpp src/store_lock.cpp
+  src/result_reader.cpp src/result_chunks.cpp src/log.cpp)
+target_include_directories(wheelset_server_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(wheelset_server_core PUBLIC wheelset_job_runner SQLite::SQLite3)
+target_compile_definitions(wheelset_server_core PRIVATE WHEELSET_SERVER_VERSION="wheelset-server ${PROJECT_VERSION}")
+
+# The job workers (worker_session.hpp), one per running job, found next to wheelset-server.
+# Ipopt and Ceres apart (Debian's Ceres links GPL-2+ SuiteSparse, Debian's Ipopt is CPL/EPL):
+# --as-needed drops the shared libraries a worker does not reference, which
+# tests/e2e/worker_libraries.py checks with ldd.
+add_executable(wheelset-job-worker src/job_worker_main.cpp)
+target_link_libraries(wheelset-job-worker PRIVATE wheelset_job_runner)
+add_executable(wheelset-optimise-worker src/optimise_worker_main.cpp)
+target_link_libraries(wheelset-optimise-worker PRIVATE wheelset_job_runner)
+foreach(worker wheelset-job-worker wheelset-optimise-worker)
+  target_link_options(${worker} PRIVATE -Wl,--as-needed)
+endforeach()
 
 add_executable(wheelset-server src/main.cpp)
 target_link_libraries(wheelset-server PRIVATE wheelset_server_core gRPC::grpc++_reflection)
+# The server starts the workers: build them with it.
+add_dependencies(wheelset-server wheelset-job-worker wheelset-optimise-worker)

@@ -35,7 +35,12 @@ foreach(src ${WHEELSET_SERVER_TESTS})
   string(REGEX REPLACE "^test_" "" module ${name})
   add_executable(server_${name} ${src})
   target_link_libraries(server_${name} PRIVATE wheelset_test_support wheelset_server_core)
-  gtest_discover_tests(server_${name} PROPERTIES LABELS "server;${module}" DISCOVERY_TIMEOUT 60)
+  # Their jobs run in the workers of the build (JobManagerOptions::worker_dir).
+  add_dependencies(server_${name} wheelset-job-worker wheelset-optimise-worker)
+  # ENVIRONMENT before LABELS: the discovered tests' properties are a flat list, and the labels'
+  # list would swallow what follows it.
+  gtest_discover_tests(server_${name} DISCOVERY_TIMEOUT 60 PROPERTIES
+                       ENVIRONMENT "WHEELSET_WORKER_DIR=$<TARGET_FILE_DIR:wheelset-job-worker>" LABELS "server;${module}")
 endforeach()
 
 # Benchmarks: built with the tests, run by hand (see README, Performance).
@@ -79,6 +84,12 @@ add_test(NAME e2e.server_limits
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/e2e/server_limits.py $<TARGET_FILE:wheelset-server>
                  $<TARGET_FILE:wheelset> ${WHEELSET_PROTO_PYTHON_DIR})
 set_tests_properties(e2e.server_limits PROPERTIES LABELS "e2e;server" TIMEOUT 120)
+# Jobs in worker processes: Ipopt and Ceres apart (ldd), two optimisations at once, a cancelled
+# study's rows, a crashed and an over-memory worker (test hooks), no worker left after SIGKILL.
+add_test(NAME e2e.server_workers
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/e2e/server_workers.py $<TARGET_FILE:wheelset-server>
+                 ${WHEELSET_PROTO_PYTHON_DIR})
+set_tests_properties(e2e.server_workers PROPERTIES LABELS "e2e;server" TIMEOUT 180)
 # The program's --server route against its local run: the same JSON and CSV.
 add_test(NAME e2e.cli_remote
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/e2e/cli_remote.py $<TARGET_FILE:wheelset>

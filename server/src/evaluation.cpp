@@ -5,24 +5,16 @@
 
 namespace wheelset::server {
 
-namespace {
-
-// Operating-point figures kept in the cache next to the outputs (not output names).
-constexpr const char* kStaticFrictionKey = "@static_friction";
-constexpr const char* kSpeedKey = "@speed_m_s";
-
 std::string outputsKey(const std::vector<CaseOutput>& outputs) {
   std::string k;
   for (CaseOutput o : outputs) k += std::string(k.empty() ? "" : ",") + info(o).name;
   return k;
 }
 
-}  // namespace
-
-std::optional<Evaluated> cachedOne(JobStore& store, const AnalysisCase& c, const std::vector<CaseOutput>& outputs) {
+std::optional<Evaluated> cachedOne(EvaluationCache& cache, const AnalysisCase& c, const std::vector<CaseOutput>& outputs) {
   Evaluated r;
   r.case_json = c.toJson().dump();
-  auto hit = store.cachedValues(modelVersion(), r.case_json, outputsKey(outputs));
+  auto hit = cache.lookup(r.case_json, outputsKey(outputs));
   if (!hit || !hit->count(kStaticFrictionKey) || !hit->count(kSpeedKey)) return std::nullopt;
   r.ok = r.cached = true;
   for (auto& [k, v] : *hit) {
@@ -33,8 +25,8 @@ std::optional<Evaluated> cachedOne(JobStore& store, const AnalysisCase& c, const
   return r;
 }
 
-Evaluated evaluateOne(JobStore& store, const AnalysisCase& c, const std::vector<CaseOutput>& outputs) {
-  if (auto hit = cachedOne(store, c, outputs)) return *hit;
+Evaluated evaluateOne(EvaluationCache& cache, const AnalysisCase& c, const std::vector<CaseOutput>& outputs) {
+  if (auto hit = cachedOne(cache, c, outputs)) return *hit;
   Evaluated r;
   r.case_json = c.toJson().dump();
   const std::string key = outputsKey(outputs);
@@ -47,11 +39,11 @@ Evaluated evaluateOne(JobStore& store, const AnalysisCase& c, const std::vector<
   auto stored = r.values;
   stored[kStaticFrictionKey] = r.static_friction;
   stored[kSpeedKey] = r.speed_m_s;
-  store.storeValues(modelVersion(), r.case_json, key, stored);
+  cache.store(r.case_json, key, stored);
   return r;
 }
 
-std::vector<Evaluated> evaluateMany(JobStore& store, const std::vector<AnalysisCase>& cases,
+std::vector<Evaluated> evaluateMany(EvaluationCache& cache, const std::vector<AnalysisCase>& cases,
                                     const std::vector<CaseOutput>& outputs, int threads) {
   const std::string key = outputsKey(outputs);
   std::vector<Evaluated> out(cases.size());
@@ -59,7 +51,7 @@ std::vector<Evaluated> evaluateMany(JobStore& store, const std::vector<AnalysisC
   std::vector<std::size_t> slots;
   for (std::size_t i = 0; i < cases.size(); ++i) {
     out[i].case_json = cases[i].toJson().dump();
-    if (auto hit = store.cachedValues(modelVersion(), out[i].case_json, key)) {
+    if (auto hit = cache.lookup(out[i].case_json, key)) {
       out[i].ok = out[i].cached = true;
       for (auto& [k, v] : *hit)
         if (k.empty() || k[0] != '@') out[i].values[k] = v;
@@ -77,7 +69,7 @@ std::vector<Evaluated> evaluateMany(JobStore& store, const std::vector<AnalysisC
     r.values = outcomes[k].values;
     // Only the outputs are known here: an entry without the operating-point figures, which
     // evaluateOne then evaluates again (and completes).
-    if (r.ok) store.storeValues(modelVersion(), r.case_json, key, r.values);
+    if (r.ok) cache.store(r.case_json, key, r.values);
   }
   return out;
 }

@@ -1,16 +1,21 @@
 #include "job_manager.hpp"
 
+#include <csignal>
 #include <cstdio>
+#include <cstdlib>
 #include <future>
 #include <memory>
+#include <optional>
 #include <random>
 
+#include "job_cache.hpp"
+#include "job_failure.hpp"
 #include "job_runner.hpp"
 #include "log.hpp"
+#include "mpi_study.hpp"
 #include "rpc_error.hpp"
 #include "translate.hpp"
-#include "wheelset/numerics/scalar_root.hpp"
-#include "wheelset/numerics/validation.hpp"
+#include "worker_process.hpp"
 
 namespace wheelset::server {
 
@@ -27,10 +32,27 @@ std::string newJobId() {
 
 const char* stateName(v1::JobState s) { return v1::JobState_Name(s).c_str(); }
 
+// The workers' directory: the option (--worker-dir), else WHEELSET_WORKER_DIR (the tests, whose
+// executables are elsewhere in the build), else this executable's own directory.
+std::string workerDir(const std::string& option) {
+  if (!option.empty()) return option;
+  if (const char* env = std::getenv("WHEELSET_WORKER_DIR"); env && *env) return env;
+  return ownExecutableDir();
+}
+
 }  // namespace
 
 JobManager::JobManager(JobStore& store, const JobManagerOptions& options)
-    : store_(store), options_(options), executor_(options.workers, options.queue_capacity) {}
+    : store_(store), options_(options), worker_dir_(workerDir(options.worker_dir)),
+      executor_(options.workers, options.queue_capacity) {
+  // A worker that died leaves its stdin pipe without a reader: the write must fail (EPIPE), not
+  // end the server. Process-wide; children get the default back (child_process.cpp).
+  std::signal(SIGPIPE, SIG_IGN);
+}
+
+bool JobManager::runsOnMpi(const v1::JobRequest& request) const {
+  return request.has_study() && !options_.mpi_study_command.empty() && mpiCanRun(toStudySpec(request.study()));
+}
 
 JobManager::~JobManager() { shutdown(); }
 
@@ -182,42 +204,56 @@ void JobManager::run(const std::string& job_id) {
     done();  // cancelled while queued, or the start could not be stored (beginRun logs which)
     return;
   }
-  JobContext ctx;
-  ctx.threads = options_.threads_per_job;
-  ctx.mpi_study_command = options_.mpi_study_command;
-  ctx.store = &store_;
   // Whether the work stopped short: a job whose work saw no cancellation completed, and keeps
   // SUCCEEDED even when a cancel or the shutdown came after its last step.
   bool stopped_early = false;
-  ctx.cancelled = [&] {
-    const bool c = flags->token.cancelled();
-    stopped_early = stopped_early || c;
-    return c;
-  };
-  const CancellationScope scope(&flags->token);
-  ctx.progress = [&](v1::JobEvent e) {
-    store_.appendEvent(job_id, std::move(e));
-    notify();
-  };
   v1::JobState final_state = v1::JOB_STATE_SUCCEEDED;
   std::string message = "succeeded", error;
-  v1::JobResult result;
-  bool has_result = false;
+  std::optional<v1::JobResult> result;
   try {
-    result = runJob(get(job_id).request(), ctx);
-    has_result = result.kind_case() != v1::JobResult::KIND_NOT_SET;
-  } catch (const CancelledError&) {
-    stopped_early = true;  // stopped inside the models: no result
-  } catch (const ValidationError& e) {
-    final_state = v1::JOB_STATE_FAILED;
-    error = e.what();
-  } catch (const ConvergenceError& e) {
-    final_state = v1::JOB_STATE_FAILED;
-    error = std::string("did not converge: ") + e.what();
-  } catch (const std::exception& e) {
-    final_state = v1::JOB_STATE_FAILED;
-    error = e.what();
+    const v1::JobRequest request = get(job_id).request();
+    JobContext ctx;
+    ctx.threads = options_.threads_per_job;
+    ctx.progress = [&](v1::JobEvent e) {
+      store_.appendEvent(job_id, std::move(e));
+      notify();
+    };
+    if (runsOnMpi(request)) {
+      // mpirun's own processes do the work; the server only waits for them (mpi_study.hpp).
+      ctx.mpi_study_command = options_.mpi_study_command;
+      logLine({{"event", "mpi_study"}, {"job_id", job_id}, {"command", ctx.mpi_study_command},
+               {"cases", optimiser::studyPoints(toStudySpec(request.study())).size()}});
+      ctx.cancelled = [&] {
+        const bool c = flags->token.cancelled();
+        stopped_early = stopped_early || c;
+        return c;
+      };
+      result = runStudy(request.study(), ctx);
+    } else {
+      ctx.cancelled = [&] { return flags->token.cancelled(); };  // the worker says whether it stopped short
+      WorkerOptions w;
+      w.worker_dir = worker_dir_;
+      w.threads = options_.threads_per_job;
+      w.memory_limit_bytes = workerMemoryLimit(estimateJob(request).peak_bytes, options_.threads_per_job);
+      WorkerOutcome o = runInWorker(request, cachedEntriesFor(store_, request), ctx, w);
+      stopped_early = o.stopped_early;
+      if (o.failure) {
+        final_state = v1::JOB_STATE_FAILED;
+        error = o.failure->message;
+      }
+      result = std::move(o.result);
+      if (result) storeComputedValues(store_, request, *result);
+    }
+  } catch (...) {
+    const Failure f = currentJobFailure();
+    if (f.cls == FailureClass::kCancelled) {
+      stopped_early = true;  // stopped inside the models: no result
+    } else {
+      final_state = v1::JOB_STATE_FAILED;
+      error = f.message;
+    }
   }
+  const bool has_result = result && result->kind_case() != v1::JobResult::KIND_NOT_SET;
   if (final_state == v1::JOB_STATE_SUCCEEDED && stopped_early && flags->interrupt) {
     final_state = v1::JOB_STATE_INTERRUPTED;
     error = "the server shut down while the job ran; RerunJob re-runs it";
@@ -226,7 +262,7 @@ void JobManager::run(const std::string& job_id) {
     error = "cancelled while running (the result holds what was done)";
   }
   if (final_state != v1::JOB_STATE_SUCCEEDED) message = error;
-  recordOutcome(job_id, final_state, message, error, has_result ? &result : nullptr);
+  recordOutcome(job_id, final_state, message, error, has_result ? &*result : nullptr);
   done();
   afterJob();
 }

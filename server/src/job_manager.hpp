@@ -1,10 +1,11 @@
 #pragma once
-// Jobs: accepted into the store, queued on the bounded executor, run there (never on an RPC
-// thread), their progress appended to the store as events, watched through it. Cancellation
-// reaches inside the models: each running job has a CancellationToken installed on its thread
-// (numerics/cancellation.hpp), checked by the integrators, the evaluator, the batch and study
-// loops and the Ipopt and Ceres iterations, so a cancel or a shutdown stops any job within
-// milliseconds. A job that completed before the cancel or the signal keeps SUCCEEDED.
+// Jobs: accepted into the store, queued on the bounded executor, each run in a worker process of
+// its own (worker_process.hpp: a crash, bad_alloc or OOM kill fails that job only; Ipopt's one
+// solve per process holds per job) while the executor's thread relays its events to the store
+// and records its outcome; MPI studies run under mpirun (mpi_study.hpp). A cancel or a shutdown
+// sends the worker SIGTERM (SIGKILL after kWorkerStopGrace): its token stops the work at the
+// models' next check and it returns what it has. A job that completed before the cancel or the
+// signal keeps SUCCEEDED.
 
 #include <atomic>
 #include <chrono>
@@ -30,6 +31,9 @@ struct JobManagerOptions {
   // "mpirun -np 8 --hostfile hosts build/clients/mpi/wheelset-mpi-study".
   std::string mpi_study_command;
   ServerLimits limits = ServerLimits::defaults();  // a job over limits.job is refused (budget.hpp)
+  // Where wheelset-job-worker and wheelset-optimise-worker are: "" = WHEELSET_WORKER_DIR, else
+  // this executable's directory (worker_process.hpp).
+  std::string worker_dir = {};
 };
 
 class JobManager {
@@ -83,6 +87,9 @@ class JobManager {
     CancellationToken token;  // installed on the job's thread; cancelled by cancel() and shutdown()
   };
   void run(const std::string& job_id);
+  // A study for the MPI command runs there, waited for on the job's thread; every other job runs
+  // in a worker process (worker_process.hpp).
+  bool runsOnMpi(const v1::JobRequest& request) const;
   // The store's side of run() (the end of job_manager.cpp): QUEUED -> RUNNING, false when the
   // job is not to run; the final state, FAILED without the result when that does not fit, kept
   // for a retry when nothing can be written; after each job, the retries and the retention.
@@ -97,6 +104,7 @@ class JobManager {
 
   JobStore& store_;
   JobManagerOptions options_;
+  std::string worker_dir_;
   std::mutex mutex_;
   std::condition_variable cv_;
   std::uint64_t generation_ = 0;  // bumped on every event written

@@ -4,13 +4,10 @@
 #include <cmath>
 #include <limits>
 #include <map>
-#include <stdexcept>
 #include <thread>
 
 #include "analysis_translate.hpp"
 #include "evaluation.hpp"
-#include "job_store.hpp"
-#include "log.hpp"
 #include "mpi_study.hpp"
 #include "report_message.hpp"
 #include "translate.hpp"
@@ -50,7 +47,6 @@ v1::JobResult runStudyOnMpi(const optimiser::StudySpec& spec, std::size_t cases,
   started.set_evaluations_total(static_cast<std::int64_t>(cases));
   started.set_message("on MPI: " + ctx.mpi_study_command);
   ctx.progress(started);
-  logLine({{"event", "mpi_study"}, {"command", ctx.mpi_study_command}, {"cases", cases}});
   const optimiser::StudyResult r = runMpiStudy(ctx.mpi_study_command, spec, ctx.threads, ctx.cancelled);
   v1::JobResult result;
   auto* study = result.mutable_study();
@@ -61,9 +57,7 @@ v1::JobResult runStudyOnMpi(const optimiser::StudySpec& spec, std::size_t cases,
     e.ok = row.outcome.ok;
     e.error = row.outcome.error;
     e.values = row.outcome.values;
-    AnalysisCase c = spec.base;
-    for (std::size_t i = 0; i < spec.variables.size(); ++i) c.set(spec.variables[i].name, row.inputs[i]);
-    e.case_json = c.toJson().dump();
+    e.case_json = studyCase(spec, row.inputs).toJson().dump();
     fillCaseResult(out->mutable_result(), e);
   }
   study->set_failed(r.failed);
@@ -76,6 +70,14 @@ v1::JobResult runStudyOnMpi(const optimiser::StudySpec& spec, std::size_t cases,
   return result;
 }
 
+}  // namespace
+
+AnalysisCase studyCase(const optimiser::StudySpec& spec, const std::vector<double>& point) {
+  AnalysisCase c = spec.base;
+  for (std::size_t i = 0; i < spec.variables.size(); ++i) c.set(spec.variables[i].name, point[i]);
+  return c;
+}
+
 v1::JobResult runStudy(const v1::StartStudyRequest& r, const JobContext& ctx) {
   optimiser::StudySpec spec = toStudySpec(r);
   const auto points = optimiser::studyPoints(spec);
@@ -86,12 +88,11 @@ v1::JobResult runStudy(const v1::StartStudyRequest& r, const JobContext& ctx) {
   for (std::size_t begin = 0; begin < points.size(); begin += chunk) {
     if (ctx.cancelled()) break;
     const std::size_t end = std::min(points.size(), begin + chunk);
-    std::vector<AnalysisCase> cases(end - begin, spec.base);
-    for (std::size_t k = begin; k < end; ++k)
-      for (std::size_t i = 0; i < spec.variables.size(); ++i) cases[k - begin].set(spec.variables[i].name, points[k][i]);
+    std::vector<AnalysisCase> cases;
+    for (std::size_t k = begin; k < end; ++k) cases.push_back(studyCase(spec, points[k]));
     std::vector<Evaluated> evaluated;
     try {
-      evaluated = evaluateMany(*ctx.store, cases, spec.outputs, ctx.threads);
+      evaluated = evaluateMany(*ctx.cache, cases, spec.outputs, ctx.threads);
     } catch (const CancelledError&) {
       (void)ctx.cancelled();  // records the stop; the rows done so far are the result
       break;
@@ -110,48 +111,11 @@ v1::JobResult runStudy(const v1::StartStudyRequest& r, const JobContext& ctx) {
   return result;
 }
 
-v1::JobResult runOptimisation(const v1::StartOptimisationRequest& r, const JobContext& ctx) {
-  const optimiser::DesignProblem problem = toDesignProblem(r);
-  optimiser::DesignOptions options = toDesignOptions(r);
-  options.threads = ctx.threads;
-  double best = std::numeric_limits<double>::infinity();
-  std::map<std::string, double> best_point;
-  options.nlp.progress = [&](const optimiser::NlpProgress& p) {
-    v1::JobEvent e;
-    e.set_iteration(p.iteration);
-    e.set_start(p.start);
-    e.set_objective(p.objective);
-    e.set_infeasibility(p.infeasibility);
-    e.set_evaluations_done(p.evaluations);
-    std::map<std::string, double> point;
-    for (std::size_t i = 0; i < p.x.size() && i < problem.variables.size(); ++i) point[problem.variables[i].name] = p.x[i];
-    for (const auto& [k, v] : point) (*e.mutable_current_point())[k] = v;
-    if (p.infeasibility <= options.nlp.constraint_tolerance && p.objective < best) {
-      best = p.objective;
-      best_point = point;
-    }
-    for (const auto& [k, v] : best_point) (*e.mutable_best_point())[k] = v;
-    e.set_best_objective(best_point.empty() ? std::nan("") : best);
-    ctx.progress(e);
-    return !ctx.cancelled();
-  };
-  const optimiser::DesignResult d = optimiser::optimiseDesign(problem, options);
-  v1::JobResult result;
-  auto* o = result.mutable_optimisation();
-  o->set_status(std::string(optimiser::toString(d.status)));
-  o->set_message(d.message);
-  fill(o->mutable_optimum(), d.optimum);
-  fill(o->mutable_reference(), d.reference);
-  o->set_iterations(d.iterations);
-  o->set_evaluations(d.evaluations);
-  return result;
-}
-
 v1::JobResult runForced(const v1::StartForcedRequest& r, const JobContext& ctx) {
   const ForcedSpec spec = toForcedSpec(r);
   v1::JobResult result;
   if (ctx.cancelled()) return result;
-  const Evaluated e = evaluateOne(*ctx.store, spec.analysis_case, spec.outputs);
+  const Evaluated e = evaluateOne(*ctx.cache, spec.analysis_case, spec.outputs);
   auto* f = result.mutable_forced();
   for (const auto& [k, v] : e.values) (*f->mutable_values())[k] = v;
   f->set_static_friction(e.static_friction);
@@ -166,6 +130,8 @@ v1::JobResult runForced(const v1::StartForcedRequest& r, const JobContext& ctx) 
 
 // A fit's progress as a job event (identify, calibrate): its label, iteration, cost and
 // evaluations; the fit stops at its next iteration once the job is cancelled.
+namespace {
+
 optimiser::FitMonitor fitEvents(const JobContext& ctx) {
   return [&ctx](const std::string& label, const optimiser::FitProgress& p) {
     v1::JobEvent e;
@@ -177,6 +143,8 @@ optimiser::FitMonitor fitEvents(const JobContext& ctx) {
     return !ctx.cancelled();
   };
 }
+
+}  // namespace
 
 // Any analysis of one case (e.g. forced in the time domain), the Hopf diagram, an identification
 // or the calibration. A cancellation stops the fits at their next Ceres iteration (they keep the
@@ -202,16 +170,5 @@ v1::JobResult runAnalysisJob(const v1::StartAnalysisRequest& r, const JobContext
   return result;
 }
 
-}  // namespace
-
-v1::JobResult runJob(const v1::JobRequest& r, const JobContext& ctx) {
-  switch (r.kind_case()) {
-    case v1::JobRequest::kStudy: return runStudy(r.study(), ctx);
-    case v1::JobRequest::kOptimisation: return runOptimisation(r.optimisation(), ctx);
-    case v1::JobRequest::kForced: return runForced(r.forced(), ctx);
-    case v1::JobRequest::kAnalysis: return runAnalysisJob(r.analysis(), ctx);
-    default: throw std::runtime_error("the stored request has no kind");
-  }
-}
 
 }  // namespace wheelset::server

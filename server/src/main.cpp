@@ -36,7 +36,9 @@ const char* kUsage =
     "  --store FILE      SQLite job store (created if absent; WAL mode); required\n"
     "  --listen ADDR     listen address (default 127.0.0.1:50051, loopback; port 0 picks a free\n"
     "                    port, logged as {\"event\":\"listening\",\"port\":N})\n"
-    "  --workers N       jobs run at once (default 2; Ipopt solves are serialised regardless)\n"
+    "  --workers N       jobs run at once, each in a worker process (default 2)\n"
+    "  --worker-dir DIR  where wheelset-job-worker and wheelset-optimise-worker are (default: this\n"
+    "                    program's directory)\n"
     "  --queue N         jobs waiting for a worker before RESOURCE_EXHAUSTED (default 16)\n"
     "  --threads N       OpenMP threads per job and per BatchEvaluate (default 0 = all cores)\n"
     "  --mpi-study CMD   run design-study jobs as CMD followed by the study's options, e.g.\n"
@@ -140,6 +142,9 @@ int main(int argc, char** argv) {
     } else if (a == "--queue") {
       if (!value(&v) || !parseInt(v, 0, 100000, &job_options.queue_capacity))
         return usageError("--queue is 0..100000, got '" + v + "'");
+    } else if (a == "--worker-dir") {
+      if (!value(&job_options.worker_dir) || job_options.worker_dir.empty())
+        return usageError("--worker-dir needs a directory");
     } else if (a == "--mpi-study") {
       if (!value(&job_options.mpi_study_command) || job_options.mpi_study_command.empty())
         return usageError("--mpi-study needs a command");

@@ -1,25 +1,22 @@
 #include "mpi_study.hpp"
 
 #include <fcntl.h>
-#include <signal.h>
-#include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <chrono>
 #include <climits>
-#include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <stdexcept>
 #include <thread>
 #include <vector>
 
+#include "child_process.hpp"
 #include "wheelset/numerics/validation.hpp"
-
-extern char** environ;
 
 namespace wheelset::server {
 
@@ -79,47 +76,24 @@ optimiser::StudyResult runMpiStudy(const std::string& command, const optimiser::
   script.append(command).append(" \"$@\"");
   std::vector<std::string> args = {"/bin/sh", "-c", script, "wheelset-mpi-study"};
   for (auto& o : programOptions(spec, threads, dir)) args.push_back(std::move(o));
-  std::vector<char*> argv;
-  for (auto& a : args) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  posix_spawn_file_actions_t files;
-  posix_spawn_file_actions_init(&files);
-  posix_spawn_file_actions_addopen(&files, STDIN_FILENO, "/dev/null", O_RDONLY, 0);
-  posix_spawn_file_actions_addopen(&files, STDOUT_FILENO, (dir + "/out.json").c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0600);
-  posix_spawn_file_actions_addopen(&files, STDERR_FILENO, (dir + "/err.txt").c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0600);
-  posix_spawnattr_t attr;
-  posix_spawnattr_init(&attr);
-  posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETPGROUP | POSIX_SPAWN_SETSIGMASK);
-  posix_spawnattr_setpgroup(&attr, 0);  // its own group: a cancel reaches mpirun and its ranks
-  sigset_t none;
-  sigemptyset(&none);
-  posix_spawnattr_setsigmask(&attr, &none);  // the server blocks SIGTERM in its threads; the child must not
-  pid_t pid = 0;
-  const int spawned = posix_spawn(&pid, "/bin/sh", &files, &attr, argv.data(), environ);
-  posix_spawn_file_actions_destroy(&files);
-  posix_spawnattr_destroy(&attr);
-  if (spawned != 0) throw std::runtime_error("cannot start the MPI study command: " + std::string(strerror(spawned)));
-
-  int status = 0;
-  bool stopped = false;
-  auto terminate_at = std::chrono::steady_clock::time_point::max();
-  while (waitpid(pid, &status, WNOHANG) == 0) {
-    if (!stopped && cancelled()) {
-      kill(-pid, SIGTERM);
-      stopped = true;
-      terminate_at = std::chrono::steady_clock::now() + kTerminateGrace;
-    }
-    if (stopped && std::chrono::steady_clock::now() > terminate_at) kill(-pid, SIGKILL);
+  ChildProcess child(std::move(args),
+                     {{STDIN_FILENO, "/dev/null", O_RDONLY},
+                      {STDOUT_FILENO, dir + "/out.json", O_WRONLY | O_CREAT | O_TRUNC},
+                      {STDERR_FILENO, dir + "/err.txt", O_WRONLY | O_CREAT | O_TRUNC}},
+                     "the MPI study command");
+  std::optional<int> exited;
+  while (!(exited = child.poll())) {
+    if (!child.stopRequested() && cancelled()) child.requestStop(kTerminateGrace);
+    child.escalate();
     std::this_thread::sleep_for(kPoll);
   }
+  const int status = *exited;
+  const bool stopped = child.stopRequested();
   optimiser::StudyResult result;
   if (stopped) return result;
   if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
     std::string why = "the MPI study command failed (";
-    why.append(WIFEXITED(status) ? "exit " : "signal ")
-        .append(std::to_string(WIFEXITED(status) ? WEXITSTATUS(status) : WTERMSIG(status)))
-        .append("): ")
-        .append(tail(dir + "/err.txt"));
+    why.append(ChildProcess::describe(status)).append("): ").append(tail(dir + "/err.txt"));
     throw std::runtime_error(why);
   }
   std::ifstream out(dir + "/out.json");

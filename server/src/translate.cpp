@@ -292,29 +292,6 @@ ForcedSpec toForcedSpec(const v1::StartForcedRequest& r) {
   return s;
 }
 
-v1::JobKind jobKind(const v1::JobRequest& r) {
-  switch (r.kind_case()) {
-    case v1::JobRequest::kStudy: return v1::JOB_KIND_STUDY;
-    case v1::JobRequest::kOptimisation: return v1::JOB_KIND_OPTIMISATION;
-    case v1::JobRequest::kForced: return v1::JOB_KIND_FORCED;
-    case v1::JobRequest::kAnalysis: return v1::JOB_KIND_ANALYSIS;
-    default: return v1::JOB_KIND_UNSPECIFIED;
-  }
-}
-
-void validateJobRequest(const v1::JobRequest& r) {
-  switch (r.kind_case()) {
-    case v1::JobRequest::kStudy: (void)toStudySpec(r.study()); return;
-    case v1::JobRequest::kOptimisation:
-      (void)toDesignProblem(r.optimisation());
-      (void)toDesignOptions(r.optimisation());
-      return;
-    case v1::JobRequest::kForced: (void)toForcedSpec(r.forced()); return;
-    case v1::JobRequest::kAnalysis: (void)toAnalysis(r.analysis()); return;
-    default: throw ValidationError("request", "empty", "a job request names its kind");
-  }
-}
-
 void fill(v1::DesignPoint* out, const optimiser::DesignPoint& p) {
   for (const auto& [k, v] : p.variables) (*out->mutable_variables())[k] = v;
   out->set_objective(p.objective);
