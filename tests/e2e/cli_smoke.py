@@ -137,7 +137,7 @@ class CliSmoke(unittest.TestCase):
     def test_bad_input_names_the_field(self):
         for args, field in ((["modes", "--wear", "x"], "--wear"),
                             (["modes", "--crown-position", "nan"], "--crown-position"),
-                            (["receptance", "--fmin", "-1"], "f_min"),
+                            (["receptance", "--fmin", "-1"], "--fmin"),
                             (["spectra", "--speed", "0"], "--speed"),
                             (["frf", "--pads", "soft"], "--pads"),
                             (["modes", "--bogus", "1"], "option"),
