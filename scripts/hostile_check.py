@@ -35,7 +35,7 @@ import time
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 RPC_TIMEOUT_S = 10.0
-STARTUP_TIMEOUT_S = 15.0
+STARTUP_TIMEOUT_S = 60.0     # a restart on a loaded machine replays the store
 SETTLE_TIMEOUT_S = 60.0       # every accepted job finished after the last restart
 ANSWER_SLACK_S = 1.0          # a hostile request is answered within its budget + this
 P99_FACTOR = 2.0              # normal p99 under hostile load against the quiet run
@@ -77,6 +77,7 @@ def free_port():
 
 class Server:
     """One store and port, restarted across kills; the peak RSS of every life."""
+    started = []  # every process started, killed at the end whatever happened
 
     def __init__(self, work, port):
         self.work, self.port, self.proc, self.peaks_mb, self.lives = work, port, None, [], 0
@@ -88,6 +89,7 @@ class Server:
                                       "--max-request-memory-mb", str(REQUEST_MEMORY_MB)],
                                      stdout=subprocess.DEVNULL, stderr=self.log)
         self.lives += 1
+        Server.started.append(self.proc)
         ch = grpc.insecure_channel(f"127.0.0.1:{self.port}")
         grpc.channel_ready_future(ch).result(timeout=STARTUP_TIMEOUT_S)
         ch.close()
@@ -228,6 +230,15 @@ def hostile_round(stub, accepted):
 
 
 def main():
+    try:
+        return run_check()
+    finally:
+        for p in Server.started:
+            if p.poll() is None:
+                p.kill()
+
+
+def run_check():
     rng = random.Random(args.seed)
     work = tempfile.mkdtemp(prefix="wheelset-hostile-")
     port = free_port()
