@@ -5,6 +5,7 @@
 #include <atomic>
 #include <exception>
 #include <mutex>
+#include <new>
 #include <optional>
 
 #include "wheelset/numerics/cancellation.hpp"
@@ -22,6 +23,7 @@ std::vector<CaseOutcome> evaluateBatch(const std::vector<AnalysisCase>& cases, c
   // The caller's cancellation in every thread; a stopped case stops the batch (parallel_for.hpp).
   const CancellationToken* token = currentCancellation();
   std::atomic<bool> stopped{false};
+  std::atomic<bool> out_of_memory{false};
   std::optional<CancelledError> stop;
 #pragma omp parallel num_threads(n)
   {
@@ -40,6 +42,10 @@ std::vector<CaseOutcome> evaluateBatch(const std::vector<AnalysisCase>& cases, c
         const std::lock_guard<std::mutex> lock(progress_mutex);
         if (!stopped.exchange(true)) stop.emplace(e);
         continue;
+      } catch (const std::bad_alloc&) {
+        out_of_memory = true;  // the process's state, not this case's: as in parallelFor
+        stopped = true;
+        continue;
       } catch (const std::exception& e) {
         o.error = e.what();
       } catch (...) {
@@ -51,6 +57,7 @@ std::vector<CaseOutcome> evaluateBatch(const std::vector<AnalysisCase>& cases, c
       }
     }
   }
+  if (out_of_memory) throw std::bad_alloc();
   if (stop) throw *stop;
   return out;
 }

@@ -4,6 +4,7 @@
 
 #include <atomic>
 #include <exception>
+#include <new>
 #include <optional>
 
 #include "wheelset/numerics/cancellation.hpp"
@@ -26,6 +27,7 @@ std::vector<std::string> parallelFor(std::size_t count, int threads, const std::
   // once one task is stopped by it, the remaining tasks are skipped and the loop rethrows.
   const CancellationToken* token = currentCancellation();
   std::atomic<bool> stopped{false};
+  std::atomic<bool> out_of_memory{false};
   std::optional<CancelledError> stop;
   // Each index writes only its own slot: no reduction across threads, so the results do not
   // depend on the number of threads or the schedule.
@@ -38,6 +40,11 @@ std::vector<std::string> parallelFor(std::size_t count, int threads, const std::
     } catch (const CancelledError& e) {
 #pragma omp critical(wheelset_parallel_for_stop)
       if (!stopped.exchange(true)) stop.emplace(e);
+    } catch (const std::bad_alloc&) {
+      // Out of memory is the process's state, not this task's: the rest would fail the same way
+      // (under a job worker's memory limit the job fails "out of memory").
+      out_of_memory = true;
+      stopped = true;
     } catch (const std::exception& e) {
       errors[static_cast<std::size_t>(k)] = e.what();
       if (errors[static_cast<std::size_t>(k)].empty()) errors[static_cast<std::size_t>(k)] = "unknown error";
@@ -45,6 +52,7 @@ std::vector<std::string> parallelFor(std::size_t count, int threads, const std::
       errors[static_cast<std::size_t>(k)] = "unknown error";
     }
   }
+  if (out_of_memory) throw std::bad_alloc();
   if (stop) throw *stop;
   return errors;
 }

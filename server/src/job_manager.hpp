@@ -24,7 +24,7 @@
 namespace wheelset::server {
 
 struct JobManagerOptions {
-  int workers = 2;          // concurrent jobs (Ipopt solves are serialised by the optimiser)
+  int workers = 2;          // concurrent jobs, each in its own worker process
   int queue_capacity = 16;  // jobs waiting for a worker; RESOURCE_EXHAUSTED beyond
   int threads_per_job = 0;  // OpenMP threads inside a job, 0 = all cores
   // Design studies go to this MPI launch command (mpi_study.hpp) when set, e.g.

@@ -2,7 +2,9 @@
 // of the thread count.
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <cmath>
+#include <new>
 #include <stdexcept>
 
 #include "wheelset/optimiser/parallel_for.hpp"
@@ -23,6 +25,27 @@ TEST(ParallelFor, FillsEverySlotOnceAndIsolatesErrors) {
     EXPECT_EQ(calls[k], 1) << k;
     if (k % 10 == 3) EXPECT_EQ(errors[k], "task " + std::to_string(k) + " failed");
     else EXPECT_TRUE(errors[k].empty()) << k;
+  }
+}
+
+TEST(ParallelFor, OutOfMemoryInOneTaskStopsTheLoopAndIsRethrown) {
+  // Not a task error: the process is out of memory (a job worker's limit), so the tasks not yet
+  // begun are skipped and the caller sees the std::bad_alloc.
+  constexpr std::size_t kTasks = 1000;
+  constexpr std::size_t kFailing = 5;
+  for (int threads : {1, 2}) {
+    std::atomic<std::size_t> ran{0};
+    EXPECT_THROW(parallelFor(kTasks, threads,
+                             [&](std::size_t k) {
+                               ++ran;
+                               if (k == kFailing) throw std::bad_alloc();
+                             }),
+                 std::bad_alloc);
+    // On one thread the order is fixed: the tasks after the failing one never start. (On two,
+    // the other thread may finish these trivial tasks before the failure is seen.)
+    if (threads == 1) {
+      EXPECT_EQ(ran.load(), kFailing + 1);
+    }
   }
 }
 

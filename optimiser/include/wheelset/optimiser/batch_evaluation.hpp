@@ -23,7 +23,8 @@ struct CaseOutcome {
 using BatchProgress = std::function<void(std::size_t done, std::size_t total)>;
 
 /// threads: 0 = all cores. The caller's cancellation token reaches every case; when it stops one,
-/// the batch throws that CancelledError (the cases are not failures).
+/// the batch throws that CancelledError (the cases are not failures). A std::bad_alloc in a case
+/// stops the batch the same way and is rethrown.
 std::vector<CaseOutcome> evaluateBatch(const std::vector<AnalysisCase>& cases, const std::vector<CaseOutput>& outputs,
                                        int threads = 0, const BatchProgress& progress = {});
 

@@ -18,7 +18,8 @@ int resolveThreads(int requested);
 /// Runs task(k) for k in [0, count) on `threads` threads (0: all cores). Returns one entry per
 /// task: empty on success, the exception's message otherwise. The caller's cancellation token
 /// (numerics/cancellation.hpp) is installed in every task; a task stopped by it is not a task
-/// error: the tasks not yet begun are skipped and the CancelledError is rethrown.
+/// error: the tasks not yet begun are skipped and the CancelledError is rethrown. Likewise a
+/// std::bad_alloc (out of memory is the process's, not the task's): rethrown after the loop.
 std::vector<std::string> parallelFor(std::size_t count, int threads, const std::function<void(std::size_t)>& task);
 
 }  // namespace wheelset::optimiser
