@@ -5,6 +5,7 @@
 #include <sys/resource.h>
 #include <unistd.h>
 
+#include <atomic>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -29,6 +30,11 @@ constexpr int kExitUsage = 2;       // bad arguments: a server and worker of dif
 constexpr int kExitBadInput = 3;    // no request, or malformed frames on stdin
 constexpr int kExitParentGone = 4;  // the server died before the worker could arrange to follow it
 constexpr int kExitOutputGone = 5;  // the server stopped reading (it died or gave up on the job)
+
+// The job's phase, for the race between its end and a SIGTERM.
+constexpr int kWorking = 0;
+constexpr int kDone = 1;
+constexpr int kStopped = 2;
 
 // The test hook's allocation block: large enough to reach any limit in a few dozen steps.
 constexpr std::size_t kHookBlockBytes = std::size_t{64} << 20;
@@ -113,11 +119,17 @@ int workerMain(int argc, char** argv, const char* name, const WorkerBody& body) 
   sigemptyset(&term);
   sigaddset(&term, SIGTERM);
   pthread_sigmask(SIG_BLOCK, &term, nullptr);
+  // Whether the stop came while the job worked: the signal thread and the end of the work race
+  // for it once, so a job whose work finished before the signal keeps its full result (R), and
+  // one signalled during its work ends stopped (P) even if its last check came before the signal
+  // or the stop was seen only inside the models (an Ipopt evaluation, a fit's residuals).
+  static std::atomic<int> phase{kWorking};  // static: the detached thread may outlive this frame
   CancellationToken token;
   std::thread([term, token] {
     int sig = 0;
     sigwait(&term, &sig);
-    token.cancel("the job was stopped (SIGTERM)");
+    int working = kWorking;
+    if (phase.compare_exchange_strong(working, kStopped)) token.cancel("the job was stopped (SIGTERM)");
   }).detach();
 
   if (args.memory_limit_bytes > 0) {
@@ -150,15 +162,10 @@ int workerMain(int argc, char** argv, const char* name, const WorkerBody& body) 
   }
 
   Output out;
-  bool stopped_early = false;  // the work saw the stop (then its result is partial)
   JobContext ctx;
   ctx.threads = args.threads;
   ctx.cache = &cache;
-  ctx.cancelled = [&] {
-    const bool c = token.cancelled();
-    stopped_early = stopped_early || c;
-    return c;
-  };
+  ctx.cancelled = [&] { return token.cancelled(); };
   ctx.progress = [&](const v1::JobEvent& e) { out.write(FrameKind::kEvent, e.SerializeAsString()); };
   std::string end;
   FrameKind end_kind = FrameKind::kFailure;
@@ -166,7 +173,8 @@ int workerMain(int argc, char** argv, const char* name, const WorkerBody& body) 
     const CancellationScope scope(&token);
     if (const char* hook = std::getenv("WHEELSET_WORKER_TEST_HOOK")) runTestHook(hook);
     const v1::JobResult result = body(request, ctx);
-    end_kind = stopped_early ? FrameKind::kPartialResult : FrameKind::kResult;
+    int working = kWorking;
+    end_kind = phase.compare_exchange_strong(working, kDone) ? FrameKind::kResult : FrameKind::kPartialResult;
     end = result.SerializeAsString();
   } catch (...) {
     const Failure f = currentJobFailure(args.memory_limit_bytes);
