@@ -48,6 +48,9 @@ SCHEDULING_SLACK_S = 0.25
 # forced response is 8e6 RK4 steps, some 4 s of one core.
 LONG_DURATION_S = 2000.0
 BATCH_CASES, BATCH_DEADLINE_S = 60, 1.0   # 60 time-domain cases ~ 5 s of work
+# The Evaluate in flight at SIGTERM must outlast the 5 s grace by far: 6000 s of time domain is
+# 2.4e7 RK4 steps, some 13 s of one core (within the 30 s call budget, about 1 GB).
+EVALUATE_DURATION_S = 6000.0
 MAX_WATCHERS = 2
 TEST_BUDGET_S = 90.0
 
@@ -149,7 +152,7 @@ def main():
 
         def evaluate():
             try:
-                stub.Evaluate(pb.EvaluateRequest(case=long_case(3000.0), outputs=["traction_force_rms_time_n"]),
+                stub.Evaluate(pb.EvaluateRequest(case=long_case(EVALUATE_DURATION_S), outputs=["traction_force_rms_time_n"]),
                               timeout=60)
                 outcome["code"] = grpc.StatusCode.OK
             except grpc.RpcError as e:
