@@ -3,10 +3,13 @@
 #include "evaluation.hpp"
 #include "job_runner.hpp"
 #include "translate.hpp"
+#include "wheelset/numerics/cancellation.hpp"
 
 namespace wheelset::server {
 
 namespace {
+
+constexpr std::size_t kLookupsPerCancellationCheck = 64;  // some 2 ms of lookups
 
 v1::CaseResult entry(const std::string& case_json, const std::map<std::string, double>& values) {
   v1::CaseResult e;
@@ -23,8 +26,11 @@ std::vector<v1::CaseResult> cachedEntriesFor(JobStore& store, const v1::JobReque
   if (request.has_study()) {
     const optimiser::StudySpec spec = toStudySpec(request.study());
     const std::string key = outputsKey(spec.outputs);
-    for (const auto& point : optimiser::studyPoints(spec)) {
-      const std::string json = studyCase(spec, point).toJson().dump();
+    const auto points = optimiser::studyPoints(spec);
+    for (std::size_t k = 0; k < points.size(); ++k) {
+      // 30 000 cases take about a second to look up: a cancel stops the lookup.
+      if (k % kLookupsPerCancellationCheck == 0) checkCancelled("the study's evaluation-cache lookup");
+      const std::string json = studyCase(spec, points[k]).toJson().dump();
       if (auto hit = cache.lookup(json, key)) hits.push_back(entry(json, *hit));
     }
   } else if (request.has_forced()) {

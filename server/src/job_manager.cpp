@@ -210,6 +210,9 @@ void JobManager::run(const std::string& job_id) {
   v1::JobState final_state = v1::JOB_STATE_SUCCEEDED;
   std::string message = "succeeded", error;
   std::optional<v1::JobResult> result;
+  // The server's own part of the job (the cache lookup of a large study before its worker starts)
+  // stops at a cancel too.
+  const CancellationScope scope(&flags->token);
   try {
     const v1::JobRequest request = get(job_id).request();
     JobContext ctx;

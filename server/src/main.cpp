@@ -40,7 +40,7 @@ const char* kUsage =
     "  --worker-dir DIR  where wheelset-job-worker and wheelset-optimise-worker are (default: this\n"
     "                    program's directory)\n"
     "  --queue N         jobs waiting for a worker before RESOURCE_EXHAUSTED (default 16)\n"
-    "  --threads N       OpenMP threads per job and per BatchEvaluate (default 0 = all cores)\n"
+    "  --threads N       OpenMP threads per job (default 0 = all cores; a BatchEvaluate runs on one)\n"
     "  --mpi-study CMD   run design-study jobs as CMD followed by the study's options, e.g.\n"
     "                    \"mpirun -np 8 --hostfile hosts build/clients/mpi/wheelset-mpi-study\"\n"
     "                    (its ranks and threads; the evaluation cache is not used for them)\n"
@@ -210,7 +210,7 @@ int main(int argc, char** argv) {
   job_options.limits = limits;
   JobManager jobs(*store, job_options);
   const auto interrupted = jobs.recover();
-  WheelsetService service(*store, jobs, ServiceOptions{token, threads, quick_slots, max_watchers, limits});
+  WheelsetService service(*store, jobs, ServiceOptions{token, quick_slots, max_watchers, limits});
 
   grpc::EnableDefaultHealthCheckService(true);
   grpc::reflection::InitProtoReflectionServerBuilderPlugin();

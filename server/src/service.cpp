@@ -13,7 +13,6 @@
 #include "result_reader.hpp"
 #include "rpc_error.hpp"
 #include "translate.hpp"
-#include "wheelset/optimiser/parallel_for.hpp"
 #include "wheelset/numerics/numerical_error.hpp"
 #include "wheelset/numerics/scalar_root.hpp"
 #include "wheelset/numerics/validation.hpp"
@@ -104,6 +103,7 @@ grpc::Status statusOfCurrentException() {
 }
 
 namespace {
+constexpr int kBatchThreads = 1;
 int resolveSlots(int n) { return n > 0 ? n : std::max(1, static_cast<int>(std::thread::hardware_concurrency())); }
 }  // namespace
 
@@ -196,14 +196,13 @@ grpc::Status WheelsetService::BatchEvaluate(grpc::ServerContext* ctx, const v1::
     WorkEstimate budget;
     for (std::size_t i = 0; i < b.cases.size(); ++i)
       budget = then(budget, estimateEvaluation(b.cases[i], b.outputs, indexedField("cases", i)));
-    // One case at a time per thread: the peak is one case's times the threads.
-    budget.peak_bytes *= std::min<double>(b.cases.size(), optimiser::resolveThreads(options_.threads_per_call));
     checkBudget(budget, options_.limits.call, "this batch");
     checkDeadline(ctx, "before the evaluation");
-    // One slot, though the batch spreads over threads_per_call threads: a batch is not held back
-    // behind single evaluations, and `--threads` bounds it.
+    // A compute slot is a core: the batch runs on its slot's one thread. On more threads it took
+    // every core for the length of its deadline and the other calls' p99 doubled
+    // (scripts/hostile_check.py); a batch that wants the cores is a study job.
     const ComputeSlots::Slot slot = computeSlot(ctx, detail);
-    const auto results = evaluateMany(store_, b.cases, b.outputs, options_.threads_per_call);
+    const auto results = evaluateMany(store_, b.cases, b.outputs, kBatchThreads);
     checkDeadline(ctx, "during the evaluation");
     int failed = 0, cached = 0;
     for (const auto& e : results) {

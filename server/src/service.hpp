@@ -22,7 +22,6 @@ namespace wheelset::server {
 
 struct ServiceOptions {
   std::string token;  // "" = no authentication; else metadata "authorization: Bearer <token>"
-  int threads_per_call = 0;  // OpenMP threads of a BatchEvaluate, 0 = all cores
   int quick_slots = 0;       // quick calls computing at once (compute_slots.hpp), 0 = the cores
   // WatchJob streams at once (each holds a server thread while it streams); RESOURCE_EXHAUSTED
   // beyond. 64 leaves gRPC's thread pool room for the quick calls on a small machine.

@@ -27,6 +27,10 @@ namespace {
 
 // Exit codes other than 0: the server names them in the job's error ("exit 3").
 constexpr int kExitUsage = 2;       // bad arguments: a server and worker of different builds
+// Jobs are batch work beside the quick calls, which people wait for: a worker runs at a lower
+// priority, so a busy job queue takes the cores the quick calls leave (scripts/hostile_check.py:
+// under hostile jobs the quick calls' p99 stays within 2x of a quiet server).
+constexpr int kWorkerNice = 10;
 constexpr int kExitBadInput = 3;    // no request, or malformed frames on stdin
 constexpr int kExitParentGone = 4;  // the server died before the worker could arrange to follow it
 constexpr int kExitOutputGone = 5;  // the server stopped reading (it died or gave up on the job)
@@ -136,6 +140,7 @@ int workerMain(int argc, char** argv, const char* name, const WorkerBody& body) 
     const rlimit limit{args.memory_limit_bytes, args.memory_limit_bytes};
     setrlimit(RLIMIT_AS, &limit);
   }
+  setpriority(PRIO_PROCESS, 0, kWorkerNice);  // this process and the threads it starts
 
   v1::JobRequest request;
   bool has_request = false;
