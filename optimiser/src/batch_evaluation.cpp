@@ -2,12 +2,10 @@
 
 #include <omp.h>
 
-#include <atomic>
 #include <exception>
 #include <mutex>
-#include <new>
-#include <optional>
 
+#include "loop_stop.hpp"
 #include "wheelset/numerics/cancellation.hpp"
 #include "wheelset/optimiser/parallel_for.hpp"
 
@@ -22,9 +20,7 @@ std::vector<CaseOutcome> evaluateBatch(const std::vector<AnalysisCase>& cases, c
   std::size_t done = 0;
   // The caller's cancellation in every thread; a stopped case stops the batch (parallel_for.hpp).
   const CancellationToken* token = currentCancellation();
-  std::atomic<bool> stopped{false};
-  std::atomic<bool> out_of_memory{false};
-  std::optional<CancelledError> stop;
+  detail::LoopStop stop;
 #pragma omp parallel num_threads(n)
   {
     const CancellationScope scope(token);
@@ -33,19 +29,11 @@ std::vector<CaseOutcome> evaluateBatch(const std::vector<AnalysisCase>& cases, c
     CaseEvaluator evaluator;
 #pragma omp for schedule(dynamic, 1)
     for (long k = 0; k < total; ++k) {
-      if (stopped.load()) continue;
       CaseOutcome& o = out[static_cast<std::size_t>(k)];
       try {
-        o.values = evaluator.evaluate(cases[static_cast<std::size_t>(k)], outputs).values;
+        if (!stop.run([&] { o.values = evaluator.evaluate(cases[static_cast<std::size_t>(k)], outputs).values; }))
+          continue;  // stopped: neither a result nor a case error
         o.ok = true;
-      } catch (const CancelledError& e) {
-        const std::lock_guard<std::mutex> lock(progress_mutex);
-        if (!stopped.exchange(true)) stop.emplace(e);
-        continue;
-      } catch (const std::bad_alloc&) {
-        out_of_memory = true;  // the process's state, not this case's: as in parallelFor
-        stopped = true;
-        continue;
       } catch (const std::exception& e) {
         o.error = e.what();
       } catch (...) {
@@ -57,8 +45,7 @@ std::vector<CaseOutcome> evaluateBatch(const std::vector<AnalysisCase>& cases, c
       }
     }
   }
-  if (out_of_memory) throw std::bad_alloc();
-  if (stop) throw *stop;
+  stop.rethrow();
   return out;
 }
 

@@ -75,6 +75,12 @@ constexpr int kFreeMotionColumns = 10;
 constexpr double kSmallAnalysisSeconds = 20e-3;
 constexpr double kSmallAnalysisBytes = 4e6;
 
+// A case result's size: per output (name and value), the resolved case's JSON (the reference
+// case is 724 bytes) and per parameter override in it (key and value).
+constexpr double kOutputResultBytes = 64.0;
+constexpr double kCaseJsonBytes = 1024.0;
+constexpr double kOverrideJsonBytes = 64.0;
+
 // The physical memory the command line leaves to the system and itself.
 constexpr double kLocalMemoryShare = 0.8;
 
@@ -284,7 +290,9 @@ WorkEstimate estimateEvaluation(const AnalysisCase& c, const std::vector<CaseOut
     run.peak_bytes += e.peak_bytes;  // the loads stay while the drive integrates
     e = then(e, run);
   }
-  e.result_bytes = 64.0 * static_cast<double>(outputs.size()) + static_cast<double>(c.toJson().dump().size());
+  // The resolved case travels with the values (not dumped here: a batch estimates 10 000 cases).
+  e.result_bytes = kOutputResultBytes * static_cast<double>(outputs.size()) + kCaseJsonBytes +
+                   kOverrideJsonBytes * static_cast<double>(c.overrides.size());
   return e;
 }
 
