@@ -109,8 +109,8 @@ def main():
     # GetModelInfo.
     info = s.GetModelInfo(pb.GetModelInfoRequest(), timeout=RPC_TIMEOUT_S)
     outputs = {o.name for o in info.outputs}
-    # 21 named outputs (case_evaluation.hpp), the coupling torque pair the last two.
-    check(info.model_version != "" and "coupling_torque_rms_time_nm" in outputs and len(outputs) == 21,
+    # 23 named outputs (case_evaluation.hpp), the static traction and guidance deflection the last two.
+    check(info.model_version != "" and "static_guidance_deflection_m" in outputs and len(outputs) == 23,
           f"GetModelInfo: {info.model_version}, {len(outputs)} outputs")
 
     # Evaluate, then the same case again from the evaluation cache.

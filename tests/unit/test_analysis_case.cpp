@@ -191,6 +191,27 @@ TEST(CaseEvaluator, CouplingTorqueOutputsAreAppendedAndAgreeLinearisedAndTimeDom
   EXPECT_NE(lin, e.values.at("motor_torque_rms_nm"));
 }
 
+TEST(CaseEvaluator, StaticGuidanceDeflectionIsTheRegimesReboundBalance) {
+  // Two routes: the fixed point's rebound displacement (the regime's solve of
+  // m_w x'' = F_1 + F_2 - 2 k_y x) against the closed form 2F / (2 k_y); both from double
+  // arithmetic on the same forces.
+  constexpr double kBalanceRelTol = 1e-12;
+  EXPECT_EQ(static_cast<int>(CaseOutput::kStaticGuidanceDeflection), 22);  // appended
+  CaseEvaluator ev;
+  double first_traction = 0;
+  for (const double k_y : {5e6, 20e6, 60e6}) {
+    AnalysisCase c;
+    c.guidance_stiffness_n_m = k_y;
+    const CaseEvaluation e = ev.evaluate(c, {CaseOutput::kStaticTractionForce, CaseOutput::kStaticGuidanceDeflection});
+    const double traction = e.values.at("static_traction_force_n");
+    EXPECT_NEAR(e.values.at("static_guidance_deflection_m"), traction / (2 * k_y), kBalanceRelTol * traction / k_y);
+    // The stiffness does not move the force balance: the adhesion limit carries the nominal torque.
+    if (first_traction == 0) first_traction = traction;
+    EXPECT_NEAR(traction, first_traction, kBalanceRelTol * traction);
+    EXPECT_GT(traction, 0);
+  }
+}
+
 TEST(CaseEvaluator, ComputesOnlyWhatTheOutputsNeedAndReusesTheLoads) {
   CaseEvaluator ev;
   AnalysisCase c = quickCase();

@@ -33,6 +33,10 @@ const std::vector<CaseOutputInfo>& caseOutputs() {
       {O::kCouplingTorqueRms, "coupling_torque_rms_nm", "N*m",
        "RMS of the torque the coupling transmits, at the wheelset, linearised"},
       {O::kCouplingTorqueRmsTime, "coupling_torque_rms_time_nm", "N*m", "the same, time domain"},
+      {O::kStaticTractionForce, "static_traction_force_n", "N",
+       "traction force 2F of the stationary regime, carried by the guidance"},
+      {O::kStaticGuidanceDeflection, "static_guidance_deflection_m", "m",
+       "static deflection of the guidance under the stationary traction force, 2F / (2 k_y)"},
   };
   return t;
 }
@@ -155,6 +159,9 @@ CaseEvaluation CaseEvaluator::evaluateValid(const AnalysisCase& c, const std::ve
       case O::kEfficiency: v = op.regime.efficiency; break;
       case O::kStaticFriction: v = op.static_friction; break;
       case O::kSpeed: v = op.speed_m_s; break;
+      case O::kStaticTractionForce: v = 2.0 * op.regime.friction_force_n; break;
+      // The fixed point's rebound displacement: the balance 2 k_y x_0 = F_1 + F_2 solved by the regime.
+      case O::kStaticGuidanceDeflection: v = op.regime.state[DriveModel::kRebound]; break;
     }
     requireFiniteResult(info(o).name, v, "of the case");
     e.values[info(o).name] = v;

@@ -28,8 +28,11 @@ enum class CaseOutput {
   // The torque the coupling transmits at the wheelset, i T_a (motor torque above: i C_m),
   // linearised and time domain; appended so that the indices above do not move.
   kCouplingTorqueRms, kCouplingTorqueRmsTime,
+  // The stationary regime's traction force 2F (what the guidance carries) and the static
+  // deflection of the guidance under it, x_0 = 2F / (2 k_y) (two axle boxes in parallel).
+  kStaticTractionForce, kStaticGuidanceDeflection,
 };
-inline constexpr int kCaseOutputCount = 21;
+inline constexpr int kCaseOutputCount = 23;
 
 struct CaseOutputInfo {
   CaseOutput output;
