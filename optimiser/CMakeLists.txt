@@ -13,7 +13,9 @@ set(WHEELSET_EVALUATION_SOURCES
     ${CMAKE_CURRENT_SOURCE_DIR}/src/design_study.cpp
     ${CMAKE_CURRENT_SOURCE_DIR}/src/latin_hypercube.cpp
     ${CMAKE_CURRENT_SOURCE_DIR}/src/hopf_study.cpp
-    ${CMAKE_CURRENT_SOURCE_DIR}/src/hopf_report.cpp)
+    ${CMAKE_CURRENT_SOURCE_DIR}/src/hopf_report.cpp
+    ${CMAKE_CURRENT_SOURCE_DIR}/src/case_comparison.cpp
+    ${CMAKE_CURRENT_SOURCE_DIR}/src/case_comparison_report.cpp)
 add_library(wheelset_evaluation ${WHEELSET_EVALUATION_SOURCES})
 target_include_directories(wheelset_evaluation PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 # Eigen must not start threads of its own: parallelism is ours, over independent slots.
