@@ -6,7 +6,10 @@
 # Q2(t), the drive's stationary regimes and stability, its forced response at the adhesion limit
 # (time domain and linearised), and the reference design optimisation (k_y, coupling damping,
 # crown position) with live progress, printing the optimum next to the reference design with
-# both RMS values; then the plots (out/plots/*.png, the Python client) and stops the server.
+# both RMS values; then the plots (out/plots/*.png, drawn from those files by the Python client's
+# --from-dir mode) and stops the server. Commands whose files are plotted run a second time with
+# --json into out/<command>.json (the summary the plots' titles and reference lines read; the
+# second run writes the same CSVs, same seed).
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 build=${WHEELSET_BUILD_DIR:-$root/build}
@@ -19,19 +22,20 @@ mkdir -p "$out"
 start_server "$build" "$out/server"
 cli="$build/clients/cli/wheelset"
 s=(--server "$WHEELSET_SERVER")
+# with_json NAME ARGS...: the command as text on the terminal, then with --json into out/NAME.json
+with_json() { local name=$1; shift; "$cli" "$@"; "$cli" "$@" --json > "$out/$name.json"; }
 "$cli" modes "${s[@]}"
 "$cli" modes "${s[@]}" --json > "$out/modes.json"
 "$cli" receptance "${s[@]}" --model torsion --method modal --out "$out/receptance_torsion.csv"
 "$cli" receptance "${s[@]}" --model bending --method modal --out "$out/receptance_bending.csv"
-"$cli" track "${s[@]}" --out-dir "$out"
-"$cli" frf "${s[@]}" --out-dir "$out"
-"$cli" spectra "${s[@]}" --out-dir "$out"
-"$cli" forces "${s[@]}" --duration 30 --out-dir "$out"
+with_json track track "${s[@]}" --out-dir "$out"
+with_json frf frf "${s[@]}" --out-dir "$out"
+with_json spectra spectra "${s[@]}" --out-dir "$out"
+with_json forces forces "${s[@]}" --duration 30 --out-dir "$out"
 "$cli" stationary "${s[@]}" --out-dir "$out"
 "$cli" stability "${s[@]}" --creepage-ratio 1
-"$cli" forced "${s[@]}" --method both --duration 30 --out-dir "$out"
+with_json forced forced "${s[@]}" --method both --duration 30 --out-dir "$out"
 "$cli" optimise "${s[@]}" --out "$out/optimise.json"
-PYTHONPATH="$build/proto/python" WHEELSET_PROTO_PYTHON="$build/proto/python" \
-  /usr/bin/python3 "$root/clients/python/wheelset_plots.py" --server "$WHEELSET_SERVER" --out-dir "$out/plots" --all
+MPLBACKEND=Agg /usr/bin/python3 "$root/clients/python/wheelset_plots.py" --from-dir "$out" --out-dir "$out/plots"
 stop_server
 echo "main job: results in $out, plots in $out/plots"

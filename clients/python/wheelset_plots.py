@@ -4,6 +4,10 @@ force in the time domain, creep curves, a Hopf diagram, a design study and an op
 
     clients/python/wheelset_plots.py --local --all --out-dir plots
     clients/python/wheelset_plots.py --server 127.0.0.1:50051 receptance creep --pads elastic
+    clients/python/wheelset_plots.py --from-dir out --out-dir out/plots     # the main job's files
+
+--from-dir draws every figure from the CSV and JSON files scripts/main.sh wrote (main_job_plots.py:
+the same method, speed, pads and duration as the files beside the PNGs; no server).
 
 Each plot is a function fetch(client, out_dir, settings) -> {"paths": [...], "data": {...}}
 (PLOTS); the test calls them with --quick settings.
@@ -15,8 +19,16 @@ import sys
 from dataclasses import dataclass, field
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from wheelset_client import Client, ServerError, local_server  # noqa: E402
-from wheelset_client import plots  # noqa: E402
+import main_job_plots  # noqa: E402
+
+try:  # the server modes need the generated stubs; --from-dir does not
+    from wheelset_client import Client, ServerError, local_server  # noqa: E402
+    from wheelset_client import plots  # noqa: E402
+except ImportError as _client_error:  # noqa: F841
+    CLIENT_IMPORT_ERROR = _client_error
+    ServerError = RuntimeError
+else:
+    CLIENT_IMPORT_ERROR = None
 
 
 @dataclass
@@ -132,6 +144,9 @@ def main(argv=None):
     where.add_argument("--server", metavar="HOST:PORT", help="a running wheelset-server")
     where.add_argument("--local", action="store_true",
                        help="start a server of its own (free loopback port, temporary store)")
+    where.add_argument("--from-dir", metavar="DIR",
+                       help="draw the main job's files in DIR (scripts/main.sh's out/): "
+                            + ", ".join(main_job_plots.FIGURES) + "; PLOT names a subset")
     p.add_argument("--token", help="the server's shared token (or WHEELSET_SERVER_TOKEN)")
     p.add_argument("--out-dir", default=".", metavar="DIR", help="where the PNGs go (default .)")
     p.add_argument("--pads", choices=("rigid", "elastic"), default="rigid", help="pad preset of the one-case plots")
@@ -141,6 +156,16 @@ def main(argv=None):
     p.add_argument("--all", action="store_true", help="every plot")
     p.add_argument("plots", nargs="*", metavar="PLOT", help="plots to write (see below)")
     a = p.parse_args(argv)
+    if a.from_dir:
+        unknown = [n for n in a.plots if n not in main_job_plots.FIGURES]
+        if unknown:
+            p.error(f"unknown figure {unknown[0]!r} (one of {', '.join(main_job_plots.FIGURES)})")
+        paths, failed = main_job_plots.write_all(a.from_dir, a.out_dir, a.plots or None)
+        for path in paths:
+            print(path, flush=True)
+        return 1 if failed else 0
+    if CLIENT_IMPORT_ERROR is not None:
+        p.error(f"the server modes need the client: {CLIENT_IMPORT_ERROR}")
     if not a.all and not a.plots:
         p.error("name the plots or give --all")
     unknown = [n for n in a.plots if n not in PLOTS]

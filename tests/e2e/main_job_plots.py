@@ -1,0 +1,322 @@
+#!/usr/bin/python3
+"""The main job's plots show the main job's files: every curve equals its CSV column.
+
+usage: main_job_plots.py [PATH_TO_WHEELSET]   (default build/clients/cli/wheelset)
+
+Runs the `wheelset` program locally (no server) as scripts/main.sh does, shorter (a 2 s contact-
+force record, a 6 s forced response on 0.5 Hz lines, 2 optimiser iterations), into a temporary
+directory; draws every figure of clients/python/main_job_plots.py from it (matplotlib Agg) and
+compares the x/y data of every data curve (Line2D gid "data:<key>") of every axis with the CSV
+column this test expects for that key (its own table, its own CSV reader and 1/3-octave bands):
+a curve drawn from a wrong column, or a column left out, fails. Also: no empty axes, no axis
+label that is an identifier, the case in the titles, the thesis's values where drawn, and the
+command line's --from-dir writing every PNG. A last test plots a copy of the files with two
+columns swapped and checks that the comparison then fails.
+"""
+import csv
+import json
+import math
+import os
+import re
+import shutil
+import subprocess
+import sys
+import tempfile
+import unittest
+from pathlib import Path
+
+os.environ.setdefault("MPLBACKEND", "Agg")
+REPO = Path(__file__).resolve().parents[2]
+WHEELSET = sys.argv.pop(1) if len(sys.argv) > 1 else str(REPO / "build" / "clients" / "cli" / "wheelset")
+sys.path.insert(0, str(REPO / "clients" / "python"))
+
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+import main_job_plots as mjp  # noqa: E402
+
+# A plotted value is the CSV's number parsed the same way, divided by 1e3, multiplied by 100, or a
+# band sum of squares (summation order may differ): equal to a few ulps.
+REL_TOL = 1e-12
+ZOOM_S = 0.25  # fig_contact_forces' zoom
+PADS = ("rigid", "elastic")
+# MODEL.md section 6 (the thesis's published figures).
+THESIS_TORSION_HZ = (54.5, 494.6)
+THESIS_BENDING_HZ = (80.3, 213.1)
+THESIS_ON_TRACK_HZ = {"rigid": 40.0, "elastic": 36.0}
+THESIS_ANTIRESONANCE_HZ = {"rigid": 200.0, "elastic": 150.0}
+THESIS_NOMINAL_SPEED_KMH = 71.4
+IDENTIFIER = re.compile(r"[a-z0-9]+_[a-z0-9]+_[a-z0-9]+")  # e.g. traction_force_rms_n
+
+
+def run(*args, stdout=None, ok=(0,)):
+    p = subprocess.run([WHEELSET, *args], stdout=stdout or subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                       timeout=120)
+    if p.returncode not in ok:
+        raise AssertionError(f"wheelset {' '.join(args)}: exit {p.returncode}: {p.stderr}")
+
+
+def make_main_job_files(d):
+    """The files scripts/main.sh writes (same commands and defaults, shorter time records)."""
+    def to_json(name, *args):
+        with open(os.path.join(d, name + ".json"), "w") as f:
+            run(*args, "--json", stdout=f)
+    to_json("modes", "modes")
+    for model in ("torsion", "bending"):
+        run("receptance", "--model", model, "--method", "modal", "--out", os.path.join(d, f"receptance_{model}.csv"))
+    for name in ("track", "frf", "spectra"):
+        to_json(name, name, "--out-dir", d)
+    to_json("forces", "forces", "--duration", "2", "--out-dir", d)
+    run("stationary", "--out-dir", d)
+    to_json("forced", "forced", "--method", "both", "--duration", "6", "--transient", "2", "--df", "0.5",
+            "--out-dir", d)
+    # 2 iterations do not converge: exit 3, the file written all the same
+    run("optimise", "--max-iterations", "2", "--no-time-check", "--out", os.path.join(d, "optimise.json"), ok=(0, 3))
+
+
+def read(path):
+    """{column: float array, or list of text}: the test's own reader (csv module)."""
+    with open(path, newline="") as f:
+        rows = list(csv.reader(line for line in f if not line.startswith("#")))
+    cols = {}
+    for i, name in enumerate(rows[0]):
+        values = [r[i] for r in rows[1:]]
+        try:
+            cols[name] = np.array([float(v) for v in values])
+        except ValueError:
+            cols[name] = values
+    return cols
+
+
+def no_zeros(a):
+    return np.where(a > 0, a, np.nan)
+
+
+def phase(p):
+    u = np.unwrap(p)  # numpy's unwrap, started at -pi rather than +pi
+    return u - 2 * math.pi if u[0] >= math.pi - 1e-6 else u
+
+
+def bands(f, a):
+    """1/3-octave (base 10) band PSD from line amplitudes: (centre, sum(a^2/2)/width) per band
+    inside [min f, max f] of the positive lines holding at least one line."""
+    f, a = np.asarray(f), np.asarray(a)
+    f, a = f[f > 0], a[f > 0]
+    out = []
+    for k in range(-40, 40):
+        c = 10.0 ** (k / 10.0)
+        lo, hi = c * 10.0 ** (-0.05), c * 10.0 ** 0.05
+        sel = (f >= lo) & (f < hi)
+        if sel.any() and lo >= f.min() - 1e-12 and hi <= f.max() + 1e-12:
+            out.append((c, float(np.sum(a[sel] ** 2)) / 2 / (hi - lo)))
+    return np.array([c for c, _ in out]), np.array([p for _, p in out])
+
+
+def expected(d):
+    """figure name -> {curve key: (x, y)} from the CSV columns."""
+    e = {}
+    r = e["receptance"] = {}
+    for model, suffix, probes in (("torsion", "rad_per_Nm", ("wheel1", "wheel2", "crown")),
+                                  ("bending", "m_per_N", ("sym_wheel1", "sym_wheel2", "anti_wheel1", "anti_wheel2"))):
+        t = read(os.path.join(d, f"receptance_{model}.csv"))
+        for p in probes:
+            r[f"{model}/{p}/amplitude"] = (t["frequency_hz"], t[f"{p}_amplitude_{suffix}"])
+            r[f"{model}/{p}/phase"] = (t["frequency_hz"], phase(t[f"{p}_phase_rad"]))
+    tr, fr, sp, cf, dh, ds = ({} for _ in range(6))
+    e.update(track_receptance=tr, frf=fr, spectra=sp, contact_forces=cf, traction_history=dh, drive_spectra=ds)
+    for pads in PADS:
+        t = read(os.path.join(d, f"rail_receptance_{pads}.csv"))
+        tr[f"{pads}/amplitude"] = (t["frequency_hz"], t["amplitude_m_per_N"])
+        tr[f"{pads}/phase"] = (t["frequency_hz"], phase(t["phase_rad"]))
+        t = read(os.path.join(d, f"vertical_frf_{pads}.csv"))
+        for ex in ("equal", "opposite"):
+            fr[f"{pads}/{ex}/amplitude"] = (t["frequency_hz"], t[f"contact_force_{ex}_wheel1_amplitude_N_per_m"])
+            fr[f"{pads}/{ex}/phase"] = (t["frequency_hz"], phase(t[f"contact_force_{ex}_wheel1_phase_rad"]))
+        t = read(os.path.join(d, f"vertical_spectra_{pads}.csv"))
+        if pads == "rigid":
+            sp["roughness/amplitude"] = (t["frequency_hz"], no_zeros(t["roughness_amplitude_m"]))
+            sp["roughness/psd"] = bands(t["frequency_hz"], t["roughness_amplitude_m"])
+        sp[f"{pads}/wheel1/amplitude"] = (t["frequency_hz"], no_zeros(t["contact_force_wheel1_amplitude_N"]))
+        for w in ("wheel1", "wheel2"):
+            sp[f"{pads}/{w}/psd"] = bands(t["frequency_hz"], t[f"contact_force_{w}_amplitude_N"])
+        t = read(os.path.join(d, f"contact_forces_{pads}.csv"))
+        zoom = t["time_s"] <= ZOOM_S
+        for q in ("q1_n", "q2_n"):
+            cf[f"{pads}/{q}/record"] = (t["time_s"], t[q] / 1e3)
+            cf[f"{pads}/{q}/zoom"] = (t["time_s"][zoom], t[q][zoom] / 1e3)
+        t = read(os.path.join(d, f"drive_history_{pads}.csv"))
+        for col in ("traction_force_N", "friction_wheel1_N", "friction_wheel2_N", "motor_torque_N*m",
+                    "coupling_torque_N*m"):
+            dh[f"{pads}/{col}"] = (t["time_s"], t[col] / 1e3)
+        lin = read(os.path.join(d, f"drive_spectra_linear_{pads}.csv"))
+        tim = read(os.path.join(d, f"drive_spectra_time_{pads}.csv"))
+        f, ft = lin["frequency_hz"], tim["frequency_hz"]
+        df = f[1] - f[0]
+        on = np.abs(ft / df - np.round(ft / df)) < 1e-6
+        ds[f"{pads}/linear/traction_force"] = (f, no_zeros(lin["traction_force_amplitude_N"]))
+        ds[f"{pads}/time/traction_force"] = (ft[on], no_zeros(tim["traction_force_amplitude_N"][on]))
+        for name in ("motor_torque", "coupling_torque"):
+            ds[f"{pads}/linear/{name}"] = (f, no_zeros(lin[f"{name}_amplitude_N*m"]))
+        for name in ("traction_force", "friction_wheel1", "friction_wheel2"):
+            ds[f"{pads}/linear/{name}/psd"] = bands(f, lin[f"{name}_amplitude_N"])
+        fc, psd = bands(ft[ft >= f[0] - 1e-9], tim["traction_force_amplitude_N"][ft >= f[0] - 1e-9])
+        keep = np.isin(np.round(fc, 9), np.round(bands(f, np.ones_like(f))[0], 9))
+        ds[f"{pads}/time/traction_force/psd"] = (fc[keep], psd[keep])
+        # The ratio at the lines both files hold, NaN where the linearised line is below the floor.
+        lines = np.intersect1d(np.round(f / df), np.round(ft[on] / df))
+        lin_a = lin["traction_force_amplitude_N"][np.isin(np.round(f / df), lines)]
+        tim_a = tim["traction_force_amplitude_N"][on][np.isin(np.round(ft[on] / df), lines)]
+        floor = mjp.RATIO_FLOOR_REL * lin_a.max()
+        ds[f"{pads}/ratio/traction_force"] = (lines * df, np.where(lin_a >= floor, tim_a / np.where(lin_a > 0, lin_a, 1),
+                                                                   np.nan))
+    t = read(os.path.join(d, "nominal_torque_speed.csv"))
+    cond = np.array(t["condition"])
+    nt = e["nominal_torque_speed"] = {}
+    for c in ("dry", "wet"):
+        s = cond == c
+        ok = t["achievable"][s] > 0
+        nt[f"{c}/speed_kmh"] = (t["mu_s"][s], np.where(ok, t["speed_kmh"][s], np.nan))
+        nt[f"{c}/adhesion_torque"] = (t["mu_s"][s], t["adhesion_torque_nm"][s] / 1e3)
+        nt[f"{c}/creepage"] = (t["mu_s"][s], np.where(ok, 100 * t["creepage"][s], np.nan))
+    with open(os.path.join(d, "optimise.json")) as fh:
+        h = json.load(fh)["history"]
+    e["optimisation_history"] = {"history/objective": (np.array([x["iteration"] for x in h], dtype=float),
+                                                       np.array([x["objective"] for x in h]))}
+    return e
+
+
+def curves(fig):
+    """{key: (x, y)} of the figure's data curves, and the axes without one."""
+    found, empty = {}, []
+    for i, ax in enumerate(fig.axes):
+        lines = [ln for ln in ax.get_lines() if (ln.get_gid() or "").startswith("data:")]
+        if not lines:
+            empty.append(i)
+        for ln in lines:
+            key = ln.get_gid()[len("data:"):]
+            assert key not in found, f"curve {key} drawn twice"
+            found[key] = (np.asarray(ln.get_xdata(), dtype=float), np.asarray(ln.get_ydata(), dtype=float))
+    return found, empty
+
+
+def mismatches(fig, want):
+    """What differs between the figure's curves and the expected columns (empty: none)."""
+    got, _ = curves(fig)
+    bad = [f"{k}: not plotted" for k in sorted(set(want) - set(got))]
+    bad += [f"{k}: plotted, not expected" for k in sorted(set(got) - set(want))]
+    for k in sorted(set(want) & set(got)):
+        for axis, g, w in zip("xy", got[k], want[k]):
+            w = np.asarray(w, dtype=float)
+            if g.shape != w.shape:
+                bad.append(f"{k}: {axis} has {g.size} points, the file {w.size}")
+            elif not np.array_equal(np.isnan(g), np.isnan(w)):
+                bad.append(f"{k}: {axis} NaN at {np.count_nonzero(np.isnan(g))} points, expected at "
+                           f"{np.count_nonzero(np.isnan(w))}")
+            elif not np.allclose(g[~np.isnan(g)], w[~np.isnan(w)], rtol=REL_TOL, atol=0):
+                i = int(np.nanargmax(np.abs(g - w) / np.maximum(np.abs(w), 1e-300)))
+                bad.append(f"{k}: {axis}[{i}] = {g[i]!r}, the file's {w[i]!r}")
+    return bad
+
+
+class MainJobPlots(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        cls.tmp = tempfile.TemporaryDirectory()
+        cls.dir = cls.tmp.name
+        make_main_job_files(cls.dir)
+        cls.files = mjp.MainJobFiles(cls.dir)
+        cls.want = expected(cls.dir)
+        cls.figs = {name: fn(cls.files) for name, (fn, _) in mjp.FIGURES.items()}
+
+    @classmethod
+    def tearDownClass(cls):
+        for fig in cls.figs.values():
+            plt.close(fig)
+        cls.tmp.cleanup()
+
+    def test_every_curve_equals_its_csv_column(self):
+        self.assertEqual(set(self.figs), set(self.want))
+        for name, fig in self.figs.items():
+            with self.subTest(figure=name):
+                self.assertEqual(mismatches(fig, self.want[name]), [])
+
+    def test_no_empty_axes_and_labels_in_words(self):
+        for name, fig in self.figs.items():
+            with self.subTest(figure=name):
+                self.assertEqual(curves(fig)[1], [], "axes without a data curve")
+                for ax in fig.axes:  # an x label may be left to the bottom panel of a shared axis
+                    self.assertTrue(ax.get_ylabel(), "an axis without a label")
+                    for label in (ax.get_xlabel(), ax.get_ylabel()):
+                        self.assertIsNone(IDENTIFIER.search(label), f"identifier in the label {label!r}")
+                self.assertTrue(fig.axes[-1].get_xlabel())
+
+    def test_titles_state_the_case(self):
+        for name in ("frf", "spectra", "contact_forces", "traction_history", "drive_spectra"):
+            title = self.figs[name]._suptitle.get_text()
+            with self.subTest(figure=name):
+                self.assertRegex(title, r"km/h \(\d+\.\d+ m/s\)")
+        for name in ("traction_history", "drive_spectra"):
+            text = self.figs[name]._suptitle.get_text() + " ".join(a.get_title() for a in self.figs[name].axes)
+            self.assertIn("μ_s = 0.2958", text)
+            self.assertIn("RMS", text)
+            self.assertIn("README", text)
+        self.assertIn("RMS", self.figs["spectra"]._suptitle.get_text())
+
+    def thesis(self, name):
+        """{gid: [Line2D, ...]} of the figure's thesis markers and lines."""
+        found = {}
+        for ax in self.figs[name].axes:
+            for ln in ax.get_lines():
+                if (ln.get_gid() or "").startswith("thesis:"):
+                    found.setdefault(ln.get_gid(), []).append(ln)
+        return found
+
+    def thesis_x(self, name):
+        return {float(ln.get_xdata()[0]) for lines in self.thesis(name).values() for ln in lines}
+
+    def test_thesis_values_drawn(self):
+        self.assertEqual(self.thesis_x("receptance"), set(THESIS_TORSION_HZ + THESIS_BENDING_HZ))
+        self.assertEqual(self.thesis_x("frf"), set(THESIS_ON_TRACK_HZ.values()) | set(THESIS_ANTIRESONANCE_HZ.values()))
+        speed = self.thesis("nominal_torque_speed")["thesis:nominal_speed"][0]
+        self.assertEqual(float(speed.get_ydata()[0]), THESIS_NOMINAL_SPEED_KMH)
+        forced = json.load(open(os.path.join(self.dir, "forced.json")))["presets"]
+        for pads in PADS:  # the plotter's thesis RMS are the ones the CLI reports as published
+            for k, v in forced[pads]["published_rms"].items():
+                self.assertEqual(mjp.THESIS["forced_rms"][pads][k], v)
+        self.assertIn("thesis:traction_force_rms", self.thesis("traction_history"))
+
+    def test_command_line_writes_every_png(self):
+        out = os.path.join(self.dir, "plots")
+        p = subprocess.run([sys.executable, str(REPO / "clients" / "python" / "wheelset_plots.py"), "--from-dir",
+                            self.dir, "--out-dir", out, "nominal_torque_speed", "optimisation_history"],
+                           capture_output=True, text=True, timeout=120,
+                           env=dict(os.environ, WHEELSET_PROTO_PYTHON="/nonexistent"))  # no stubs needed
+        self.assertEqual(p.returncode, 0, p.stderr)
+        for name in ("nominal_torque_speed", "optimisation_history"):
+            with open(os.path.join(out, name + ".png"), "rb") as f:
+                self.assertEqual(f.read(8), b"\x89PNG\r\n\x1a\n")
+
+    def test_a_swapped_column_fails(self):
+        """The comparison can fail: Q1 and Q2 swapped in a copy of a file, and the traction force
+        with the friction force of wheel 1 in another."""
+        bad = os.path.join(self.dir, "swapped")
+        os.makedirs(bad)
+        for n in os.listdir(self.dir):
+            if os.path.isfile(os.path.join(self.dir, n)):
+                shutil.copy(os.path.join(self.dir, n), bad)
+        for name, a, b in (("contact_forces_rigid.csv", "q1_n", "q2_n"),
+                           ("drive_spectra_linear_elastic.csv", "traction_force_amplitude_N",
+                            "friction_wheel1_amplitude_N")):
+            path = os.path.join(bad, name)
+            text = open(path).read().replace(a, "@").replace(b, a).replace("@", b)
+            open(path, "w").write(text)
+        files = mjp.MainJobFiles(bad)
+        for fig_name, key in (("contact_forces", "rigid/q1_n/record"), ("drive_spectra", "elastic/linear/traction_force")):
+            fig = mjp.FIGURES[fig_name][0](files)
+            found = mismatches(fig, self.want[fig_name])
+            plt.close(fig)
+            self.assertTrue(any(m.startswith(key + ":") for m in found), found)
+
+
+if __name__ == "__main__":
+    unittest.main(verbosity=2)
