@@ -52,11 +52,24 @@ void printStability(const nlohmann::json& j) {
   for (const auto& g : j["regimes"]) {
     std::printf("regime at creepage %.6f [%s]: %s\n", g["regime"]["creepage"].get<double>(),
                 g["regime"]["branch"].get<std::string>().c_str(), g["stability"]["classification"].get<std::string>().c_str());
-    for (const auto& md : g["stability"]["modes"])
-      std::printf("  %-12s %9.3f Hz  damping ratio %+.5f  (%.4g %+.4gi 1/s)\n", md["kind"].get<std::string>().c_str(),
+    for (const auto& md : g["stability"]["modes"]) {
+      std::printf("  %-12s %9.3f Hz  damping ratio %+.5f  (%.4g %+.4gi 1/s)", md["kind"].get<std::string>().c_str(),
                   md["frequency_hz"].get<double>(), md["damping_ratio"].get<double>(), md["eigenvalue_re"].get<double>(),
                   md["eigenvalue_im"].get<double>());
+      // The thesis's rebound frequency (k_y 20 MN/m per box, the reference guidance) and its rotor +
+      // shaft frequency (the calibration target of k_a, undamped and creep-free).
+      const std::string kind = md["kind"].get<std::string>();
+      const double f = md["frequency_hz"].get<double>();
+      const bool reference_guidance = !j.contains("case") || j["case"].value("guidance_stiffness_n_m", nlohmann::json()).is_null();
+      if (kind == "rebound" && reference_guidance)
+        std::printf("  thesis %.1f Hz (%+.1f %%)", published::kReboundHz, 100.0 * (f / published::kReboundHz - 1.0));
+      if (kind == "rotor-shaft")
+        std::printf("  thesis %.1f Hz (%+.1f %%; 22.50 Hz undamped and creep-free, by calibration)", published::kRotorShaftHz,
+                    100.0 * (f / published::kRotorShaftHz - 1.0));
+      std::printf("\n");
+    }
   }
+  std::printf("deviations from the thesis: README, \"Longitudinal drive (MODEL.md §5)\" (its reference results)\n");
 }
 
 AnalysisCommand driveCommand(AnalysisKind kind, std::function<void(const nlohmann::json&)> print) {

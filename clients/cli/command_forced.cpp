@@ -17,14 +17,28 @@ void printForced(const nlohmann::json& j) {
                 p["regime"]["branch"].get<std::string>().c_str(), p["contact_force_rms_n"][0].get<double>(),
                 p["contact_force_rms_n"][1].get<double>());
     for (int k = 0; k < kDriveOutputs; ++k) {
-      std::printf("  %-16s RMS", kDriveOutputNames[k]);
-      if (p.contains("linear")) std::printf("  linear %9.1f", p["linear"]["rms"][kDriveOutputNames[k]].get<double>());
-      if (p.contains("time")) std::printf("  time %9.1f", p["time"]["rms"][kDriveOutputNames[k]].get<double>());
-      if (p.contains("published_rms") && p["published_rms"].contains(kDriveOutputNames[k]))
-        std::printf("  published %7.1f", p["published_rms"][kDriveOutputNames[k]].get<double>());
-      std::printf(" %s\n", kDriveOutputUnits[k]);
+      const std::string name = kDriveOutputNames[k];
+      std::printf("  %-16s RMS", name.c_str());
+      if (p.contains("linear")) std::printf("  linear %9.1f", p["linear"]["rms"][name].get<double>());
+      if (p.contains("time")) std::printf("  time %9.1f", p["time"]["rms"][name].get<double>());
+      std::printf(" %-4s", kDriveOutputUnits[k]);
+      // The thesis's "motor torque" compared with both readings: the electromagnetic torque iC_m
+      // (motor_torque) and the torque the coupling transmits iT_a (coupling_torque, the reading the
+      // calibration chose, README "Calibrated set").
+      const std::string published = name == "coupling_torque" ? "motor_torque" : name;
+      if (p.contains("published_rms") && p["published_rms"].contains(published)) {
+        const double thesis = p["published_rms"][published].get<double>();
+        const double ours = p.contains("linear") ? p["linear"]["rms"][name].get<double>() : p["time"]["rms"][name].get<double>();
+        std::printf("  thesis %7.1f (%s %+.1f %%)", thesis, p.contains("linear") ? "linear" : "time",
+                    100.0 * (ours / thesis - 1.0));
+        if (name == "motor_torque") std::printf("  [electromagnetic iC_m against the thesis's motor torque]");
+        if (name == "coupling_torque") std::printf("  [coupling iT_a against the thesis's motor torque: the calibration's reading]");
+      }
+      std::printf("\n");
     }
   }
+  std::printf("deviations from the thesis: README, \"Longitudinal drive (MODEL.md §5)\" (forced-response RMS) and "
+              "\"Calibrated set\" (stage 2, and which torque the thesis's motor torque is)\n");
 }
 
 }  // namespace

@@ -21,10 +21,12 @@ void printModes(const nlohmann::json& j) {
                   m["frequency_hz"].get<double>());
       if (m.contains("symmetry_index")) std::printf("  symmetry %+.2f", m["symmetry_index"].get<double>());
       if (m.contains("published_hz"))
-        std::printf("  published %.1f Hz (%+.2f %%)", m["published_hz"].get<double>(), m["deviation_percent"].get<double>());
+        std::printf("  thesis %.1f Hz (%+.2f %%)", m["published_hz"].get<double>(), m["deviation_percent"].get<double>());
       std::printf("\n");
     }
   }
+  std::printf("deviations from the thesis: README, \"Torsion and bending (MODEL.md §1-2)\" (torsion fitted, bending not "
+              "calibrated in the reference set) and \"Calibrated set\" (stage 1a, bending)\n");
 }
 
 }  // namespace

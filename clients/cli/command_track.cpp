@@ -18,13 +18,19 @@ void printTrack(const nlohmann::json& j) {
 }
 
 void printFrf(const nlohmann::json& j) {
-  for (const auto& [name, p] : j["presets"].items())
-    std::printf("%s pads: bogie bounce %.2f Hz, roll %.2f Hz; wheelset on track %.1f Hz (published ~%.0f); "
-                "rail anti-resonance %.1f Hz (closed form %.1f, published ~%.0f) -> %s\n",
-                name.c_str(), p["bogie_bounce_hz"].get<double>(), p["bogie_roll_hz"].get<double>(),
-                p["wheelset_on_track_hz"].get<double>(), p["wheelset_on_track_published_hz"].get<double>(),
-                p["rail_antiresonance_hz"].get<double>(), p["rail_antiresonance_closed_form_hz"].get<double>(),
-                p["rail_antiresonance_published_hz"].get<double>(), p["csv"].get<std::string>().c_str());
+  const auto pct = [](double ours, double thesis) { return 100.0 * (ours / thesis - 1.0); };
+  for (const auto& [name, p] : j["presets"].items()) {
+    const double on_track = p["wheelset_on_track_hz"].get<double>(), on_track_thesis = p["wheelset_on_track_published_hz"].get<double>();
+    const double anti = p["rail_antiresonance_hz"].get<double>(), closed = p["rail_antiresonance_closed_form_hz"].get<double>();
+    const double anti_thesis = p["rail_antiresonance_published_hz"].get<double>();
+    std::printf("%s pads: bogie bounce %.2f Hz, roll %.2f Hz (thesis 4-5 Hz); wheelset on track %.1f Hz (thesis ~%.0f Hz, "
+                "%+.1f %%); rail anti-resonance %.1f Hz (thesis ~%.0f Hz, %+.1f %%; closed form %.1f Hz, %+.1f %%) -> %s\n",
+                name.c_str(), p["bogie_bounce_hz"].get<double>(), p["bogie_roll_hz"].get<double>(), on_track, on_track_thesis,
+                pct(on_track, on_track_thesis), anti, anti_thesis, pct(anti, anti_thesis), closed, pct(closed, anti_thesis),
+                p["csv"].get<std::string>().c_str());
+  }
+  std::printf("deviations from the thesis: README, \"Vertical interaction (MODEL.md §4)\" (track parameters are estimates) "
+              "and \"Calibrated set\" (stage 1b meets 40 / 36 Hz and 200 / 150 Hz)\n");
 }
 
 AnalysisCommand vertical(AnalysisKind kind, std::function<void(const nlohmann::json&)> print) {
