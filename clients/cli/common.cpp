@@ -4,17 +4,9 @@
 #include <filesystem>
 #include <fstream>
 
-#include "wheelset/parameters/parameter_file.hpp"
 #include "wheelset/numerics/validation.hpp"
 
 namespace wheelset::cli {
-
-ParameterTable loadTable(const Args& a) {
-  if (!a.has("params")) return ParameterTable::reference();
-  ParameterTable t = ParameterTable::load(a.text("params", ""));
-  validateParameterFile(t);  // a misspelt or unknown key is an error, not ignored
-  return t;
-}
 
 std::string outputFile(const Args& a, const std::string& name) {
   const std::filesystem::path dir = a.text("out-dir", ".");

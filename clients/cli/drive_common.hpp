@@ -18,14 +18,4 @@ namespace wheelset::cli {
 std::set<std::string> driveOptionNames();
 std::set<std::string> driveFlagNames();
 
-/// A drive command's case and its resolved operating point (default: the set's nominal speed;
-/// --creepage-ratio K: the speed where the motor balances K times the adhesion-limit creepage;
-/// --operating-point adhesion-limit | nominal-torque as in the forced response).
-struct DriveSetup {
-  AnalysisCase analysis_case;
-  OperatingPointResult point;
-};
-DriveSetup driveSetup(const Args& a);
-
-
 }  // namespace wheelset::cli

@@ -18,8 +18,6 @@ const std::string& modelVersion() {
   return v;
 }
 
-void rethrowPrefixed(const ValidationError& e, const std::string& prefix) { throw e.renamed(prefix + e.field()); }
-
 namespace {
 
 // An enum value as the library's JSON text; "" for UNSPECIFIED (keep the base's).

@@ -37,9 +37,6 @@ AnalysisCase toCase(const v1::AnalysisCase& m, const AnalysisCase& base = {}, co
 std::vector<CaseOutput> toOutputs(const google::protobuf::RepeatedPtrField<std::string>& names,
                                   const std::string& field = "outputs");
 
-/// A ValidationError with `prefix` put in front of its field name.
-[[noreturn]] void rethrowPrefixed(const ValidationError& e, const std::string& prefix);
-
 /// One case and its outputs: the validated inputs of Evaluate and of a forced-response job.
 struct EvaluationSpec {
   AnalysisCase analysis_case;

@@ -57,15 +57,6 @@ AnalysisKind parseAnalysisKind(std::string_view name, std::string_view field) {
   throw ValidationError(std::string(field), "'" + std::string(name) + "'", std::string(field) + " is one of " + list);
 }
 
-const std::vector<AnalysisKind>& analysisKinds() {
-  static const std::vector<AnalysisKind> all = [] {
-    std::vector<AnalysisKind> v;
-    for (const auto& i : kinds()) v.push_back(i.kind);
-    return v;
-  }();
-  return all;
-}
-
 const std::set<std::string>& analysisOptionNames(AnalysisKind k) { return kindInfo(k).options; }
 
 AnalysisReport runAnalysis(AnalysisKind k, const AnalysisCase& c, const AnalysisOptions& options) {

@@ -1,7 +1,6 @@
 #include "wheelset/parameters/parameter_writer.hpp"
 
 #include <algorithm>
-#include <fstream>
 #include <set>
 #include <sstream>
 
@@ -50,15 +49,6 @@ std::string formatParameterFile(const ParameterTable& t, const std::vector<std::
     out << key << ',' << formatValue(e.value) << ',' << e.unit << ',' << source << ',' << e.meaning << '\n';
   }
   return out.str();
-}
-
-void writeParameterFile(const std::string& path, const ParameterTable& t, const std::vector<std::string>& comments,
-                        const std::map<std::string, std::string>& sources) {
-  const std::string text = formatParameterFile(t, comments, sources);
-  std::ofstream f(path);
-  if (!f) throw ValidationError("parameter file", "'" + path + "'", "the path can be written");
-  f << text;
-  if (!f) throw ValidationError("parameter file", "'" + path + "'", "the path can be written");
 }
 
 }  // namespace wheelset

@@ -32,7 +32,6 @@ enum class AnalysisKind {
 std::string_view toString(AnalysisKind k);
 /// By name ("modes", ..., "forced"); ValidationError naming `field` otherwise.
 AnalysisKind parseAnalysisKind(std::string_view name, std::string_view field = "analysis");
-const std::vector<AnalysisKind>& analysisKinds();
 
 /// The options an analysis reads besides its case (CLI spelling, without "--").
 const std::set<std::string>& analysisOptionNames(AnalysisKind k);

@@ -20,9 +20,4 @@ namespace wheelset {
 std::string formatParameterFile(const ParameterTable& t, const std::vector<std::string>& comments = {},
                                 const std::map<std::string, std::string>& sources = {});
 
-/// Writes formatParameterFile(...) to `path`; ValidationError naming the path if it cannot.
-void writeParameterFile(const std::string& path, const ParameterTable& t,
-                        const std::vector<std::string>& comments = {},
-                        const std::map<std::string, std::string>& sources = {});
-
 }  // namespace wheelset
