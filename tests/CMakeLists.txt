@@ -108,6 +108,13 @@ add_test(NAME e2e.main_job_plots
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/e2e/main_job_plots.py $<TARGET_FILE:wheelset>)
 set_tests_properties(e2e.main_job_plots PROPERTIES LABELS "e2e" TIMEOUT 120 ENVIRONMENT "MPLBACKEND=Agg")
 
+# `wheelset compare`: the same comparison locally and with --server (byte-identical JSON, text and
+# CSV), n/a outputs, bad input and the exit codes, against a server on loopback.
+add_test(NAME e2e.cli_compare
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/e2e/cli_compare.py $<TARGET_FILE:wheelset>
+                 $<TARGET_FILE:wheelset-server>)
+set_tests_properties(e2e.cli_compare PROPERTIES LABELS "e2e;server" TIMEOUT 120)
+
 # Regression: the figures the README quotes against their baselines (tests/regression).
 add_test(NAME regression.readme_figures
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/regression/check_figures.py $<TARGET_FILE:wheelset>)

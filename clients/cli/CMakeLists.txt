@@ -33,6 +33,7 @@ add_executable(wheelset
   remote_design.cpp
   command_job.cpp
   command_study.cpp
+  command_compare.cpp
   command_help.cpp
   command_identify.cpp
   identification_output.cpp

@@ -34,6 +34,7 @@ const char* kExcitationOptions =
 }  // namespace
 
 std::string commandHelp(const std::string& command) {
+  if (command == "compare") return compareUsage();
   static const std::map<std::string, std::string> kHelp = {
       {"params", std::string("wheelset params [case options] [--json]\n"
                              "  the parameter set the case resolves to (--params FILE, or the embedded reference set, with\n"

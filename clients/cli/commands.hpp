@@ -27,5 +27,7 @@ std::string identifyUsage();                              // `identify --help` t
 int runJob(const std::vector<std::string>& args);         // server jobs: start, watch, get, list, cancel
 int runCalibrate(const std::vector<std::string>& args);   // reference set fitted to the published figures
 std::string calibrateUsage();                             // `calibrate --help` text
+int runCompare(const std::vector<std::string>& args);     // every output of several cases side by side
+std::string compareUsage();                               // `compare --help` text
 
 }  // namespace wheelset::cli

@@ -56,6 +56,7 @@ const char* kUsage =
     "  study       design study: grid or Latin hypercube over case fields, any outputs (parallel)\n"
     "  identify    fit parameters to measurement files (receptances, frequencies, axle-box RMS; Ceres)\n"
     "  calibrate   fit the reference set's estimates to the thesis's published figures (lema_calibrated.csv)\n"
+    "  compare     every named output of two or more cases side by side, with the differences\n"
     "  job         jobs on a server: start KIND [options] | watch ID | get ID | list | cancel ID (--server HOST:PORT)\n"
     "common options: --params FILE (default: embedded reference set), --wear new|half-worn|worn,\n"
     "                --crown-position M (from the end next to wheel 1), --json\n";
@@ -84,6 +85,7 @@ int main(int argc, char** argv) {
       {"identify", wheelset::cli::runIdentify},
       {"calibrate", wheelset::cli::runCalibrate},
       {"job", wheelset::cli::runJob},
+      {"compare", wheelset::cli::runCompare},
   };
   if (argc < 2 || std::string(argv[1]) == "--help" || std::string(argv[1]) == "help") {
     std::cout << kUsage;

@@ -174,6 +174,22 @@ AnalysisReport RemoteClient::analyse(const std::string& analysis, const v1::Anal
   return proto::fromMessage(done.result().analysis());
 }
 
+v1::BatchEvaluateResponse RemoteClient::batchEvaluate(const std::vector<AnalysisCase>& cases,
+                                                     const std::vector<CaseOutput>& outputs) {
+  v1::BatchEvaluateRequest request;
+  for (const AnalysisCase& c : cases) *request.add_cases() = proto::toMessage(c);
+  for (CaseOutput o : outputs) request.add_outputs(info(o).name);
+  grpc::ClientContext ctx;
+  prepare(ctx, kQuickCallDeadline_s);
+  v1::BatchEvaluateResponse reply;
+  const grpc::Status s = stub_->BatchEvaluate(&ctx, request, &reply);
+  if (!s.ok()) throwRemote(s, "BatchEvaluate");
+  if (reply.results_size() != static_cast<int>(cases.size()))
+    throw RemoteError(1, "BatchEvaluate: " + std::to_string(reply.results_size()) + " results for " +
+                             std::to_string(cases.size()) + " cases");
+  return reply;
+}
+
 v1::Job RemoteClient::startJob(const v1::JobRequest& request) {
   const v1::Job j = startJobNow(request);
   if (detach_jobs) throw JobDetached{j};

@@ -11,6 +11,7 @@
 
 #include "args.hpp"
 #include "wheelset/case/analyses.hpp"
+#include "wheelset/case/case_evaluation.hpp"
 #include "wheelset/v1/wheelset.grpc.pb.h"
 
 namespace wheelset::cli {
@@ -54,6 +55,10 @@ class RemoteClient {
   /// events passed to `on_event`.
   AnalysisReport analyse(const std::string& analysis, const v1::AnalysisRequest& request,
                          const std::function<void(const v1::JobEvent&)>& on_event = {});
+
+  /// Cases evaluated for named outputs in one BatchEvaluate call (the server's cache and call
+  /// budget): one result per case, in order; a case that failed is a result with its error.
+  v1::BatchEvaluateResponse batchEvaluate(const std::vector<AnalysisCase>& cases, const std::vector<CaseOutput>& outputs);
 
   v1::Job startJob(const v1::JobRequest& request);
   /// The job with its result, however large: a result left out of GetJob (Job.result_bytes set)

@@ -158,8 +158,9 @@ void writeComparisonText(std::ostream& out, const CaseComparison& c) {
                               : std::string(kNotAvailable) + " (" + std::to_string(note(c.labels[k], cell.error)) + ")");
       if (k > 0) {
         const ComparisonDifference d = c.difference(k, o);
-        row.push_back(d.absolute ? printed("%+.6g", *d.absolute) : "-");
-        row.push_back(d.percent ? printed("%+.4g %%", *d.percent) : "-");
+        // Signed, but zero as 0 (no "+0").
+        row.push_back(!d.absolute ? "-" : *d.absolute == 0 ? "0" : printed("%+.6g", *d.absolute));
+        row.push_back(!d.percent ? "-" : *d.percent == 0 ? "0 %" : printed("%+.4g %%", *d.percent));
       }
     }
     rows.push_back(std::move(row));
