@@ -6,14 +6,19 @@ find_package(SQLite3 REQUIRED)
 # The job bodies and the workers' side of the frames: no store, no gRPC (the job workers link
 # this; object files are taken from a static library only when referenced, so the Ceres side,
 # job_runner.cpp, and the Ipopt side, job_optimise.cpp, each reach one worker only).
+# The requests' translation into the library's problems (translate.hpp), also linked by the
+# `wheelset` program to print a job's result from its stored request (job get|watch).
+add_library(wheelset_request_translate src/translate.cpp src/analysis_translate.cpp)
+target_include_directories(wheelset_request_translate PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(wheelset_request_translate PUBLIC wheelset_proto wheelset_proto_convert wheelset_optimiser wheelset_solver)
 add_library(wheelset_job_runner
-  src/translate.cpp src/analysis_translate.cpp src/evaluation.cpp src/job_runner.cpp src/job_optimise.cpp
+  src/evaluation.cpp src/job_runner.cpp src/job_optimise.cpp
   src/job_frame.cpp src/job_failure.cpp src/worker_session.cpp src/mpi_study.cpp src/child_process.cpp)
 target_include_directories(wheelset_job_runner PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(wheelset_job_runner PUBLIC wheelset_proto wheelset_proto_convert wheelset_optimiser wheelset_solver)
-# The model version: part of every evaluation-cache key and of every result. Bump the project
-# version when the physics changes, so that cached evaluations of the old model are not reused.
-target_compile_definitions(wheelset_job_runner PRIVATE WHEELSET_MODEL_VERSION="wheelset-solver ${PROJECT_VERSION}")
+target_link_libraries(wheelset_job_runner PUBLIC wheelset_request_translate wheelset_proto wheelset_proto_convert wheelset_optimiser
+                      wheelset_solver)
+# The model version (part of every evaluation-cache key and of every result) is the solver's,
+# wheelset::modelVersion() (solver/include/wheelset/case/version.hpp).
 
 # Everything but main(), so that the tests (tests/server) link the same code.
 add_library(wheelset_server_core

@@ -20,6 +20,21 @@ add_custom_command(
   DEPENDS ${WHEELSET_ROUGHNESS_CSV} ${CMAKE_CURRENT_SOURCE_DIR}/embed_text.cmake
   COMMENT "Embedding the roughness spectra")
 
+# What the build was configured from (wheelset/case/version.hpp): the project version and the
+# source's git revision, `git describe --always --dirty` at configure time ("unknown" without a
+# .git, e.g. from a tarball), in a header generated into the build tree (never committed).
+set(WHEELSET_GIT_REVISION unknown)
+find_package(Git QUIET)
+if(GIT_FOUND AND EXISTS ${PROJECT_SOURCE_DIR}/.git)
+  execute_process(COMMAND ${GIT_EXECUTABLE} describe --always --dirty WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+                  OUTPUT_VARIABLE git_revision OUTPUT_STRIP_TRAILING_WHITESPACE RESULT_VARIABLE git_result ERROR_QUIET)
+  if(git_result EQUAL 0 AND NOT git_revision STREQUAL "")
+    set(WHEELSET_GIT_REVISION ${git_revision})
+  endif()
+endif()
+configure_file(${CMAKE_CURRENT_SOURCE_DIR}/wheelset_build_info.hpp.in
+               ${CMAKE_CURRENT_BINARY_DIR}/build_info/wheelset_build_info.hpp @ONLY)
+
 # Every solver/src/<family>/*.cpp is part of the library (one file per submodel). The families,
 # with the include tree matching (wheelset/<family>/...):
 #   numerics    complex and dual numbers, roots, extrema, quadrature, integrators, FFT synthesis,
@@ -39,6 +54,7 @@ file(GLOB WHEELSET_SOLVER_SOURCES CONFIGURE_DEPENDS ${WHEELSET_SOLVER_GLOBS})
 add_library(wheelset_solver ${WHEELSET_SOLVER_SOURCES} ${WHEELSET_EMBEDDED_CPP}
   ${WHEELSET_EMBEDDED_ROUGHNESS_CPP})
 target_include_directories(wheelset_solver PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_include_directories(wheelset_solver PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/build_info)
 # Eigen for the physics; nlohmann-json (header-only) for the analysis case's JSON form.
 target_link_libraries(wheelset_solver PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json)
 # Complex multiply/divide without the C99 Annex G inf/NaN recovery calls (__muldc3): inputs

@@ -37,5 +37,8 @@ add_executable(wheelset
   command_help.cpp
   command_identify.cpp
   identification_output.cpp
-  command_calibrate.cpp)
-target_link_libraries(wheelset PRIVATE wheelset_cli_common wheelset_cli_remote wheelset_optimiser)
+  command_calibrate.cpp
+  command_outputs.cpp)
+# wheelset_request_translate: a job's stored request as the library's problem, to print the job's
+# result as its command does (job get|watch).
+target_link_libraries(wheelset PRIVATE wheelset_cli_common wheelset_cli_remote wheelset_optimiser wheelset_request_translate)

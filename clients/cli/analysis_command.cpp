@@ -31,6 +31,29 @@ void writeTables(const Args& a, AnalysisReport& r) {
   for (const std::string& w : r.warnings) std::cerr << "warning: " << w << '\n';
 }
 
+void addReport(const AnalysisCommand& command, const std::string& pads, nlohmann::json summary, nlohmann::json& out) {
+  if (command.per_pad_preset) out["presets"][pads] = std::move(summary);
+  else out = std::move(summary);
+}
+
+AnalysisCommand analysisCommand(AnalysisKind kind) {
+  switch (kind) {
+    case AnalysisKind::kParameters: return paramsCommand();
+    case AnalysisKind::kModes: return modesCommand();
+    case AnalysisKind::kReceptance: return receptanceCommand();
+    case AnalysisKind::kTrack: return trackCommand();
+    case AnalysisKind::kFrf: return frfCommand();
+    case AnalysisKind::kSpectra: return spectraCommand();
+    case AnalysisKind::kForces: return forcesCommand();
+    case AnalysisKind::kCreep:
+    case AnalysisKind::kStationary:
+    case AnalysisKind::kStability:
+    case AnalysisKind::kFreeMotion: return driveCommand(kind);
+    case AnalysisKind::kForced: return forcedCommand();
+  }
+  throw std::logic_error("analysisCommand: unknown analysis kind");
+}
+
 int runAnalysisCommand(const AnalysisCommand& command, const std::vector<std::string>& argv) {
   const std::set<std::string>& analysis_options = analysisOptionNames(command.kind);
   std::set<std::string> options = command.excitation_options ? caseOptionNames() : driveCaseOptionNames();
@@ -81,8 +104,7 @@ int runAnalysisCommand(const AnalysisCommand& command, const std::vector<std::st
   for (const AnalysisCase& c : cases) {
     AnalysisReport r = remote ? remote->analyse(command.kind, c, analysis) : runAnalysis(command.kind, c, analysis);
     writeTables(a, r);
-    if (command.per_pad_preset) out["presets"][std::string(toString(c.pads))] = std::move(r.summary);
-    else out = std::move(r.summary);
+    addReport(command, std::string(toString(c.pads)), std::move(r.summary), out);
   }
   if (a.flag("json")) std::cout << out.dump(2) << '\n';
   else command.print(out);

@@ -38,4 +38,25 @@ void writeTables(const Args& a, AnalysisReport& r);
 
 int runAnalysisCommand(const AnalysisCommand& command, const std::vector<std::string>& argv);
 
+/// The command's JSON of its reports: one report's summary, or each under "presets"/<pads> for a
+/// per-preset command (`pads` the report's case's preset, e.g. "elastic").
+void addReport(const AnalysisCommand& command, const std::string& pads, nlohmann::json summary, nlohmann::json& out);
+
+/// Each analysis command's definition (its file), so that `job get|watch` print an analysis
+/// job's report as the command does.
+AnalysisCommand analysisCommand(AnalysisKind kind);
+AnalysisCommand paramsCommand();
+AnalysisCommand modesCommand();
+AnalysisCommand receptanceCommand();
+AnalysisCommand trackCommand();
+AnalysisCommand frfCommand();
+AnalysisCommand spectraCommand();
+AnalysisCommand forcesCommand();
+AnalysisCommand driveCommand(AnalysisKind kind);  // creep, stationary, stability, free-motion
+AnalysisCommand forcedCommand();
+/// The text output of the analyses run by their own commands (hopf, calibrate; identify's is
+/// printIdentificationSummary), from the report's summary.
+void printHopf(const nlohmann::json& summary);
+void printCalibration(const nlohmann::json& summary);
+
 }  // namespace wheelset::cli

@@ -47,7 +47,9 @@ const char* kCalibrateUsage =
     "same JSON and files as the local run.\n";
 
 // The command's text output, from the report's summary (the same on both routes).
-void printSummary(const nlohmann::json& j) {
+}  // namespace
+
+void printCalibration(const nlohmann::json& j) {
   for (const auto& s : j["stages"]) {
     std::cout << "stage " << s.value("name", "") << ": " << s.value("description", "") << '\n';
     if (s.contains("screening")) {
@@ -84,8 +86,6 @@ void printSummary(const nlohmann::json& j) {
   std::cout << "wrote " << j["parameters_file"].get<std::string>() << " and " << j["residual_table"].get<std::string>()
             << '\n';
 }
-
-}  // namespace
 
 std::string calibrateUsage() {
   std::string u = kCalibrateUsage;
@@ -127,7 +127,7 @@ int runCalibrate(const std::vector<std::string>& argv) {
   writeTables(a, r);  // lema_calibrated.csv and lema_calibrated_residuals.csv into --out-dir
 
   if (a.flag("json")) std::cout << r.summary.dump(2) << '\n';
-  else printSummary(r.summary);
+  else printCalibration(r.summary);
   return ok ? 0 : 1;
 }
 

@@ -72,20 +72,30 @@ void printStability(const nlohmann::json& j) {
   std::printf("deviations from the thesis: README, \"Longitudinal drive (MODEL.md §5)\" (its reference results)\n");
 }
 
-AnalysisCommand driveCommand(AnalysisKind kind, std::function<void(const nlohmann::json&)> print) {
-  return AnalysisCommand{kind, OperatingPointKind::kSpeed, false, false, false, {}, std::move(print)};
-}
+void printFreeMotion(const nlohmann::json& j);
 
 }  // namespace
 
-int runCreep(const std::vector<std::string>& argv) { return runAnalysisCommand(driveCommand(AnalysisKind::kCreep, printCreep), argv); }
+AnalysisCommand driveCommand(AnalysisKind kind) {
+  std::function<void(const nlohmann::json&)> print;
+  switch (kind) {
+    case AnalysisKind::kCreep: print = printCreep; break;
+    case AnalysisKind::kStationary: print = printStationary; break;
+    case AnalysisKind::kStability: print = printStability; break;
+    case AnalysisKind::kFreeMotion: print = printFreeMotion; break;
+    default: throw std::logic_error("driveCommand: not a drive command");
+  }
+  return AnalysisCommand{kind, OperatingPointKind::kSpeed, false, false, false, {}, std::move(print)};
+}
+
+int runCreep(const std::vector<std::string>& argv) { return runAnalysisCommand(driveCommand(AnalysisKind::kCreep), argv); }
 
 int runStationary(const std::vector<std::string>& argv) {
-  return runAnalysisCommand(driveCommand(AnalysisKind::kStationary, printStationary), argv);
+  return runAnalysisCommand(driveCommand(AnalysisKind::kStationary), argv);
 }
 
 int runStability(const std::vector<std::string>& argv) {
-  return runAnalysisCommand(driveCommand(AnalysisKind::kStability, printStability), argv);
+  return runAnalysisCommand(driveCommand(AnalysisKind::kStability), argv);
 }
 
 namespace {
@@ -104,7 +114,24 @@ void printFreeMotion(const nlohmann::json& j) {
 }  // namespace
 
 int runFreeMotion(const std::vector<std::string>& argv) {
-  return runAnalysisCommand(driveCommand(AnalysisKind::kFreeMotion, printFreeMotion), argv);
+  return runAnalysisCommand(driveCommand(AnalysisKind::kFreeMotion), argv);
+}
+
+void printHopf(const nlohmann::json& j) {
+  std::printf("Hopf diagram, %s damping degree, regime at %.2f x the adhesion-limit creepage (%.2f km/h):\n",
+              j["parameter"].get<std::string>().c_str(), j["creepage_ratio"].get<double>(), j["speed_m_s"].get<double>() * 3.6);
+  for (const auto& p : j["points"]) {
+    const auto& cy = p["limit_cycle"];
+    std::printf("  %.4f: max Re %+.4f 1/s, %s (%s %.2f Hz, twist %.3g rad, rebound %.3g m)\n",
+                p["damping_degree"].get<double>(), p["max_real_part_per_s"].get<double>(),
+                cy["state"].get<std::string>().c_str(), cy["mode"].get<std::string>().c_str(),
+                cy["frequency_hz"].get<double>(), cy["twist_amplitude_rad"].get<double>(),
+                cy["rebound_amplitude_m"].get<double>());
+  }
+  if (j["hopf_point"].get<double>() >= 0)
+    std::printf("%s point: %.4f (published Hopf point, coupling: 0.01) -> %s\n", j["crossing"].get<std::string>().c_str(),
+                j["hopf_point"].get<double>(), j["csv"].get<std::string>().c_str());
+  else std::printf("no Hopf point in the range -> %s\n", j["csv"].get<std::string>().c_str());
 }
 
 int runHopf(const std::vector<std::string>& argv) {
@@ -125,25 +152,8 @@ int runHopf(const std::vector<std::string>& argv) {
   AnalysisReport r = a.has("server") ? RemoteClient::fromArgs(a).analyse(optimiser::kHopfAnalysis, c, options)
                                      : optimiser::hopfReport(c, options, a.integer("threads", 0));
   writeTables(a, r);
-  const nlohmann::json& j = r.summary;
-  if (a.flag("json")) {
-    std::cout << j.dump(2) << '\n';
-    return 0;
-  }
-  std::printf("Hopf diagram, %s damping degree, regime at %.2f x the adhesion-limit creepage (%.2f km/h):\n",
-              which.c_str(), j["creepage_ratio"].get<double>(), j["speed_m_s"].get<double>() * 3.6);
-  for (const auto& p : j["points"]) {
-    const auto& cy = p["limit_cycle"];
-    std::printf("  %.4f: max Re %+.4f 1/s, %s (%s %.2f Hz, twist %.3g rad, rebound %.3g m)\n",
-                p["damping_degree"].get<double>(), p["max_real_part_per_s"].get<double>(),
-                cy["state"].get<std::string>().c_str(), cy["mode"].get<std::string>().c_str(),
-                cy["frequency_hz"].get<double>(), cy["twist_amplitude_rad"].get<double>(),
-                cy["rebound_amplitude_m"].get<double>());
-  }
-  if (j["hopf_point"].get<double>() >= 0)
-    std::printf("%s point: %.4f (published Hopf point, coupling: 0.01) -> %s\n", j["crossing"].get<std::string>().c_str(),
-                j["hopf_point"].get<double>(), j["csv"].get<std::string>().c_str());
-  else std::printf("no Hopf point in the range -> %s\n", j["csv"].get<std::string>().c_str());
+  if (a.flag("json")) std::cout << r.summary.dump(2) << '\n';
+  else printHopf(r.summary);
   return 0;
 }
 

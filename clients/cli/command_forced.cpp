@@ -43,6 +43,10 @@ void printForced(const nlohmann::json& j) {
 
 }  // namespace
 
+AnalysisCommand forcedCommand() {
+  return {AnalysisKind::kForced, OperatingPointKind::kAdhesionLimit, true, true, false, {}, printForced};
+}
+
 int runForced(const std::vector<std::string>& argv) {
   // The time-domain options mean nothing to a linearised response: refuse them rather than
   // drop them silently.
@@ -52,8 +56,7 @@ int runForced(const std::vector<std::string>& argv) {
         for (const char* o : {"--duration", "--transient", "--time-step", "--history"})
           if (argv[k] == o)
             throw ValidationError(o, k + 1 < argv.size() ? argv[k + 1] : "", "applies to --method time or both");
-  return runAnalysisCommand({AnalysisKind::kForced, OperatingPointKind::kAdhesionLimit, true, true, false, {}, printForced},
-                            argv);
+  return runAnalysisCommand(forcedCommand(), argv);
 }
 
 }  // namespace wheelset::cli

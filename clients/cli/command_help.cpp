@@ -80,6 +80,7 @@ std::string commandHelp(const std::string& command) {
   };
   if (command == "identify") return identifyUsage() + kCaseOptions;
   if (command == "calibrate") return calibrateUsage();
+  if (command == "outputs") return outputsUsage();
   const auto it = kHelp.find(command);
   if (it == kHelp.end()) return "no help for " + command + "\n";
   static const std::set<std::string> kOnServer = {"modes", "receptance", "track", "frf", "spectra", "forces", "creep",

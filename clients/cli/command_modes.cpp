@@ -31,9 +31,10 @@ void printModes(const nlohmann::json& j) {
 
 }  // namespace
 
-int runModes(const std::vector<std::string>& argv) {
-  return runAnalysisCommand({AnalysisKind::kModes, OperatingPointKind::kSpeed, false, false, false, {"axle-boxes"}, printModes},
-                            argv);
+AnalysisCommand modesCommand() {
+  return {AnalysisKind::kModes, OperatingPointKind::kSpeed, false, false, false, {"axle-boxes"}, printModes};
 }
+
+int runModes(const std::vector<std::string>& argv) { return runAnalysisCommand(modesCommand(), argv); }
 
 }  // namespace wheelset::cli

@@ -22,10 +22,10 @@ void printParameters(const nlohmann::json& j) {
 
 }  // namespace
 
-int runParams(const std::vector<std::string>& argv) {
-  return runAnalysisCommand(AnalysisCommand{AnalysisKind::kParameters, OperatingPointKind::kSpeed, false, false, false, {},
-                                            printParameters},
-                            argv);
+AnalysisCommand paramsCommand() {
+  return {AnalysisKind::kParameters, OperatingPointKind::kSpeed, false, false, false, {}, printParameters};
 }
+
+int runParams(const std::vector<std::string>& argv) { return runAnalysisCommand(paramsCommand(), argv); }
 
 }  // namespace wheelset::cli

@@ -16,9 +16,10 @@ void printReceptance(const nlohmann::json& j) {
 
 }  // namespace
 
-int runReceptance(const std::vector<std::string>& argv) {
-  return runAnalysisCommand(
-      {AnalysisKind::kReceptance, OperatingPointKind::kSpeed, false, false, false, {"axle-boxes"}, printReceptance}, argv);
+AnalysisCommand receptanceCommand() {
+  return {AnalysisKind::kReceptance, OperatingPointKind::kSpeed, false, false, false, {"axle-boxes"}, printReceptance};
 }
+
+int runReceptance(const std::vector<std::string>& argv) { return runAnalysisCommand(receptanceCommand(), argv); }
 
 }  // namespace wheelset::cli

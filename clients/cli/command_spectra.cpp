@@ -30,12 +30,14 @@ void printForces(const nlohmann::json& j) {
 
 }  // namespace
 
-int runSpectra(const std::vector<std::string>& argv) {
-  return runAnalysisCommand({AnalysisKind::kSpectra, OperatingPointKind::kSpeed, true, true, true, {}, printSpectra}, argv);
+AnalysisCommand spectraCommand() {
+  return {AnalysisKind::kSpectra, OperatingPointKind::kSpeed, true, true, true, {}, printSpectra};
 }
 
-int runForces(const std::vector<std::string>& argv) {
-  return runAnalysisCommand({AnalysisKind::kForces, OperatingPointKind::kSpeed, true, true, true, {}, printForces}, argv);
-}
+AnalysisCommand forcesCommand() { return {AnalysisKind::kForces, OperatingPointKind::kSpeed, true, true, true, {}, printForces}; }
+
+int runSpectra(const std::vector<std::string>& argv) { return runAnalysisCommand(spectraCommand(), argv); }
+
+int runForces(const std::vector<std::string>& argv) { return runAnalysisCommand(forcesCommand(), argv); }
 
 }  // namespace wheelset::cli

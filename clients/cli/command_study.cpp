@@ -11,6 +11,7 @@
 #include "remote_client.hpp"
 #include "remote_design.hpp"
 #include "study_options.hpp"
+#include "study_output.hpp"
 #include "wheelset/optimiser/parallel_for.hpp"
 
 namespace wheelset::cli {
@@ -32,6 +33,17 @@ optimiser::StudyResult studyOnServer(const Args& a, const optimiser::StudySpec& 
 
 }  // namespace
 
+void printStudy(const Args& a, const optimiser::StudySpec& s, const optimiser::StudyResult& r, double wall_time_s) {
+  const std::string path = outputFile(a, "study.csv");
+  optimiser::writeStudyCsv(path, s, r);
+  nlohmann::json j = studyJson(s, r, path);
+  j["wall_time_s"] = wall_time_s;
+  j["threads"] = optimiser::resolveThreads(s.threads);
+  if (a.flag("json")) std::cout << j.dump(2) << '\n';
+  else std::printf("study (%s): %zu cases, %d failed, %.2f s -> %s\n", optimiser::toString(s.design).data(), r.rows.size(),
+                   r.failed, wall_time_s, path.c_str());
+}
+
 int runStudy(const std::vector<std::string>& argv) {
   std::set<std::string> options = studyOptionNames();
   options.insert({"server", "token"});
@@ -46,14 +58,7 @@ int runStudy(const std::vector<std::string>& argv) {
   if (!a.has("server")) checkLocalBudget(optimiser::estimateStudy(s), "this study");
   const optimiser::StudyResult r = a.has("server") ? studyOnServer(a, s, progress) : optimiser::runStudy(s, progress);
   line.finish();
-  const std::string path = outputFile(a, "study.csv");
-  optimiser::writeStudyCsv(path, s, r);
-  nlohmann::json j = studyJson(s, r, path);
-  j["wall_time_s"] = line.elapsedSeconds();
-  j["threads"] = optimiser::resolveThreads(s.threads);
-  if (a.flag("json")) std::cout << j.dump(2) << '\n';
-  else std::printf("study (%s): %zu cases, %d failed, %.2f s -> %s\n", optimiser::toString(s.design).data(), r.rows.size(),
-                   r.failed, line.elapsedSeconds(), path.c_str());
+  printStudy(a, s, r, line.elapsedSeconds());
   return 0;
 }
 

@@ -40,8 +40,12 @@ AnalysisCommand vertical(AnalysisKind kind, std::function<void(const nlohmann::j
 
 }  // namespace
 
-int runTrack(const std::vector<std::string>& argv) { return runAnalysisCommand(vertical(AnalysisKind::kTrack, printTrack), argv); }
+AnalysisCommand trackCommand() { return vertical(AnalysisKind::kTrack, printTrack); }
 
-int runFrf(const std::vector<std::string>& argv) { return runAnalysisCommand(vertical(AnalysisKind::kFrf, printFrf), argv); }
+AnalysisCommand frfCommand() { return vertical(AnalysisKind::kFrf, printFrf); }
+
+int runTrack(const std::vector<std::string>& argv) { return runAnalysisCommand(trackCommand(), argv); }
+
+int runFrf(const std::vector<std::string>& argv) { return runAnalysisCommand(frfCommand(), argv); }
 
 }  // namespace wheelset::cli

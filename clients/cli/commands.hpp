@@ -24,7 +24,9 @@ int runOptimise(const std::vector<std::string>& args);    // design optimisation
 int runStudy(const std::vector<std::string>& args);       // design study: grid or Latin hypercube
 int runIdentify(const std::vector<std::string>& args);    // identification from measurement files (Ceres)
 std::string identifyUsage();                              // `identify --help` text
-int runJob(const std::vector<std::string>& args);         // server jobs: start, watch, get, list, cancel
+int runJob(const std::vector<std::string>& args);         // server jobs: start, watch, get, rerun, list, cancel
+int runOutputs(const std::vector<std::string>& args);     // every named output: unit, meaning, cost
+std::string outputsUsage();                               // `outputs --help` text
 int runCalibrate(const std::vector<std::string>& args);   // reference set fitted to the published figures
 std::string calibrateUsage();                             // `calibrate --help` text
 int runCompare(const std::vector<std::string>& args);     // every output of several cases side by side

@@ -25,7 +25,10 @@
 #include <string>
 #include <vector>
 
+#include "wheelset/case/version.hpp"
 #include "wheelset/case/work_estimate.hpp"
+#include "wheelset/optimiser/library_versions.hpp"
+#include "library_versions.hpp"
 #include "commands.hpp"
 #include "command_help.hpp"
 #include "option_names.hpp"
@@ -57,9 +60,12 @@ const char* kUsage =
     "  identify    fit parameters to measurement files (receptances, frequencies, axle-box RMS; Ceres)\n"
     "  calibrate   fit the reference set's estimates to the thesis's published figures (lema_calibrated.csv)\n"
     "  compare     every named output of two or more cases side by side, with the differences\n"
-    "  job         jobs on a server: start KIND [options] | watch ID | get ID | list | cancel ID (--server HOST:PORT)\n"
+    "  job         jobs on a server: start KIND [options] | watch ID | get ID | rerun ID | list | cancel ID | delete ID\n"
+    "              (--server HOST:PORT)\n"
+    "  outputs     every named output with its unit, meaning and what it costs to compute\n"
     "common options: --params FILE (default: embedded reference set), --wear new|half-worn|worn,\n"
-    "                --crown-position M (from the end next to wheel 1), --json\n";
+    "                --crown-position M (from the end next to wheel 1), --json\n"
+    "wheelset --version: the version, git revision, model version and libraries of this program\n";
 
 }  // namespace
 
@@ -86,7 +92,13 @@ int main(int argc, char** argv) {
       {"calibrate", wheelset::cli::runCalibrate},
       {"job", wheelset::cli::runJob},
       {"compare", wheelset::cli::runCompare},
+      {"outputs", wheelset::cli::runOutputs},
   };
+  if (argc >= 2 && std::string(argv[1]) == "--version") {
+    std::cout << wheelset::versionText("wheelset", {wheelset::proto::protobufLibrary(), wheelset::proto::grpcLibrary(),
+                                                    wheelset::optimiser::ceresLibrary(), wheelset::optimiser::ipoptLibrary()});
+    return 0;
+  }
   if (argc < 2 || std::string(argv[1]) == "--help" || std::string(argv[1]) == "help") {
     std::cout << kUsage;
     return argc < 2 ? 2 : 0;

@@ -263,6 +263,10 @@ v1::Job RemoteClient::cancelJob(const std::string& id) {
   return jobCall(&v1::WheelsetService::Stub::CancelJob, "CancelJob", id).job();
 }
 
+v1::Job RemoteClient::rerunJob(const std::string& id) {
+  return jobCall(&v1::WheelsetService::Stub::RerunJob, "RerunJob", id).job();
+}
+
 v1::ListJobsResponse RemoteClient::listJobs(v1::JobState state, int page_size, const std::string& page_token) {
   grpc::ClientContext ctx;
   prepare(ctx, kControlCallDeadline_s);
@@ -305,12 +309,18 @@ v1::Job RemoteClient::watch(const std::string& id, const std::function<void(cons
   return job;
 }
 
-std::string stateName(v1::JobState s) {
-  std::string n = v1::JobState_Name(s);
-  if (n.rfind("JOB_STATE_", 0) == 0) n = n.substr(10);
-  for (char& ch : n) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
-  return n;
+namespace {
+// An enum value's name without its prefix, lower case, words apart: JOB_STATE_SUCCEEDED -> "succeeded".
+std::string enumWords(std::string name, const std::string& prefix) {
+  if (name.rfind(prefix, 0) == 0) name = name.substr(prefix.size());
+  for (char& ch : name) ch = ch == '_' ? ' ' : static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
+  return name;
 }
+}  // namespace
+
+std::string stateName(v1::JobState s) { return enumWords(v1::JobState_Name(s), "JOB_STATE_"); }
+
+std::string kindName(v1::JobKind k) { return enumWords(v1::JobKind_Name(k), "JOB_KIND_"); }
 
 std::string describeEvent(const v1::JobEvent& e) {
   char text[300];

@@ -69,6 +69,8 @@ class RemoteClient {
   /// Deletes a finished job (DeleteJob); the exit codes as every call's.
   v1::DeleteJobResponse deleteJob(const std::string& id);
   v1::Job cancelJob(const std::string& id);
+  /// A new job with a finished job's stored request (RerunJob).
+  v1::Job rerunJob(const std::string& id);
   v1::ListJobsResponse listJobs(v1::JobState state, int page_size, const std::string& page_token);
   /// Streams the events after `after` to `on_event` until the job is final (reconnecting after a
   /// dropped stream), then returns the job. Throws RemoteError(3) when it failed or was cancelled
@@ -94,8 +96,9 @@ class RemoteClient {
 /// client's message limit, which no retry fixes).
 [[noreturn]] void throwRemote(const grpc::Status& s, const std::string& what);
 
-/// "RUNNING", "SUCCEEDED", ... without the JOB_STATE_ prefix, lower case.
+/// A job's state and kind as users read them, never the enum names: "succeeded", "optimisation".
 std::string stateName(v1::JobState s);
+std::string kindName(v1::JobKind k);
 /// A one-line description of a job event for the progress line.
 std::string describeEvent(const v1::JobEvent& e);
 

@@ -15,6 +15,7 @@
 #include "wheelset/optimiser/parallel_for.hpp"
 #include "wheelset/numerics/validation.hpp"
 #include "wheelset/numerics/allocator_tuning.hpp"
+#include "wheelset/case/version.hpp"
 
 namespace {
 
@@ -95,6 +96,12 @@ int run(int argc, char** argv, int rank, int size) {
                    optimiser::toString(s.design).data(), r.rows.size(), size, optimiser::resolveThreads(s.threads),
                    r.failed, j["wall_time_s"].get<double>(), path.c_str());
   return 0;
+  if (argc == 2 && std::string(argv[1]) == "--version") {  // before MPI_Init: no mpirun needed
+    std::cout << versionText("wheelset-mpi-study",
+                             {{"Open MPI", std::to_string(OMPI_MAJOR_VERSION) + "." + std::to_string(OMPI_MINOR_VERSION) + "." +
+                                               std::to_string(OMPI_RELEASE_VERSION)}});
+    return 0;
+  }
 }
 
 }  // namespace

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <fstream>
 
+#include "wheelset/numerics/csv_text.hpp"
 #include "wheelset/optimiser/latin_hypercube.hpp"
 #include "wheelset/numerics/validation.hpp"
 
@@ -143,16 +144,18 @@ StudyResult runStudy(const StudySpec& s, const BatchProgress& progress) {
 void writeStudyCsv(const std::string& path, const StudySpec& s, const StudyResult& r) {
   std::ofstream f(path);
   if (!f) throw ValidationError("study.csv", "'" + path + "'", "the study CSV is writable");
-  f.precision(17);
   f << "# design study: " << toString(s.design) << ", " << r.rows.size() << " cases, " << r.failed << " failed\n";
   f << "# base case: " << s.base.toJson().dump() << '\n';
   for (const auto& v : s.variables) f << v.name << ',';
   for (CaseOutput o : s.outputs) f << info(o).name << ',';
   f << "error\n";
   for (const auto& row : r.rows) {
-    for (double x : row.inputs) f << x << ',';
+    for (double x : row.inputs) {
+      writeCsvNumber(f, x);  // shortest round-trip form: 0.1325, not 0.13250000000000001
+      f << ',';
+    }
     for (CaseOutput o : s.outputs) {
-      if (row.outcome.ok) f << row.outcome.values.at(info(o).name);
+      if (row.outcome.ok) writeCsvNumber(f, row.outcome.values.at(info(o).name));
       f << ',';
     }
     std::string e = row.outcome.error;

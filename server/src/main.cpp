@@ -2,6 +2,7 @@
 #include <grpcpp/ext/proto_server_reflection_plugin.h>
 #include <grpcpp/grpcpp.h>
 #include <grpcpp/health_check_service_interface.h>
+#include <sqlite3.h>
 
 #include <csignal>
 #include <cstdlib>
@@ -14,7 +15,10 @@
 #include "job_store.hpp"
 #include "log.hpp"
 #include "service.hpp"
+#include "library_versions.hpp"
 #include "translate.hpp"
+#include "wheelset/case/version.hpp"
+#include "wheelset/optimiser/library_versions.hpp"
 #include "wheelset/numerics/allocator_tuning.hpp"
 
 namespace {
@@ -65,6 +69,7 @@ const char* kUsage =
     "  --token T         require metadata 'authorization: Bearer T' on every call (also from the\n"
     "                    environment variable WHEELSET_SERVER_TOKEN)\n"
     "  --help            this text\n"
+    "  --version         the version, git revision, model version and libraries of this program\n"
     "\n"
     "One server per store: FILE.lock is locked (flock) for the server's life; a second server on the\n"
     "store exits 1 naming the holder's pid.\n"
@@ -130,6 +135,11 @@ int main(int argc, char** argv) {
     std::string v;
     if (a == "--help" || a == "-h") {
       std::cout << kUsage;
+      return 0;
+    } else if (a == "--version") {
+      std::cout << wheelset::versionText("wheelset-server", {wheelset::proto::protobufLibrary(), wheelset::proto::grpcLibrary(),
+                                                             {"SQLite", sqlite3_libversion()},
+                                                             wheelset::optimiser::ceresLibrary()});
       return 0;
     } else if (a == "--listen") {
       if (!value(&listen) || listen.empty()) return usageError("--listen needs HOST:PORT");

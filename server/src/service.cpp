@@ -13,6 +13,7 @@
 #include "result_reader.hpp"
 #include "rpc_error.hpp"
 #include "translate.hpp"
+#include "wheelset/case/version.hpp"
 #include "wheelset/numerics/numerical_error.hpp"
 #include "wheelset/numerics/scalar_root.hpp"
 #include "wheelset/numerics/validation.hpp"
@@ -231,10 +232,12 @@ grpc::Status WheelsetService::GetModelInfo(grpc::ServerContext* ctx, const v1::G
       i->set_name(o.name);
       i->set_unit(o.unit);
       i->set_meaning(o.meaning);
+      i->set_cost(info(o.cost).name);
     }
     for (const auto& f : AnalysisCase::numericFields()) res->add_numeric_case_fields(f);
     res->set_default_case_json(AnalysisCase{}.toJson().dump());
     res->set_server_version(WHEELSET_SERVER_VERSION);
+    res->set_git_revision(gitRevision());
     auto* l = res->mutable_limits();
     l->set_max_call_cpu_seconds(options_.limits.call.max_cpu_seconds);
     l->set_max_job_cpu_seconds(options_.limits.job.max_cpu_seconds);

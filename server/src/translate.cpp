@@ -7,16 +7,11 @@
 #include "wheelset/case/case_models.hpp"
 #include "wheelset/numerics/validation.hpp"
 
-#ifndef WHEELSET_MODEL_VERSION
-#error "WHEELSET_MODEL_VERSION is defined by server/CMakeLists.txt"
-#endif
+#include "wheelset/case/version.hpp"
 
 namespace wheelset::server {
 
-const std::string& modelVersion() {
-  static const std::string v = WHEELSET_MODEL_VERSION;
-  return v;
-}
+const std::string& modelVersion() { return wheelset::modelVersion(); }
 
 namespace {
 

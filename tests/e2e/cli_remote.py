@@ -190,12 +190,14 @@ with tempfile.TemporaryDirectory() as tmp:
         job_id = json.loads(started.stdout)["job_id"] if started.returncode == 0 else ""
         check(job_id.startswith("job-"), f"job start: a job id ({started.stderr.strip()})")
         watched = job("watch", job_id, "--json", "--out-dir", os.path.join(tmp, "watched"))
-        check(watched.returncode == 0 and "time" in json.loads(watched.stdout or "{}"),
-              f"job watch: the forced summary ({watched.stderr.strip()[-200:]})")
+        watched_doc = json.loads(watched.stdout or "{}")
+        check(watched.returncode == 0 and "time" in watched_doc.get("presets", {}).get("rigid", {}),
+              f"job watch: the forced JSON, as `forced --pads rigid --json` prints it ({watched.stderr.strip()[-200:]})")
         check(sorted(os.listdir(os.path.join(tmp, "watched"))) == ["drive_history_rigid.csv", "drive_spectra_time_rigid.csv"],
               "job watch: the job's tables written")
-        got = job("get", job_id, "--json")
-        check(got.returncode == 0 and json.loads(got.stdout)["state"] == "JOB_STATE_SUCCEEDED", "job get: succeeded")
+        got = job("get", job_id, "--json", "--out-dir", os.path.join(tmp, "got"))
+        check(got.returncode == 0 and without_paths(json.loads(got.stdout), os.path.join(tmp, "got")) ==
+              without_paths(watched_doc, os.path.join(tmp, "watched")), "job get: the same JSON as job watch")
         listed = job("list", "--json")
         check(listed.returncode == 0 and job_id in [j["job_id"] for j in json.loads(listed.stdout)["jobs"]],
               "job list --json: prints `jobs` with the job")

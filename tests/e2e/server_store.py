@@ -151,11 +151,18 @@ def large_results(work):
     check(full[0].HasField("request") and not full[0].HasField("result"),
           "ListJobs with_payload: the request, but not the result over 2 MiB")
 
-    r = cli("job", "get", job.job_id, "--server", srv.address, "--json")
+    # job get prints the result as `forced` does and writes its tables: the whole history.
+    out_dir = os.path.join(work, "job_get")
+    r = cli("job", "get", job.job_id, "--server", srv.address, "--json", "--out-dir", out_dir)
     doc = json.loads(r.stdout) if r.returncode == 0 else {}
-    rows = history_rows(doc.get("result", {}).get("analysis", {}).get("tables", []))
-    check(r.returncode == 0 and rows == expected_rows, f"wheelset job get --json: the whole result (exit {r.returncode}, "
-                                                       f"{rows} rows) {r.stderr[-300:]}")
+    history = os.path.join(out_dir, "drive_history_elastic.csv")
+    rows = None
+    if os.path.exists(history):
+        with open(history) as f:
+            rows = sum(1 for line in f if line.strip() and not line.startswith("#")) - 1  # less the header
+    check(r.returncode == 0 and "elastic" in doc.get("presets", {}) and rows == expected_rows,
+          f"wheelset job get --json --out-dir: the forced JSON and the whole history (exit {r.returncode}, "
+          f"{rows} rows) {r.stderr[-300:]}")
     with Client(srv.address) as c:
         report = c.get_job(job.job_id)["result"]
         check(len(report.tables["drive_history_elastic"]["time_s"]) == expected_rows,

@@ -2,6 +2,8 @@
 
 #include <cassert>
 
+#include "wheelset/numerics/csv_text.hpp"
+
 namespace wheelset {
 
 namespace {
@@ -20,14 +22,13 @@ void writeCsv(std::ostream& out, const ReportTable& table) {
   for (const auto& c : table.comments) out << "# " << c << '\n';
   for (std::size_t c = 0; c < table.columns.size(); ++c) out << (c ? "," : "") << table.columns[c].name;
   out << '\n';
-  out.precision(10);
   const std::size_t n = table.rows();
   for (std::size_t r = 0; r < n; ++r) {
     for (std::size_t c = 0; c < table.columns.size(); ++c) {
       const ReportColumn& col = table.columns[c];
       assert(col.size() == n);
       if (c) out << ',';
-      if (col.text.empty()) out << col.values[r];
+      if (col.text.empty()) writeCsvNumber(out, col.values[r]);
       else writeTextCell(out, col.text[r]);
     }
     out << '\n';

@@ -8,35 +8,75 @@
 
 namespace wheelset {
 
+const std::vector<OutputCostInfo>& outputCosts() {
+  using C = OutputCost;
+  // typical_seconds: `wheelset study --operating-point adhesion-limit --pads elastic --variable
+  // seed=1:1:1 --threads 1 --outputs <one output of the class>`, the study's wall time, median of
+  // 5 runs on the reference machine with a build running beside it (2 cores, 2026-12-17):
+  // 0.011, 0.011, 0.015 (contact force) to 0.035 (axle box, the whole vertical response), 0.031
+  // and 0.161 s. The cheaper classes are dominated by resolving the operating point (mu_s at the
+  // adhesion limit).
+  static const std::vector<OutputCostInfo> t = {
+      {C::kStationary, "stationary regime", "the stationary regime at the operating point", 0.01},
+      {C::kEigenvalues, "linear eigenvalues", "the stationary regime and the linearised drive's eigenvalues", 0.01},
+      {C::kVerticalLoads, "vertical loads", "the stationary regime and the vertical wheel-rail response spectra", 0.03},
+      {C::kLinearForcedResponse, "linearised forced response",
+       "the vertical loads and the drive's linearised (frequency-domain) forced response", 0.03},
+      {C::kTimeIntegration, "time-domain integration",
+       "the vertical loads and the drive's nonlinear time integration (RK4) over the record; "
+       "its time grows with duration_s and 1 / time_step_s", 0.16},
+  };
+  return t;
+}
+
+const OutputCostInfo& info(OutputCost c) { return outputCosts()[static_cast<std::size_t>(c)]; }
+
 const std::vector<CaseOutputInfo>& caseOutputs() {
   using O = CaseOutput;
+  using C = OutputCost;
   static const std::vector<CaseOutputInfo> t = {
-      {O::kTractionForceRms, "traction_force_rms_n", "N", "RMS of the traction-force variation, linearised"},
-      {O::kMotorTorqueRms, "motor_torque_rms_nm", "N*m", "RMS of the motor torque at the wheelset, linearised"},
-      {O::kFrictionWheel1Rms, "friction_wheel1_rms_n", "N", "RMS of the friction force, wheel 1, linearised"},
-      {O::kFrictionWheel2Rms, "friction_wheel2_rms_n", "N", "RMS of the friction force, wheel 2, linearised"},
-      {O::kTractionForceRmsTime, "traction_force_rms_time_n", "N", "the same, time domain"},
-      {O::kMotorTorqueRmsTime, "motor_torque_rms_time_nm", "N*m", "the same, time domain"},
-      {O::kFrictionWheel1RmsTime, "friction_wheel1_rms_time_n", "N", "the same, time domain"},
-      {O::kFrictionWheel2RmsTime, "friction_wheel2_rms_time_n", "N", "the same, time domain"},
-      {O::kContactForceWheel1Rms, "contact_force_wheel1_rms_n", "N", "RMS of the contact-force variation, wheel 1"},
-      {O::kContactForceWheel2Rms, "contact_force_wheel2_rms_n", "N", "RMS of the contact-force variation, wheel 2"},
-      {O::kAxleBoxAccelerationWheel1Rms, "axle_box_acceleration_wheel1_rms_m_s2", "m/s^2", "axle-box acceleration RMS, wheel 1"},
-      {O::kAxleBoxAccelerationWheel2Rms, "axle_box_acceleration_wheel2_rms_m_s2", "m/s^2", "axle-box acceleration RMS, wheel 2"},
-      {O::kStabilityMargin, "stability_margin_per_s", "1/s", "largest real part of the linearised drive's eigenvalues"},
-      {O::kReboundFrequency, "rebound_frequency_hz", "Hz", "damped frequency of the rebound mode"},
-      {O::kTorsionFrequency, "torsion_frequency_hz", "Hz", "damped frequency of the first torsion mode"},
-      {O::kStationaryCreepage, "stationary_creepage", "1", "creepage of the stationary regime"},
-      {O::kEfficiency, "efficiency", "1", "efficiency of the driving wheelset, 1 - s"},
-      {O::kStaticFriction, "static_friction", "1", "static friction mu_s in use"},
-      {O::kSpeed, "speed_m_s", "m/s", "running speed of the operating point"},
+      {O::kTractionForceRms, "traction_force_rms_n", "N",
+       "RMS of the traction-force variation, linearised", C::kLinearForcedResponse},
+      {O::kMotorTorqueRms, "motor_torque_rms_nm", "N*m",
+       "RMS of the motor torque at the wheelset, linearised", C::kLinearForcedResponse},
+      {O::kFrictionWheel1Rms, "friction_wheel1_rms_n", "N",
+       "RMS of the friction force, wheel 1, linearised", C::kLinearForcedResponse},
+      {O::kFrictionWheel2Rms, "friction_wheel2_rms_n", "N",
+       "RMS of the friction force, wheel 2, linearised", C::kLinearForcedResponse},
+      {O::kTractionForceRmsTime, "traction_force_rms_time_n", "N", "RMS of the traction-force variation, time domain",
+       C::kTimeIntegration},
+      {O::kMotorTorqueRmsTime, "motor_torque_rms_time_nm", "N*m",
+       "RMS of the motor torque at the wheelset, time domain",
+       C::kTimeIntegration},
+      {O::kFrictionWheel1RmsTime, "friction_wheel1_rms_time_n", "N", "RMS of the friction force, wheel 1, time domain",
+       C::kTimeIntegration},
+      {O::kFrictionWheel2RmsTime, "friction_wheel2_rms_time_n", "N", "RMS of the friction force, wheel 2, time domain",
+       C::kTimeIntegration},
+      {O::kContactForceWheel1Rms, "contact_force_wheel1_rms_n", "N",
+       "RMS of the contact-force variation, wheel 1", C::kVerticalLoads},
+      {O::kContactForceWheel2Rms, "contact_force_wheel2_rms_n", "N",
+       "RMS of the contact-force variation, wheel 2", C::kVerticalLoads},
+      {O::kAxleBoxAccelerationWheel1Rms, "axle_box_acceleration_wheel1_rms_m_s2", "m/s^2",
+       "axle-box acceleration RMS, wheel 1", C::kVerticalLoads},
+      {O::kAxleBoxAccelerationWheel2Rms, "axle_box_acceleration_wheel2_rms_m_s2", "m/s^2",
+       "axle-box acceleration RMS, wheel 2", C::kVerticalLoads},
+      {O::kStabilityMargin, "stability_margin_per_s", "1/s",
+       "largest real part of the linearised drive's eigenvalues", C::kEigenvalues},
+      {O::kReboundFrequency, "rebound_frequency_hz", "Hz", "damped frequency of the rebound mode", C::kEigenvalues},
+      {O::kTorsionFrequency, "torsion_frequency_hz", "Hz",
+       "damped frequency of the first torsion mode", C::kEigenvalues},
+      {O::kStationaryCreepage, "stationary_creepage", "1", "creepage of the stationary regime", C::kStationary},
+      {O::kEfficiency, "efficiency", "1", "efficiency of the driving wheelset, 1 - s", C::kStationary},
+      {O::kStaticFriction, "static_friction", "1", "static friction mu_s in use", C::kStationary},
+      {O::kSpeed, "speed_m_s", "m/s", "running speed of the operating point", C::kStationary},
       {O::kCouplingTorqueRms, "coupling_torque_rms_nm", "N*m",
-       "RMS of the torque the coupling transmits, at the wheelset, linearised"},
-      {O::kCouplingTorqueRmsTime, "coupling_torque_rms_time_nm", "N*m", "the same, time domain"},
+       "RMS of the torque the coupling transmits, at the wheelset, linearised", C::kLinearForcedResponse},
+      {O::kCouplingTorqueRmsTime, "coupling_torque_rms_time_nm", "N*m",
+       "RMS of the torque the coupling transmits, at the wheelset, time domain", C::kTimeIntegration},
       {O::kStaticTractionForce, "static_traction_force_n", "N",
-       "traction force 2F of the stationary regime, carried by the guidance"},
+       "traction force 2F of the stationary regime, carried by the guidance", C::kStationary},
       {O::kStaticGuidanceDeflection, "static_guidance_deflection_m", "m",
-       "static deflection of the guidance under the stationary traction force, 2F / (2 k_y)"},
+       "static deflection of the guidance under the stationary traction force, 2F / (2 k_y)", C::kStationary},
   };
   return t;
 }
@@ -53,6 +93,11 @@ CaseOutput parseCaseOutput(const std::string& name, const std::string& field) {
 }
 
 namespace {
+
+// Whether an output of that cost class is among the outputs.
+bool costs(const std::vector<CaseOutput>& outputs, OutputCost c) {
+  return std::any_of(outputs.begin(), outputs.end(), [&](CaseOutput o) { return info(o).cost == c; });
+}
 
 bool needs(const std::vector<CaseOutput>& outputs, CaseOutput lo, CaseOutput hi) {
   return std::any_of(outputs.begin(), outputs.end(), [&](CaseOutput o) { return o >= lo && o <= hi; });
@@ -97,11 +142,10 @@ CaseEvaluation CaseEvaluator::evaluateValid(const AnalysisCase& c, const std::ve
   e.speed_m_s = op.speed_m_s;
   e.regime = op.regime;
   e.model = op.model.description();
-  const bool need_linear = needs(outputs, O::kTractionForceRms, O::kFrictionWheel2Rms) ||
-                           needs(outputs, O::kCouplingTorqueRms, O::kCouplingTorqueRms);
-  const bool need_time = needs(outputs, O::kTractionForceRmsTime, O::kFrictionWheel2RmsTime) ||
-                         needs(outputs, O::kCouplingTorqueRmsTime, O::kCouplingTorqueRmsTime);
-  const bool need_loads = need_linear || need_time || needs(outputs, O::kContactForceWheel1Rms, O::kAxleBoxAccelerationWheel2Rms);
+  // The work each output's cost class names (caseOutputs()), done once for all that need it.
+  const bool need_linear = costs(outputs, OutputCost::kLinearForcedResponse);
+  const bool need_time = costs(outputs, OutputCost::kTimeIntegration);
+  const bool need_loads = need_linear || need_time || costs(outputs, OutputCost::kVerticalLoads);
   if (need_loads) {
     // The contact forces drive everything but the axle-box outputs.
     const bool full = needs(outputs, O::kAxleBoxAccelerationWheel1Rms, O::kAxleBoxAccelerationWheel2Rms);
@@ -126,7 +170,7 @@ CaseEvaluation CaseEvaluator::evaluateValid(const AnalysisCase& c, const std::ve
     time_options.spectra = keep_spectra_;  // an output needs the RMS only
     e.time = forcedResponse(op.model, op.regime, *loads_, time_options);
   }
-  if (needs(outputs, O::kStabilityMargin, O::kTorsionFrequency)) e.stability = linearStability(op.model, op.regime);
+  if (costs(outputs, OutputCost::kEigenvalues)) e.stability = linearStability(op.model, op.regime);
   for (CaseOutput o : outputs) {
     double v = 0;
     switch (o) {

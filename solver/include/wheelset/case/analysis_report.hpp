@@ -43,9 +43,9 @@ struct AnalysisReport {
   std::vector<std::string> warnings;   // e.g. loss of contact beyond the model's validity
 };
 
-/// Writes a table as CSV: the comment lines, the header, then one line per row with 10
-/// significant digits (the precision every CSV of the project uses). A text cell holding a
-/// comma, a quote or a line break is quoted (RFC 4180).
+/// Writes a table as CSV: the comment lines, the header, then one line per row, every number in
+/// its shortest round-trip form (writeCsvNumber, numerics/csv_text.hpp: it reads back as the same
+/// double). A text cell holding a comma, a quote or a line break is quoted (RFC 4180).
 void writeCsv(std::ostream& out, const ReportTable& table);
 
 }  // namespace wheelset

@@ -34,11 +34,34 @@ enum class CaseOutput {
 };
 inline constexpr int kCaseOutputCount = 23;
 
+/// What computing an output takes, cheapest first: the evaluator does exactly this work for it
+/// (and shares it between the outputs that need the same), so the class is also what a study or
+/// an optimisation over the output costs per case.
+enum class OutputCost {
+  kStationary,              // the stationary regime at the operating point only
+  kEigenvalues,             // + the linearised drive's eigenvalues
+  kVerticalLoads,           // + the vertical wheel-rail response spectra (the contact forces)
+  kLinearForcedResponse,    // + the vertical loads, then the drive's linearised forced response
+  kTimeIntegration,         // + the vertical loads, then the drive's nonlinear time integration (RK4)
+};
+struct OutputCostInfo {
+  OutputCost cost;
+  const char* name;     // e.g. "time-domain integration"
+  const char* work;     // what the evaluator computes
+  /// Wall time of one case evaluated for an output of this class alone, measured on the
+  /// reference machine (2 cores, one thread; the adhesion-limit reference case, elastic pads,
+  /// default resolution and 30 s record): a rough figure to plan a study with, not a bound.
+  double typical_seconds;
+};
+const std::vector<OutputCostInfo>& outputCosts();
+const OutputCostInfo& info(OutputCost c);
+
 struct CaseOutputInfo {
   CaseOutput output;
   const char* name;  // JSON / CLI name, with the unit
   const char* unit;
   const char* meaning;
+  OutputCost cost;   // what the evaluator computes for it
 };
 const std::vector<CaseOutputInfo>& caseOutputs();
 const CaseOutputInfo& info(CaseOutput o);
