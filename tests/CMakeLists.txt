@@ -112,7 +112,7 @@ add_test(NAME e2e.python_client
 set_tests_properties(e2e.python_client PROPERTIES LABELS "e2e" TIMEOUT 180 ENVIRONMENT "MPLBACKEND=Agg")
 # The main job's plots (clients/python/main_job_plots.py) against the CSV files beside them.
 add_test(NAME e2e.main_job_plots
-         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/e2e/main_job_plots.py $<TARGET_FILE:wheelset>)
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/e2e/main_job_plot_data.py $<TARGET_FILE:wheelset>)
 set_tests_properties(e2e.main_job_plots PROPERTIES LABELS "e2e" TIMEOUT 120 ENVIRONMENT "MPLBACKEND=Agg")
 
 # `wheelset compare`: the same comparison locally and with --server (byte-identical JSON, text and

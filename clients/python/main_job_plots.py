@@ -690,30 +690,40 @@ def _variable_text(key, value, name=True):
     return f"{key} {value:.4g}" if name else f"{value:.4g}"
 
 
+def _linear(value):
+    """An objective as optimise.json gives it: {"linear": x, "time": y} or a number."""
+    return value.get("linear") if isinstance(value, dict) else value
+
+
 def fig_optimisation(d):
     """optimise.json: the objective at each Ipopt iterate against the reference design."""
     o = d.json("optimise.json")
-    hist = o.get("history") or []
+    hist = [h for h in o.get("history") or [] if h.get("objective") is not None]
     fig, a = plt.subplots(figsize=(10, 5))
     _data(a, [h["iteration"] for h in hist], [h["objective"] for h in hist], "history/objective",
           "objective at the iterate (linearised)", color="C0", marker="o", ms=4)
-    ref = o["reference"]["objective"]["linear"]
-    a.axhline(ref, color="0.4", ls="--", lw=0.9, gid="ours:reference", label=f"reference design {ref:.1f}")
-    if o["objective"].get("time") is not None:
-        a.axhline(o["objective"]["time"], color="C3", ls=":", lw=0.9, gid="ours:time",
-                  label=f"optimum, time-domain re-check {o['objective']['time']:.1f}")
+    ref = _linear(o.get("reference", {}).get("objective"))
+    if ref is not None:
+        a.axhline(ref, color="0.4", ls="--", lw=0.9, gid="ours:reference", label=f"reference design {ref:.1f}")
+    objective = o.get("objective")
+    time = objective.get("time") if isinstance(objective, dict) else None
+    if time is not None:
+        a.axhline(time, color="C3", ls=":", lw=0.9, gid="ours:time", label=f"optimum, time-domain re-check {time:.1f}")
     a.set_xlabel("Ipopt iteration")
     name = o.get("objective_output", "objective")
     a.set_ylabel(name.replace("_rms_n", " RMS (N)").replace("_", " "))
     _legend_outside(a)
     _grid(a)
-    rv = o["reference"]["variables"]
-    opt = "; ".join(f"{_variable_text(k, v)} (reference {_variable_text(k, rv[k], name=False) if k in rv else '?'})"
-                    for k, v in sorted(o["variables"].items()))
     a.xaxis.set_major_locator(mticker.MaxNLocator(integer=True))
-    return _finish(fig, f"Design optimisation: {o['status']} after {o['iterations']} iterations, {o['evaluations']} "
-                        f"evaluations; objective {o['objective']['linear']:.1f} vs reference {ref:.1f} "
-                        f"({_pct(o['objective']['linear'], ref):+.1f} %)", "optimum: " + opt)
+    rv = o.get("reference", {}).get("variables", {})
+    opt = "; ".join(f"{_variable_text(k, v)} (reference {_variable_text(k, rv[k], name=False) if k in rv else '?'})"
+                    for k, v in sorted(o.get("variables", {}).items()))
+    best = _linear(objective)
+    result = f"objective {best:.1f}" if best is not None else "no objective"
+    if best is not None and ref:
+        result += f" vs reference {ref:.1f} ({_pct(best, ref):+.1f} %)"
+    return _finish(fig, f"Design optimisation: {o.get('status', '?')} after {o.get('iterations', '?')} iterations, "
+                        f"{o.get('evaluations', '?')} evaluations; {result}", "optimum: " + opt)
 
 
 # name -> (function, files it reads)

@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """The main job's plots show the main job's files: every curve equals its CSV column.
 
-usage: main_job_plots.py [PATH_TO_WHEELSET]   (default build/clients/cli/wheelset)
+usage: main_job_plot_data.py [PATH_TO_WHEELSET]   (default build/clients/cli/wheelset)
 
 Runs the `wheelset` program locally (no server) as scripts/main.sh does, shorter (a 2 s contact-
 force record, a 6 s forced response on 0.5 Hz lines, 2 optimiser iterations), into a temporary
@@ -279,7 +279,8 @@ class MainJobPlots(unittest.TestCase):
         self.assertEqual(self.thesis_x("frf"), set(THESIS_ON_TRACK_HZ.values()) | set(THESIS_ANTIRESONANCE_HZ.values()))
         speed = self.thesis("nominal_torque_speed")["thesis:nominal_speed"][0]
         self.assertEqual(float(speed.get_ydata()[0]), THESIS_NOMINAL_SPEED_KMH)
-        forced = json.load(open(os.path.join(self.dir, "forced.json")))["presets"]
+        with open(os.path.join(self.dir, "forced.json")) as f:
+            forced = json.load(f)["presets"]
         for pads in PADS:  # the plotter's thesis RMS are the ones the CLI reports as published
             for k, v in forced[pads]["published_rms"].items():
                 self.assertEqual(mjp.THESIS["forced_rms"][pads][k], v)
@@ -308,8 +309,10 @@ class MainJobPlots(unittest.TestCase):
                            ("drive_spectra_linear_elastic.csv", "traction_force_amplitude_N",
                             "friction_wheel1_amplitude_N")):
             path = os.path.join(bad, name)
-            text = open(path).read().replace(a, "@").replace(b, a).replace("@", b)
-            open(path, "w").write(text)
+            with open(path) as f:
+                text = f.read().replace(a, "@").replace(b, a).replace("@", b)
+            with open(path, "w") as f:
+                f.write(text)
         files = mjp.MainJobFiles(bad)
         for fig_name, key in (("contact_forces", "rigid/q1_n/record"), ("drive_spectra", "elastic/linear/traction_force")):
             fig = mjp.FIGURES[fig_name][0](files)
