@@ -128,10 +128,17 @@ void printHopf(const nlohmann::json& j) {
                 cy["frequency_hz"].get<double>(), cy["twist_amplitude_rad"].get<double>(),
                 cy["rebound_amplitude_m"].get<double>());
   }
-  if (j["hopf_point"].get<double>() >= 0)
-    std::printf("%s point: %.4f (published Hopf point, coupling: 0.01) -> %s\n", j["crossing"].get<std::string>().c_str(),
-                j["hopf_point"].get<double>(), j["csv"].get<std::string>().c_str());
-  else std::printf("no Hopf point in the range -> %s\n", j["csv"].get<std::string>().c_str());
+  constexpr double kThesisHopfCoupling = 0.01;  // MODEL.md 6: the Hopf point over the coupling damping degree
+  const double point = j["hopf_point"].get<double>();
+  if (point >= 0) {
+    std::printf("%s point: %.4f", j["crossing"].get<std::string>().c_str(), point);
+    if (j["parameter"].get<std::string>() == "coupling")
+      std::printf(" (thesis %.2f, %+.0f %%; README \"Longitudinal drive (MODEL.md §5)\")", kThesisHopfCoupling,
+                  100.0 * (point / kThesisHopfCoupling - 1.0));
+    std::printf(" -> %s\n", j["csv"].get<std::string>().c_str());
+  } else {
+    std::printf("no Hopf point in the range -> %s\n", j["csv"].get<std::string>().c_str());
+  }
 }
 
 int runHopf(const std::vector<std::string>& argv) {
