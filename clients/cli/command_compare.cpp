@@ -79,10 +79,24 @@ AnalysisCase loadValidCase(const std::string& path) {
   }
 }
 
-// The server's BatchEvaluate as the comparison's batch evaluator: its results as outcomes.
-optimiser::CaseBatchEvaluator serverEvaluator(RemoteClient& client) {
-  return [&client](const std::vector<AnalysisCase>& cases, const std::vector<CaseOutput>& outputs) {
-    const v1::BatchEvaluateResponse reply = client.batchEvaluate(cases, outputs);
+// The server's BatchEvaluate as the comparison's batch evaluator: its results as outcomes. The
+// first call carries every case in --case order: a refusal naming "cases[k]" (a budget's field)
+// names the file as the local run does.
+optimiser::CaseBatchEvaluator serverEvaluator(RemoteClient& client, const std::vector<std::string>& files) {
+  return [&client, &files](const std::vector<AnalysisCase>& cases, const std::vector<CaseOutput>& outputs) {
+    v1::BatchEvaluateResponse reply;
+    try {
+      reply = client.batchEvaluate(cases, outputs);
+    } catch (const RemoteError& e) {
+      if (cases.size() != files.size()) throw;
+      std::string message = e.what();
+      for (std::size_t k = 0; k < files.size(); ++k) {
+        const std::string from = "cases[" + std::to_string(k) + "]", to = "case[" + files[k] + "]";
+        for (std::size_t at = message.find(from); at != std::string::npos; at = message.find(from, at + to.size()))
+          message.replace(at, from.size(), to);
+      }
+      throw RemoteError(e.exitCode(), message);
+    }
     std::vector<optimiser::CaseOutcome> out(cases.size());
     for (std::size_t k = 0; k < cases.size(); ++k) {
       const v1::CaseResult& r = reply.results(static_cast<int>(k));
@@ -97,8 +111,18 @@ optimiser::CaseBatchEvaluator serverEvaluator(RemoteClient& client) {
 }  // namespace
 
 std::string compareUsage() {
-  std::string outputs;
-  for (const CaseOutputInfo& o : caseOutputs()) outputs += (outputs.empty() ? "" : ", ") + std::string(o.name);
+  // The output names, wrapped at kHelpWidth.
+  constexpr std::size_t kHelpWidth = 100;
+  std::string outputs = "  ", line;
+  for (const CaseOutputInfo& o : caseOutputs()) {
+    const std::string item = std::string(o.name) + ",";
+    if (!line.empty() && line.size() + 1 + item.size() > kHelpWidth - 2) {
+      outputs += line + "\n  ";
+      line.clear();
+    }
+    line += (line.empty() ? "" : " ") + item;
+  }
+  outputs += line.substr(0, line.size() - 1);  // no comma after the last
   return "wheelset compare --case A.json --case B.json [--case C.json ...] [--label NAME ...] [--outputs A,B,...]\n"
          "                 [--no-time] [--threads N] [--out FILE.csv] [--json] [--server HOST:PORT]\n"
          "Evaluates every named output of each case and prints them side by side, with each case's\n"
@@ -115,11 +139,11 @@ std::string compareUsage() {
          std::to_string(caseOutputs().size()) + ")\n"
          "  --no-time              leave out the time-domain outputs (*_time_*: an RK4 integration of the\n"
          "                         case's duration_s each, the costly part; default: included)\n"
-         "  --threads N            OpenMP threads of the local run (default 0: all cores)\n"
+         "  --threads N            OpenMP threads of the local run (default 0: all cores; not with --server)\n"
          "  --out FILE.csv         also write the table as CSV: one row per output; its unit; each case's\n"
          "                         value, difference and difference in %; the n/a reasons (default: none)\n"
          "  --json                 print the comparison as JSON on stdout\n"
-         "output names (units in `wheelset outputs`): " + outputs + "\n"
+         "output names (units and meanings: `wheelset outputs`):\n" + outputs + "\n"
          "server options:\n"
          "  --server HOST:PORT     evaluate on wheelset-server (BatchEvaluate, within its call budget): the\n"
          "                         same text, JSON and CSV as the local run (default: run here)\n"
@@ -159,7 +183,7 @@ int runCompare(const std::vector<std::string>& argv) {
   optimiser::CaseBatchEvaluator evaluate;
   if (a.has("server")) {
     remote = std::make_unique<RemoteClient>(RemoteClient::fromArgs(a));
-    evaluate = serverEvaluator(*remote);
+    evaluate = serverEvaluator(*remote, files);
   } else {
     WorkEstimate budget;
     for (std::size_t k = 0; k < cases.size(); ++k)

@@ -146,8 +146,8 @@ try:
         unknown = compare([*cases, "--outputs", "traction_rms"], local_dir, server)
         check(unknown.returncode == 2 and "--outputs" in unknown.stderr, f"an unknown output {where}: exit 2")
     over = compare(["--case", ref, "--case", huge, "--outputs", "traction_force_rms_time_n"], local_dir, address)
-    check(over.returncode == 2 and "budget" in over.stderr.lower(),
-          f"over the server's call budget: exit 2 ({over.stderr.strip()[:200]})")
+    check(over.returncode == 2 and "budget" in over.stderr.lower() and f"case[{huge}].duration_s" in over.stderr,
+          f"over the server's call budget: exit 2 naming the file's field ({over.stderr.strip()[:300]})")
     gone = compare([*cases, "--outputs", "speed_m_s"], local_dir, "127.0.0.1:1")
     check(gone.returncode == 4, f"an unreachable server: exit 4 ({gone.returncode})")
 finally:
