@@ -210,6 +210,10 @@ class PythonClient(unittest.TestCase):
         with self.assertRaises(ServerError) as e:
             c.get_job("job-0000000000000000")
         self.assertEqual(e.exception.code, "NOT_FOUND")
+        info = c.model_info()
+        self.assertTrue(info["git_revision"])
+        self.assertEqual(info["outputs"]["static_guidance_deflection_m"]["cost"], "stationary regime")
+        self.assertEqual(info["outputs"]["traction_force_rms_time_n"]["cost"], "time-domain integration")
         job = c.start_job("study", base_case={"line_spacing_hz": 0.5}, outputs=["traction_force_rms_n"],
                           variables=[{"name": "guidance_stiffness_n_m", "lower": 1e7, "upper": 2e7, "levels": 2}])
         seen = []

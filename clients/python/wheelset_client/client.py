@@ -70,8 +70,8 @@ class Client:
     # Quick calls.
     def model_info(self):
         r = self._call("GetModelInfo", pb.GetModelInfoRequest())
-        return {"model_version": r.model_version, "server_version": r.server_version,
-                "outputs": {o.name: {"unit": o.unit, "meaning": o.meaning} for o in r.outputs},
+        return {"model_version": r.model_version, "server_version": r.server_version, "git_revision": r.git_revision,
+                "outputs": {o.name: {"unit": o.unit, "meaning": o.meaning, "cost": o.cost} for o in r.outputs},
                 "numeric_case_fields": list(r.numeric_case_fields), "default_case_json": r.default_case_json}
 
     def evaluate(self, outputs, case=None):
