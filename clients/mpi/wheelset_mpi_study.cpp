@@ -21,13 +21,13 @@ namespace {
 
 using namespace wheelset;
 
-// The outcomes a rank computed, as JSON text: [[index, ok, error, {values}], ...].
+// The outcomes a rank computed, as JSON text: [[index into cases, ok, error, {values}], ...].
 std::string evaluateShare(const optimiser::StudySpec& s, const std::vector<AnalysisCase>& cases, int rank, int size) {
   std::vector<AnalysisCase> mine;
   std::vector<std::size_t> index;
-  for (std::size_t k = static_cast<std::size_t>(rank); k < cases.size(); k += static_cast<std::size_t>(size)) {
-    mine.push_back(cases[k]);
-    index.push_back(k);
+  for (std::size_t j = static_cast<std::size_t>(rank); j < cases.size(); j += static_cast<std::size_t>(size)) {
+    mine.push_back(cases[j]);
+    index.push_back(j);
   }
   const auto outcomes = optimiser::evaluateBatch(mine, s.outputs, s.threads);
   nlohmann::json out = nlohmann::json::array();
@@ -68,23 +68,18 @@ int run(int argc, char** argv, int rank, int size) {
   const cli::Args a(args, cli::studyOptionNames(), cli::studyFlagNames(), {"variable"});
   const optimiser::StudySpec s = cli::studySpecFromArgs(a);
   const auto points = optimiser::studyPoints(s);
-  std::vector<AnalysisCase> cases(points.size(), s.base);
-  for (std::size_t k = 0; k < points.size(); ++k)
-    for (std::size_t i = 0; i < s.variables.size(); ++i) cases[k].set(s.variables[i].name, points[k][i]);
-  const std::vector<std::string> parts = gatherText(evaluateShare(s, cases, rank, size), rank, size);
+  const optimiser::StudyExpansion x = optimiser::expandStudy(s, points);  // the same on every rank
+  const std::vector<std::string> parts = gatherText(evaluateShare(s, x.cases, rank, size), rank, size);
   if (rank != 0) return 0;
-  optimiser::StudyResult r;
-  r.rows.resize(points.size());
+  std::vector<optimiser::CaseOutcome> evaluated(x.cases.size());
   for (const auto& part : parts)
     for (const auto& item : nlohmann::json::parse(part)) {
-      const std::size_t k = item[0].get<std::size_t>();
-      optimiser::StudyRow& row = r.rows[k];
-      row.inputs = points[k];
-      row.outcome.ok = item[1].get<bool>();
-      row.outcome.error = item[2].get<std::string>();
-      row.outcome.values = item[3].get<std::map<std::string, double>>();
-      if (!row.outcome.ok) ++r.failed;
+      optimiser::CaseOutcome& o = evaluated.at(item[0].get<std::size_t>());
+      o.ok = item[1].get<bool>();
+      o.error = item[2].get<std::string>();
+      o.values = item[3].get<std::map<std::string, double>>();
     }
+  const optimiser::StudyResult r = optimiser::studyResult(points, x.inRowOrder(std::move(evaluated)));
   const std::string path = cli::outputFile(a, "study.csv");
   optimiser::writeStudyCsv(path, s, r);
   nlohmann::json j = cli::studyJson(s, r, path);
@@ -96,17 +91,17 @@ int run(int argc, char** argv, int rank, int size) {
                    optimiser::toString(s.design).data(), r.rows.size(), size, optimiser::resolveThreads(s.threads),
                    r.failed, j["wall_time_s"].get<double>(), path.c_str());
   return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
   if (argc == 2 && std::string(argv[1]) == "--version") {  // before MPI_Init: no mpirun needed
     std::cout << versionText("wheelset-mpi-study",
                              {{"Open MPI", std::to_string(OMPI_MAJOR_VERSION) + "." + std::to_string(OMPI_MINOR_VERSION) + "." +
                                                std::to_string(OMPI_RELEASE_VERSION)}});
     return 0;
   }
-}
-
-}  // namespace
-
-int main(int argc, char** argv) {
   wheelset::tuneAllocatorForLargeResults();  // large results reuse their pages (allocator_tuning.hpp)
   MPI_Init(&argc, &argv);
   int rank = 0, size = 1;

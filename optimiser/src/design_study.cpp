@@ -113,28 +113,45 @@ std::vector<std::vector<double>> studyPoints(const StudySpec& s) {
   return points;
 }
 
+std::size_t studyRowCount(const StudySpec& s) {
+  if (s.design == StudyDesign::kLatinHypercube) return static_cast<std::size_t>(std::max(0, s.samples));
+  std::size_t n = 1;
+  for (const StudyVariable& v : s.variables) n *= static_cast<std::size_t>(std::max(0, v.levels));
+  return n;
+}
+
+StudyExpansion expandStudy(const StudySpec& s, const std::vector<std::vector<double>>& points, std::size_t begin,
+                           std::size_t end) {
+  end = std::min(end, points.size());
+  StudyExpansion x;
+  x.first = std::min(begin, end);
+  x.errors.resize(end - x.first);
+  for (std::size_t k = x.first; k < end; ++k) {
+    AnalysisCase c = s.base;
+    try {
+      // ValidationError: an input its field does not take (StudySpec::validate refuses such a
+      // study up front); that row's error, and the study goes on.
+      for (std::size_t i = 0; i < s.variables.size(); ++i) c.set(s.variables[i].name, points[k].at(i));
+    } catch (const ValidationError& e) {
+      x.errors[k - x.first] = e.what();
+      continue;
+    }
+    x.cases.push_back(std::move(c));
+    x.rows.push_back(k);
+  }
+  return x;
+}
+
 StudyResult runStudy(const StudySpec& s, const BatchProgress& progress) {
   s.validate();
   const auto points = studyPoints(s);
-  // A point that cannot be expanded into a case is that row's error: the study goes on.
-  std::vector<CaseOutcome> outcomes(points.size());
-  std::vector<AnalysisCase> cases;
-  std::vector<std::size_t> row_of_case;
-  for (std::size_t k = 0; k < points.size(); ++k) {
-    AnalysisCase c = s.base;
-    try {
-      for (std::size_t i = 0; i < s.variables.size(); ++i) c.set(s.variables[i].name, points[k][i]);
-    } catch (const ValidationError& e) {
-      outcomes[k].error = e.what();
-      continue;
-    }
-    cases.push_back(std::move(c));
-    row_of_case.push_back(k);
-  }
-  std::vector<CaseOutcome> evaluated = evaluateBatch(cases, s.outputs, s.threads, progress);
-  for (std::size_t j = 0; j < evaluated.size(); ++j) outcomes[row_of_case[j]] = std::move(evaluated[j]);
+  const StudyExpansion x = expandStudy(s, points);
+  return studyResult(points, x.inRowOrder(evaluateBatch(x.cases, s.outputs, s.threads, progress)));
+}
+
+StudyResult studyResult(const std::vector<std::vector<double>>& points, std::vector<CaseOutcome> outcomes) {
   StudyResult r;
-  for (std::size_t k = 0; k < points.size(); ++k) {
+  for (std::size_t k = 0; k < points.size() && k < outcomes.size(); ++k) {
     if (!outcomes[k].ok) ++r.failed;
     r.rows.push_back(StudyRow{points[k], std::move(outcomes[k])});
   }

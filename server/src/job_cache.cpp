@@ -1,7 +1,7 @@
 #include "job_cache.hpp"
 
 #include "evaluation.hpp"
-#include "job_runner.hpp"
+#include "wheelset/optimiser/design_study.hpp"
 #include "translate.hpp"
 #include "wheelset/numerics/cancellation.hpp"
 
@@ -27,11 +27,13 @@ std::vector<v1::CaseResult> cachedEntriesFor(JobStore& store, const v1::JobReque
     const optimiser::StudySpec spec = toStudySpec(request.study());
     const std::string key = outputsKey(spec.outputs);
     const auto points = optimiser::studyPoints(spec);
-    for (std::size_t k = 0; k < points.size(); ++k) {
+    for (std::size_t begin = 0; begin < points.size(); begin += kLookupsPerCancellationCheck) {
       // 30 000 cases take about a second to look up: a cancel stops the lookup.
-      if (k % kLookupsPerCancellationCheck == 0) checkCancelled("the study's evaluation-cache lookup");
-      const std::string json = studyCase(spec, points[k]).toJson().dump();
-      if (auto hit = cache.lookup(json, key)) hits.push_back(entry(json, *hit));
+      checkCancelled("the study's evaluation-cache lookup");
+      for (const AnalysisCase& c : optimiser::expandStudy(spec, points, begin, begin + kLookupsPerCancellationCheck).cases) {
+        const std::string json = c.toJson().dump();
+        if (auto hit = cache.lookup(json, key)) hits.push_back(entry(json, *hit));
+      }
     }
   } else if (request.has_forced()) {
     const ForcedSpec spec = toForcedSpec(request.forced());

@@ -225,7 +225,7 @@ void JobManager::run(const std::string& job_id) {
       // mpirun's own processes do the work; the server only waits for them (mpi_study.hpp).
       ctx.mpi_study_command = options_.mpi_study_command;
       logLine({{"event", "mpi_study"}, {"job_id", job_id}, {"command", ctx.mpi_study_command},
-               {"cases", optimiser::studyPoints(toStudySpec(request.study())).size()}});
+               {"cases", optimiser::studyRowCount(toStudySpec(request.study()))}});
       ctx.cancelled = [&] {
         const bool c = flags->token.cancelled();
         stopped_early = stopped_early || c;

@@ -57,7 +57,8 @@ v1::JobResult runStudyOnMpi(const optimiser::StudySpec& spec, std::size_t cases,
     e.ok = row.outcome.ok;
     e.error = row.outcome.error;
     e.values = row.outcome.values;
-    e.case_json = studyCase(spec, row.inputs).toJson().dump();
+    const optimiser::StudyExpansion x = optimiser::expandStudy(spec, {row.inputs});
+    if (!x.cases.empty()) e.case_json = x.cases.front().toJson().dump();  // none: the row's error says why
     fillCaseResult(out->mutable_result(), e);
   }
   study->set_failed(r.failed);
@@ -72,12 +73,6 @@ v1::JobResult runStudyOnMpi(const optimiser::StudySpec& spec, std::size_t cases,
 
 }  // namespace
 
-AnalysisCase studyCase(const optimiser::StudySpec& spec, const std::vector<double>& point) {
-  AnalysisCase c = spec.base;
-  for (std::size_t i = 0; i < spec.variables.size(); ++i) c.set(spec.variables[i].name, point[i]);
-  return c;
-}
-
 v1::JobResult runStudy(const v1::StartStudyRequest& r, const JobContext& ctx) {
   optimiser::StudySpec spec = toStudySpec(r);
   const auto points = optimiser::studyPoints(spec);
@@ -88,11 +83,10 @@ v1::JobResult runStudy(const v1::StartStudyRequest& r, const JobContext& ctx) {
   for (std::size_t begin = 0; begin < points.size(); begin += chunk) {
     if (ctx.cancelled()) break;
     const std::size_t end = std::min(points.size(), begin + chunk);
-    std::vector<AnalysisCase> cases;
-    for (std::size_t k = begin; k < end; ++k) cases.push_back(studyCase(spec, points[k]));
+    const optimiser::StudyExpansion x = optimiser::expandStudy(spec, points, begin, end);
     std::vector<Evaluated> evaluated;
     try {
-      evaluated = evaluateMany(*ctx.cache, cases, spec.outputs, ctx.threads);
+      evaluated = x.inRowOrder(evaluateMany(*ctx.cache, x.cases, spec.outputs, ctx.threads));
     } catch (const CancelledError&) {
       (void)ctx.cancelled();  // records the stop; the rows done so far are the result
       break;

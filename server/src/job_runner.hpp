@@ -39,7 +39,4 @@ v1::JobResult runForced(const v1::StartForcedRequest& r, const JobContext& ctx);
 v1::JobResult runAnalysisJob(const v1::StartAnalysisRequest& r, const JobContext& ctx);
 v1::JobResult runOptimisation(const v1::StartOptimisationRequest& r, const JobContext& ctx);
 
-/// A study's case at one point of its variables.
-AnalysisCase studyCase(const optimiser::StudySpec& spec, const std::vector<double>& point);
-
 }  // namespace wheelset::server

@@ -2,6 +2,7 @@
 // Design studies: a full-factorial grid or a seeded Latin-hypercube sample over any numeric case
 // field or parameter-file key (AnalysisCase::set), any named outputs, evaluated as one batch.
 
+#include <cstddef>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -41,8 +42,40 @@ struct StudyResult {
   int failed = 0;
 };
 
-/// The cases of a study, in row order (grid: the last variable varies fastest).
+/// The inputs of a study's rows (one per variable, in spec order), in row order (grid: the last
+/// variable varies fastest).
 std::vector<std::vector<double>> studyPoints(const StudySpec& s);
+/// How many rows the study has (studyPoints(s).size(), without building them).
+std::size_t studyRowCount(const StudySpec& s);
+
+/// Rows [begin, end) of a study (their inputs `points`, from studyPoints) as the cases to
+/// evaluate: a row's case is the base case with every variable set to the row's input. Every
+/// route expands a study here (the local runStudy, the server's chunks and evaluation-cache
+/// lookups, the MPI program's ranks), so that their rows agree: a row whose inputs make no case
+/// (a ValidationError) records it as its error, and the study goes on.
+struct StudyExpansion {
+  std::size_t first = 0;            // the range's first row
+  std::vector<AnalysisCase> cases;  // the rows that make a case, in row order
+  std::vector<std::size_t> rows;    // cases[j] is row rows[j] (of the whole study)
+  std::vector<std::string> errors;  // one per row of the range: "" or why it makes no case
+
+  /// The range's outcomes in row order, from those of `cases` (evaluated[j] for cases[j]); a
+  /// row that made no case has ok = false and its error. Outcome: CaseOutcome, or any type with
+  /// `ok` and `error` members.
+  template <class Outcome>
+  std::vector<Outcome> inRowOrder(std::vector<Outcome> evaluated) const {
+    std::vector<Outcome> out(errors.size());
+    for (std::size_t k = 0; k < errors.size(); ++k) out[k].error = errors[k];
+    for (std::size_t j = 0; j < evaluated.size() && j < rows.size(); ++j) out[rows[j] - first] = std::move(evaluated[j]);
+    return out;
+  }
+};
+StudyExpansion expandStudy(const StudySpec& s, const std::vector<std::vector<double>>& points, std::size_t begin = 0,
+                           std::size_t end = static_cast<std::size_t>(-1));
+
+/// The rows of a study from their inputs and outcomes (both in row order), failures counted.
+StudyResult studyResult(const std::vector<std::vector<double>>& points, std::vector<CaseOutcome> outcomes);
+
 StudyResult runStudy(const StudySpec& s, const BatchProgress& progress = {});
 /// CSV: one row per case, every input then every output (empty when the case failed) and the
 /// error; '#' header lines carry the base case as JSON.
