@@ -95,8 +95,6 @@ add_test(NAME e2e.cli_remote
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/e2e/cli_remote.py $<TARGET_FILE:wheelset>
                  $<TARGET_FILE:wheelset-server>)
 set_tests_properties(e2e.cli_remote PROPERTIES LABELS "e2e;server" TIMEOUT 300)
-# The users'-CI one-liner (scripts/ci_smoke.sh): pass and fail on a traction-RMS limit.
-add_test(NAME e2e.ci_smoke COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/e2e/ci_smoke.py ${CMAKE_BINARY_DIR})
 # --version of every program, `wheelset outputs`, and jobs printed as their commands print them
 # (job get/watch/rerun/list) against a server on loopback.
 add_test(NAME e2e.cli_jobs
@@ -104,6 +102,8 @@ add_test(NAME e2e.cli_jobs
                  $<TARGET_FILE:wheelset-server> $<TARGET_FILE:wheelset-job-worker> $<TARGET_FILE:wheelset-optimise-worker>
                  $<TARGET_FILE:wheelset-mpi-study> ${PROJECT_SOURCE_DIR} ${WHEELSET_PROTO_PYTHON_DIR})
 set_tests_properties(e2e.cli_jobs PROPERTIES LABELS "e2e;server" TIMEOUT 180)
+# The users'-CI one-liner (scripts/ci_smoke.sh): pass and fail on a traction-RMS limit.
+add_test(NAME e2e.ci_smoke COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/e2e/ci_smoke.py ${CMAKE_BINARY_DIR})
 set_tests_properties(e2e.ci_smoke PROPERTIES LABELS "e2e;server" TIMEOUT 240)
 # The Python client (clients/python) and every plot of wheelset_plots.py against a local server.
 add_test(NAME e2e.python_client

@@ -46,9 +46,9 @@ const char* kCalibrateUsage =
     "--server HOST:PORT runs the stages as a job on the server (--threads is the server's own): the\n"
     "same JSON and files as the local run.\n";
 
-// The command's text output, from the report's summary (the same on both routes).
 }  // namespace
 
+// The command's text output, from the report's summary (the same on both routes).
 void printCalibration(const nlohmann::json& j) {
   for (const auto& s : j["stages"]) {
     std::cout << "stage " << s.value("name", "") << ": " << s.value("description", "") << '\n';
