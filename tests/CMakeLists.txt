@@ -57,6 +57,8 @@ target_link_libraries(work_estimate_check PRIVATE wheelset_solver wheelset_optim
 # End-to-end: the command-line program on the embedded reference set.
 add_test(NAME e2e.cli_smoke COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/e2e/cli_smoke.py $<TARGET_FILE:wheelset>)
 set_tests_properties(e2e.cli_smoke PROPERTIES LABELS "e2e" TIMEOUT 300)
+add_test(NAME e2e.cli_help COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/e2e/cli_help.py $<TARGET_FILE:wheelset>)
+set_tests_properties(e2e.cli_help PROPERTIES LABELS "e2e" TIMEOUT 120)
 add_test(NAME e2e.cli_optimise COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/e2e/cli_optimise.py $<TARGET_FILE:wheelset>)
 set_tests_properties(e2e.cli_optimise PROPERTIES LABELS "e2e" TIMEOUT 600)
 add_test(NAME e2e.mpi_study COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/e2e/mpi_study.py

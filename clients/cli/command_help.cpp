@@ -4,88 +4,316 @@
 #include <set>
 
 #include "commands.hpp"
+#include "wheelset/case/analysis_case.hpp"
+#include "wheelset/case/case_evaluation.hpp"
 
 namespace wheelset::cli {
 
 namespace {
 
+// Every command's help: what it computes and writes, its own options with defaults and units,
+// the shared option blocks it accepts, its exit codes and an example. e2e.cli_help checks that
+// each help names every option its command's parser accepts.
+
 const char* kCaseOptions =
-    "case options (drive commands, forced, optimise, study):\n"
-    "  --case FILE            an analysis case as JSON (the \"case\" of any result); options override it\n"
-    "  --params FILE          parameter file (every key; default: the embedded reference set)\n"
-    "  --set KEY=V[,KEY=V]    override parameter-file keys or numeric case fields\n"
-    "  --wear new|half-worn|worn   --crown-position M   --condition dry|wet   --mu-s MU\n"
-    "  --operating-point adhesion-limit|nominal-torque|creepage-ratio|speed\n"
-    "  --speed M/S | --creepage-ratio K   (each implies its operating point)\n"
-    "  --coupling-damping Z  --guidance-damping Z  --guidance-stiffness N/M  --undamped\n"
-    "  --motor kloss|circuit  --stator-resistance-ratio R\n";
-const char* kServerOptions =
-    "server (every command: params, modes, receptance, track, frf, spectra, forces, creep, stationary,\n"
-    "stability, free-motion, hopf, forced, optimise, study, identify, calibrate):\n"
-    "  --server HOST:PORT     run on wheelset-server; the same JSON and CSV as the local run\n"
-    "  --token T              its shared token (default $WHEELSET_SERVER_TOKEN)\n"
-    "  exit codes: 0 ok, 2 invalid input, 3 job failed or cancelled, 4 server unavailable\n";
+    "case options (the analysis case; every result's JSON \"case\" can be given back with --case):\n"
+    "  --case FILE            an analysis case as JSON; the options below override its fields\n"
+    "  --params FILE          parameter file, every key (default: the embedded reference set; see\n"
+    "                         `wheelset params`)\n"
+    "  --set KEY=V[,KEY=V]    override parameter-file keys (SI value in the key's unit) or numeric case\n"
+    "                         fields (default: none)\n"
+    "  --wear new|half-worn|worn   wheel wear state (default new)\n"
+    "  --crown-position M     gear crown position b from the end next to wheel 1, m (default: the set's\n"
+    "                         axle.crown_position, 0.708 m in the reference set)\n"
+    "  --condition dry|wet    rail condition (default dry)\n"
+    "  --mu-s MU              static friction coefficient mu_s, 1 (default: the set's mu_0 for the rail\n"
+    "                         condition; adhesion-limit: the mu_s whose limit carries exactly the nominal\n"
+    "                         torque, 0.2958 dry; nominal-torque: 0.55)\n"
+    "  --operating-point adhesion-limit|nominal-torque|creepage-ratio|speed   where the drive works\n"
+    "                         (default: this command's, below)\n"
+    "  --speed M/S            running speed, m/s; implies operating point speed (default: the set's\n"
+    "                         nominal speed V_n, 19.83 m/s = 71.4 km/h)\n"
+    "  --creepage-ratio K     the speed where the motor balances K x the adhesion-limit creepage, 1;\n"
+    "                         implies operating point creepage-ratio (> 1: descending branch)\n"
+    "  --coupling-damping Z   coupling damping degree zeta_a, 1 (default: the set's, 0.1)\n"
+    "  --guidance-damping Z   guidance damping degree zeta_y, 1 (default: the set's, 0.1)\n"
+    "  --guidance-stiffness N/M   guidance stiffness k_y per axle box, N/m (default: the set's, 20e6)\n"
+    "  --motor kloss|circuit  motor model (default kloss)\n"
+    "  --stator-resistance-ratio R   circuit motor R1 / X, 1 (default 0)\n"
+    "  --undamped             no coupling, guidance or torsion modal damping (vertical commands: no\n"
+    "                         track, suspension or modal damping)\n"
+    "output options:\n"
+    "  --out-dir DIR          directory of the CSV and other files written (default .; created)\n"
+    "  --json                 print the result as one JSON document on stdout\n";
+
 const char* kExcitationOptions =
-    "excitation and time-domain options (forced, optimise, study):\n"
-    "  --pads rigid|elastic   --damping hysteretic|viscous   --modes N\n"
-    "  --roughness FILE  --roughness-column NAME  --roughness-offset DB  --seed N  --equal-phases\n"
-    "  --df HZ  --fmax HZ  --duration S  --transient S  --time-step S\n";
+    "excitation, vertical-model and time-domain options:\n"
+    "  --pads rigid|elastic   rail pad preset (default: this command's, below)\n"
+    "  --damping hysteretic|viscous   track damping model (default hysteretic)\n"
+    "  --modes N              elastic wheelset modes in the vertical model (default 2)\n"
+    "  --roughness FILE       rail roughness table (default: the embedded table)\n"
+    "  --roughness-column NAME   its column of levels (default CNOSSOS_M_dB)\n"
+    "  --roughness-offset DB  added to every roughness level, dB (default 0)\n"
+    "  --seed N               seed of the rail phases, integer >= 0 (default 1)\n"
+    "  --equal-phases         the same phases on both rails (default: independent)\n"
+    "  --df HZ                line spacing of the load lines, Hz (default 0.25)\n"
+    "  --fmax HZ              highest load line, Hz (default 1000)\n"
+    "  --duration S           simulated time including the transient, s (default 30)\n"
+    "  --transient S          discarded start, s (default 4; rounded up to whole load periods)\n"
+    "  --time-step S          RK4 time step, s (default 2.5e-4; rounded down to divide 1/df)\n";
+
+const char* kServerOptions =
+    "server options:\n"
+    "  --server HOST:PORT     run on wheelset-server (as a job where the work is long): the same JSON and\n"
+    "                         files as the local run (default: run here)\n"
+    "  --token T              the server's shared token (default $WHEELSET_SERVER_TOKEN)\n";
+
+const char* kExitCodesHead =
+    "exit codes:\n"
+    "  0  success\n"
+    "  1  the model could not solve a valid case (a numerical failure: the message says what and where),\n"
+    "     or an internal error\n"
+    "  2  invalid input: the message names the option, the case field, the value and the rule; also a\n"
+    "     case outside the model's domain, or work over this machine's (or the server's) budget\n";
+const char* kExitCodesServer =
+    "  3  with --server: the server's job failed or was cancelled\n"
+    "  4  with --server: the server is unavailable or busy\n";
+
+std::string exitCodes(const std::string& extra = "") { return kExitCodesHead + extra + kExitCodesServer; }
+
+// The names a study or optimisation --variable takes, and the output names, from the library.
+std::string variableAndOutputNames() {
+  std::string fields;
+  for (const std::string& f : AnalysisCase::numericFields()) fields += (fields.empty() ? "" : ", ") + f;
+  std::string outputs;
+  for (const CaseOutputInfo& o : caseOutputs()) outputs += (outputs.empty() ? "" : ", ") + std::string(o.name);
+  return "variable names (--variable NAME=...): a numeric case field (" + fields +
+         ", seed) or any parameter-file key (`wheelset params` lists them with units, e.g.\n"
+         "  drive.guidance_stiffness); values in the field's or key's SI unit.\n"
+         "output names (--outputs, --objective, --constraint; `wheelset outputs` lists each with its unit,\n"
+         "  meaning and cost): " + outputs + "\n";
+}
+
+std::string analysis(const std::string& usage, const std::string& what, const std::string& own,
+                     const std::string& example, bool excitation = false) {
+  return usage + "\n" + what + "\n" + own + kCaseOptions + (excitation ? kExcitationOptions : "") + kServerOptions +
+         exitCodes() + "example:\n  " + example + "\n";
+}
+
+std::string jobHelp() {
+  return std::string(
+             "wheelset job start KIND [KIND's options] --server HOST:PORT [--json]\n"
+             "wheelset job watch ID | get ID | cancel ID | delete ID --server HOST:PORT [--out-dir DIR] [--json]\n"
+             "wheelset job list --server HOST:PORT [--state S] [--page-size N] [--json]\n"
+             "Jobs on a wheelset-server: start prints the new job's id; watch prints live progress on stderr,\n"
+             "then the result (an analysis job writes its command's files into --out-dir); get prints a job\n"
+             "with its result (of any size, streamed); cancel stops it; delete removes a finished job with its\n"
+             "events and result; list prints every job. KIND: optimise, study, hopf, forced and the analysis\n"
+             "commands, with that command's options (one job per command: give --pads for forced).\n"
+             "options:\n"
+             "  --server HOST:PORT     the server (required)\n"
+             "  --token T              the server's shared token (default $WHEELSET_SERVER_TOKEN)\n"
+             "  --state queued|running|succeeded|failed|cancelled|interrupted   list: only jobs in this state\n"
+             "                         (default: every state)\n"
+             "  --page-size N          list: jobs fetched per request (default 100)\n"
+             "  --out-dir DIR          watch: directory of an analysis job's files (default .)\n"
+             "  --json                 print the job (or list) as JSON on stdout\n") +
+         kExitCodesHead +
+         "  3  watch: the job failed or was cancelled\n"
+         "  4  the server is unavailable or busy\n"
+         "example:\n"
+         "  wheelset job start study --variable crown_position_m=0.6:0.9:4 --server localhost:50051\n"
+         "  wheelset job watch <ID> --server localhost:50051 --json\n";
+}
+
+std::string designHelp(const std::string& command) {
+  if (command == "study")
+    return std::string(
+               "wheelset study --variable NAME=LO:HI[:LEVELS] ... [--outputs A,B,...] [--design grid|lhs] [options]\n"
+               "Evaluates named outputs over a full-factorial grid or a seeded Latin hypercube of case fields or\n"
+               "parameter keys, in parallel; writes DIR/study.csv (one row per case: every input, every output,\n"
+               "the row's error) and prints a summary (--json: every row).\n"
+               "study options:\n"
+               "  --variable NAME=LO:HI[:LEVELS]   a study variable from LO to HI in its SI unit (repeatable;\n"
+               "                         at least one); LEVELS: grid points (default 5; 1 takes LO)\n"
+               "  --outputs A,B,...      outputs per case (default traction_force_rms_n,stability_margin_per_s)\n"
+               "  --design grid|lhs      full-factorial grid (the last variable varies fastest) or Latin\n"
+               "                         hypercube (default grid)\n"
+               "  --samples N            lhs: number of cases (default 16)\n"
+               "  --seed-samples N       lhs: seed of the sample (default 1)\n"
+               "  --threads N            OpenMP threads (default 0: all cores)\n"
+               "  --pads rigid|elastic   rail pad preset of the base case (default rigid)\n"
+               "  (operating point default: adhesion-limit)\n") +
+           variableAndOutputNames() + kCaseOptions + kExcitationOptions + kServerOptions +
+           exitCodes("     (a case that fails records its error in its row; the study goes on and exits 0)\n") +
+           "example:\n"
+           "  wheelset study --variable crown_position_m=0.6:0.9:4 --variable guidance_stiffness_n_m=5e6:60e6:3 \\\n"
+           "    --outputs traction_force_rms_n,stability_margin_per_s --out-dir out\n";
+  return std::string(
+             "wheelset optimise [--variable NAME=LO:HI ...] [--objective OUTPUT] [--scenario FIELD=V;... ...]\n"
+             "                  [--constraint OUTPUT<=V ...] [options]\n"
+             "Minimises a named output over one or more scenarios with Ipopt (optionally with output\n"
+             "constraints), with live progress on stderr; prints the optimum next to the reference design,\n"
+             "linearised and re-checked in the time domain (--out FILE.json: the JSON result also to a file).\n"
+             "Default problem: guidance stiffness k_y in [5, 60] MN/m, coupling damping degree zeta_a in\n"
+             "[0.01, 0.5], crown position b in [l/4, l/2], at the adhesion-limit reference case with elastic\n"
+             "pads, objective traction_force_rms_n.\n"
+             "optimise options:\n"
+             "  --variable NAME=LO:HI  a design variable and its bounds in its SI unit (repeatable; replaces\n"
+             "                         the default variables)\n"
+             "  --objective OUTPUT     the output minimised (default traction_force_rms_n)\n"
+             "  --scenario FIELD=V;FIELD=V   a scenario: the base case with these fields (repeatable; replaces\n"
+             "                         the default scenario; weight=W weights it in the mean)\n"
+             "  --aggregate mean|worst the objective over the scenarios: weighted mean or worst case\n"
+             "                         (default mean)\n"
+             "  --constraint OUTPUT<=V[@SCENARIO]   an output bound (or >=) in the output's unit, at every\n"
+             "                         scenario or at the named one (repeatable; default none)\n"
+             "  --starts N             Ipopt starts: the start point, then a Latin hypercube (default 1)\n"
+             "  --seed-starts N        seed of the further starts (default 1)\n"
+             "  --max-iterations N     Ipopt iterations per start (default 100)\n"
+             "  --tolerance REL        convergence tolerance relative to the reference objective (default 1e-6)\n"
+             "  --threads N            OpenMP threads for the evaluations (default 0: all cores)\n"
+             "  --pads rigid|elastic   rail pad preset of the base case (default elastic)\n"
+             "  --out FILE.json        also write the JSON result to FILE.json (default: none)\n"
+             "  --no-time-check        skip the time-domain re-check of the optimum and the reference\n"
+             "  (operating point default: adhesion-limit)\n") +
+         variableAndOutputNames() + kCaseOptions + kExcitationOptions + kServerOptions +
+         exitCodes("  3  the optimisation did not converge (the best point is still printed)\n") +
+         "example:\n"
+         "  wheelset optimise --constraint stability_margin_per_s<=-3 --out optimise.json\n";
+}
 
 }  // namespace
 
 std::string commandHelp(const std::string& command) {
   if (command == "compare") return compareUsage();
+  if (command == "study" || command == "optimise") return designHelp(command);
+  if (command == "job") return jobHelp();
+  if (command == "identify")
+    return identifyUsage() + kCaseOptions + kExcitationOptions + kServerOptions +
+           exitCodes("     (also: the fit ended without converging, status other than converged or max_iterations)\n") +
+           "example:\n"
+           "  wheelset identify --measurement frequencies=freqs.csv --free axle.bending_diameter --out fitted.csv\n";
+  if (command == "calibrate")
+    return calibrateUsage() + kServerOptions +
+           exitCodes("     (also: a stage's fit did not converge)\n") + "example:\n  wheelset calibrate --stage 1 --out-dir out\n";
   static const std::map<std::string, std::string> kHelp = {
-      {"params", std::string("wheelset params [case options] [--json]\n"
-                             "  the parameter set the case resolves to (--params FILE, or the embedded reference set, with\n"
-                             "  --set overrides), with units and provenance\n") + kCaseOptions},
-      {"modes", "wheelset modes [--wear W] [--crown-position M] [--modes N] [--axle-boxes] [--json]\n"
-                "  exact torsion and bending natural frequencies\n"},
-      {"receptance", "wheelset receptance [--model torsion|bending] [--method modal|exact] [--fmin HZ] [--fmax HZ]\n"
-                     "  [--points N] [--modes N] [--loss-factor ETA] [--out FILE.csv] [--json]\n"},
-      {"track", "wheelset track [--pads rigid|elastic|both] [--damping hysteretic|viscous] [--out-dir DIR] [--json]\n"},
-      {"frf", "wheelset frf [--pads ...] [--damping ...] [--undamped] [--fmin] [--fmax] [--points] [--out-dir DIR]\n"},
-      {"spectra", "wheelset spectra [--pads ...] [--speed M/S] [--roughness FILE] [--roughness-column NAME]\n"
-                  "  [--df HZ] [--fmax HZ] [--seed N] [--equal-phases] [--out-dir DIR] [--json]\n"},
-      {"forces", "wheelset forces (spectra options) [--duration S] [--sample-rate HZ]\n"
-                 "  contact-force series Q1(t), Q2(t); loss of contact (Q <= 0) is reported\n"},
-      {"creep", std::string("wheelset creep [case options] [--json]\n  Polach creep curve and adhesion limit\n") + kCaseOptions},
-      {"stationary", std::string("wheelset stationary [case options] [--json]\n") + kCaseOptions},
-      {"stability", std::string("wheelset stability [case options] [--json]\n") + kCaseOptions},
-      {"free-motion", std::string("wheelset free-motion [case options] [--duration S] [--perturbation P] [--json]\n") +
-                          kCaseOptions},
-      {"hopf", std::string("wheelset hopf [case options] [--parameter coupling|guidance] [--degrees LIST]\n"
-                           "  [--creepage-ratio K (default 2)] [--duration S] [--threads N] [--json]\n") + kCaseOptions},
-      {"forced", std::string("wheelset forced [case options] [excitation options] [--method time|linear|both]\n"
-                             "  [--history S] [--out-dir DIR] [--json]   (default: the adhesion-limit reference case, both pads)\n"
-                             "  --history S: seconds of the record written as time histories (drive_history_<pads>.csv,\n"
-                             "  default 2; 0: none)\n") +
-                     kCaseOptions + kExcitationOptions},
-      {"optimise", std::string("wheelset optimise [case options] [--variable NAME=LO:HI ...] [--objective OUTPUT]\n"
-                               "  [--scenario FIELD=V;FIELD=V ...] [--aggregate mean|worst] [--constraint OUTPUT<=V ...]\n"
-                               "  [--starts N] [--seed-starts N] [--threads N] [--max-iterations N] [--tolerance REL] [--no-time-check] [--out FILE.json] [--json]\n"
-                               "  default: k_y in [5, 60] MN/m, zeta_a in [0.01, 0.5], b in [l/4, l/2] at the\n"
-                               "  adhesion-limit reference case with elastic pads; objective traction_force_rms_n\n") +
-                       kCaseOptions + kExcitationOptions},
-      {"job", std::string("wheelset job start KIND [KIND's options] --server HOST:PORT [--json]   (prints the job id)\n"
-                          "wheelset job watch ID --server HOST:PORT [--out-dir DIR] [--json]  (live progress, then the result)\n"
-                          "wheelset job get ID | cancel ID | delete ID --server HOST:PORT [--json]\n"
-                          "  (get: a result of any size, streamed; delete: a finished job with its events and result)\n"
-                          "wheelset job list --server HOST:PORT [--state queued|running|succeeded|failed|cancelled|interrupted] [--json]\n"
-                          "  KIND: optimise, study, hopf, forced and the analysis commands (one job per command: give --pads\n"
-                          "  for forced). watch exits 3 when the job failed or was cancelled.\n") + kServerOptions},
-      {"study", std::string("wheelset study [case options] --variable NAME=LO:HI[:LEVELS] ... [--outputs A,B,...]\n"
-                            "  [--design grid|lhs] [--samples N] [--seed-samples N] [--threads N] [--out-dir DIR] [--json]\n") +
-                    kCaseOptions + kExcitationOptions},
+      {"params", analysis("wheelset params [case options] [--json]",
+                          "Prints the parameter set the case resolves to (the embedded reference set or --params\n"
+                          "FILE, with --set overrides): every key with its value, unit, provenance and meaning.\n"
+                          "Writes no file.",
+                          "", "wheelset params --set drive.guidance_stiffness=30e6 --json")},
+      {"modes", analysis("wheelset modes [--modes N] [--axle-boxes] [case options] [--json]",
+                         "Computes the wheelset's exact torsion and bending natural frequencies; with new wheels and\n"
+                         "the reference crown position they are compared with the published ones. Writes no file.",
+                         "modes options:\n"
+                         "  --modes N              modes listed per model, 1..20 (default 2)\n"
+                         "  --axle-boxes           bending with the axle boxes' masses (default without)\n",
+                         "wheelset modes --wear worn --modes 3")},
+      {"receptance", analysis("wheelset receptance [--model torsion|bending] [--method modal|exact] [grid options] [--out FILE.csv]",
+                              "Computes the receptance of the torsion or bending model at its standard probes (amplitude\n"
+                              "and phase per frequency); writes DIR/receptance_<model>.csv (or --out FILE.csv).",
+                              "receptance options:\n"
+                              "  --model torsion|bending   which model (default torsion)\n"
+                              "  --method modal|exact   modal superposition or the exact solution (default modal)\n"
+                              "  --fmin HZ              lowest frequency, Hz (default 1)\n"
+                              "  --fmax HZ              highest frequency, Hz (default 1000)\n"
+                              "  --points N             frequencies in the table (default 2000)\n"
+                              "  --modes N              modal: modes superposed, 0..50 (default 2)\n"
+                              "  --loss-factor ETA      exact: hysteretic loss factor, 1 (default 2 zeta_t of the set)\n"
+                              "  --axle-boxes           bending with the axle boxes' masses (default without)\n"
+                              "  --out FILE.csv         the table's path (default DIR/receptance_<model>.csv)\n",
+                              "wheelset receptance --model bending --method exact --fmax 500 --out bending.csv")},
+      {"track", analysis("wheelset track [--pads rigid|elastic|both] [--damping hysteretic|viscous] [grid options]",
+                         "Computes the rail point receptance per pad preset and the track's characteristic\n"
+                         "frequencies (rail on pad, sleeper on ballast, anti-resonance, cut-on); writes\n"
+                         "DIR/rail_receptance_<pads>.csv per preset.",
+                         "track options:\n"
+                         "  --pads rigid|elastic|both   pad presets computed (default both)\n"
+                         "  --fmin HZ              lowest frequency, Hz (default 1)\n"
+                         "  --fmax HZ              highest frequency, Hz (default 700; not the load lines' --fmax)\n"
+                         "  --points N             frequencies in the table (default 2000)\n"
+                         "  (the excitation options below are accepted for a shared --case; they do not change\n"
+                         "  this table)\n",
+                         "wheelset track --pads elastic --damping viscous --out-dir out", true)},
+      {"frf", analysis("wheelset frf [--pads rigid|elastic|both] [--undamped] [grid options]",
+                       "Computes the vertical wheelset-bogie-track FRFs per unit roughness (contact force, rail,\n"
+                       "wheel, bogie, axle box) and the coupled system's characteristic frequencies; writes\n"
+                       "DIR/vertical_frf_<pads>.csv per preset.",
+                       "frf options:\n"
+                       "  --pads rigid|elastic|both   pad presets computed (default both)\n"
+                       "  --fmin HZ              lowest frequency, Hz (default 0.5)\n"
+                       "  --fmax HZ              highest frequency, Hz (default 700; not the load lines' --fmax)\n"
+                       "  --points N             frequencies in the table (default 4000)\n",
+                       "wheelset frf --pads rigid --points 1000 --out-dir out", true)},
+      {"spectra", analysis("wheelset spectra [--pads rigid|elastic|both] [--speed M/S] [excitation options]",
+                           "Computes the vertical response line spectra and their RMS (contact forces, axle-box\n"
+                           "accelerations, ...) for the rail roughness at the running speed; writes\n"
+                           "DIR/vertical_spectra_<pads>.csv per preset.",
+                           "spectra options:\n"
+                           "  --pads rigid|elastic|both   pad presets computed (default both)\n"
+                           "  (operating point default: speed, V_n)\n",
+                           "wheelset spectra --speed 20 --pads elastic --out-dir out", true)},
+      {"forces", analysis("wheelset forces [--duration S] [--sample-rate HZ] [spectra options]",
+                          "Synthesises the contact-force time series Q1(t), Q2(t) from the response spectra and\n"
+                          "reports the loss of contact (Q <= 0); writes DIR/contact_forces_<pads>.csv per preset.",
+                          "forces options:\n"
+                          "  --pads rigid|elastic|both   pad presets computed (default both)\n"
+                          "  --duration S           length of the series, s (default 5; not the time domain's)\n"
+                          "  --sample-rate HZ       samples per second, Hz (default 10000)\n",
+                          "wheelset forces --duration 30 --pads rigid --out-dir out", true)},
+      {"creep", analysis("wheelset creep [case options] [--json]",
+                         "Computes the Polach creep curve F(s), mu(w) at the operating point's speed, Kalker's c11\n"
+                         "and the adhesion limit; writes DIR/creep_curve_<condition>.csv.",
+                         "  (operating point default: speed, V_n)\n", "wheelset creep --condition wet --out-dir out")},
+      {"stationary", analysis("wheelset stationary [case options] [--json]",
+                              "Computes the drive's balanced regimes at the operating point, the two creepages of the\n"
+                              "nominal torque, the adhesion limit and the nominal-torque speed against mu_s dry and wet;\n"
+                              "writes DIR/nominal_torque_speed.csv.",
+                              "  (operating point default: speed, V_n)\n", "wheelset stationary --speed 15 --json")},
+      {"stability", analysis("wheelset stability [case options] [--json]",
+                             "Computes the eigenvalues of the linearised drive at each stationary regime: frequency,\n"
+                             "damping ratio and kind of each mode, and the classification. Writes no file.",
+                             "  (operating point default: speed, V_n)\n", "wheelset stability --creepage-ratio 2")},
+      {"free-motion", analysis("wheelset free-motion [--duration S] [--perturbation P] [case options] [--json]",
+                               "Integrates the nonlinear free motion of the drive from its perturbed stationary regime\n"
+                               "and detects a limit cycle; writes DIR/free_motion.csv.",
+                               "free-motion options:\n"
+                               "  --duration S           integrated time, s (default 20)\n"
+                               "  --perturbation P       relative perturbation of the regime's rebound and twists, 1\n"
+                               "                         (default 0.01)\n"
+                               "  (operating point default: speed, V_n)\n",
+                               "wheelset free-motion --creepage-ratio 2 --coupling-damping 0.005 --out-dir out")},
+      {"hopf", analysis("wheelset hopf [--parameter coupling|guidance] [--degrees LIST] [case options] [--json]",
+                        "Computes the Hopf diagram: stability margin and limit-cycle amplitude of the regime at\n"
+                        "K x the adhesion-limit creepage against the coupling or guidance damping degree, in\n"
+                        "parallel; writes DIR/hopf_<parameter>.csv.",
+                        "hopf options:\n"
+                        "  --parameter coupling|guidance   the damping degree swept (default coupling)\n"
+                        "  --degrees LIST         increasing damping degrees, 1, comma-separated\n"
+                        "                         (default 0,0.005,0.01,0.015,0.02,0.03,0.05)\n"
+                        "  --creepage-ratio K     the regime's creepage ratio, 1 (default 2)\n"
+                        "  --duration S           free motion per point, s (default 20)\n"
+                        "  --perturbation P       relative perturbation of the regime, 1 (default 0.01)\n"
+                        "  --threads N            OpenMP threads (default 0: all cores)\n",
+                        "wheelset hopf --parameter guidance --degrees 0,0.02,0.05 --out-dir out")},
+      {"forced", analysis("wheelset forced [--method time|linear|both] [--history S] [case options] [excitation options]",
+                          "Computes the drive's forced response at the operating point to the rough-track contact\n"
+                          "forces, in the time domain and linearised (RMS of traction force, motor and coupling\n"
+                          "torque, friction per wheel; loss of contact reported); writes\n"
+                          "DIR/drive_spectra_{linear,time}_<pads>.csv and DIR/drive_history_<pads>.csv per preset.",
+                          "forced options:\n"
+                          "  --method time|linear|both   which responses (default both)\n"
+                          "  --history S            seconds of the record written as time histories, s (default 2;\n"
+                          "                         0: none)\n"
+                          "  --pads rigid|elastic|both   pad presets computed (default both)\n"
+                          "  (operating point default: adhesion-limit, the reference case)\n",
+                          "wheelset forced --pads elastic --method linear --json", true)},
   };
-  if (command == "identify") return identifyUsage() + kCaseOptions;
-  if (command == "calibrate") return calibrateUsage();
   if (command == "outputs") return outputsUsage();
   const auto it = kHelp.find(command);
   if (it == kHelp.end()) return "no help for " + command + "\n";
-  static const std::set<std::string> kOnServer = {"modes", "receptance", "track", "frf", "spectra", "forces", "creep",
-                                                  "stationary", "stability", "hopf", "forced", "optimise", "study"};
-  return kOnServer.count(command) ? it->second + kServerOptions : it->second;
+  return it->second;
 }
 
 }  // namespace wheelset::cli
