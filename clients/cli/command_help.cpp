@@ -103,27 +103,35 @@ std::string analysis(const std::string& usage, const std::string& what, const st
 std::string jobHelp() {
   return std::string(
              "wheelset job start KIND [KIND's options] --server HOST:PORT [--json]\n"
-             "wheelset job watch ID | get ID | cancel ID | delete ID --server HOST:PORT [--out-dir DIR] [--json]\n"
+             "wheelset job watch ID | get ID --server HOST:PORT [--out-dir DIR] [--json]\n"
+             "wheelset job rerun ID | cancel ID | delete ID --server HOST:PORT [--json]\n"
              "wheelset job list --server HOST:PORT [--state S] [--page-size N] [--json]\n"
              "Jobs on a wheelset-server: start prints the new job's id; watch prints live progress on stderr,\n"
-             "then the result (an analysis job writes its command's files into --out-dir); get prints a job\n"
-             "with its result (of any size, streamed); cancel stops it; delete removes a finished job with its\n"
-             "events and result; list prints every job. KIND: optimise, study, hopf, forced and the analysis\n"
-             "commands, with that command's options (one job per command: give --pads for forced).\n"
+             "then the result; get prints a job with its result (of any size, streamed). Both print a\n"
+             "finished job's result as its command does (its text, or its JSON with --json) and write the\n"
+             "command's files into --out-dir (a study's study.csv, an analysis's CSV tables); a job without a\n"
+             "result prints its state. rerun starts a new job with a finished job's request and prints its id;\n"
+             "cancel stops a job; delete removes a finished job with its events and result; list prints every\n"
+             "job with when it was created, how long it waited and ran. Jobs are shown in words (succeeded,\n"
+             "study), never as enum names. KIND: optimise, study, hopf, forced and the analysis commands,\n"
+             "with that command's options (one job per command: give --pads for forced).\n"
              "options:\n"
              "  --server HOST:PORT     the server (required)\n"
              "  --token T              the server's shared token (default $WHEELSET_SERVER_TOKEN)\n"
              "  --state queued|running|succeeded|failed|cancelled|interrupted   list: only jobs in this state\n"
              "                         (default: every state)\n"
-             "  --page-size N          list: jobs fetched per request (default 100)\n"
-             "  --out-dir DIR          watch: directory of an analysis job's files (default .)\n"
-             "  --json                 print the job (or list) as JSON on stdout\n") +
+             "  --page-size N          list: jobs fetched per request, 1..500 (default 100)\n"
+             "  --out-dir DIR          watch, get: directory of the job's files (default .)\n"
+             "  --json                 get, watch: the command's JSON of the result (the job's state without one);\n"
+             "                         start, rerun, cancel, list: the job(s) as JSON, kinds and states in words\n") +
          kExitCodesHead +
          "  3  watch: the job failed or was cancelled\n"
          "  4  the server is unavailable or busy\n"
          "example:\n"
          "  wheelset job start study --variable crown_position_m=0.6:0.9:4 --server localhost:50051\n"
-         "  wheelset job watch <ID> --server localhost:50051 --json\n";
+         "  wheelset job watch <ID> --server localhost:50051 --json\n"
+         "  wheelset job get <ID> --server localhost:50051 --out-dir out   (prints as `wheelset study` does, writes out/study.csv)\n"
+         "  wheelset job rerun <ID> --server localhost:50051\n";
 }
 
 std::string designHelp(const std::string& command) {
