@@ -61,6 +61,7 @@ add_custom_target(wheelset_proto_python ALL DEPENDS ${WHEELSET_PROTO_PY_GEN})
 set(WHEELSET_PROTO_PYTHON_DIR ${WHEELSET_PROTO_PY_DIR} CACHE INTERNAL "Generated Python stubs of wheelset.v1")
 
 # Conversions between the library's types and the messages, for the clients (convert/).
-add_library(wheelset_proto_convert convert/report_message.cpp convert/result_assembly.cpp convert/library_versions.cpp)
+add_library(wheelset_proto_convert convert/report_message.cpp convert/result_assembly.cpp convert/library_versions.cpp
+            convert/design_message.cpp)
 target_include_directories(wheelset_proto_convert PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/convert)
-target_link_libraries(wheelset_proto_convert PUBLIC wheelset_proto wheelset_solver)
+target_link_libraries(wheelset_proto_convert PUBLIC wheelset_proto wheelset_solver wheelset_evaluation)

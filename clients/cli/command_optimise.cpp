@@ -13,19 +13,13 @@
 #include "progress_line.hpp"
 #include "remote_client.hpp"
 #include "remote_design.hpp"
+#include "wheelset/optimiser/design_report.hpp"
 #include "wheelset/optimiser/parallel_for.hpp"
 #include "wheelset/numerics/validation.hpp"
 
 namespace wheelset::cli {
 
 namespace {
-
-nlohmann::json pointJson(const optimiser::DesignPoint& d) {
-  return {{"variables", d.variables},
-          {"objective", {{"linear", d.objective}, {"time", std::isnan(d.objective_time) ? nlohmann::json(nullptr)
-                                                                                       : nlohmann::json(d.objective_time)}}},
-          {"scenario_objectives", d.scenario_objectives}};
-}
 
 // The same problem as a server job, watched with the same progress line; the job's events
 // become the history.
@@ -58,13 +52,18 @@ int runOptimise(const std::vector<std::string>& argv) {
   std::set<std::string> flags = caseFlagNames();
   flags.insert("no-time-check");
   const Args a(argv, opts, flags, {"variable", "scenario", "constraint"});
-  // The base case: the reference study's (adhesion limit, elastic pads) unless a case is given.
-  AnalysisCase base = caseFromArgs(a, OperatingPointKind::kAdhesionLimit);
-  if (!a.has("case")) base.pads = PadPreset::kElastic;
-  if (a.has("pads")) base.pads = parsePadPreset(a.text("pads", ""), "--pads");
-  optimiser::DesignProblem p = optimiser::DesignProblem::reference();
-  p.scenarios.front().analysis_case = base;
-  p.scenarios.front().name = std::string(toString(base.operating_point)) + ", " + std::string(toString(base.pads)) + " pads";
+  // The reference design problem over the given case (its pads and operating point are the
+  // scenarios'); --pads keeps the objective scenario of those pads only.
+  const AnalysisCase base = caseFromArgs(a, OperatingPointKind::kAdhesionLimit);
+  optimiser::DesignProblem p = optimiser::DesignProblem::reference(base);
+  if (a.has("pads")) {
+    const PadPreset pads = parsePadPreset(a.text("pads", ""), "--pads");
+    std::erase_if(p.scenarios, [&](const optimiser::Scenario& s) {
+      return s.in_objective && s.analysis_case.pads != pads;
+    });
+    for (auto& c : p.constraints)  // the deflection does not depend on the pads
+      if (c.scenario == optimiser::DesignProblem::kRigidScenario) c.scenario = p.scenarios.front().name;
+  }
   if (!a.values("variable").empty()) {
     p.variables.clear();
     for (const auto& text : a.values("variable")) {
@@ -74,6 +73,7 @@ int runOptimise(const std::vector<std::string>& argv) {
   }
   if (!a.values("scenario").empty()) {
     p.scenarios.clear();
+    p.constraints.clear();  // the reference's are set at the reference's scenarios
     for (const auto& text : a.values("scenario")) p.scenarios.push_back(parseScenario(text, base));
   }
   p.objective = parseCaseOutput(a.text("objective", "traction_force_rms_n"), "--objective");
@@ -101,28 +101,9 @@ int runOptimise(const std::vector<std::string>& argv) {
   if (!a.has("server")) checkLocalBudget(optimiser::estimateDesign(p, o), "this optimisation");
   const optimiser::DesignResult r = a.has("server") ? optimiseOnServer(a, p, o, line) : optimiser::optimiseDesign(p, o);
   line.finish();
-  nlohmann::json history = nlohmann::json::array();
-  for (const auto& g : r.history)
-    history.push_back({{"start", g.start}, {"iteration", g.iteration}, {"objective", g.objective},
-                       {"evaluations", g.evaluations}, {"x", g.x}});
-  nlohmann::json scenarios = nlohmann::json::array();
-  for (const auto& s : p.scenarios)
-    scenarios.push_back({{"name", s.name}, {"weight", s.weight}, {"case", s.analysis_case.toJson()}});
-  const nlohmann::json opt = pointJson(r.optimum), ref = pointJson(r.reference);
-  nlohmann::json j = {{"status", std::string(optimiser::toString(r.status))},
-                      {"message", r.message},
-                      {"objective_output", info(p.objective).name},
-                      {"aggregation", agg},
-                      {"variables", opt["variables"]},
-                      {"objective", opt["objective"]},
-                      {"scenario_objectives", opt["scenario_objectives"]},
-                      {"reference", ref},
-                      {"evaluations", r.evaluations},
-                      {"iterations", r.iterations},
-                      {"wall_time_s", line.elapsedSeconds()},
-                      {"threads", optimiser::resolveThreads(o.threads)},
-                      {"scenarios", scenarios},
-                      {"history", history}};
+  nlohmann::json j = optimiser::designJson(p, r);
+  j["wall_time_s"] = line.elapsedSeconds();
+  j["threads"] = optimiser::resolveThreads(o.threads);
   if (a.has("out")) {
     // The JSON document also to a file, so that a run can print the table and keep the result.
     std::ofstream f(a.text("out", ""));
@@ -132,18 +113,11 @@ int runOptimise(const std::vector<std::string>& argv) {
   if (a.flag("json")) {
     std::cout << j.dump(2) << '\n';
   } else {
-    std::printf("optimise %s (%s over %zu scenario(s)): %s after %d iterations, %d case evaluations, %.2f s\n",
-                info(p.objective).name, agg.c_str(), p.scenarios.size(), optimiser::toString(r.status).data(),
-                r.iterations, r.evaluations, line.elapsedSeconds());
-    std::printf("  %-28s %14s %14s\n", "", "optimum", "reference");
-    for (const auto& v : p.variables)
-      std::printf("  %-28s %14.6g %14.6g\n", v.name.c_str(), r.optimum.variables.at(v.name),
-                  r.reference.variables.at(v.name));
-    std::printf("  %-28s %14.6g %14.6g\n", (std::string(info(p.objective).name) + " linear").c_str(),
-                r.optimum.objective, r.reference.objective);
-    if (!std::isnan(r.optimum.objective_time))
-      std::printf("  %-28s %14.6g %14.6g\n", (std::string(info(p.objective).name) + " time").c_str(),
-                  r.optimum.objective_time, r.reference.objective_time);
+    std::printf("optimise %s (%s over %zu objective scenario(s), %zu constraint(s)): %s after %d iterations, %d case "
+                "evaluations, %.2f s\n",
+                info(p.objective).name, agg.c_str(), p.objectiveScenarios().size(), r.constraints.size(),
+                optimiser::toString(r.status).data(), r.iterations, r.evaluations, line.elapsedSeconds());
+    std::cout << optimiser::designText(p, r);
   }
   const bool ok = r.status == optimiser::NlpStatus::kSolved || r.status == optimiser::NlpStatus::kAcceptable;
   return ok ? 0 : 3;

@@ -60,17 +60,21 @@ optimiser::Scenario parseScenario(const std::string& text, const AnalysisCase& b
   return s;
 }
 
-optimiser::OutputBound parseConstraint(const std::string& text) {
+optimiser::OutputBound parseConstraint(const std::string& full) {
+  // OUTPUT<=VALUE[@SCENARIO]: at that scenario only.
+  const auto at_scenario = full.find('@');
+  const std::string text = full.substr(0, at_scenario);
   for (const char* op : {"<=", ">="}) {
     const auto at = text.find(op);
     if (at == std::string::npos) continue;
     optimiser::OutputBound b;
+    if (at_scenario != std::string::npos) b.scenario = full.substr(at_scenario + 1);
     b.output = parseCaseOutput(text.substr(0, at), "--constraint");
     const double v = numberIn(text.substr(at + 2), "constraint");
     (std::string(op) == "<=" ? b.upper : b.lower) = v;
     return b;
   }
-  throw ValidationError("--constraint", "'" + text + "'", "--constraint is OUTPUT<=VALUE or OUTPUT>=VALUE");
+  throw ValidationError("--constraint", "'" + full + "'", "--constraint is OUTPUT<=VALUE or OUTPUT>=VALUE, optionally @SCENARIO");
 }
 
 }  // namespace wheelset::cli

@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "design_message.hpp"
 #include "report_message.hpp"
 #include "wheelset/numerics/validation.hpp"
 
@@ -21,6 +22,7 @@ v1::StartOptimisationRequest toRequest(const optimiser::DesignProblem& p, const 
     m->set_name(s.name);
     *m->mutable_case_() = proto::toMessage(s.analysis_case);
     m->set_weight(s.weight);
+    m->set_in_objective(s.in_objective);
   }
   r.set_objective(info(p.objective).name);
   r.set_aggregation(p.aggregation == optimiser::Aggregation::kWeightedMean ? v1::AGGREGATION_WEIGHTED_MEAN
@@ -30,6 +32,7 @@ v1::StartOptimisationRequest toRequest(const optimiser::DesignProblem& p, const 
     m->set_output(info(c.output).name);
     if (std::isfinite(c.lower)) m->set_lower(c.lower);
     if (std::isfinite(c.upper)) m->set_upper(c.upper);
+    m->set_scenario(c.scenario);
   }
   r.set_max_iterations(o.nlp.max_iterations);
   r.set_tolerance(o.relative_tolerance);
@@ -53,35 +56,8 @@ optimiser::NlpProgress toProgress(const v1::JobEvent& e, const optimiser::Design
   return g;
 }
 
-namespace {
-
-optimiser::DesignPoint point(const v1::DesignPoint& m) {
-  optimiser::DesignPoint d;
-  for (const auto& [k, v] : m.variables()) d.variables[k] = v;
-  d.objective = m.objective();
-  d.objective_time = m.objective_time();
-  d.scenario_objectives.assign(m.scenario_objectives().begin(), m.scenario_objectives().end());
-  return d;
-}
-
-optimiser::NlpStatus status(const std::string& text) {
-  for (int k = 0; k <= static_cast<int>(optimiser::NlpStatus::kFailed); ++k)
-    if (optimiser::toString(static_cast<optimiser::NlpStatus>(k)) == text) return static_cast<optimiser::NlpStatus>(k);
-  throw ValidationError("result.status", "'" + text + "'", "a status this program knows (a newer server?)");
-}
-
-}  // namespace
-
 optimiser::DesignResult fromResult(const v1::OptimisationResult& r, std::vector<optimiser::NlpProgress> history) {
-  optimiser::DesignResult d;
-  d.status = status(r.status());
-  d.message = r.message();
-  d.optimum = point(r.optimum());
-  d.reference = point(r.reference());
-  d.iterations = r.iterations();
-  d.evaluations = r.evaluations();
-  d.history = std::move(history);
-  return d;
+  return proto::fromMessage(r, std::move(history));
 }
 
 v1::StartStudyRequest toRequest(const optimiser::StudySpec& s) {

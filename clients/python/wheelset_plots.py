@@ -117,15 +117,17 @@ def study(c, out, s):
 
 
 def optimisation(c, out, s):
-    # The reference problem (k_y, coupling damping, crown position; elastic pads at the adhesion
-    # limit), without the time-domain re-check; --quick: 5 iterations on 0.5 Hz lines.
+    # The reference problem (k_y, coupling damping, crown position; the traction RMS with rigid
+    # and elastic pads at the adhesion limit, the margin on the descending branch and the static
+    # guidance deflection as constraints), without the time-domain re-check; --quick: on 0.5 Hz
+    # lines (it converges in about 15 iterations, 1 s).
     changes = {**s.case, **s.pick({}, {"line_spacing_hz": 0.5})}
     events = []
     job = c.wait(c.start_job("optimisation", reference_case_changes=changes, time_recheck=False,
-                             max_iterations=s.pick(30, 5)), on_event=events.append)
+                             max_iterations=30), on_event=events.append)
     objective = "traction_force_rms_n"
     unit = c.model_info()["outputs"][objective]["unit"]
-    text = "reference problem: elastic pads, adhesion limit" + "".join(f", {k} = {v}" for k, v in changes.items())
+    text = "reference problem: rigid and elastic pads, adhesion limit" + "".join(f", {k} = {v}" for k, v in changes.items())
     path = plots.optimisation_history(events, job["result"], _path(out, "optimisation_history"), objective, unit, text)
     return {"paths": [path], "data": {"events": events, "result": job["result"]}}
 

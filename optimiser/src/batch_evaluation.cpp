@@ -7,12 +7,16 @@
 
 #include "loop_stop.hpp"
 #include "wheelset/numerics/cancellation.hpp"
+#include "wheelset/numerics/validation.hpp"
 #include "wheelset/optimiser/parallel_for.hpp"
 
 namespace wheelset::optimiser {
 
-std::vector<CaseOutcome> evaluateBatch(const std::vector<AnalysisCase>& cases, const std::vector<CaseOutput>& outputs,
-                                       int threads, const BatchProgress& progress) {
+namespace {
+
+template <class OutputsOf>
+std::vector<CaseOutcome> evaluateAll(const std::vector<AnalysisCase>& cases, const OutputsOf& outputs_of, int threads,
+                                     const BatchProgress& progress) {
   std::vector<CaseOutcome> out(cases.size());
   const int n = resolveThreads(threads);
   const long total = static_cast<long>(cases.size());
@@ -31,7 +35,8 @@ std::vector<CaseOutcome> evaluateBatch(const std::vector<AnalysisCase>& cases, c
     for (long k = 0; k < total; ++k) {
       CaseOutcome& o = out[static_cast<std::size_t>(k)];
       try {
-        if (!stop.run([&] { o.values = evaluator.evaluate(cases[static_cast<std::size_t>(k)], outputs).values; }))
+        const auto i = static_cast<std::size_t>(k);
+        if (!stop.run([&] { o.values = evaluator.evaluate(cases[i], outputs_of(i)).values; }))
           continue;  // stopped: neither a result nor a case error
         o.ok = true;
       } catch (const std::exception& e) {
@@ -47,6 +52,22 @@ std::vector<CaseOutcome> evaluateBatch(const std::vector<AnalysisCase>& cases, c
   }
   stop.rethrow();
   return out;
+}
+
+}  // namespace
+
+std::vector<CaseOutcome> evaluateBatch(const std::vector<AnalysisCase>& cases, const std::vector<CaseOutput>& outputs,
+                                       int threads, const BatchProgress& progress) {
+  return evaluateAll(cases, [&](std::size_t) -> const std::vector<CaseOutput>& { return outputs; }, threads, progress);
+}
+
+std::vector<CaseOutcome> evaluateBatchEach(const std::vector<AnalysisCase>& cases,
+                                           const std::vector<std::vector<CaseOutput>>& outputs, int threads,
+                                           const BatchProgress& progress) {
+  require(outputs.size() == cases.size(), "batch.outputs", static_cast<double>(outputs.size()),
+          "one output list per case (" + std::to_string(cases.size()) + ")");
+  return evaluateAll(cases, [&](std::size_t k) -> const std::vector<CaseOutput>& { return outputs[k]; }, threads,
+                     progress);
 }
 
 }  // namespace wheelset::optimiser

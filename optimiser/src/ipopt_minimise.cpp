@@ -252,6 +252,7 @@ void setOptions(Ipopt::OptionsList& o, const NlpOptions& options) {
   check(o.SetIntegerValue("max_iter", options.max_iterations), "max_iter");
   check(o.SetNumericValue("tol", options.tolerance), "tol");
   check(o.SetNumericValue("constr_viol_tol", options.constraint_tolerance), "constr_viol_tol");
+  check(o.SetNumericValue("compl_inf_tol", options.complementarity_tolerance), "compl_inf_tol");
 }
 
 }  // namespace

@@ -75,6 +75,7 @@ void NlpOptions::validate() const {
   require(max_iterations >= 0, "max_iterations", max_iterations, "max_iterations >= 0");
   requirePositive("tolerance", tolerance);
   requirePositive("constraint_tolerance", constraint_tolerance);
+  requirePositive("complementarity_tolerance", complementarity_tolerance);
   requirePositive("fd_relative_step", fd_relative_step);
   require(fd_relative_step <= 0.1, "fd_relative_step", fd_relative_step, "fd_relative_step <= 0.1");
   require(starts >= 1, "starts", starts, "starts >= 1");

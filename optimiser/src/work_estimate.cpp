@@ -78,7 +78,10 @@ WorkEstimate estimateDesign(const DesignProblem& p, const DesignOptions& o) {
   for (const auto& s : p.scenarios) point = then(point, costliestCase(s.analysis_case, box, outputs, "scenario case"));
   const double n = static_cast<double>(p.variables.size());
   const double per_iteration = 2 * n + 1 + kLineSearchPointsPerIteration;
-  const double points = static_cast<double>(std::max(1, o.nlp.starts)) * (o.nlp.max_iterations + 1.0) * per_iteration;
+  // The solve, then the report at the optimum: its gradient, each variable's scan and bisections.
+  const double report = 2 + (2 * n + 1) + n * (kReportScanPoints + 2.0 * kReportBisections);
+  const double points =
+      static_cast<double>(std::max(1, o.nlp.starts)) * (o.nlp.max_iterations + 1.0) * per_iteration + report;
   WorkEstimate e = repeated(point, points, resolveThreads(o.threads));
   e.result_bytes = 1e3 * points;  // the progress history
   // The start points (a Latin hypercube of `starts` x n) are held at once.

@@ -4,6 +4,7 @@
 #include <limits>
 #include <map>
 
+#include "design_message.hpp"
 #include "translate.hpp"
 
 namespace wheelset::server {
@@ -37,13 +38,7 @@ v1::JobResult runOptimisation(const v1::StartOptimisationRequest& r, const JobCo
   };
   const optimiser::DesignResult d = optimiser::optimiseDesign(problem, options);
   v1::JobResult result;
-  auto* o = result.mutable_optimisation();
-  o->set_status(std::string(optimiser::toString(d.status)));
-  o->set_message(d.message);
-  fill(o->mutable_optimum(), d.optimum);
-  fill(o->mutable_reference(), d.reference);
-  o->set_iterations(d.iterations);
-  o->set_evaluations(d.evaluations);
+  proto::toMessage(d, result.mutable_optimisation());
   return result;
 }
 

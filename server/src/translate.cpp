@@ -199,8 +199,11 @@ optimiser::StudySpec toStudySpec(const v1::StartStudyRequest& r) {
 }
 
 optimiser::DesignProblem toDesignProblem(const v1::StartOptimisationRequest& r) {
-  optimiser::DesignProblem p = optimiser::DesignProblem::reference();
+  // The reference problem over the changes (its pads and operating points are the scenarios').
+  optimiser::DesignProblem p = optimiser::DesignProblem::reference(
+      toCase(r.reference_case_changes(), AnalysisCase{}, "reference_case_changes"));
   if (r.scenarios_size() > 0) {
+    p.constraints.clear();  // the reference's hold at the reference's scenarios
     require(r.scenarios_size() <= kMaxScenarios, "scenarios", r.scenarios_size(),
             "at most " + std::to_string(kMaxScenarios) + " scenarios");
     p.scenarios.clear();
@@ -214,10 +217,9 @@ optimiser::DesignProblem toDesignProblem(const v1::StartOptimisationRequest& r) 
         requireNonNegative(f + ".weight", s.weight());
         sc.weight = s.weight();
       }
+      if (s.has_in_objective()) sc.in_objective = s.in_objective();
       p.scenarios.push_back(sc);
     }
-  } else {
-    for (auto& s : p.scenarios) s.analysis_case = toCase(r.reference_case_changes(), s.analysis_case, "reference_case_changes");
   }
   if (r.variables_size() > 0) {
     require(r.variables_size() <= kMaxDesignVariables, "variables", r.variables_size(),
@@ -246,6 +248,10 @@ optimiser::DesignProblem toDesignProblem(const v1::StartOptimisationRequest& r) 
   }
   require(r.constraints_size() <= kMaxConstraints, "constraints", r.constraints_size(),
           "at most " + std::to_string(kMaxConstraints) + " constraints");
+  // The request's bounds first, so that the library's "design.constraints[i]" is the request's
+  // "constraints[i]"; the reference problem's (no scenarios given) after them.
+  const std::vector<optimiser::OutputBound> reference_bounds = std::move(p.constraints);
+  p.constraints.clear();
   for (int i = 0; i < r.constraints_size(); ++i) {
     const auto& c = r.constraints(i);
     const std::string f = indexedField("constraints", static_cast<std::size_t>(i));
@@ -254,8 +260,10 @@ optimiser::DesignProblem toDesignProblem(const v1::StartOptimisationRequest& r) 
     require(c.has_lower() || c.has_upper(), f, 0.0, f + " has a lower or an upper bound");
     if (c.has_lower()) b.lower = c.lower();
     if (c.has_upper()) b.upper = c.upper();
+    b.scenario = c.scenario();
     p.constraints.push_back(b);
   }
+  p.constraints.insert(p.constraints.end(), reference_bounds.begin(), reference_bounds.end());
   validateAs([&] { p.validate(); }, "design.");
   return p;
 }
@@ -283,13 +291,6 @@ ForcedSpec toForcedSpec(const v1::StartForcedRequest& r) {
   else
     s.outputs = toOutputs(r.outputs());
   return s;
-}
-
-void fill(v1::DesignPoint* out, const optimiser::DesignPoint& p) {
-  for (const auto& [k, v] : p.variables) (*out->mutable_variables())[k] = v;
-  out->set_objective(p.objective);
-  out->set_objective_time(p.objective_time);
-  for (double f : p.scenario_objectives) out->add_scenario_objectives(f);
 }
 
 }  // namespace wheelset::server

@@ -61,6 +61,5 @@ ForcedSpec toForcedSpec(const v1::StartForcedRequest& r);
 void validateJobRequest(const v1::JobRequest& r);
 v1::JobKind jobKind(const v1::JobRequest& r);
 
-void fill(v1::DesignPoint* out, const optimiser::DesignPoint& p);
 
 }  // namespace wheelset::server

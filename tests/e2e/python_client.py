@@ -63,8 +63,8 @@ TIME_VS_LINEAR_REL_TOL = 0.03
 # Over the history the guidance carries on average the sum of the creep forces (the wheelset's
 # longitudinal inertia averages out over 2 s).
 FORCE_BALANCE_REL_TOL = 0.01
-# The optimum is the best iterate with the variables clamped onto their bounds (Ipopt's iterates
-# stay ~1e-6 relative inside them), re-evaluated: 4e-6 relative seen.
+# A converged optimum is the best feasible iterate, with the variables clamped onto their bounds
+# (Ipopt's iterates stay ~1e-6 relative inside them) and re-evaluated: 4e-6 relative seen.
 OPTIMUM_VS_BEST_REL_TOL = 1e-4
 # The whole test on 2 busy cores (the brief's bound).
 TOTAL_BUDGET_S = 60.0
@@ -190,6 +190,7 @@ class PythonClient(unittest.TestCase):
         d = self.plot("optimisation")
         events, res = d["events"], d["result"]
         self.assertEqual([e["sequence"] for e in events], list(range(1, len(events) + 1)))
+        self.assertIn(res["status"], ("solved", "acceptable"), res["message"])
         best = [e["best_objective"] for e in events if e["current_point"]]
         self.assertTrue(np.all(np.diff(best) <= 0), "the best objective never rises")
         self.assertLess(abs(res["optimum"]["objective"] / best[-1] - 1), OPTIMUM_VS_BEST_REL_TOL,

@@ -81,14 +81,16 @@ TEST(Cancellation, AFitStoppedInsideAnEvaluationEndsCancelled) {
 }
 
 TEST(Cancellation, ADesignOptimisationStoppedMidwayEndsCancelledWithItsLastPoint) {
-  DesignProblem p = DesignProblem::reference();
-  p.scenarios.front().analysis_case.line_spacing_hz = 0.5;  // 2000 lines: quick, same trends
+  AnalysisCase quick;
+  quick.line_spacing_hz = 0.5;  // 2000 lines: quick, same trends
+  DesignProblem p = DesignProblem::reference(quick);
   DesignOptions o;
   o.time_recheck = false;
   o.threads = 1;
-  // One check per case evaluation: the reference design, the start point, one gradient (7 cases)
-  // and a few line-search points, then the stop.
-  constexpr int kStopAtCheck = 14;
+  // One check per case evaluation, three cases per point (two pads and the descending branch):
+  // the reference design and the start point (6), one gradient (21) and a few line-search
+  // points, then the stop.
+  constexpr int kStopAtCheck = 40;
   const CountingProbe probe{.stop_at = kStopAtCheck};
   const CancellationToken t;
   t.setProbe(probe, "stopped by the test");

@@ -27,5 +27,10 @@ using BatchProgress = std::function<void(std::size_t done, std::size_t total)>;
 /// stops the batch the same way and is rethrown.
 std::vector<CaseOutcome> evaluateBatch(const std::vector<AnalysisCase>& cases, const std::vector<CaseOutput>& outputs,
                                        int threads = 0, const BatchProgress& progress = {});
+/// The same with each case's own outputs (outputs[k] for cases[k]): a design problem's scenarios
+/// need different outputs (a stability constraint no forced response), in one batch over the cores.
+std::vector<CaseOutcome> evaluateBatchEach(const std::vector<AnalysisCase>& cases,
+                                           const std::vector<std::vector<CaseOutput>>& outputs, int threads = 0,
+                                           const BatchProgress& progress = {});
 
 }  // namespace wheelset::optimiser

@@ -97,6 +97,10 @@ struct NlpOptions {
   /// Ipopt `constr_viol_tol`, absolute in the constraints' units; also the feasibility test used
   /// to choose among starts.
   double constraint_tolerance = 1e-6;
+  /// Ipopt `compl_inf_tol`, slack x multiplier in objective units. Ipopt's 1e-4 leaves a weakly
+  /// priced active constraint (a multiplier of 0.01 N per 1/s) 1e-2 inside its bound, so that
+  /// no report can tell it is active; 1e-8 brings it to ~1e-6 at a few more iterations.
+  double complementarity_tolerance = 1e-8;
   /// Finite-difference step as a fraction of each variable's range, in (0, 0.1]. 1e-5 is near
   /// the optimum eps^(1/3) = 6e-6 for a central difference of a smooth double-precision model,
   /// slightly larger so that a model with a little solver noise of its own (~1e-12 relative)

@@ -1,0 +1,17 @@
+#pragma once
+// A design optimisation's result and its wheelset.v1 message, both ways: the server fills the
+// message from the library's DesignResult, the CLI reads it back into one, and both print it with
+// the same report (optimiser/design_report.hpp). Doubles travel as doubles: the round trip is exact.
+
+#include <vector>
+
+#include "wheelset/optimiser/design_optimisation.hpp"
+#include "wheelset/v1/wheelset.pb.h"
+
+namespace wheelset::proto {
+
+/// Everything but the history (it travels as the job's events).
+void toMessage(const optimiser::DesignResult& d, v1::OptimisationResult* out);
+optimiser::DesignResult fromMessage(const v1::OptimisationResult& m, std::vector<optimiser::NlpProgress> history = {});
+
+}  // namespace wheelset::proto
