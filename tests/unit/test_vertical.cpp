@@ -100,6 +100,25 @@ TEST(VerticalInteraction, ContactForceOnlySpectraEqualTheFullOnes) {
   }
 }
 
+TEST(VerticalInteraction, AWorkspaceKeptBetweenCallsGivesTheValuesOfAFreshOne) {
+  // The workspace is scratch only: after a larger call on another model (longer buffers, other
+  // values in them) the spectra are bit for bit those computed with a fresh workspace.
+  const VerticalInteraction elastic = model(PadPreset::kElastic), rigid = model(PadPreset::kRigid);
+  const RoughnessExcitation e = RoughnessExcitation::reference();
+  const RoughnessLines fine = roughnessLines(e, 30.0, LineGrid{0.25, 1000.0});
+  const RoughnessLines coarse = roughnessLines(e, 20.0, LineGrid{0.5, 800.0});
+  const RoughnessPhasors pf = roughnessPhasors(fine, drawPhases(fine.frequency_hz.size(), PhaseOptions{5, false}));
+  const RoughnessPhasors pc = roughnessPhasors(coarse, drawPhases(coarse.frequency_hz.size(), PhaseOptions{6, false}));
+  VerticalWorkspace ws;
+  (void)responseSpectra(rigid, pf, /*contact_only=*/false, ws);
+  for (bool contact_only : {true, false}) {
+    const VerticalSpectra kept = responseSpectra(elastic, pc, contact_only, ws);
+    const VerticalSpectra fresh = responseSpectra(elastic, pc, contact_only);
+    for (VerticalOutput o : kVerticalOutputs)
+      for (int wheel : {0, 1}) EXPECT_EQ(kept.at(o, wheel), fresh.at(o, wheel)) << toString(o) << " " << contact_only;
+  }
+}
+
 TEST(VerticalVehicle, BogieOnTheSuspensionLiesInThePublishedBand) {
   const VerticalVehicle v(WheelsetParameters::reference(), SuspensionParameters::fromTable(ref()));
   EXPECT_GT(v.bogieBounceHz(), 3.5);

@@ -158,7 +158,7 @@ CaseEvaluation CaseEvaluator::evaluateValid(const AnalysisCase& c, const std::ve
         phasors_ = casePhasors(c, op.speed_m_s);
         phasors_key_ = x_key;
       }
-      loads_ = responseSpectra(caseVertical(c, t, w), *phasors_, /*contact_only=*/!full);
+      loads_ = responseSpectra(caseVertical(c, t, w), *phasors_, /*contact_only=*/!full, vertical_workspace_);
       loads_key_ = key;
       loads_full_ = full;
       ++computed_;

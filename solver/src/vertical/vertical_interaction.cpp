@@ -118,8 +118,14 @@ std::vector<VerticalFrfPoint> VerticalInteraction::frf(const FrequencyGrid& grid
 }
 
 std::vector<VerticalFrfPoint> VerticalInteraction::frf(const double* omega, const Complex* alpha, std::size_t n) const {
+  VerticalWorkspace ws;
+  return frf(omega, alpha, n, ws);
+}
+
+std::vector<VerticalFrfPoint> VerticalInteraction::frf(const double* omega, const Complex* alpha, std::size_t n,
+                                                       VerticalWorkspace& ws) const {
   for (std::size_t i = 0; i < n; ++i) requireLineFrequency(omega[i]);
-  thread_local std::vector<Eigen::Matrix2cd> wheels;
+  std::vector<Eigen::Matrix2cd>& wheels = ws.wheel_receptance;
   wheels.resize(n);
   vehicle_.wheelReceptanceLines(omega, n, wheels.data());
   std::vector<VerticalFrfPoint> out;
@@ -163,16 +169,22 @@ VerticalSpectra responseSpectra(const VerticalInteraction& model, const Roughnes
 }
 
 VerticalSpectra responseSpectra(const VerticalInteraction& model, const RoughnessPhasors& r, bool contact_only) {
+  VerticalWorkspace ws;
+  return responseSpectra(model, r, contact_only, ws);
+}
+
+VerticalSpectra responseSpectra(const VerticalInteraction& model, const RoughnessPhasors& r, bool contact_only,
+                                VerticalWorkspace& ws) {
   const std::size_t n = r.frequency_hz.size();
   require(n > 0 && r.rail1.size() == n && r.rail2.size() == n, "roughness.lines", static_cast<double>(n),
           "at least one line, with a phasor per line and rail");
   VerticalSpectra s;
   s.description = model.description() + "; roughness: " + r.provenance;
   s.frequency_hz = r.frequency_hz;
-  // Scratch kept per thread: a design loop calls this thousands of times, and fresh buffers of
-  // this size make the allocator return and fault in their pages every call.
-  thread_local std::vector<double> omega;
-  thread_local std::vector<Complex> alpha;
+  // The caller's scratch: a design loop calls this thousands of times, and fresh buffers of this
+  // size make the allocator return and fault in their pages every call.
+  std::vector<double>& omega = ws.omega_rad_s;
+  std::vector<Complex>& alpha = ws.rail_receptance;
   omega.resize(n);
   alpha.resize(n);
   for (std::size_t i = 0; i < n; ++i) omega[i] = 2 * pi * r.frequency_hz[i];
@@ -183,7 +195,7 @@ VerticalSpectra responseSpectra(const VerticalInteraction& model, const Roughnes
     q[0].resize(n);
     q[1].resize(n);
     // The vehicle's wheel receptance of every line at once (the values frf(omega) uses).
-    thread_local std::vector<Eigen::Matrix2cd> wheels;
+    std::vector<Eigen::Matrix2cd>& wheels = ws.wheel_receptance;
     wheels.resize(n);
     model.vehicle().wheelReceptanceLines(omega.data(), n, wheels.data());
     for (std::size_t i = 0; i < n; ++i) {
@@ -196,7 +208,7 @@ VerticalSpectra responseSpectra(const VerticalInteraction& model, const Roughnes
   }
   for (auto& out : s.lines)
     for (auto& wheel : out) wheel.resize(n);
-  const std::vector<VerticalFrfPoint> points = model.frf(omega.data(), alpha.data(), n);
+  const std::vector<VerticalFrfPoint> points = model.frf(omega.data(), alpha.data(), n, ws);
   for (std::size_t i = 0; i < n; ++i) {
     const VerticalFrfPoint& p = points[i];
     const Eigen::Vector2cd rough(r.rail1[i], r.rail2[i]);

@@ -107,6 +107,7 @@ class CaseEvaluator {
   // point (e.g. another crown position) keeps them.
   std::string phasors_key_;
   std::optional<RoughnessPhasors> phasors_;
+  VerticalWorkspace vertical_workspace_;  // scratch of the loads' computation
   int computed_ = 0, reused_ = 0;
 };
 

@@ -22,6 +22,16 @@
 
 namespace wheelset {
 
+/// Scratch of the vertical model's many-line calls (frf over lines, responseSpectra): per line
+/// the circular frequency, the rail receptance and the vehicle's wheel receptance. It holds no
+/// result and any content is overwritten; a caller evaluating many cases (CaseEvaluator) keeps
+/// one so that the buffers are allocated once. Not shared between threads.
+struct VerticalWorkspace {
+  std::vector<double> omega_rad_s;
+  std::vector<Complex> rail_receptance;
+  std::vector<Eigen::Matrix2cd> wheel_receptance;
+};
+
 struct VerticalOptions {
   int elastic_modes = 2;  // elastic wheelset modes in the modal vehicle model (>= 0)
   bool damped = true;     // false: no track, suspension or modal damping (undamped FRFs)
@@ -62,6 +72,10 @@ class VerticalInteraction {
   VerticalFrfPoint frf(double omega_rad_s, Complex rail_receptance) const;
   /// At n lines at once (omega > 0, with their rail receptances): the values of the call above.
   std::vector<VerticalFrfPoint> frf(const double* omega_rad_s, const Complex* rail_receptance, std::size_t n) const;
+  /// The same with the caller's scratch (only its wheel_receptance is used: omega_rad_s and
+  /// rail_receptance may point into the workspace).
+  std::vector<VerticalFrfPoint> frf(const double* omega_rad_s, const Complex* rail_receptance, std::size_t n,
+                                    VerticalWorkspace& ws) const;
   /// The rail receptance at n circular frequencies (>= 0), in vectorised blocks: the values of
   /// the line-by-line call.
   void railReceptance(const double* omega_rad_s, std::size_t n, Complex* out) const;
@@ -108,6 +122,9 @@ RoughnessPhasors roughnessPhasors(const RoughnessLines& roughness, const RailPha
 /// left empty), the same values as with every output.
 VerticalSpectra responseSpectra(const VerticalInteraction& model, const RoughnessPhasors& roughness,
                                 bool contact_only = false);
+/// The same with the caller's scratch (the same values): for a loop over many cases.
+VerticalSpectra responseSpectra(const VerticalInteraction& model, const RoughnessPhasors& roughness, bool contact_only,
+                                VerticalWorkspace& ws);
 
 /// Q_j(t) = Q0 + sum_n |dQ_jn| cos(2 pi f_n t + arg dQ_jn), sampled on `grid`.
 /// Loss of wheel-rail contact in a wheel-load series. The vertical model is linear and assumes
