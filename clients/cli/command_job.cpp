@@ -19,6 +19,8 @@
 #include "translate.hpp"
 #include "wheelset/numerics/validation.hpp"
 #include "wheelset/optimiser/calibration_report.hpp"
+#include "wheelset/optimiser/design_report.hpp"
+#include "wheelset/optimiser/parallel_for.hpp"
 #include "wheelset/optimiser/hopf_report.hpp"
 #include "wheelset/optimiser/identification_report.hpp"
 
@@ -143,8 +145,27 @@ void printForcedValues(const Args& a, const v1::ForcedResult& f) {
   for (const auto& [k, v] : values.items()) std::printf("  %-38s %.6g %s\n", k.c_str(), v.get<double>(), info(parseCaseOutput(k)).unit);
 }
 
-// Prints a job's result as its command does; false when the job has none.
-bool printResult(const Args& a, const v1::Job& j) {
+// An optimisation job's result as `wheelset optimise` prints it (designJson / designText), its
+// history from the job's events.
+void printOptimisation(const Args& a, const v1::Job& j, const std::vector<v1::JobEvent>& events) {
+  const optimiser::DesignProblem p = server::toDesignProblem(j.request().optimisation());
+  std::vector<optimiser::NlpProgress> history;
+  for (const v1::JobEvent& e : events)
+    if (e.iteration() > 0 || e.start() > 0 || !e.current_point().empty()) history.push_back(toProgress(e, p));
+  const optimiser::DesignResult r = fromResult(j.result().optimisation(), std::move(history));
+  if (a.flag("json")) {
+    nlohmann::json out = optimiser::designJson(p, r);
+    out["wall_time_s"] = std::max(0.0, seconds(j.started_unix_ms(), j.finished_unix_ms()));
+    out["threads"] = optimiser::resolveThreads(0);  // as `optimise --server` prints: this machine's
+    std::cout << out.dump(2) << '\n';
+  } else {
+    std::cout << optimiser::designText(p, r);
+  }
+}
+
+// Prints a job's result as its command does (`events`: the job's, for an optimisation's history);
+// false when the job has none.
+bool printResult(const Args& a, const v1::Job& j, const std::vector<v1::JobEvent>& events) {
   switch (j.result().kind_case()) {
     case v1::JobResult::kAnalysis:
       printAnalysis(a, j.request().analysis().analysis(), proto::fromMessage(j.result().analysis()));
@@ -154,34 +175,16 @@ bool printResult(const Args& a, const v1::Job& j) {
                  std::max(0.0, seconds(j.started_unix_ms(), j.finished_unix_ms())));
       return true;
     case v1::JobResult::kForced: printForcedValues(a, j.result().forced()); return true;
-    case v1::JobResult::kOptimisation: {
-      // `wheelset optimise` builds its text and JSON inside its command (command_optimise.cpp):
-      // until that printer is a function of its own, the result as data.
-      const auto& o = j.result().optimisation();
-      const auto point = [](const v1::DesignPoint& p) {
-        return nlohmann::json{{"variables", std::map<std::string, double>(p.variables().begin(), p.variables().end())},
-                              {"objective", p.objective()},
-                              {"objective_time", std::isnan(p.objective_time()) ? nlohmann::json(nullptr)
-                                                                                 : nlohmann::json(p.objective_time())}};
-      };
-      const nlohmann::json r = {{"status", o.status()},         {"message", o.message()},
-                                {"optimum", point(o.optimum())}, {"reference", point(o.reference())},
-                                {"iterations", o.iterations()}, {"evaluations", o.evaluations()}};
-      if (a.flag("json")) std::cout << r.dump(2) << '\n';
-      else std::printf("optimisation: %s after %d iterations, %d case evaluations; objective %.6g (reference %.6g)\n",
-                       o.status().c_str(), o.iterations(), o.evaluations(), o.optimum().objective(),
-                       o.reference().objective());
-      return true;
-    }
+    case v1::JobResult::kOptimisation: printOptimisation(a, j, events); return true;
     case v1::JobResult::KIND_NOT_SET: return false;
   }
   return false;
 }
 
 // The job's result as its command prints it, else (no result) the job itself.
-void printJob(const Args& a, const v1::Job& j) {
+void printJob(const Args& a, const v1::Job& j, const std::vector<v1::JobEvent>& events) {
   if (!a.flag("json")) printJobLine(j);
-  if (printResult(a, j)) return;
+  if (printResult(a, j, events)) return;
   if (a.flag("json")) std::cout << jobJson(j).dump(2) << '\n';
 }
 
@@ -240,7 +243,11 @@ int runJob(const std::vector<std::string>& argv) {
     throw ValidationError("--out-dir", a.text("out-dir", ""), "--out-dir applies to job get and job watch");
   RemoteClient client = RemoteClient::fromArgs(a);
   if (verb == "get") {
-    printJob(a, client.getJob(id));
+    v1::Job j = client.getJob(id);
+    std::vector<v1::JobEvent> events;
+    if (j.result().has_optimisation())  // its history: the events, all of them (the job is final)
+      j = client.watch(id, [&](const v1::JobEvent& e) { events.push_back(e); }, false);
+    printJob(a, j, events);
     return 0;
   }
   if (verb == "cancel" || verb == "rerun") {
@@ -286,9 +293,13 @@ int runJob(const std::vector<std::string>& argv) {
   }
   // watch
   ProgressLine line("job " + id);
-  const v1::Job j = client.watch(id, [&](const v1::JobEvent& e) { line.update(describeEvent(e)); }, false);
+  std::vector<v1::JobEvent> events;
+  const v1::Job j = client.watch(id, [&](const v1::JobEvent& e) {
+    line.update(describeEvent(e));
+    events.push_back(e);
+  }, false);
   line.finish();
-  printJob(a, j);
+  printJob(a, j, events);
   return j.state() == v1::JOB_STATE_SUCCEEDED ? 0 : kExitJobFailed;
 }
 

@@ -172,6 +172,25 @@ def check_jobs(tmp, address):
           "\n".join(lines[1:]) + "\n" == local_text.stdout,
           f"job watch of a stability job: the text `wheelset stability` prints ({watched.stdout[:300]!r})")
 
+    # An optimisation job: the JSON and text `wheelset optimise` prints (one Ipopt iteration).
+    optimise = ["optimise", "--df", "0.5", "--max-iterations", "1", "--no-time-check"]
+    local_opt = run(CLI, *optimise, "--json")
+    started = job("start", *optimise)
+    opt_id = started.stdout.strip()
+    watched_opt = job("watch", opt_id, "--json")
+    got_opt = job("get", opt_id)
+    if local_opt.stdout and watched_opt.returncode == 0:
+        lj, wj = json.loads(local_opt.stdout), json.loads(watched_opt.stdout)
+        same = [k for k in ("status", "variables", "objective", "reference", "iterations", "evaluations", "scenarios",
+                            "constraints", "outputs") if lj.get(k) == wj.get(k)]
+        check(len(same) == 9 and len(wj["history"]) == len(lj["history"]),
+              f"job watch --json of an optimisation: the JSON `wheelset optimise --json` prints (the same {same}, "
+              f"history {len(wj['history'])} / {len(lj['history'])})")
+    else:
+        check(False, f"optimise locally and watched: {local_opt.stderr.strip()[-200:]} | {watched_opt.stderr.strip()[-200:]}")
+    check(got_opt.returncode == 0 and "optimum" in got_opt.stdout and "reference" in got_opt.stdout and
+          "constraints" in got_opt.stdout, f"job get of an optimisation: the command's text ({got_opt.stdout[:200]!r})")
+
     listed = job("list")
     rows = {line.split()[0]: line for line in listed.stdout.splitlines() if line.startswith("job-")}
     check(listed.returncode == 0 and {job_id, rerun_id, analysis_id} <= set(rows),
