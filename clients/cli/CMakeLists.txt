@@ -30,6 +30,7 @@ add_executable(wheelset
   command_drive.cpp
   command_forced.cpp
   command_optimise.cpp
+  command_pareto.cpp
   remote_design.cpp
   command_job.cpp
   command_study.cpp

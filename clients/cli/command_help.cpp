@@ -163,25 +163,33 @@ std::string designHelp(const std::string& command) {
              "Minimises a named output over one or more scenarios with Ipopt (optionally with output\n"
              "constraints), with live progress on stderr; prints the optimum next to the reference design,\n"
              "linearised and re-checked in the time domain (--out FILE.json: the JSON result also to a file).\n"
-             "Default problem: guidance stiffness k_y in [5, 60] MN/m, coupling damping degree zeta_a in\n"
-             "[0.01, 0.5], crown position b in [l/4, l/2], at the adhesion-limit reference case with elastic\n"
-             "pads, objective traction_force_rms_n.\n"
+             "Default problem (README \"The reference design problem\"): guidance stiffness k_y in [5, 60]\n"
+             "MN/m, coupling damping degree zeta_a in [0.01, 0.5], crown position b in [l/4, l/2]; objective\n"
+             "the mean traction_force_rms_n at the adhesion limit with rigid and elastic pads (scenarios\n"
+             "adhesion-limit-rigid, adhesion-limit-elastic); constraints stability_margin_per_s <= -3 1/s\n"
+             "@ descending-branch (creepage ratio 2 at the adhesion-limit case's mu_s) and\n"
+             "static_guidance_deflection_m <= 0.003 m @ adhesion-limit-rigid (the nominal torque).\n"
+             "The report: each constraint's value, slack and whether it is active, the sensitivity of the\n"
+             "optimum to each active bound in the user's units, per variable the objective's variation and\n"
+             "feasible range (FLAT when the objective does not choose it), every output of every scenario.\n"
              "optimise options:\n"
              "  --variable NAME=LO:HI  a design variable and its bounds in its SI unit (repeatable; replaces\n"
              "                         the default variables)\n"
              "  --objective OUTPUT     the output minimised (default traction_force_rms_n)\n"
              "  --scenario FIELD=V;FIELD=V   a scenario: the base case with these fields (repeatable; replaces\n"
-             "                         the default scenario; weight=W weights it in the mean)\n"
+             "                         the default scenarios and their constraints; weight=W weights it in\n"
+             "                         the mean, name=NAME names it, objective=false keeps it out of the\n"
+             "                         objective: constraints only)\n"
              "  --aggregate mean|worst the objective over the scenarios: weighted mean or worst case\n"
              "                         (default mean)\n"
              "  --constraint OUTPUT<=V[@SCENARIO]   an output bound (or >=) in the output's unit, at every\n"
-             "                         scenario or at the named one (repeatable; default none)\n"
+             "                         scenario or at the named one (repeatable; added to the default's)\n"
              "  --starts N             Ipopt starts: the start point, then a Latin hypercube (default 1)\n"
              "  --seed-starts N        seed of the further starts (default 1)\n"
              "  --max-iterations N     Ipopt iterations per start (default 100)\n"
              "  --tolerance REL        convergence tolerance relative to the reference objective (default 1e-6)\n"
              "  --threads N            OpenMP threads for the evaluations (default 0: all cores)\n"
-             "  --pads rigid|elastic   rail pad preset of the base case (default elastic)\n"
+             "  --pads rigid|elastic   keep only the objective scenario of these pads (default both)\n"
              "  --out FILE.json        also write the JSON result to FILE.json (default: none)\n"
              "  --no-time-check        skip the time-domain re-check of the optimum and the reference\n"
              "  (operating point default: adhesion-limit)\n") +
@@ -193,8 +201,36 @@ std::string designHelp(const std::string& command) {
 
 }  // namespace
 
+std::string paretoHelp() {
+  return std::string(
+             "wheelset pareto [--objective A] [--versus B[@SCENARIO]] [--points N] [--variable NAME=LO:HI ...]\n"
+             "                [--constraint OUTPUT<=V[@SCENARIO] ...] [options]\n"
+             "Computes the trade-off between two named outputs of the reference design problem: the Pareto\n"
+             "front of A (minimised) against B (lower is better) by the epsilon-constraint method with\n"
+             "Ipopt: min A s.t. B <= eps for N values from B at A's optimum to B's own minimum, the other\n"
+             "constraints kept, each solve's evaluations in parallel over the cores. Writes pareto.csv and\n"
+             "pareto.json into --out-dir; prints the front.\n"
+             "pareto options:\n"
+             "  --objective A          the output minimised (default traction_force_rms_n)\n"
+             "  --versus B[@SCENARIO]  the output traded against it and where it is read (default\n"
+             "                         stability_margin_per_s @ descending-branch, the scenario of the\n"
+             "                         problem's bound on it, else the first objective scenario)\n"
+             "  --points N             points on the front, the two anchors included, 2..200 (default 12)\n"
+             "  --variable NAME=LO:HI  design variables (default k_y, zeta_a, b as for optimise)\n"
+             "  --constraint OUTPUT<=V[@SCENARIO]   further bounds (added to the reference problem's)\n"
+             "  --max-iterations N     Ipopt iterations per solve (default 100)\n"
+             "  --tolerance REL        relative convergence tolerance (default 1e-6)\n"
+             "  --threads N            OpenMP threads for the evaluations (default 0: all cores)\n"
+             "  --out-dir DIR          where pareto.csv and pareto.json go (default .)\n") +
+         variableAndOutputNames() + kCaseOptions + kExcitationOptions +
+         exitCodes("  3  the front is not monotone (a solve ended in a local optimum; the points are still written)\n") +
+         "example:\n"
+         "  wheelset pareto --objective traction_force_rms_n --versus stability_margin_per_s --points 12 --out-dir out\n";
+}
+
 std::string commandHelp(const std::string& command) {
   if (command == "compare") return compareUsage();
+  if (command == "pareto") return paretoHelp();
   if (command == "study" || command == "optimise") return designHelp(command);
   if (command == "job") return jobHelp();
   if (command == "identify")

@@ -21,6 +21,7 @@ int runFreeMotion(const std::vector<std::string>& args);  // nonlinear free moti
 int runHopf(const std::vector<std::string>& args);        // Hopf diagram over a damping degree
 int runForced(const std::vector<std::string>& args);      // forced response at an operating point
 int runOptimise(const std::vector<std::string>& args);    // design optimisation (Ipopt)
+int runPareto(const std::vector<std::string>& args);      // Pareto front of two outputs (Ipopt)
 int runStudy(const std::vector<std::string>& args);       // design study: grid or Latin hypercube
 int runIdentify(const std::vector<std::string>& args);    // identification from measurement files (Ceres)
 std::string identifyUsage();                              // `identify --help` text

@@ -52,6 +52,16 @@ optimiser::Scenario parseScenario(const std::string& text, const AnalysisCase& b
       s.weight = numberIn(value, "scenario");
       continue;
     }
+    if (key == "name") {
+      s.name = value;
+      continue;
+    }
+    if (key == "objective") {
+      if (value != "true" && value != "false")
+        throw ValidationError("--scenario objective", "'" + value + "'", "objective is true or false");
+      s.in_objective = value == "true";
+      continue;
+    }
     // Numbers, booleans and null as JSON; anything else as text (pads=rigid).
     const nlohmann::json parsed = nlohmann::json::parse(value, nullptr, false);
     j[key] = parsed.is_discarded() || parsed.is_string() ? nlohmann::json(value) : parsed;

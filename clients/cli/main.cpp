@@ -56,6 +56,7 @@ const char* kUsage =
     "  hopf        Hopf diagram: limit-cycle amplitude against the coupling or guidance damping degree\n"
     "  forced      forced response at an operating point to the rough-track contact forces\n"
     "  optimise    design optimisation: guidance stiffness, coupling damping, crown position (Ipopt)\n"
+    "  pareto      trade-off of two outputs: the Pareto front of the design problem (Ipopt, CSV + JSON)\n"
     "  study       design study: grid or Latin hypercube over case fields, any outputs (parallel)\n"
     "  identify    fit parameters to measurement files (receptances, frequencies, axle-box RMS; Ceres)\n"
     "  calibrate   fit the reference set's estimates to the thesis's published figures (lema_calibrated.csv)\n"
@@ -88,6 +89,7 @@ int main(int argc, char** argv) {
       {"forced", wheelset::cli::runForced},
       {"optimise", wheelset::cli::runOptimise},
       {"study", wheelset::cli::runStudy},
+      {"pareto", wheelset::cli::runPareto},
       {"identify", wheelset::cli::runIdentify},
       {"calibrate", wheelset::cli::runCalibrate},
       {"job", wheelset::cli::runJob},

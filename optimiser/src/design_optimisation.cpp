@@ -75,14 +75,14 @@ DesignResult optimiseDesign(const DesignProblem& p, const DesignOptions& o) {
   out.message = r.message;
   out.iterations = r.iterations;
   out.history = r.history;
-  if (r.evaluated && r.status != NlpStatus::kCancelled) {
+  if (r.evaluated && r.status != NlpStatus::kCancelled && o.report) {
     out.outputs = detail::compareOutputs(model, r.x, x_ref, o.time_recheck);
     out.optimum = pointOf(p, model, r.x, out.outputs, true, o.time_recheck);
     out.reference = pointOf(p, model, x_ref, out.outputs, false, o.time_recheck);
     detail::analyseOptimum(model, r.x, x_ref, nlp_options, out);
   } else {
-    // Stopped (or never evaluated): the best point as the solver last evaluated it (linearised),
-    // no re-check and no report (new evaluations are what a cancel stops).
+    // Stopped (or never evaluated, or no report asked): the point as the solver last evaluated
+    // it (linearised), no re-check and no report (new evaluations are what a cancel stops).
     for (std::size_t i = 0; i < x_ref.size(); ++i) out.reference.variables[p.variables[i].name] = x_ref[i];
     out.reference.scenario_objectives = ref.front().objectives;
     out.reference.objective = model.aggregate(ref.front().objectives);

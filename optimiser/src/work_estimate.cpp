@@ -79,7 +79,7 @@ WorkEstimate estimateDesign(const DesignProblem& p, const DesignOptions& o) {
   const double n = static_cast<double>(p.variables.size());
   const double per_iteration = 2 * n + 1 + kLineSearchPointsPerIteration;
   // The solve, then the report at the optimum: its gradient, each variable's scan and bisections.
-  const double report = 2 + (2 * n + 1) + n * (kReportScanPoints + 2.0 * kReportBisections);
+  const double report = o.report ? 2 + (2 * n + 1) + n * (kReportScanPoints + 2.0 * kReportBisections) : 0.0;
   const double points =
       static_cast<double>(std::max(1, o.nlp.starts)) * (o.nlp.max_iterations + 1.0) * per_iteration + report;
   WorkEstimate e = repeated(point, points, resolveThreads(o.threads));
@@ -96,6 +96,16 @@ WorkEstimate estimateDesign(const DesignProblem& p, const DesignOptions& o) {
       if (t.cpu_seconds < e.cpu_seconds / 2) e.driver = driver;
     }
   }
+  return e;
+}
+
+WorkEstimate estimatePareto(const ParetoSpec& spec, const DesignOptions& o) {
+  DesignOptions one = o;
+  one.report = false;
+  one.time_recheck = false;
+  // Anchors 2, points, and at most one re-solve each.
+  WorkEstimate e = repeated(estimateDesign(spec.problem, one), 2.0 * spec.points + 2.0);
+  e.driver = "points";
   return e;
 }
 

@@ -109,8 +109,8 @@ def main():
     # GetModelInfo.
     info = s.GetModelInfo(pb.GetModelInfoRequest(), timeout=RPC_TIMEOUT_S)
     outputs = {o.name for o in info.outputs}
-    # 23 named outputs (case_evaluation.hpp), the static traction and guidance deflection the last two.
-    check(info.model_version != "" and "static_guidance_deflection_m" in outputs and len(outputs) == 23,
+    # 25 named outputs (case_evaluation.hpp), the rebound and torsion real parts the last two.
+    check(info.model_version != "" and "torsion_real_part_per_s" in outputs and len(outputs) == 25,
           f"GetModelInfo: {info.model_version}, {len(outputs)} outputs")
 
     # Evaluate, then the same case again from the evaluation cache.

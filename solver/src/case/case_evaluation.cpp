@@ -77,6 +77,9 @@ const std::vector<CaseOutputInfo>& caseOutputs() {
        "traction force 2F of the stationary regime, carried by the guidance", C::kStationary},
       {O::kStaticGuidanceDeflection, "static_guidance_deflection_m", "m",
        "static deflection of the guidance under the stationary traction force, 2F / (2 k_y)", C::kStationary},
+      {O::kReboundRealPart, "rebound_real_part_per_s", "1/s", "real part of the rebound mode's eigenvalue", C::kEigenvalues},
+      {O::kTorsionRealPart, "torsion_real_part_per_s", "1/s",
+       "real part of the first torsion mode's eigenvalue", C::kEigenvalues},
   };
   return t;
 }
@@ -189,14 +192,17 @@ CaseEvaluation CaseEvaluator::evaluateValid(const AnalysisCase& c, const std::ve
       case O::kAxleBoxAccelerationWheel2Rms: v = loads_->rms(VerticalOutput::kAxleBoxAcceleration, 1); break;
       case O::kStabilityMargin: v = e.stability->max_real_part; break;
       case O::kReboundFrequency:
-      case O::kTorsionFrequency: {
-        const char* kind = o == O::kReboundFrequency ? "rebound" : "torsion 1";
+      case O::kTorsionFrequency:
+      case O::kReboundRealPart:
+      case O::kTorsionRealPart: {
+        const bool rebound = o == O::kReboundFrequency || o == O::kReboundRealPart;
+        const char* kind = rebound ? "rebound" : "torsion 1";
         const DriveEigenmode* m = e.stability->mode(kind);
         if (m == nullptr)
           throw NumericalError(std::string(info(o).name),
                                std::string("does not exist: the linearised drive has no oscillatory ") + kind +
                                    " mode at this operating point (its eigenvalues are real: overdamped)");
-        v = m->frequency_hz;
+        v = o == O::kReboundFrequency || o == O::kTorsionFrequency ? m->frequency_hz : m->eigenvalue.real();
         break;
       }
       case O::kStationaryCreepage: v = op.regime.creepage; break;

@@ -83,6 +83,9 @@ struct DesignOptions {
   NlpOptions nlp;
   int threads = 0;             // 0: all cores
   bool time_recheck = true;    // re-evaluate the optimum and the reference in the time domain
+  /// The report at the optimum (compare table, constraints, sensitivities, flat directions);
+  /// false for a solve that needs the optimum only (each point of a Pareto front).
+  bool report = true;
 };
 
 struct DesignPoint {

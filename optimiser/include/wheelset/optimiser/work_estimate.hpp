@@ -6,6 +6,7 @@
 
 #include "wheelset/case/work_estimate.hpp"
 #include "wheelset/optimiser/design_optimisation.hpp"
+#include "wheelset/optimiser/pareto.hpp"
 #include "wheelset/optimiser/design_study.hpp"
 
 namespace wheelset::optimiser {
@@ -13,6 +14,8 @@ namespace wheelset::optimiser {
 /// `field` is how the request names the study ("" for the command line's options).
 WorkEstimate estimateStudy(const StudySpec& s, const std::string& case_field = "case");
 WorkEstimate estimateDesign(const DesignProblem& p, const DesignOptions& o);
+/// A Pareto front: a solve per point (no report), the anchors and the re-solves of local optima.
+WorkEstimate estimatePareto(const ParetoSpec& spec, const DesignOptions& o);
 WorkEstimate estimateHopf(const AnalysisCase& c, const AnalysisOptions& o, int threads);
 /// A fit of `free_parameters` to `residual_rows` measured values, each costing one linearised
 /// case evaluation, for at most max_iterations Levenberg-Marquardt iterations.

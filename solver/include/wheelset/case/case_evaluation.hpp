@@ -31,8 +31,11 @@ enum class CaseOutput {
   // The stationary regime's traction force 2F (what the guidance carries) and the static
   // deflection of the guidance under it, x_0 = 2F / (2 k_y) (two axle boxes in parallel).
   kStaticTractionForce, kStaticGuidanceDeflection,
+  // Re(lambda) of the rebound and of the first torsion mode: the two modes that compete for the
+  // stability margin on the descending branch; each smooth where their maximum has a kink.
+  kReboundRealPart, kTorsionRealPart,
 };
-inline constexpr int kCaseOutputCount = 23;
+inline constexpr int kCaseOutputCount = 25;
 
 /// What computing an output takes, cheapest first: the evaluator does exactly this work for it
 /// (and shares it between the outputs that need the same), so the class is also what a study or

@@ -1,0 +1,75 @@
+// wheelset pareto: the trade-off between two named outputs of the reference design problem (or
+// one given by --variable/--scenario/--constraint as for optimise), by the epsilon-constraint
+// method with Ipopt; thin front-end over wheelset/optimiser/pareto.hpp.
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+
+#include "case_options.hpp"
+#include "commands.hpp"
+#include "common.hpp"
+#include "design_options.hpp"
+#include "local_budget.hpp"
+#include "progress_line.hpp"
+#include "wheelset/numerics/validation.hpp"
+#include "wheelset/optimiser/pareto_report.hpp"
+#include "wheelset/optimiser/work_estimate.hpp"
+
+namespace wheelset::cli {
+
+int runPareto(const std::vector<std::string>& argv) {
+  std::set<std::string> opts = caseOptionNames();
+  opts.insert({"variable", "objective", "versus", "points", "constraint", "threads", "max-iterations", "tolerance",
+               "out-dir"});
+  const Args a(argv, opts, caseFlagNames(), {"variable", "constraint"});
+  const AnalysisCase base = caseFromArgs(a, OperatingPointKind::kAdhesionLimit);
+  optimiser::ParetoSpec spec;
+  spec.problem = optimiser::DesignProblem::reference(base);
+  if (!a.values("variable").empty()) {
+    spec.problem.variables.clear();
+    for (const auto& text : a.values("variable")) {
+      const optimiser::StudyVariable v = parseVariable(text);
+      spec.problem.variables.push_back({v.name, v.lower, v.upper, std::nullopt});
+    }
+  }
+  for (const auto& text : a.values("constraint")) spec.problem.constraints.push_back(parseConstraint(text));
+  spec.problem.objective = parseCaseOutput(a.text("objective", "traction_force_rms_n"), "--objective");
+  // --versus OUTPUT[@SCENARIO]
+  const std::string versus = a.text("versus", "stability_margin_per_s");
+  const auto at = versus.find('@');
+  spec.versus = parseCaseOutput(versus.substr(0, at), "--versus");
+  if (at != std::string::npos) spec.versus_scenario = versus.substr(at + 1);
+  spec.points = a.integer("points", spec.points);
+  optimiser::DesignOptions o;
+  o.threads = a.integer("threads", 0);
+  o.nlp.max_iterations = a.integer("max-iterations", o.nlp.max_iterations);
+  o.relative_tolerance = a.number("tolerance", o.relative_tolerance);
+  spec.validate();
+  checkLocalBudget(optimiser::estimatePareto(spec, o), "this Pareto front");
+  ProgressLine line("pareto");
+  const auto progress = [&](const optimiser::ParetoPoint& p, int done, int total) {
+    char buf[256];
+    std::snprintf(buf, sizeof buf, "%d / %d points: %s %.6g at %s %.6g (%s)", done, total,
+                  info(spec.problem.objective).name, p.objective, info(spec.versus).name, p.versus,
+                  optimiser::toString(p.status).data());
+    line.update(buf, done == total);
+  };
+  const optimiser::ParetoResult r = optimiser::paretoFront(spec, o, progress);
+  line.finish();
+  const std::string path = outputFile(a, "pareto.csv");
+  {
+    std::ofstream f(path);
+    if (!f) throw ValidationError("--out-dir", "'" + a.text("out-dir", ".") + "'", "--out-dir is a writable directory");
+    writeCsv(f, optimiser::paretoTable(spec, r));
+  }
+  nlohmann::json j = optimiser::paretoJson(spec, r);
+  j["csv"] = path;
+  j["wall_time_s"] = line.elapsedSeconds();
+  const std::string json_path = outputFile(a, "pareto.json");
+  std::ofstream(json_path) << j.dump(2) << '\n';
+  if (a.flag("json")) std::cout << j.dump(2) << '\n';
+  else std::cout << optimiser::paretoText(spec, r) << "-> " << path << ", " << json_path << " (" << line.elapsedSeconds() << " s)\n";
+  return r.monotone ? 0 : 3;
+}
+
+}  // namespace wheelset::cli
