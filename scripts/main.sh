@@ -4,9 +4,10 @@
 # reference data, writing to out/: the wheelset's natural frequencies and receptances, the track
 # receptances, the vertical FRFs and response spectra at 71.4 km/h, the contact forces Q1(t),
 # Q2(t), the drive's stationary regimes and stability, its forced response at the adhesion limit
-# (time domain and linearised), and the reference design optimisation (k_y, coupling damping,
-# crown position) with live progress, printing the optimum next to the reference design with
-# both RMS values; then the plots (out/plots/*.png, drawn from those files by the Python client's
+# (time domain and linearised), the reference design optimisation (k_y, coupling damping, crown
+# position) with live progress, printing the optimum next to the reference design with both RMS
+# values, and the Pareto front of the traction RMS against the stability margin (pareto.csv,
+# pareto.json); then the plots (out/plots/*.png, drawn from those files by the Python client's
 # --from-dir mode) and stops the server. Commands whose files are plotted run a second time with
 # --json into out/<command>.json (the summary the plots' titles and reference lines read; the
 # second run writes the same CSVs, same seed).
@@ -36,6 +37,11 @@ with_json forces forces "${s[@]}" --duration 30 --out-dir "$out"
 "$cli" stability "${s[@]}" --creepage-ratio 1
 with_json forced forced "${s[@]}" --method both --duration 30 --out-dir "$out"
 "$cli" optimise "${s[@]}" --out "$out/optimise.json"
+# the trade-off of the traction RMS against the stability margin on the reference problem
+# (pareto.csv, pareto.json; local: pareto has no --server route yet). Exit 3, a front that is not
+# monotone, still writes every point (the plot marks the dominated ones): the job goes on.
+rc=0; "$cli" pareto --out-dir "$out" || rc=$?
+[ "$rc" -eq 0 ] || [ "$rc" -eq 3 ] || exit "$rc"
 MPLBACKEND=Agg /usr/bin/python3 "$root/clients/python/wheelset_plots.py" --from-dir "$out" --out-dir "$out/plots"
 stop_server
 echo "main job: results in $out, plots in $out/plots"

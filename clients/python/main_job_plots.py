@@ -7,7 +7,7 @@ thesis's published values (MODEL.md section 6) are drawn as markers labelled "th
 
 Each figure is a function fig_<name>(files) -> matplotlib Figure (FIGURES); a data curve carries
 its key as the Line2D's gid ("data:<key>"), a thesis marker "thesis:<what>", a reference line of
-ours "ours:<what>" (tests/e2e/main_job_plots.py compares every data curve with its CSV column).
+ours "ours:<what>" (tests/e2e/main_job_plot_data.py compares every data curve with its CSV column).
 Needs only numpy and matplotlib (no server, no stubs).
 """
 import json
@@ -726,6 +726,192 @@ def fig_optimisation(d):
                         f"{o.get('evaluations', '?')} evaluations; {result}", "optimum: " + opt)
 
 
+# Words and plotted units of the outputs and design variables a Pareto front names (a name not
+# listed: its words from the name, its unit from the CSV header).
+PARETO_OUTPUTS = {  # name -> (short words, axis label without the unit)
+    "traction_force_rms_n": ("traction-force RMS", "linearised traction-force RMS"),
+    "stability_margin_per_s": ("stability margin", "stability margin (largest real part of the eigenvalues)"),
+}
+PARETO_VARIABLES = {  # name -> (words, scale to the plotted unit, plotted unit)
+    "guidance_stiffness_n_m": ("guidance stiffness k_y\nper axle box", 1e-6, "MN/m"),
+    "coupling_damping_degree": ("coupling damping\ndegree ζ_a", 1.0, "-"),
+    "crown_position_m": ("crown position b", 1.0, "m"),
+}
+README_PARETO = "Optimise and study > Trade-offs: wheelset pareto"
+
+
+def _column(t, name):
+    """The CSV column of an output: 'name' or 'name [unit]'; (key, unit or '')."""
+    for key in t:
+        if key == name:
+            return key, ""
+        if key.startswith(name + " ["):
+            return key, key[len(name) + 2:-1].replace("*", "·")
+    raise KeyError(f"no column {name!r} in pareto.csv")
+
+
+def _output_words(name, unit=None, where=""):
+    """The short words of an output (unit None), or its axis label with where it is read and the unit."""
+    if name in PARETO_OUTPUTS:
+        short, words = PARETO_OUTPUTS[name]
+    else:
+        short = name
+        for suffix in ("_per_s", "_m_s2", "_nm", "_hz", "_n", "_m"):
+            if short.endswith(suffix):
+                short = short[: -len(suffix)]
+                break
+        short = words = short.replace("_", " ")
+    return short if unit is None else f"{words}{' at ' + where if where else ''} ({unit or '-'})"
+
+
+def _num(v, fmt=".2f"):
+    """A number as text with a true minus sign (as the axes' tick labels)."""
+    return format(v, fmt).replace("-", "−")
+
+
+def _variable_words(name):
+    if name in PARETO_VARIABLES:
+        return PARETO_VARIABLES[name]
+    for suffix, scale, u in (("_n_m", 1e-6, "MN/m"), ("_degree", 1.0, "-"), ("_m", 1.0, "m"), ("_s", 1.0, "s"),
+                             ("_hz", 1.0, "Hz")):
+        if name.endswith(suffix):
+            words = name[: -len(suffix)].replace("_", " ").replace(".", " ")
+            return words + (" degree" if suffix == "_degree" else ""), scale, u
+    return name.replace("_", " ").replace(".", " "), 1.0, "SI"
+
+
+def _scenario_text(s):
+    """'descending-branch (creepage ratio 2, μ_s = 0.2958, dry rail, rigid pads)' from a pareto.json scenario."""
+    c = s["case"]
+    op = {"creepage-ratio": f"creepage ratio {c.get('creepage_ratio'):g}" if c.get("creepage_ratio") else None,
+          "speed": f"{speed_text(c['speed_m_s'])}" if c.get("speed_m_s") else None}.get(c["operating_point"])
+    words = [op or c["operating_point"].replace("-", " ")]
+    if c.get("static_friction"):
+        words.append(f"μ_s = {c['static_friction']:.4f}")
+    words.append(f"{c['rail_condition']} rail, {c['pads']} pads")
+    return f"{s['name']} ({', '.join(words)})"
+
+
+def _same_problem(pareto, optimise):
+    """Whether optimise.json solved the problem the front was computed on: the same objective, the
+    same scenarios (names and cases) and the same variables."""
+    names = sorted(v["name"] for v in pareto.get("variables", []))
+    return (optimise.get("objective_output") == pareto.get("objective")
+            and [(s["name"], s["case"]) for s in optimise.get("scenarios", [])]
+            == [(s["name"], s["case"]) for s in pareto.get("scenarios", [])]
+            and sorted(optimise.get("variables", {})) == names)
+
+
+def _design_points(pareto, optimise):
+    """The reference design and the optimum of optimise.json as front points:
+    [(what, label, versus, objective, variables)], and the problem's upper bound on the versus
+    output at its scenario (None: no such constraint)."""
+    versus, where = pareto["versus"], pareto["versus_scenario"]
+    at = next((o for o in optimise.get("outputs", []) if o.get("scenario") == where), {})
+    limit = next((c.get("upper") for c in optimise.get("constraints", [])
+                  if c.get("output") == versus and c.get("scenario") == where), None)
+    points = []
+    ref = optimise.get("reference", {})
+    if versus in at.get("reference", {}) and _linear(ref.get("objective")) is not None:
+        points.append(("reference", "reference design", at["reference"][versus], _linear(ref["objective"]),
+                       ref.get("variables", {})))
+    if versus in at.get("optimum", {}) and _linear(optimise.get("objective")) is not None:
+        status = optimise.get("status", "?")
+        label = ("optimum of wheelset optimise" if status == "solved" else
+                 f"last iterate of wheelset optimise ({status.replace('_', ' ')}: not an optimum)")
+        points.append(("optimum", label, at["optimum"][versus], _linear(optimise["objective"]),
+                       optimise.get("variables", {})))
+    return points, limit
+
+
+VARIABLE_COLOURS = ("C1", "C2", "C4", "C5", "C6")  # not C0 (the front) nor C3 (the optimum)
+DESIGN_MARKERS = {"reference": dict(marker="s", color="0.3", ms=9, mfc="none", mew=1.6),
+                  "optimum": dict(marker="*", color="C3", ms=13, mec="k", mew=0.6)}
+
+
+def fig_pareto(d):
+    """pareto.csv, pareto.json (and optimise.json beside them, when it solved the same problem):
+    the objective against the traded output along the front, and each design variable along it,
+    with the reference design, the optimum and the problem's bound on the traded output."""
+    p = d.json("pareto.json")
+    t, _ = d.csv("pareto.csv")
+    ykey, yunit = _column(t, p["objective"])
+    xkey, xunit = _column(t, p["versus"])
+    x, y = t[xkey], t[ykey]
+    variables = p.get("variables") or [{"name": n} for n in PARETO_VARIABLES if n in t]
+    optimise = d.json("optimise.json") if d.has("optimise.json") else {}
+    same = bool(optimise) and _same_problem(p, optimise)
+    designs, limit = _design_points(p, optimise) if same else ([], None)
+    n = len(variables)
+    fig, ax = plt.subplots(1 + n, 1, figsize=(12, 5 + 1.7 * n), sharex=True, height_ratios=(3.2,) + (1.3,) * n)
+    front, panels = ax[0], ax[1:]
+    _data(front, x, y, "front/objective", f"Pareto front ({len(x)} points: each the lowest objective for its bound)",
+          color="C0", marker="o", ms=5, lw=1.2)
+    bad = np.array([s != "solved" for s in t.get("status", ["solved"] * len(x))]) \
+        | np.array([v == "yes" for v in t.get("dominated", ["no"] * len(x))])
+    if bad.any():
+        front.plot(x[bad], y[bad], "x", color="r", ms=9, mew=1.5, gid="ours:not_solved",
+                   label="point not solved or dominated (see pareto.csv status)")
+    for i, v in enumerate(variables):
+        words, scale, unit = _variable_words(v["name"])
+        a = panels[i]
+        _data(a, x, t[v["name"]] * scale, f"front/{v['name']}", words.replace("\n", " "),
+              color=VARIABLE_COLOURS[i % len(VARIABLE_COLOURS)], ls=("-", "--", "-.", ":")[i % 4],
+              marker=MARKERS[(i + 1) % len(MARKERS)], ms=4, lw=1.0)
+        for side in ("lower", "upper"):
+            if v.get(side) is not None:
+                a.axhline(v[side] * scale, color="0.55", ls=(0, (4, 3)), lw=0.8, gid=f"ours:{side}_bound",
+                          label="bounds of the variable" if side == "lower" else None)
+        a.set_ylabel(f"{words} ({unit})", fontsize=9)
+    notes = []
+    for what, label, vx, vy, vv in designs:
+        style = DESIGN_MARKERS[what]
+        front.plot([vx], [vy], ls="none", gid=f"ours:{what}", zorder=6, **style,
+                   label=f"{label}: {_num(vy, '.1f')} {yunit} at {_num(vx)} {xunit}")
+        for i, v in enumerate(variables):
+            if v["name"] in vv:
+                panels[i].plot([vx], [vv[v["name"]] * _variable_words(v["name"])[1]], ls="none", gid=f"ours:{what}",
+                               label=label, zorder=6, **style)
+        notes.append(f"{label} {_num(vy, '.1f')} {yunit} at {_num(vx)} {xunit}")
+    if limit is not None:
+        for a in ax:
+            a.axvline(limit, color="k", ls="-.", lw=1.0, gid="ours:limit",
+                      label=f"the problem's limit: {_output_words(p['versus'])} ≤ {_num(limit, 'g')} {xunit}"
+                      if a is front else None)
+            # the side of the limit that violates it (the x axis is reversed: more stable to the right)
+            a.axvspan(limit, max(np.nanmax(x), limit) + abs(limit) + 1.0, color="0.92", zorder=0, gid="ours:violates",
+                      label="violates the limit" if a is front else None)
+    # the x axis reversed (lower, better, to the right) over the front, the limit and the markers
+    xs = np.concatenate([x[np.isfinite(x)], [vx for _, _, vx, _, _ in designs], [] if limit is None else [limit]])
+    pad = 0.04 * (xs.max() - xs.min() or 1.0)
+    front.set_xlim(xs.max() + pad, xs.min() - pad)
+    front.set_ylabel(_output_words(p["objective"], yunit))
+    scen = {s["name"]: s for s in p.get("scenarios", [])}
+    versus_at = scen.get(p["versus_scenario"])
+    margin = p["versus"] == "stability_margin_per_s"
+    panels[-1].set_xlabel(_output_words(p["versus"], xunit, p["versus_scenario"] if versus_at else "")
+                          + ("  —  axis reversed: more stable to the right →" if margin else
+                             "  —  axis reversed: lower (better) to the right →"))
+    front.set_title("each point one Ipopt solve: min objective s.t. the traded output ≤ a bound (ε-constraint)\n"
+                    "below: the design along the front (dashed grey: each variable's bounds; markers as above)",
+                    fontsize=9)
+    _legend(front, loc="upper left")
+    _grid(*ax)
+    objective_scen = [s for s in p.get("scenarios", []) if s.get("in_objective")]
+    aggregate = optimise.get("aggregation") if same else None  # pareto.json does not say
+    case = ((f"objective: {aggregate + ' ' if aggregate else ''}over " if len(objective_scen) > 1 else "objective at ")
+            + " and ".join(_scenario_text(s) for s in objective_scen)
+            + (f"; {_output_words(p['versus'])} at {_scenario_text(versus_at)}" if versus_at else ""))
+    if optimise and not same:
+        notes.append("optimise.json solved another problem (objective, scenarios or variables differ): "
+                     "its optimum and reference design not drawn")
+    return _finish(fig, f"Trade-off: {_output_words(p['objective'])} against the {_output_words(p['versus'])} — "
+                        f"Pareto front of the design problem, "
+                        f"{len(x)} points ({'monotone' if p.get('monotone') else 'NOT monotone'}, "
+                        f"{p.get('evaluations', '?')} case evaluations)",
+                   case + ("; " + "; ".join(notes) if notes else "") + f" (README: '{README_PARETO}')")
+
+
 # name -> (function, files it reads)
 FIGURES = {
     "receptance": (fig_receptance, ("receptance_torsion.csv", "receptance_bending.csv", "modes.json")),
@@ -739,6 +925,7 @@ FIGURES = {
     "drive_spectra": (fig_drive_spectra, tuple(f"drive_spectra_{m}_{p}.csv" for m in ("linear", "time") for p in PADS)
                       + ("forced.json",)),
     "optimisation_history": (fig_optimisation, ("optimise.json",)),
+    "pareto": (fig_pareto, ("pareto.csv", "pareto.json")),
 }
 
 

@@ -4,14 +4,15 @@
 usage: main_job_plot_data.py [PATH_TO_WHEELSET]   (default build/clients/cli/wheelset)
 
 Runs the `wheelset` program locally (no server) as scripts/main.sh does, shorter (a 2 s contact-
-force record, a 6 s forced response on 0.5 Hz lines, 2 optimiser iterations), into a temporary
-directory; draws every figure of clients/python/main_job_plots.py from it (matplotlib Agg) and
-compares the x/y data of every data curve (Line2D gid "data:<key>") of every axis with the CSV
-column this test expects for that key (its own table, its own CSV reader and 1/3-octave bands):
-a curve drawn from a wrong column, or a column left out, fails. Also: no empty axes, no axis
-label that is an identifier, the case in the titles, the thesis's values where drawn, and the
-command line's --from-dir writing every PNG. A last test plots a copy of the files with two
-columns swapped and checks that the comparison then fails.
+force record, a 6 s forced response on 0.5 Hz lines, 2 optimiser iterations, a 4-point Pareto
+front), into a temporary directory; draws every figure of clients/python/main_job_plots.py from it
+(matplotlib Agg) and compares the x/y data of every data curve (Line2D gid "data:<key>") of every
+axis with the CSV column this test expects for that key (its own table, its own CSV reader and
+1/3-octave bands): a curve drawn from a wrong column, or a column left out, fails. Also: no empty
+axes, no axis label that is an identifier, the case in the titles, the thesis's values where
+drawn, the command line's --from-dir writing every PNG, and the Pareto plot's reference design,
+optimum and margin limit where optimise.json puts them. A last test plots a copy of the files
+with two columns swapped and checks that the comparison then fails.
 """
 import csv
 import json
@@ -72,6 +73,9 @@ def make_main_job_files(d):
             "--out-dir", d)
     # 2 iterations do not converge: exit 3, the file written all the same
     run("optimise", "--max-iterations", "2", "--no-time-check", "--out", os.path.join(d, "optimise.json"), ok=(0, 3))
+    # 4 points instead of 12 (~4 s), on optimise's problem and case so that its reference design and
+    # optimum are drawn (--df 0.5 would change the objective's case, and saves nothing: 4.0 s)
+    run("pareto", "--points", "4", "--out-dir", d)
 
 
 def read(path):
@@ -182,6 +186,12 @@ def expected(d):
         h = json.load(fh)["history"]
     e["optimisation_history"] = {"history/objective": (np.array([x["iteration"] for x in h], dtype=float),
                                                        np.array([x["objective"] for x in h]))}
+    t = read(os.path.join(d, "pareto.csv"))
+    margin = t["stability_margin_per_s [1/s]"]
+    e["pareto"] = {"front/objective": (margin, t["traction_force_rms_n [N]"]),
+                   "front/guidance_stiffness_n_m": (margin, t["guidance_stiffness_n_m"] / 1e6),
+                   "front/coupling_damping_degree": (margin, t["coupling_damping_degree"]),
+                   "front/crown_position_m": (margin, t["crown_position_m"])}
     return e
 
 
@@ -289,17 +299,52 @@ class MainJobPlots(unittest.TestCase):
     def test_command_line_writes_every_png(self):
         out = os.path.join(self.dir, "plots")
         p = subprocess.run([sys.executable, str(REPO / "clients" / "python" / "wheelset_plots.py"), "--from-dir",
-                            self.dir, "--out-dir", out, "nominal_torque_speed", "optimisation_history"],
+                            self.dir, "--out-dir", out, "nominal_torque_speed", "optimisation_history", "pareto"],
                            capture_output=True, text=True, timeout=120,
                            env=dict(os.environ, WHEELSET_PROTO_PYTHON="/nonexistent"))  # no stubs needed
         self.assertEqual(p.returncode, 0, p.stderr)
-        for name in ("nominal_torque_speed", "optimisation_history"):
+        for name in ("nominal_torque_speed", "optimisation_history", "pareto"):
             with open(os.path.join(out, name + ".png"), "rb") as f:
                 self.assertEqual(f.read(8), b"\x89PNG\r\n\x1a\n")
 
+    def test_pareto_design_markers_and_limit(self):
+        """The reference design and optimise.json's optimum drawn where optimise.json puts them (the
+        objective, linearised; the margin at the descending branch), on the front and on each
+        variable's panel; the problem's margin limit as a line on every panel; the x axis reversed
+        (more stable to the right); the case in the title."""
+        with open(os.path.join(self.dir, "optimise.json")) as f:
+            o = json.load(f)
+        margin = next(c for c in o["constraints"] if c["output"] == "stability_margin_per_s")
+        self.assertEqual(margin["scenario"], "descending-branch")
+        want = {"reference": (margin["reference_value"], o["reference"]["objective"]["linear"],
+                              o["reference"]["variables"]),
+                "optimum": (margin["value"], o["objective"]["linear"], o["variables"])}
+        fig = self.figs["pareto"]
+        front, panels = fig.axes[0], fig.axes[1:]
+        scale = {"guidance_stiffness_n_m": 1e-6, "coupling_damping_degree": 1.0, "crown_position_m": 1.0}
+        for what, (x, y, variables) in want.items():
+            with self.subTest(marker=what):
+                drawn = [ln for ln in front.get_lines() if ln.get_gid() == f"ours:{what}"]
+                self.assertEqual(len(drawn), 1)
+                self.assertTrue(np.allclose([drawn[0].get_xdata()[0], drawn[0].get_ydata()[0]], [x, y], rtol=1e-9))
+                for ax in panels:
+                    key = next(ln.get_gid() for ln in ax.get_lines() if (ln.get_gid() or "").startswith("data:"))
+                    name = key.split("/")[-1]
+                    marker = [ln for ln in ax.get_lines() if ln.get_gid() == f"ours:{what}"]
+                    self.assertEqual(len(marker), 1, name)
+                    self.assertTrue(np.isclose(marker[0].get_ydata()[0], variables[name] * scale[name], rtol=1e-9))
+        for ax in fig.axes:
+            limit = [ln for ln in ax.get_lines() if ln.get_gid() == "ours:limit"]
+            self.assertEqual([float(ln.get_xdata()[0]) for ln in limit], [margin["upper"]])
+            self.assertTrue(ax.xaxis_inverted())
+        title = fig._suptitle.get_text()
+        for text in ("creepage ratio 2", "μ_s = 0.2958", "descending-branch", "rigid pads", "elastic pads", "README"):
+            self.assertIn(text, title)
+
     def test_a_swapped_column_fails(self):
-        """The comparison can fail: Q1 and Q2 swapped in a copy of a file, and the traction force
-        with the friction force of wheel 1 in another."""
+        """The comparison can fail: Q1 and Q2 swapped in a copy of a file, the traction force with
+        the friction force of wheel 1 in another, the coupling damping with the crown position along
+        the Pareto front in a third."""
         bad = os.path.join(self.dir, "swapped")
         os.makedirs(bad)
         for n in os.listdir(self.dir):
@@ -307,14 +352,17 @@ class MainJobPlots(unittest.TestCase):
                 shutil.copy(os.path.join(self.dir, n), bad)
         for name, a, b in (("contact_forces_rigid.csv", "q1_n", "q2_n"),
                            ("drive_spectra_linear_elastic.csv", "traction_force_amplitude_N",
-                            "friction_wheel1_amplitude_N")):
+                            "friction_wheel1_amplitude_N"),
+                           ("pareto.csv", "coupling_damping_degree", "crown_position_m")):
             path = os.path.join(bad, name)
             with open(path) as f:
                 text = f.read().replace(a, "@").replace(b, a).replace("@", b)
             with open(path, "w") as f:
                 f.write(text)
         files = mjp.MainJobFiles(bad)
-        for fig_name, key in (("contact_forces", "rigid/q1_n/record"), ("drive_spectra", "elastic/linear/traction_force")):
+        for fig_name, key in (("contact_forces", "rigid/q1_n/record"),
+                              ("drive_spectra", "elastic/linear/traction_force"),
+                              ("pareto", "front/coupling_damping_degree")):
             fig = mjp.FIGURES[fig_name][0](files)
             found = mismatches(fig, self.want[fig_name])
             plt.close(fig)
