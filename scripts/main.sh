@@ -38,9 +38,9 @@ with_json forces forces "${s[@]}" --duration 30 --out-dir "$out"
 with_json forced forced "${s[@]}" --method both --duration 30 --out-dir "$out"
 "$cli" optimise "${s[@]}" --out "$out/optimise.json"
 # the trade-off of the traction RMS against the stability margin on the reference problem
-# (pareto.csv, pareto.json; local: pareto has no --server route yet). Exit 3, a front that is not
+# (pareto.csv, pareto.json; a server job like the others). Exit 3, a front that is not
 # monotone, still writes every point (the plot marks the dominated ones): the job goes on.
-rc=0; "$cli" pareto --out-dir "$out" || rc=$?
+rc=0; "$cli" pareto "${s[@]}" --out-dir "$out" || rc=$?
 [ "$rc" -eq 0 ] || [ "$rc" -eq 3 ] || exit "$rc"
 MPLBACKEND=Agg /usr/bin/python3 "$root/clients/python/wheelset_plots.py" --from-dir "$out" --out-dir "$out/plots"
 stop_server

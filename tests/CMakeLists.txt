@@ -123,6 +123,10 @@ add_test(NAME e2e.cli_compare
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/e2e/cli_compare.py $<TARGET_FILE:wheelset>
                  $<TARGET_FILE:wheelset-server>)
 set_tests_properties(e2e.cli_compare PROPERTIES LABELS "e2e;server" TIMEOUT 120)
+add_test(NAME e2e.cli_pareto
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/e2e/cli_pareto.py $<TARGET_FILE:wheelset>
+                 $<TARGET_FILE:wheelset-server>)
+set_tests_properties(e2e.cli_pareto PROPERTIES LABELS "e2e;server" TIMEOUT 300)
 
 # Regression: the figures the README quotes against their baselines (tests/regression).
 add_test(NAME regression.readme_figures

@@ -222,7 +222,7 @@ std::string paretoHelp() {
              "  --tolerance REL        relative convergence tolerance (default 1e-6)\n"
              "  --threads N            OpenMP threads for the evaluations (default 0: all cores)\n"
              "  --out-dir DIR          where pareto.csv and pareto.json go (default .)\n") +
-         variableAndOutputNames() + kCaseOptions + kExcitationOptions +
+         variableAndOutputNames() + kCaseOptions + kExcitationOptions + kServerOptions +
          exitCodes("  3  the front is not monotone (a solve ended in a local optimum; the points are still written)\n") +
          "example:\n"
          "  wheelset pareto --objective traction_force_rms_n --versus stability_margin_per_s --points 12 --out-dir out\n";

@@ -14,7 +14,9 @@
 #include "progress_line.hpp"
 #include "remote_client.hpp"
 #include "remote_design.hpp"
+#include "design_message.hpp"
 #include "report_message.hpp"
+#include "pareto_output.hpp"
 #include "study_output.hpp"
 #include "translate.hpp"
 #include "wheelset/numerics/validation.hpp"
@@ -148,6 +150,11 @@ void printForcedValues(const Args& a, const v1::ForcedResult& f) {
 // An optimisation job's result as `wheelset optimise` prints it (designJson / designText), its
 // history from the job's events.
 void printOptimisation(const Args& a, const v1::Job& j, const std::vector<v1::JobEvent>& events) {
+  if (j.result().optimisation().has_pareto()) {  // a Pareto front: as `wheelset pareto` prints it
+    printPareto(a, server::toParetoSpec(j.request().optimisation()), proto::fromMessage(j.result().optimisation().pareto()),
+                std::max(0.0, seconds(j.started_unix_ms(), j.finished_unix_ms())));
+    return;
+  }
   const optimiser::DesignProblem p = server::toDesignProblem(j.request().optimisation());
   std::vector<optimiser::NlpProgress> history;
   for (const v1::JobEvent& e : events)
@@ -197,7 +204,7 @@ std::string requireId(const std::vector<std::string>& argv, const char* verb) {
 // Jobs a command can start: the command (run with --server, detached).
 int start(const std::vector<std::string>& argv) {
   static const std::map<std::string, int (*)(const std::vector<std::string>&)> kinds = {
-      {"optimise", runOptimise}, {"study", runStudy},     {"forced", runForced},   {"modes", runModes},       {"receptance", runReceptance},
+      {"optimise", runOptimise}, {"pareto", runPareto}, {"study", runStudy},     {"forced", runForced},   {"modes", runModes},       {"receptance", runReceptance},
       {"track", runTrack},       {"frf", runFrf},         {"spectra", runSpectra},   {"forces", runForces},
       {"creep", runCreep},       {"stationary", runStationary}, {"stability", runStability},
       {"hopf", runHopf},         {"identify", runIdentify}, {"calibrate", runCalibrate}, {"free-motion", runFreeMotion}};

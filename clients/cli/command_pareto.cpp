@@ -8,19 +8,65 @@
 #include "case_options.hpp"
 #include "commands.hpp"
 #include "common.hpp"
+#include "design_message.hpp"
 #include "design_options.hpp"
 #include "local_budget.hpp"
+#include "pareto_output.hpp"
 #include "progress_line.hpp"
+#include "remote_client.hpp"
+#include "remote_design.hpp"
 #include "wheelset/numerics/validation.hpp"
 #include "wheelset/optimiser/pareto_report.hpp"
+#include "wheelset/optimiser/parallel_for.hpp"
 #include "wheelset/optimiser/work_estimate.hpp"
 
 namespace wheelset::cli {
 
+namespace {
+
+// The same front as a server job (an optimisation job with pareto options); its events drive the
+// same progress line.
+optimiser::ParetoResult paretoOnServer(const Args& a, const optimiser::ParetoSpec& spec, const optimiser::DesignOptions& o,
+                                       ProgressLine& line) {
+  RemoteClient client = RemoteClient::fromArgs(a);
+  v1::JobRequest request;
+  *request.mutable_optimisation() = toRequest(spec.problem, o);
+  v1::ParetoOptions* p = request.mutable_optimisation()->mutable_pareto();
+  p->set_versus(info(spec.versus).name);
+  p->set_versus_scenario(spec.versus_scenario);
+  p->set_points(spec.points);
+  const v1::Job job = client.startJob(request);
+  const v1::Job done = client.watch(job.job_id(), [&](const v1::JobEvent& e) {
+    line.update(job.job_id() + " " + (e.message().empty() ? describeEvent(e) : e.message()),
+                e.evaluations_total() > 0 && e.evaluations_done() == e.evaluations_total());
+  });
+  if (!done.result().optimisation().has_pareto())
+    throw RemoteError(kExitJobFailed, "job " + done.job_id() + " " + stateName(done.state()) + ": " + done.error_message());
+  return proto::fromMessage(done.result().optimisation().pareto());
+}
+
+}  // namespace
+
+void printPareto(const Args& a, const optimiser::ParetoSpec& spec, const optimiser::ParetoResult& r, double wall_time_s) {
+  const std::string path = outputFile(a, "pareto.csv");
+  {
+    std::ofstream f(path);
+    if (!f) throw ValidationError("--out-dir", "'" + a.text("out-dir", ".") + "'", "--out-dir is a writable directory");
+    writeCsv(f, optimiser::paretoTable(spec, r));
+  }
+  nlohmann::json j = optimiser::paretoJson(spec, r);
+  j["csv"] = path;
+  j["wall_time_s"] = wall_time_s;
+  const std::string json_path = outputFile(a, "pareto.json");
+  std::ofstream(json_path) << j.dump(2) << '\n';
+  if (a.flag("json")) std::cout << j.dump(2) << '\n';
+  else std::cout << optimiser::paretoText(spec, r) << "-> " << path << ", " << json_path << " (" << wall_time_s << " s)\n";
+}
+
 int runPareto(const std::vector<std::string>& argv) {
   std::set<std::string> opts = caseOptionNames();
   opts.insert({"variable", "objective", "versus", "points", "constraint", "threads", "max-iterations", "tolerance",
-               "out-dir"});
+               "out-dir", "server", "token"});
   const Args a(argv, opts, caseFlagNames(), {"variable", "constraint"});
   const AnalysisCase base = caseFromArgs(a, OperatingPointKind::kAdhesionLimit);
   optimiser::ParetoSpec spec;
@@ -45,7 +91,7 @@ int runPareto(const std::vector<std::string>& argv) {
   o.nlp.max_iterations = a.integer("max-iterations", o.nlp.max_iterations);
   o.relative_tolerance = a.number("tolerance", o.relative_tolerance);
   spec.validate();
-  checkLocalBudget(optimiser::estimatePareto(spec, o), "this Pareto front");
+  if (!a.has("server")) checkLocalBudget(optimiser::estimatePareto(spec, o), "this Pareto front");
   ProgressLine line("pareto");
   const auto progress = [&](const optimiser::ParetoPoint& p, int done, int total) {
     char buf[256];
@@ -54,21 +100,10 @@ int runPareto(const std::vector<std::string>& argv) {
                   optimiser::toString(p.status).data());
     line.update(buf, done == total);
   };
-  const optimiser::ParetoResult r = optimiser::paretoFront(spec, o, progress);
+  const optimiser::ParetoResult r =
+      a.has("server") ? paretoOnServer(a, spec, o, line) : optimiser::paretoFront(spec, o, progress);
   line.finish();
-  const std::string path = outputFile(a, "pareto.csv");
-  {
-    std::ofstream f(path);
-    if (!f) throw ValidationError("--out-dir", "'" + a.text("out-dir", ".") + "'", "--out-dir is a writable directory");
-    writeCsv(f, optimiser::paretoTable(spec, r));
-  }
-  nlohmann::json j = optimiser::paretoJson(spec, r);
-  j["csv"] = path;
-  j["wall_time_s"] = line.elapsedSeconds();
-  const std::string json_path = outputFile(a, "pareto.json");
-  std::ofstream(json_path) << j.dump(2) << '\n';
-  if (a.flag("json")) std::cout << j.dump(2) << '\n';
-  else std::cout << optimiser::paretoText(spec, r) << "-> " << path << ", " << json_path << " (" << line.elapsedSeconds() << " s)\n";
+  printPareto(a, spec, r, line.elapsedSeconds());
   return r.monotone ? 0 : 3;
 }
 

@@ -143,4 +143,43 @@ optimiser::DesignResult fromMessage(const v1::OptimisationResult& r, std::vector
   return d;
 }
 
+void toMessage(const optimiser::ParetoResult& r, v1::ParetoFront* out) {
+  for (const auto& p : r.points) {
+    v1::ParetoPoint* m = out->add_points();
+    if (std::isfinite(p.bound)) m->set_bound(p.bound);
+    m->set_status(std::string(optimiser::toString(p.status)));
+    m->set_message(p.message);
+    for (const auto& [k, v] : p.variables) (*m->mutable_variables())[k] = v;
+    m->set_objective(p.objective);
+    m->set_versus(p.versus);
+    m->set_dominated(p.dominated);
+  }
+  out->set_objective(r.objective);
+  out->set_versus(r.versus);
+  out->set_versus_scenario(r.versus_scenario);
+  out->set_evaluations(r.evaluations);
+  out->set_monotone(r.monotone);
+}
+
+optimiser::ParetoResult fromMessage(const v1::ParetoFront& m) {
+  optimiser::ParetoResult r;
+  for (const auto& q : m.points()) {
+    optimiser::ParetoPoint p;
+    p.bound = q.has_bound() ? q.bound() : INFINITY;
+    p.status = status(q.status());
+    p.message = q.message();
+    p.variables = ordered(q.variables());
+    p.objective = q.objective();
+    p.versus = q.versus();
+    p.dominated = q.dominated();
+    r.points.push_back(p);
+  }
+  r.objective = m.objective();
+  r.versus = m.versus();
+  r.versus_scenario = m.versus_scenario();
+  r.evaluations = m.evaluations();
+  r.monotone = m.monotone();
+  return r;
+}
+
 }  // namespace wheelset::proto

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "wheelset/optimiser/design_optimisation.hpp"
+#include "wheelset/optimiser/pareto.hpp"
 #include "wheelset/v1/wheelset.pb.h"
 
 namespace wheelset::proto {
@@ -13,5 +14,8 @@ namespace wheelset::proto {
 /// Everything but the history (it travels as the job's events).
 void toMessage(const optimiser::DesignResult& d, v1::OptimisationResult* out);
 optimiser::DesignResult fromMessage(const v1::OptimisationResult& m, std::vector<optimiser::NlpProgress> history = {});
+
+void toMessage(const optimiser::ParetoResult& r, v1::ParetoFront* out);
+optimiser::ParetoResult fromMessage(const v1::ParetoFront& m);
 
 }  // namespace wheelset::proto

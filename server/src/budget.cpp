@@ -54,6 +54,8 @@ WorkEstimate estimateJob(const v1::JobRequest& r) {
   switch (r.kind_case()) {
     case v1::JobRequest::kStudy: return optimiser::estimateStudy(toStudySpec(r.study()), "base_case");
     case v1::JobRequest::kOptimisation:
+      if (r.optimisation().has_pareto())
+        return optimiser::estimatePareto(toParetoSpec(r.optimisation()), toDesignOptions(r.optimisation()));
       return optimiser::estimateDesign(toDesignProblem(r.optimisation()), toDesignOptions(r.optimisation()));
     case v1::JobRequest::kForced: {
       const ForcedSpec f = toForcedSpec(r.forced());

@@ -22,6 +22,7 @@ void validateJobRequest(const v1::JobRequest& r) {
     case v1::JobRequest::kOptimisation:
       (void)toDesignProblem(r.optimisation());
       (void)toDesignOptions(r.optimisation());
+      if (r.optimisation().has_pareto()) (void)toParetoSpec(r.optimisation());
       return;
     case v1::JobRequest::kForced: (void)toForcedSpec(r.forced()); return;
     case v1::JobRequest::kAnalysis: (void)toAnalysis(r.analysis()); return;

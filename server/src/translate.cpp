@@ -268,6 +268,16 @@ optimiser::DesignProblem toDesignProblem(const v1::StartOptimisationRequest& r) 
   return p;
 }
 
+optimiser::ParetoSpec toParetoSpec(const v1::StartOptimisationRequest& r) {
+  optimiser::ParetoSpec s;
+  s.problem = toDesignProblem(r);
+  s.versus = parseCaseOutput(r.pareto().versus().empty() ? "stability_margin_per_s" : r.pareto().versus(), "pareto.versus");
+  s.versus_scenario = r.pareto().versus_scenario();
+  if (r.pareto().has_points()) s.points = r.pareto().points();
+  s.validate();  // names pareto.<field>, as the request does
+  return s;
+}
+
 optimiser::DesignOptions toDesignOptions(const v1::StartOptimisationRequest& r) {
   optimiser::DesignOptions o;
   if (r.has_max_iterations()) o.nlp.max_iterations = r.max_iterations();

@@ -9,6 +9,7 @@
 #include "wheelset/case/analysis_case.hpp"
 #include "wheelset/case/case_evaluation.hpp"
 #include "wheelset/optimiser/design_optimisation.hpp"
+#include "wheelset/optimiser/pareto.hpp"
 #include "wheelset/optimiser/design_study.hpp"
 #include "wheelset/numerics/validation.hpp"
 #include "wheelset/v1/wheelset.pb.h"
@@ -55,6 +56,8 @@ BatchSpec toBatch(const v1::BatchEvaluateRequest& r);
 optimiser::StudySpec toStudySpec(const v1::StartStudyRequest& r);
 optimiser::DesignProblem toDesignProblem(const v1::StartOptimisationRequest& r);
 optimiser::DesignOptions toDesignOptions(const v1::StartOptimisationRequest& r);
+/// The request's Pareto front (r.has_pareto()): its problem, the output traded and the points.
+optimiser::ParetoSpec toParetoSpec(const v1::StartOptimisationRequest& r);
 ForcedSpec toForcedSpec(const v1::StartForcedRequest& r);
 
 /// Checks a job request completely (the translation above for its kind).

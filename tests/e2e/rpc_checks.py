@@ -3,6 +3,7 @@ collect their failures, a check of a call's gRPC status code, and a server start
 loopback port."""
 import json
 import os
+import signal
 import shutil
 import subprocess
 import sys
@@ -45,6 +46,15 @@ def start_server(args, log, timeout_s):
                     return proc, json.loads(line)["port"]
         time.sleep(0.05)
     sys.exit(f"the server did not start: {open(log).read()[-2000:]}")
+
+
+def stop_server(proc, timeout_s):
+    """SIGTERM, then SIGKILL if it has not exited within timeout_s."""
+    proc.send_signal(signal.SIGTERM)
+    try:
+        proc.wait(timeout=timeout_s)
+    except subprocess.TimeoutExpired:
+        proc.kill()
 
 
 def finish(work, started, budget_s):
