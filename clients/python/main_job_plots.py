@@ -699,9 +699,26 @@ def fig_optimisation(d):
     """optimise.json: the objective at each Ipopt iterate against the reference design."""
     o = d.json("optimise.json")
     hist = [h for h in o.get("history") or [] if h.get("objective") is not None]
-    fig, a = plt.subplots(figsize=(10, 5))
-    _data(a, [h["iteration"] for h in hist], [h["objective"] for h in hist], "history/objective",
+    fig, (a, b) = plt.subplots(2, 1, figsize=(10, 6.5), sharex=True, gridspec_kw={"height_ratios": [2.2, 1]})
+    its = [h["iteration"] for h in hist]
+    _data(a, its, [h["objective"] for h in hist], "history/objective",
           "objective at the iterate (linearised)", color="C0", marker="o", ms=4)
+    # The constraints' violation at each iterate, relative to each bound (the NLP sees them so):
+    # an iterate below the optimum is an infeasible one on its way.
+    viol = np.array([h.get("infeasibility") or 0.0 for h in hist], dtype=float)
+    bad = viol > NLP_CONSTRAINT_TOL
+    if bad.any():
+        a.plot(np.array(its)[bad], np.array([h["objective"] for h in hist])[bad], "o", mfc="none", mec="C3", ms=9,
+               gid="ours:infeasible", label="iterate violates a constraint")
+    _data(b, its, np.where(viol > 0, viol, np.nan), "history/infeasibility", "largest constraint violation (a gap: none)",
+          color="C3", marker="s", ms=3)
+    b.axhline(NLP_CONSTRAINT_TOL, color="0.4", ls="--", lw=0.9, gid="ours:tolerance",
+              label=f"feasible below {NLP_CONSTRAINT_TOL:g} (Ipopt's tolerance)")
+    b.set_yscale("log")
+    b.set_ylabel("constraint violation\n(relative to its bound)")
+    b.set_xlabel("Ipopt iteration")
+    _legend_outside(b)
+    _grid(b)
     ref = _linear(o.get("reference", {}).get("objective"))
     if ref is not None:
         a.axhline(ref, color="0.4", ls="--", lw=0.9, gid="ours:reference", label=f"reference design {ref:.1f}")
@@ -709,7 +726,6 @@ def fig_optimisation(d):
     time = objective.get("time") if isinstance(objective, dict) else None
     if time is not None:
         a.axhline(time, color="C3", ls=":", lw=0.9, gid="ours:time", label=f"optimum, time-domain re-check {time:.1f}")
-    a.set_xlabel("Ipopt iteration")
     name = o.get("objective_output", "objective")
     a.set_ylabel(name.replace("_rms_n", " RMS (N)").replace("_", " "))
     _legend_outside(a)
@@ -738,6 +754,8 @@ PARETO_VARIABLES = {  # name -> (words, scale to the plotted unit, plotted unit)
     "crown_position_m": ("crown position b", 1.0, "m"),
 }
 README_PARETO = "Optimise and study > Trade-offs: wheelset pareto"
+# The design problem's constraint tolerance (nlp.hpp constraint_tolerance, relative to each bound).
+NLP_CONSTRAINT_TOL = 1e-6
 
 
 def _column(t, name):

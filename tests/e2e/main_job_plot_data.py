@@ -184,8 +184,10 @@ def expected(d):
         nt[f"{c}/creepage"] = (t["mu_s"][s], np.where(ok, 100 * t["creepage"][s], np.nan))
     with open(os.path.join(d, "optimise.json")) as fh:
         h = json.load(fh)["history"]
-    e["optimisation_history"] = {"history/objective": (np.array([x["iteration"] for x in h], dtype=float),
-                                                       np.array([x["objective"] for x in h]))}
+    its = np.array([x["iteration"] for x in h], dtype=float)
+    viol = np.array([x.get("infeasibility") or 0.0 for x in h], dtype=float)
+    e["optimisation_history"] = {"history/objective": (its, np.array([x["objective"] for x in h])),
+                                 "history/infeasibility": (its, np.where(viol > 0, viol, np.nan))}
     t = read(os.path.join(d, "pareto.csv"))
     margin = t["stability_margin_per_s [1/s]"]
     e["pareto"] = {"front/objective": (margin, t["traction_force_rms_n [N]"]),
