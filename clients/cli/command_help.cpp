@@ -113,7 +113,7 @@ std::string jobHelp() {
              "result prints its state. rerun starts a new job with a finished job's request and prints its id;\n"
              "cancel stops a job; delete removes a finished job with its events and result; list prints every\n"
              "job with when it was created, how long it waited and ran. Jobs are shown in words (succeeded,\n"
-             "study), never as enum names. KIND: optimise, study, hopf, forced and the analysis commands,\n"
+             "study), never as enum names. KIND: optimise, pareto, study, hopf, forced and the analysis commands,\n"
              "with that command's options (one job per command: give --pads for forced).\n"
              "options:\n"
              "  --server HOST:PORT     the server (required)\n"
