@@ -16,9 +16,7 @@ namespace {
 // with a margin for the finite-difference gradients.
 constexpr double kEqualRelTol = 1e-5;
 
-// Levels per variable of the grid that finds B's lower end: 7^3 = 343 designs for the reference
-// problem, about a second.
-constexpr int kAnchorLevels = 7;
+constexpr int kAnchorLevels = kParetoAnchorLevels;
 
 bool converged(NlpStatus s) { return s == NlpStatus::kSolved || s == NlpStatus::kAcceptable; }
 

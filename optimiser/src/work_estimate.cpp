@@ -103,8 +103,12 @@ WorkEstimate estimatePareto(const ParetoSpec& spec, const DesignOptions& o) {
   DesignOptions one = o;
   one.report = false;
   one.time_recheck = false;
-  // Anchors 2, points, and at most one re-solve each.
-  WorkEstimate e = repeated(estimateDesign(spec.problem, one), 2.0 * spec.points + 2.0);
+  // A solve per point and at most one re-solve each, the loose anchor, and the grid of the tight
+  // anchor counted in solves (a solve's budget is its points, estimateDesign).
+  const double n = static_cast<double>(spec.problem.variables.size());
+  const double solve_points = (one.nlp.max_iterations + 1.0) * (2 * n + 1 + kLineSearchPointsPerIteration);
+  const double grid_solves = std::pow(kParetoAnchorLevels, n) / solve_points;
+  WorkEstimate e = repeated(estimateDesign(spec.problem, one), 2.0 * spec.points + 1.0 + grid_solves);
   e.driver = "points";
   return e;
 }

@@ -15,6 +15,10 @@
 
 namespace wheelset::optimiser {
 
+/// Levels per variable of the grid that finds B's lower end (a minimisation of B meets the
+/// same kink as the front, see pareto.cpp): 7^3 = 343 designs for the reference problem, ~1 s.
+inline constexpr int kParetoAnchorLevels = 7;
+
 struct ParetoSpec {
   DesignProblem problem;         // the objective A, the variables, the other constraints
   CaseOutput versus = CaseOutput::kStabilityMargin;
