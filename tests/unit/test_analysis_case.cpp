@@ -65,6 +65,26 @@ TEST(AnalysisCase, BadInputNamesTheField) {
 }
 
 // Fuzz findings (tests/fuzz; the inputs are also in tests/fuzz/regressions/case_parser).
+TEST(AnalysisCase, JsonFormIsVersionedAndAnotherVersionIsRefusedByName) {
+  const nlohmann::json j = AnalysisCase{}.toJson();
+  EXPECT_EQ(j.at("case_version"), kCaseJsonVersion);
+  // Without the field: the current form (every case file written before it existed).
+  nlohmann::json old = j;
+  old.erase("case_version");
+  old["pads"] = "elastic";
+  EXPECT_EQ(AnalysisCase::fromJson(old).pads, PadPreset::kElastic);
+  for (const nlohmann::json& bad : {nlohmann::json(kCaseJsonVersion + 1), nlohmann::json("1"), nlohmann::json(1.5)}) {
+    nlohmann::json v = j;
+    v["case_version"] = bad;
+    try {
+      (void)AnalysisCase::fromJson(v);
+      ADD_FAILURE() << "accepted case_version " << bad.dump();
+    } catch (const ValidationError& e) {
+      EXPECT_NE(std::string(e.what()).find("case.case_version"), std::string::npos) << e.what();
+    }
+  }
+}
+
 TEST(AnalysisCase, JsonTextThatIsNotJsonIsAValidationError) {
   // A number beyond double's range made the JSON parser throw out_of_range, not parse_error:
   // `wheelset --case` reported it as an internal error (exit 1) instead of bad input.

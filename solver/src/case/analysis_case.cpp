@@ -136,6 +136,7 @@ void AnalysisCase::validate() const {
 nlohmann::json AnalysisCase::toJson() const {
   auto opt = [](const std::optional<double>& v) { return v ? nlohmann::json(*v) : nlohmann::json(nullptr); };
   nlohmann::json j = {
+      {"case_version", kCaseJsonVersion},
       {"parameter_file", parameter_file},
       {"overrides", overrides},
       {"wear", std::string(toString(wear))},
@@ -205,7 +206,11 @@ AnalysisCase AnalysisCase::fromJson(const nlohmann::json& j) {
   for (const auto& [key, v] : j.items()) {
     if (!known.contains(key)) throw ValidationError("case." + key, excerpt(v), "a known case field");
     const std::string f = "case." + key;
-    if (key == "parameter_file") c.parameter_file = text(v, key);
+    if (key == "case_version") {
+      if (!v.is_number_integer() || v.get<long long>() != kCaseJsonVersion)
+        throw ValidationError(f, excerpt(v), f + " is " + std::to_string(kCaseJsonVersion) +
+                                                 ", the form this program reads (a newer program wrote it?)");
+    } else if (key == "parameter_file") c.parameter_file = text(v, key);
     else if (key == "overrides") {
       if (!v.is_object()) throw ValidationError(f, excerpt(v), f + " is an object of key: value");
       for (const auto& [k, x] : v.items()) c.overrides[k] = number(x, key + "." + k);

@@ -36,6 +36,10 @@ enum class MotorModel { kKloss, kCircuit };
 std::string_view toString(MotorModel m);
 MotorModel parseMotorModel(std::string_view text, std::string_view field = "motor");
 
+/// The version of AnalysisCase's JSON form: raised when a field changes meaning, is renamed or
+/// is regrouped, with a reader for the older form in fromJson.
+inline constexpr int kCaseJsonVersion = 1;
+
 struct AnalysisCase {
   // Parameter set: the embedded reference, or a parameter file (every key), plus overrides of
   // any of its keys by name (SI values in the key's unit).
@@ -78,9 +82,12 @@ struct AnalysisCase {
 
   /// Every rule of every field; ValidationError names "case.<field>", the value and the rule.
   void validate() const;
-  /// The case as JSON (every field, unset optionals as null).
+  /// The case as JSON (every field, unset optionals as null), with "case_version":
+  /// kCaseJsonVersion, the form of the fields.
   nlohmann::json toJson() const;
-  /// Reads a case; absent fields keep their defaults, an unknown field is an error.
+  /// Reads a case; absent fields keep their defaults, an unknown field is an error. A case
+  /// without "case_version" is of the current form (every file written before it existed is);
+  /// another version than kCaseJsonVersion is refused, naming it, instead of being misread.
   static AnalysisCase fromJson(const nlohmann::json& j);
   /// Reads a case from JSON text (a --case file); text that is not JSON, or holds a number
   /// beyond double's range, is a ValidationError naming "case" like any other bad case.
