@@ -15,14 +15,13 @@ an unreachable server exits 4.
 """
 import json
 import os
-import signal
 import subprocess
 import sys
 import tempfile
 import time
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from rpc_checks import check, finish, start_server  # noqa: E402
+from rpc_checks import check, finish, start_server, stop_server  # noqa: E402
 
 CLI, SERVER = os.path.abspath(sys.argv[1]), os.path.abspath(sys.argv[2])
 STARTUP_TIMEOUT_S = 10.0   # the server logs its port
@@ -151,10 +150,6 @@ try:
     gone = compare([*cases, "--outputs", "speed_m_s"], local_dir, "127.0.0.1:1")
     check(gone.returncode == 4, f"an unreachable server: exit 4 ({gone.returncode})")
 finally:
-    proc.send_signal(signal.SIGTERM)
-    try:
-        proc.wait(timeout=SHUTDOWN_TIMEOUT_S)
-    except subprocess.TimeoutExpired:
-        proc.kill()
+    stop_server(proc, SHUTDOWN_TIMEOUT_S)
 
 sys.exit(finish(tmp, started, TEST_BUDGET_S))

@@ -6,8 +6,9 @@ usage: cli_pareto.py WHEELSET WHEELSET_SERVER
 Starts wheelset-server on a free loopback port with a fresh store and computes a 4-point front
 of the traction RMS against the stability margin locally and with --server: the JSON (but its
 wall time) and pareto.csv must be identical; the front must be monotone with each point within
-its bound; `job get ID --json --out-dir` must print and write the same; then bad input (one
-point, the objective as --versus, an unknown scenario) exits 2 naming the field both ways.
+its bound; `job get ID --json --out-dir` must print and write the same; then a front over the
+server's work budget and bad input (one point, the objective as --versus, an unknown scenario) exit 2
+both ways, before any solve.
 """
 import json
 import os
@@ -72,6 +73,11 @@ try:
             check(got.returncode == 0 and without_time(json.loads(got.stdout)) == without_time(lj),
                   f"job get --json prints what pareto printed ({got.stderr.strip()[:200]})")
             check(os.path.exists(os.path.join(job_dir, "pareto.csv")), "job get --out-dir writes pareto.csv")
+    # Bounded before any work: a front whose solves are over the server's job budget is refused
+    # (a local run is bounded by the machine's memory only, as every local command).
+    huge = pareto(["--points", "200", "--max-iterations", "100000000"], local_dir, address)
+    check(huge.returncode == 2 and "budget" in huge.stderr.lower(),
+          f"a front over the server's budget: exit 2 ({huge.stderr.strip()[:200]})")
     for where, server in (("locally", None), ("with --server", address)):
         one = pareto(["--points", "1"], local_dir, server)
         check(one.returncode == 2 and "points" in one.stderr, f"one point {where}: exit 2 naming points")

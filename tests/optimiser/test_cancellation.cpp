@@ -14,6 +14,7 @@
 #include "wheelset/optimiser/design_optimisation.hpp"
 #include "wheelset/optimiser/least_squares.hpp"
 #include "wheelset/optimiser/parallel_for.hpp"
+#include "wheelset/optimiser/pareto.hpp"
 
 namespace wheelset::optimiser {
 namespace {
@@ -106,6 +107,25 @@ TEST(Cancellation, ADesignOptimisationStoppedMidwayEndsCancelledWithItsLastPoint
   EXPECT_FALSE(r.history.empty());  // stopped inside the Ipopt solve, not before it
   EXPECT_TRUE(std::isfinite(r.optimum.objective));
   EXPECT_LE(r.optimum.objective, r.reference.objective);  // Ipopt never accepts an uphill iterate here
+}
+
+TEST(Cancellation, AParetoFrontStoppedMidwayThrowsTheCancelAndSolvesNoFurtherPoint) {
+  AnalysisCase quick;
+  quick.line_spacing_hz = 0.5;  // 2000 lines: quick, same trends
+  ParetoSpec spec;
+  spec.problem = DesignProblem::reference(quick);
+  spec.points = 10;
+  DesignOptions o;
+  o.threads = 1;
+  // One check per case evaluation: well inside the loose anchor's solve (about 300 cases).
+  constexpr int kStopAtCheck = 100;
+  const CountingProbe probe{.stop_at = kStopAtCheck};
+  const CancellationToken t;
+  t.setProbe(probe, "stopped by the test");
+  const CancellationScope scope(&t);
+  int points = 0;
+  EXPECT_THROW(paretoFront(spec, o, [&](const ParetoPoint&, int, int) { ++points; }), CancelledError);
+  EXPECT_EQ(points, 0);  // stopped in the first solve: no point was reported
 }
 
 }  // namespace
