@@ -50,6 +50,10 @@ void validateCaseParameters(const AnalysisCase& c) {
   (void)TrackParameters::fromTable(t, c.pads, c.track_damping);
 }
 
+SupplyMotor caseSupplyMotor(const AnalysisCase& c, const ParameterTable& t) {
+  return SupplyMotor(KlossMotor(MotorParameters::fromTable(t)), SupplyParameters::fromTable(t, c.stator_resistance_ratio));
+}
+
 DriveModel caseDriveBase(const AnalysisCase& c, const ParameterTable& t, const WheelsetParameters& w) {
   DriveParameters d = DriveParameters::fromTable(t);
   d.coupling_damping_degree = c.coupling_damping_degree.value_or(d.coupling_damping_degree);
@@ -60,14 +64,10 @@ DriveModel caseDriveBase(const AnalysisCase& c, const ParameterTable& t, const W
   if (c.static_friction) p = p.withStaticFriction(*c.static_friction);
   DriveModel m(w, d, MotorParameters::fromTable(t), p, ContactParameters::fromTable(t));
   if (c.motor == MotorModel::kCircuit) {
-    // The circuit that reproduces the Kloss data with R1 = 0, plus R1 = ratio X. The torque
-    // depends on R1 / X only (R2 and X scale with U^2 / p): the pole pairs and phase voltage
-    // here are placeholders that cancel.
-    constexpr int kPolePairs = 2;
-    constexpr double kPhaseVoltage_v = 1000.0;
-    auto circuit = EquivalentCircuitMotor::matchingKloss(m.motor(), kPolePairs, kPhaseVoltage_v);
-    circuit.stator_resistance_ohm = c.stator_resistance_ratio * circuit.leakage_reactance_ohm;
-    m = m.withMotorCircuit(circuit);
+    // The circuit that reproduces the Kloss data with R1 = 0, plus R1 = ratio X, at the nominal
+    // supply (supply_motor.hpp). The torque depends on R1 / X only (R2 and X scale with U^2 / p).
+    const SupplyMotor supply = caseSupplyMotor(c, t);
+    m = m.withMotorCircuit(supply.atFrequency(supply.nominalSupplyFrequency()));
     // The circuit must carry the nominal torque (the model checks it when it first needs the
     // nominal speed): said here of the case's field, which sets R1.
     try {
@@ -208,6 +208,34 @@ std::string excitationKey(const AnalysisCase& c, double speed_m_s) {
 VerticalSpectra caseLoads(const AnalysisCase& c, const VerticalInteraction& vertical, double speed_m_s) {
   const CaseExcitation x = caseExcitation(c, speed_m_s);
   return responseSpectra(vertical, x.lines, x.phases);
+}
+
+LoadLinesAtSpeed caseLoadLines(const AnalysisCase& c, const VerticalInteraction& vertical) {
+  // The vertical model is linear and its receptances do not depend on the speed (only the
+  // roughness lines do): the contact force per unit roughness of each rail, once, on the lines'
+  // frequencies n df (the same at every speed); then per speed only the roughness phasors.
+  RoughnessPhasors unit = casePhasors(c, DriveParameters::kMinRunningSpeed_m_s);
+  std::fill(unit.rail1.begin(), unit.rail1.end(), Complex(1.0));
+  std::fill(unit.rail2.begin(), unit.rail2.end(), Complex(0.0));
+  const VerticalSpectra from_rail1 = responseSpectra(vertical, unit, /*contact_only=*/true);
+  std::swap(unit.rail1, unit.rail2);
+  const VerticalSpectra from_rail2 = responseSpectra(vertical, unit, /*contact_only=*/true);
+  return [c, from_rail1, from_rail2](double speed_m_s) {
+    const RoughnessPhasors r = casePhasors(c, speed_m_s);
+    require(r.frequency_hz == from_rail1.frequency_hz, "case.line_spacing_hz", c.line_spacing_hz,
+            "roughness lines at n df, the same at every speed");
+    VerticalSpectra out;
+    out.description = "contact forces of the rough rails at V = " + formatValue(speed_m_s) + " m/s";
+    out.frequency_hz = r.frequency_hz;
+    for (int j = 0; j < 2; ++j) {
+      const auto& h1 = from_rail1.at(VerticalOutput::kContactForce, j);
+      const auto& h2 = from_rail2.at(VerticalOutput::kContactForce, j);
+      auto& lines = out.lines[static_cast<int>(VerticalOutput::kContactForce)][j];
+      lines.resize(r.frequency_hz.size());
+      for (std::size_t n = 0; n < lines.size(); ++n) lines[n] = h1[n] * r.rail1[n] + h2[n] * r.rail2[n];
+    }
+    return out;
+  };
 }
 
 ForcedResponseOptions caseTimeOptions(const AnalysisCase& c) {

@@ -54,11 +54,14 @@ namespace {
 // Dominant participation of an eigenvector, by the kinetic energy of its velocity components.
 // The rotor and the rigid wheelset rotation form one oscillation against the coupling (the
 // "rotor-shaft" mode); without an imaginary part they are slip-like real modes.
-std::string classify(const DriveModel& m, const Eigen::Matrix<std::complex<double>, 9, 1>& v, bool oscillatory) {
+std::string classify(const DriveModel& m, const Eigen::Matrix<std::complex<double>, 9, 1>& v, bool oscillatory,
+                     std::array<double, 4>& share) {
   const double rotor = m.drive().rotor_inertia_kgm2 * std::norm(v[DriveModel::kRotorSpeed]);
   const double rigid = std::norm(v[DriveModel::kV0]);
   const double e[4] = {rotor + rigid, std::norm(v[DriveModel::kV1]), std::norm(v[DriveModel::kV2]),
                        m.drive().wheelset_mass_kg * std::norm(v[DriveModel::kReboundSpeed])};
+  const double total = e[0] + e[1] + e[2] + e[3];
+  for (int k = 0; k < 4; ++k) share[k] = total > 0 ? e[k] / total : 0.0;
   int best = 0;
   for (int k = 1; k < 4; ++k)
     if (e[k] > e[best]) best = k;
@@ -90,7 +93,7 @@ StabilityResult linearStability(const DriveModel& m, const StationaryRegime& r, 
     mode.eigenvalue = l;
     mode.frequency_hz = l.imag() / (2 * pi);
     mode.damping_ratio = std::abs(l) > 0 ? -l.real() / std::abs(l) : 0.0;
-    mode.kind = classify(m, es.eigenvectors().col(k), l.imag() > 0);
+    mode.kind = classify(m, es.eigenvectors().col(k), l.imag() > 0, mode.participation);
     if (l.real() > out.max_real_part) {
       out.max_real_part = l.real();
       out.max_real_part_frequency_hz = l.imag() / (2 * pi);

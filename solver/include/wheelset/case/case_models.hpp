@@ -7,7 +7,9 @@
 #include "wheelset/case/analysis_case.hpp"
 #include "wheelset/drive/drive_forced_response.hpp"
 #include "wheelset/vertical/roughness.hpp"
+#include "wheelset/drive/start_up.hpp"
 #include "wheelset/drive/stationary_regime.hpp"
+#include "wheelset/drive/supply_motor.hpp"
 #include "wheelset/vertical/vertical_interaction.hpp"
 
 namespace wheelset {
@@ -30,6 +32,10 @@ WheelsetParameters caseWheelset(const AnalysisCase& c, const ParameterTable& t);
 /// The drive at the set's nominal speed with the case's damping, guidance, static friction
 /// (when given) and motor model.
 DriveModel caseDriveBase(const AnalysisCase& c, const ParameterTable& t, const WheelsetParameters& w);
+
+/// The motor on the converter (motor.* keys, the case's R1 / X): at its nominal supply the
+/// motor of caseDriveBase.
+SupplyMotor caseSupplyMotor(const AnalysisCase& c, const ParameterTable& t);
 
 /// The operating point resolved: static friction, speed, the model there and its regime.
 struct OperatingPointResult {
@@ -55,6 +61,10 @@ RoughnessPhasors casePhasors(const AnalysisCase& c, double speed_m_s);
 std::string excitationKey(const AnalysisCase& c, double speed_m_s);
 /// The contact-force (and other vertical) response lines at speed V.
 VerticalSpectra caseLoads(const AnalysisCase& c, const VerticalInteraction& vertical, double speed_m_s);
+
+/// The contact-force lines at any speed (the start-up's loads): equal to caseLoads' contact
+/// force, with the vertical model solved once for all speeds.
+LoadLinesAtSpeed caseLoadLines(const AnalysisCase& c, const VerticalInteraction& vertical);
 
 /// Time-domain options of the case (record = duration - transient).
 ForcedResponseOptions caseTimeOptions(const AnalysisCase& c);

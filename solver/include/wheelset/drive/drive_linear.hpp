@@ -41,6 +41,9 @@ struct DriveEigenmode {
   double frequency_hz = 0;          // |Im| / 2 pi
   double damping_ratio = 0;         // -Re / |lambda|
   std::string kind;  // dominant participation: rotor-shaft, torsion 1, torsion 2, rebound; real: rotor, rigid
+  /// Shares (sum 1) of the eigenvector's kinetic energy in rotor + rigid rotation, torsion 1,
+  /// torsion 2 and rebound: what `kind` is the largest of.
+  std::array<double, 4> participation{};
 };
 
 struct StabilityResult {
