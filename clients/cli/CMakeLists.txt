@@ -29,6 +29,7 @@ add_executable(wheelset
   drive_common.cpp
   command_drive.cpp
   command_forced.cpp
+  command_motor.cpp
   command_optimise.cpp
   command_pareto.cpp
   remote_design.cpp

@@ -50,6 +50,7 @@ AnalysisCommand analysisCommand(AnalysisKind kind) {
     case AnalysisKind::kStability:
     case AnalysisKind::kFreeMotion: return driveCommand(kind);
     case AnalysisKind::kForced: return forcedCommand();
+    case AnalysisKind::kMotor: return motorCommand();
   }
   throw std::logic_error("analysisCommand: unknown analysis kind");
 }

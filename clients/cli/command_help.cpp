@@ -353,6 +353,27 @@ std::string commandHelp(const std::string& command) {
                           "  --pads rigid|elastic|both   pad presets computed (default both)\n"
                           "  (operating point default: adhesion-limit, the reference case)\n",
                           "wheelset forced --pads elastic --method linear --json", true)},
+      {"motor", analysis("wheelset motor [--supply-frequency LIST] [--points N] [case options] [--json]",
+                         "Computes the torque-speed family of the converter-fed traction motor (MODEL.md 5b): one\n"
+                         "curve per supply frequency f1 at the phase voltage U1 of the V/f law (U1 = U_b (b + (1 - b)\n"
+                         "f1 / f_b) below the base frequency f_b, U_b above: field weakening), from standstill to a\n"
+                         "little beyond synchronism (generating, to slip -s_k), with its breakdown torque, slip and\n"
+                         "slip frequency. With R1 = 0 and U/f constant the breakdown and its slip frequency do not\n"
+                         "change with f1 (the curve shifts along the speed axis); --motor circuit\n"
+                         "--stator-resistance-ratio R shows the breakdown falling at low f1, --set\n"
+                         "motor.voltage_boost=B the boost restoring it. The thesis's §6.2 Fig. 47 (25, 45, 48, 50 Hz\n"
+                         "on a converter-fed stand) has the same shapes, not the values (its stand motor is another).\n"
+                         "Writes DIR/motor_torque_speed.csv (supply frequency, U1, rotor speed in rad/s and rpm, train\n"
+                         "speed at ideal rolling, slip, torque at the motor and at the wheelset).",
+                         "motor options:\n"
+                         "  --supply-frequency LIST   supply frequencies f1, Hz, comma-separated, at most 20, each in\n"
+                         "                         (0, 400] (default 25,45,48,50 as Fig. 47, and the nominal supply\n"
+                         "                         p Omega_sync / 2 pi, 56.23 Hz in the reference set)\n"
+                         "  --points N             rotor speeds per curve, 3..10000 (default 201)\n"
+                         "  supply law: the set's motor.pole_pairs, motor.base_frequency, motor.base_phase_voltage,\n"
+                         "  motor.voltage_boost (--set KEY=V); R1 / X: --stator-resistance-ratio with --motor circuit\n"
+                         "  (the operating-point options are accepted for a shared --case; they do not change it)\n",
+                         "wheelset motor --motor circuit --stator-resistance-ratio 0.1 --supply-frequency 10,25,50 --out-dir out")},
   };
   if (command == "outputs") return outputsUsage();
   const auto it = kHelp.find(command);

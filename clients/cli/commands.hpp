@@ -20,6 +20,7 @@ int runStability(const std::vector<std::string>& args);   // eigenvalues of the 
 int runFreeMotion(const std::vector<std::string>& args);  // nonlinear free motion, limit cycle
 int runHopf(const std::vector<std::string>& args);        // Hopf diagram over a damping degree
 int runForced(const std::vector<std::string>& args);      // forced response at an operating point
+int runMotor(const std::vector<std::string>& args);       // converter-fed motor: torque-speed family
 int runOptimise(const std::vector<std::string>& args);    // design optimisation (Ipopt)
 int runPareto(const std::vector<std::string>& args);      // Pareto front of two outputs (Ipopt)
 int runStudy(const std::vector<std::string>& args);       // design study: grid or Latin hypercube

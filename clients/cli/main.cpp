@@ -14,6 +14,7 @@
 //                        [--degrees LIST]
 //   wheelset forced      [--pads ...] [--condition] [--mu-s] [--method time|linear|both] [--duration S]
 //                        [--seed N] [--df HZ]
+//   wheelset motor       [case options] [--supply-frequency LIST] [--points N] [--out-dir DIR]
 //   wheelset calibrate   [--out-dir DIR] [--stage 1|all] [--threads N] [--json]
 // Exit codes: 0 success, 2 invalid input (message names the field and the rule; also a case
 // outside the model's domain), 3 a server job failed or was cancelled, 4 the server is
@@ -55,6 +56,7 @@ const char* kUsage =
     "  free-motion nonlinear free motion from a perturbed regime, limit-cycle detection (CSV)\n"
     "  hopf        Hopf diagram: limit-cycle amplitude against the coupling or guidance damping degree\n"
     "  forced      forced response at an operating point to the rough-track contact forces\n"
+    "  motor       torque-speed family of the converter-fed motor over supply frequencies (CSV)\n"
     "  optimise    design optimisation: guidance stiffness, coupling damping, crown position (Ipopt)\n"
     "  pareto      trade-off of two outputs: the Pareto front of the design problem (Ipopt, CSV + JSON)\n"
     "  study       design study: grid or Latin hypercube over case fields, any outputs (parallel)\n"
@@ -87,6 +89,7 @@ int main(int argc, char** argv) {
       {"free-motion", wheelset::cli::runFreeMotion},
       {"hopf", wheelset::cli::runHopf},
       {"forced", wheelset::cli::runForced},
+      {"motor", wheelset::cli::runMotor},
       {"optimise", wheelset::cli::runOptimise},
       {"study", wheelset::cli::runStudy},
       {"pareto", wheelset::cli::runPareto},

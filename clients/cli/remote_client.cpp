@@ -61,6 +61,7 @@ const char* rpcName(AnalysisKind k) {
     case AnalysisKind::kForced: return "LinearForcedResponse";
     case AnalysisKind::kFreeMotion: return "StartAnalysis";  // a job (isLongAnalysis)
     case AnalysisKind::kParameters: return "Parameters";
+    case AnalysisKind::kMotor: return "MotorCharacteristic";
   }
   return "?";
 }
@@ -151,6 +152,7 @@ AnalysisReport RemoteClient::analyse(AnalysisKind kind, const AnalysisCase& c, c
     case AnalysisKind::kStability: s = stub_->Stability(&ctx, request, &reply); break;
     case AnalysisKind::kForced: s = stub_->LinearForcedResponse(&ctx, request, &reply); break;
     case AnalysisKind::kParameters: s = stub_->Parameters(&ctx, request, &reply); break;
+    case AnalysisKind::kMotor: s = stub_->MotorCharacteristic(&ctx, request, &reply); break;
     case AnalysisKind::kFreeMotion: throw RemoteError(1, "free-motion is a job");  // isLongAnalysis: not reached
   }
   if (!s.ok()) throwRemote(s, rpcName(kind));

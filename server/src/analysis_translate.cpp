@@ -1,5 +1,6 @@
 #include "analysis_translate.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "translate.hpp"
@@ -99,6 +100,18 @@ AnalysisSpec toSpec(const v1::AnalysisRequest& r, AnalysisKind kind, const std::
     require(samples <= kMaxReportSeriesSamples, s.options.field("duration"), duration,
             s.options.field("duration") + " <= " + formatValue(kMaxReportSeriesSamples / FreeMotionOptions{}.output_rate_hz) +
                 " s (the report's size limit)");
+  }
+  if (optimiser_analysis.empty() && kind == AnalysisKind::kMotor) {
+    // One row per rotor speed per supply frequency; with either at its default the library's own
+    // bounds on the other keep the table below the limit (the library checks each value).
+    if (s.options.has("supply-frequency") && s.options.has("points")) {
+      const std::string list = s.options.text("supply-frequency", "");
+      const double rows = (1.0 + static_cast<double>(std::count(list.begin(), list.end(), ','))) *
+                          s.options.integer("points", 0);
+      require(rows <= kMaxReportMotorRows, s.options.field("points"), s.options.integer("points", 0),
+              s.options.field("points") + " x supply frequencies <= " + formatValue(kMaxReportMotorRows) +
+                  " rows (the report's size limit)");
+    }
   }
   if (optimiser_analysis.empty() && kind == AnalysisKind::kForces) {
     const double samples = s.options.number("duration", 5.0) * s.options.number("sample-rate", 10000.0);

@@ -22,6 +22,7 @@ inline constexpr std::size_t kMaxMeasurementNameLength = 256;
 // A report must fit the 16 MiB message limit: grids and series are bounded before the work.
 inline constexpr int kMaxReportGridPoints = 20000;       // FRF: 41 columns x 8 B x 20000 = 6.6 MB
 inline constexpr double kMaxReportSeriesSamples = 4e5;   // forces: 3 columns x 8 B x 4e5 = 9.6 MB
+inline constexpr double kMaxReportMotorRows = 1e5;       // motor: 8 columns x 8 B x 1e5 = 6.4 MB
 
 struct AnalysisSpec {
   AnalysisKind kind = AnalysisKind::kModes;

@@ -11,6 +11,7 @@
 #include <numbers>
 
 #include "rejected_field.hpp"
+#include "wheelset/case/analyses.hpp"
 #include "wheelset/case/case_models.hpp"
 #include "wheelset/drive/supply_motor.hpp"
 #include "wheelset/numerics/extremum.hpp"
@@ -238,6 +239,48 @@ TEST(SupplyMotor, BadInputsNameTheirField) {
   EXPECT_EQ(rejectedField([&] { (void)m.slipFrequencyFor(nan, 50.0); }), "torque");
   EXPECT_EQ(rejectedField([&] { (void)m.slipFrequencyFor(100.0, -1.0); }), "supply_frequency");
   EXPECT_EQ(rejectedField([&] { (void)m.controlledFrequency(100.0, nan); }), "rotor_speed");
+}
+
+TEST(MotorAnalysis, TheFamilyIsFig47sFrequenciesAndTheNominalFromStandstillPastSynchronism) {
+  const AnalysisCase c;
+  const AnalysisReport r = runAnalysis(AnalysisKind::kMotor, c, AnalysisOptions({}, "options."));
+  const SupplyMotor m = caseSupplyMotor(c, parameterTable(c));
+  const double gear = MotorParameters::fromTable(parameterTable(c)).gear_ratio;
+  ASSERT_EQ(r.tables.size(), 1u);
+  const ReportTable& t = r.tables[0];
+  ASSERT_EQ(t.columns.size(), 8u);
+  const auto& curves = r.summary["curves"];
+  ASSERT_EQ(curves.size(), 5u);
+  const int points = r.summary["points_per_curve"].get<int>();
+  ASSERT_EQ(t.rows(), 5u * points);
+  for (std::size_t k = 0; k < curves.size(); ++k) {
+    const double f1 = k < 4 ? kFig47Frequencies_hz[k] : m.nominalSupplyFrequency();
+    EXPECT_EQ(curves[k]["supply_frequency_hz"].get<double>(), f1);
+    const SupplyMotor::Breakdown b = m.breakdown(f1, m.voltage(f1));
+    EXPECT_EQ(curves[k]["breakdown"]["torque_wheelset_nm"].get<double>(), gear * b.torque_nm);
+    const std::size_t first = k * points, last = first + points - 1;
+    EXPECT_EQ(t.columns[0].values[first], f1);
+    EXPECT_EQ(t.columns[2].values[first], 0.0);                     // standstill
+    EXPECT_NEAR(t.columns[5].values[last], -b.slip, kRoundOffRelTol);  // generating, to slip -s_k
+    EXPECT_LT(t.columns[7].values[last], 0.0);
+    EXPECT_NEAR(t.columns[7].values[last], gear * t.columns[6].values[last], kRoundOffRelTol * gear * b.torque_nm);
+  }
+}
+
+TEST(MotorAnalysis, BadOptionsNameTheOption) {
+  const auto run = [](std::map<std::string, std::string> o) {
+    (void)runAnalysis(AnalysisKind::kMotor, AnalysisCase{}, AnalysisOptions(std::move(o), "options."));
+  };
+  EXPECT_EQ(rejectedField([&] { run({{"supply-frequency", "25,x"}}); }), "options.supply-frequency[1]");
+  EXPECT_EQ(rejectedField([&] { run({{"supply-frequency", "-5"}}); }), "options.supply-frequency[0]");
+  EXPECT_EQ(rejectedField([&] { run({{"supply-frequency", "500"}}); }), "options.supply-frequency[0]");
+  EXPECT_EQ(rejectedField([&] { run({{"supply-frequency", "nan"}}); }), "options.supply-frequency[0]");
+  EXPECT_EQ(rejectedField([&] { run({{"supply-frequency", ""}}); }), "options.supply-frequency");
+  EXPECT_EQ(rejectedField([&] { run({{"supply-frequency", "25,50,"}}); }), "options.supply-frequency");
+  const std::string many = "1,2,3,4,5,6,7,8,9,10,11,12,13,14,15,16,17,18,19,20,21";
+  EXPECT_EQ(rejectedField([&] { run({{"supply-frequency", many}}); }), "options.supply-frequency");
+  EXPECT_EQ(rejectedField([&] { run({{"points", "2"}}); }), "options.points");
+  EXPECT_EQ(rejectedField([&] { run({{"points", "100000"}}); }), "options.points");
 }
 
 }  // namespace

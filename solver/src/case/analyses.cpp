@@ -34,6 +34,7 @@ const std::vector<KindInfo>& kinds() {
       {AnalysisKind::kForced, "forced", analyses::forced, {"method", "history"}},
       {AnalysisKind::kFreeMotion, "free-motion", analyses::freeMotion, {"duration", "perturbation"}},
       {AnalysisKind::kParameters, "params", analyses::parameters, {}},
+      {AnalysisKind::kMotor, "motor", analyses::motor, {"supply-frequency", "points"}},
   };
   return k;
 }

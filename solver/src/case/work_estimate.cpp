@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <iterator>
 
 #include "analyses_internal.hpp"
 #include "wheelset/case/case_models.hpp"
@@ -323,6 +324,13 @@ WorkEstimate estimateAnalysis(AnalysisKind k, const AnalysisCase& c, const Analy
     case AnalysisKind::kStationary:
     case AnalysisKind::kStability:
     case AnalysisKind::kParameters: return small();
+    case AnalysisKind::kMotor: {
+      const analyses::MotorFamilyOptions m = analyses::motorFamilyOptions(o);
+      const double curves = m.supply_frequencies_hz.empty() ? std::size(analyses::kFig47SupplyFrequencies_hz) + 1.0
+                                                            : static_cast<double>(m.supply_frequencies_hz.size());
+      const std::string driver = o.has("points") ? o.field("points") : o.field("supply-frequency");
+      return then(small(), reportCells(analyses::kMotorTableColumns * m.points * curves, driver));
+    }
   }
   return small();
 }

@@ -28,6 +28,7 @@ enum class AnalysisKind {
   kForced,       // drive forced response at the operating point (linearised and/or time domain)
   kFreeMotion,   // nonlinear free motion of the drive from its perturbed regime, limit cycle
   kParameters,   // the parameter set the case resolves to (reference or file, with overrides)
+  kMotor,        // torque-speed family of the converter-fed motor over supply frequencies
 };
 std::string_view toString(AnalysisKind k);
 /// By name ("modes", ..., "forced"); ValidationError naming `field` otherwise.
