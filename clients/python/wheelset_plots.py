@@ -1,6 +1,6 @@
 #!/usr/bin/python3
 """Plots the service's results to PNG: receptances, FRFs, spectra, contact forces, the traction
-force in the time domain, creep curves, a Hopf diagram, a design study and an optimisation.
+force in the time domain, creep curves, the converter-fed motor's torque-speed family, a Hopf diagram, a design study and an optimisation.
 
     clients/python/wheelset_plots.py --local --all --out-dir plots
     clients/python/wheelset_plots.py --server 127.0.0.1:50051 receptance creep --pads elastic
@@ -97,6 +97,13 @@ def creep(c, out, s):
     return {"paths": [plots.creep_curve(reps, _path(out, "creep_curve"))], "data": {"creep": reps}}
 
 
+def motor(c, out, s):
+    # Fig. 47's supply frequencies and the nominal one (the analysis's default); the case's motor
+    # (--case '{"motor": "circuit", "stator_resistance_ratio": 0.2}' shows the low-f1 fall).
+    rep = c.analyse("motor", s.of(), points=s.pick(301, 101))
+    return {"paths": [plots.motor_torque_speed(rep, _path(out, "motor_torque_speed"))], "data": {"motor": rep}}
+
+
 def hopf(c, out, s):
     degrees = s.pick("0,0.005,0.01,0.015,0.02,0.03,0.05", "0,0.01,0.02,0.03")
     job = c.wait(c.start_analysis("hopf", s.of(), parameter="coupling", degrees=degrees))
@@ -133,7 +140,7 @@ def optimisation(c, out, s):
 
 
 PLOTS = {"receptance": receptance, "frf": frf, "spectra": spectra, "forces": forces, "traction": traction,
-         "creep": creep, "hopf": hopf, "study": study, "optimisation": optimisation}
+         "creep": creep, "motor": motor, "hopf": hopf, "study": study, "optimisation": optimisation}
 
 
 def main(argv=None):

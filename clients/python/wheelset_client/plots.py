@@ -256,6 +256,42 @@ def creep_curve(reports, path):
                    case_label(reports[0].case, omit=("rail_condition",) + VERTICAL_ONLY), path)
 
 
+def motor_torque_speed(rep, path):
+    """The converter-fed motor's torque at the wheelset against rotor speed, one curve per supply
+    frequency (the V/f law's U1), the breakdown points marked; train speed at ideal rolling on top."""
+    t, s = rep.table("motor_torque_speed"), rep.summary
+    law, gear, radius = s["supply_law"], s["gear_ratio"], s["reference_wheel_radius_m"]
+    kmh_per_rpm = 2 * np.pi / 60 * radius / gear * 3.6
+    fig, ax = plt.subplots(figsize=(10, 6))
+    f = t["supply_frequency_hz"]
+    for curve, color in zip(s["curves"], COLORS * 4):
+        sel = f == curve["supply_frequency_hz"]
+        b = curve["breakdown"]
+        ax.plot(t["rotor_speed_rpm"][sel], t["torque_wheelset_nm"][sel] / 1e3, color=color,
+                label=f"f1 = {curve['supply_frequency_hz']:.4g} Hz, U1 = {curve['supply_voltage_v']:.0f} V")
+        ax.plot(b["rotor_speed_rpm"], b["torque_wheelset_nm"] / 1e3, "o", color=color, ms=5)
+        ax.axvline(curve["synchronous_speed_rpm"], color=color, lw=0.6, ls=":")
+    ax.axhline(0, color="k", lw=0.8)
+    ax.axhline(s["nominal_wheelset_torque_nm"] / 1e3, color="0.4", lw=0.8, ls="--")
+    ax.annotate(f"nominal torque {s['nominal_wheelset_torque_nm'] / 1e3:.1f} kN·m", (0.01, s["nominal_wheelset_torque_nm"] / 1e3),
+                xycoords=("axes fraction", "data"), xytext=(0, 3), textcoords="offset points", fontsize=8, color="0.3")
+    ax.plot([], [], "o", color="0.3", ms=5, label="breakdown (maximum torque)")
+    ax.plot([], [], ":", color="0.3", lw=0.8, label="synchronous speed (torque 0)")
+    ax.set_xlim(left=0)
+    ax.set_xlabel("rotor speed (rpm)")
+    ax.set_ylabel("torque at the wheelset (kN·m)  [< 0: generating]")
+    top = ax.secondary_xaxis("top", functions=(lambda x: x * kmh_per_rpm, lambda v: v / kmh_per_rpm))
+    top.set_xlabel("train speed at ideal rolling, new wheels (km/h)")
+    ax.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0)
+    _grid(ax)
+    text = (f"V/f law: U1 = U_b (b + (1 - b) f1 / f_b) up to f_b = {law['base_frequency_hz']:.2f} Hz, U_b = "
+            f"{law['base_phase_voltage_v']:.0f} V above (field weakening)\n"
+            f"p = {law['pole_pairs']}, boost b = {law['voltage_boost']:g}, R1/X = {law['stator_resistance_ratio']:g}, "
+            f"gear ratio {gear:g}; cf. thesis §6.2 Fig. 47 (25, 45, 48, 50 Hz, converter-fed stand):\n"
+            "the shapes compare, not the values (the stand's motor is not the locomotive's)")
+    return _finish(fig, "Torque-speed family of the converter-fed traction motor", text, path)
+
+
 # Marker and colour per state of the free motion; None: any other state.
 HOPF_MARKERS = {"limit cycle": ("o", COLORS[0]), "grows": ("^", COLORS[1]), "decays": ("v", COLORS[2]),
                 None: ("s", COLORS[3])}
