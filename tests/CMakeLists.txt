@@ -127,6 +127,12 @@ add_test(NAME e2e.cli_pareto
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/e2e/cli_pareto.py $<TARGET_FILE:wheelset>
                  $<TARGET_FILE:wheelset-server>)
 set_tests_properties(e2e.cli_pareto PROPERTIES LABELS "e2e;server" TIMEOUT 300)
+# `wheelset motor`: the torque-speed family locally and with --server (byte-identical JSON, text and
+# CSV), bad --supply-frequency, the report limit, and wheelset_plots.py motor's PNG.
+add_test(NAME e2e.cli_motor
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/e2e/cli_motor.py $<TARGET_FILE:wheelset>
+                 $<TARGET_FILE:wheelset-server> ${WHEELSET_PROTO_PYTHON_DIR})
+set_tests_properties(e2e.cli_motor PROPERTIES LABELS "e2e;server" TIMEOUT 120 ENVIRONMENT "MPLBACKEND=Agg")
 
 # Regression: the figures the README quotes against their baselines (tests/regression).
 add_test(NAME regression.readme_figures
