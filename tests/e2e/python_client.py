@@ -58,6 +58,11 @@ STATIC_LOAD_N = 95e3  # not the reference 100 kN, to see the override reach the 
 # On the creep grid (401 points, 1e-5..0.1 log-spaced) the largest force is within 0.5 % of the
 # adhesion limit's (the curve is flat there).
 ADHESION_FORCE_REL_TOL = 0.005
+# The motor's breakdown (closed form) against its sampled curve: never below the samples but for
+# round-off; --quick's 101 speeds put a sample within s_k / 10 of the peak at the nominal supply
+# (s_k = 0.0575), where Kloss is down by (0.1)^2 / 2 = 0.5 %.
+MOTOR_PEAK_ROUND_OFF = 1e-12
+MOTOR_PEAK_GRID_REL_TOL = 0.01
 # At the reference load scale the drive responds nearly linearly (0.2 % seen at 30 s).
 TIME_VS_LINEAR_REL_TOL = 0.03
 # Over the history the guidance carries on average the sum of the creep forces (the wheelset's
@@ -170,6 +175,16 @@ class PythonClient(unittest.TestCase):
         self.assertLess(abs(t["force_n"][k] / dry.summary["adhesion_force_n"] - 1), ADHESION_FORCE_REL_TOL)
         self.assertGreater(wet.summary["adhesion_creepage"], dry.summary["adhesion_creepage"],
                            "wet rail reaches its adhesion limit at a larger creepage")
+
+    def test_motor(self):
+        rep = self.plot("motor")["motor"]
+        t = rep.table("motor_torque_speed")
+        for c in rep.summary["curves"]:
+            sel = t["supply_frequency_hz"] == c["supply_frequency_hz"]
+            peak, ck = np.max(t["torque_wheelset_nm"][sel]), c["breakdown"]["torque_wheelset_nm"]
+            self.assertLessEqual(peak, ck * (1 + MOTOR_PEAK_ROUND_OFF), "the closed-form breakdown is the maximum")
+            self.assertGreater(peak, ck * (1 - MOTOR_PEAK_GRID_REL_TOL), "the sampled curve reaches its breakdown")
+            self.assertLess(t["torque_wheelset_nm"][sel][-1], 0, "each curve ends generating")
 
     def test_hopf(self):
         rep = self.plot("hopf")["hopf"]
