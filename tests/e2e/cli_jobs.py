@@ -94,8 +94,8 @@ def check_outputs(stub):
     doc = json.loads(r.stdout) if r.returncode == 0 else {}
     outputs = doc.get("outputs", [])
     costs = [c["cost"] for c in doc.get("costs", [])]
-    check(len(outputs) == 25 and [o["name"] for o in outputs[-2:]] ==
-          ["rebound_real_part_per_s", "torsion_real_part_per_s"], f"outputs --json: 25 outputs ({len(outputs)})")
+    check(len(outputs) == 29 and [o["name"] for o in outputs[-2:]] ==
+          ["torsion_crossing_speed_m_s", "torsion_crossing_coupling_torque_nm"], f"outputs --json: 29 outputs ({len(outputs)})")
     check(costs == ["stationary regime", "linear eigenvalues", "vertical loads", "linearised forced response",
                     "time-domain integration"] and all(c["typical_seconds"] > 0 for c in doc["costs"]),
           f"outputs --json: the five cost classes, cheapest first, each with a time ({costs})")

@@ -110,7 +110,7 @@ def main():
     info = s.GetModelInfo(pb.GetModelInfoRequest(), timeout=RPC_TIMEOUT_S)
     outputs = {o.name for o in info.outputs}
     # 25 named outputs (case_evaluation.hpp), the rebound and torsion real parts the last two.
-    check(info.model_version != "" and "torsion_real_part_per_s" in outputs and len(outputs) == 25,
+    check(info.model_version != "" and "torsion_crossing_coupling_torque_nm" in outputs and len(outputs) == 29,
           f"GetModelInfo: {info.model_version}, {len(outputs)} outputs")
 
     # Evaluate, then the same case again from the evaluation cache.

@@ -55,9 +55,15 @@ TEST(OutputCost, EveryOutputHasTheClassOfTheWorkTheEvaluatorDoesForIt) {
   c.duration_s = 3;
   c.transient_s = 1;
   ASSERT_EQ(caseOutputs().size(), static_cast<std::size_t>(kCaseOutputCount));
+  // The Campbell diagram's crossing outputs exist where the first torsion mode oscillates along
+  // the traction characteristic: near the adhesion limit, e.g. on a wet rail (on a dry one the
+  // steep creep curve overdamps it).
+  AnalysisCase wet = c;
+  wet.rail_condition = RailCondition::kWet;
+  wet.static_friction = 0.30;
   for (const CaseOutputInfo& o : caseOutputs()) {
     CaseEvaluator ev;
-    const CaseEvaluation e = ev.evaluate(c, {o.output});
+    const CaseEvaluation e = ev.evaluate(o.cost == OutputCost::kCampbellDiagram ? wet : c, {o.output});
     SCOPED_TRACE(o.name);
     EXPECT_EQ(e.linear.has_value(), o.cost == OutputCost::kLinearForcedResponse);
     EXPECT_EQ(e.time.has_value(), o.cost == OutputCost::kTimeIntegration);
@@ -70,7 +76,7 @@ TEST(OutputCost, EveryOutputHasTheClassOfTheWorkTheEvaluatorDoesForIt) {
 }
 
 TEST(OutputCost, ClassesAreListedCheapestFirstWithWhatTheyComputeAndATime) {
-  ASSERT_EQ(outputCosts().size(), 5u);
+  ASSERT_EQ(outputCosts().size(), 6u);
   for (std::size_t k = 0; k < outputCosts().size(); ++k) {
     const OutputCostInfo& c = outputCosts()[k];
     EXPECT_EQ(static_cast<std::size_t>(c.cost), k);

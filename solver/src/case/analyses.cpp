@@ -35,6 +35,9 @@ const std::vector<KindInfo>& kinds() {
       {AnalysisKind::kFreeMotion, "free-motion", analyses::freeMotion, {"duration", "perturbation"}},
       {AnalysisKind::kParameters, "params", analyses::parameters, {}},
       {AnalysisKind::kMotor, "motor", analyses::motor, {"supply-frequency", "points"}},
+      {AnalysisKind::kCampbell, "campbell", analyses::campbell, {"speeds"}},
+      {AnalysisKind::kStartUp, "start-up", analyses::startUp,
+       {"from-speed", "to-speed", "max-duration", "output-rate", "burst-threshold", "anti-slip", "harmonics", "rough-rails"}},
   };
   return k;
 }
@@ -70,7 +73,7 @@ AnalysisReport runAnalysis(AnalysisKind k, const AnalysisCase& c, const Analysis
 }
 
 bool isLongAnalysis(AnalysisKind k, const AnalysisOptions& options) {
-  return k == AnalysisKind::kFreeMotion || (k == AnalysisKind::kForced && options.text("method", "both") != "linear");
+  return k == AnalysisKind::kFreeMotion || k == AnalysisKind::kStartUp || (k == AnalysisKind::kForced && options.text("method", "both") != "linear");
 }
 
 namespace analyses {

@@ -2,6 +2,8 @@
 // The analyses behind runAnalysis (analyses.cpp), one file per model family.
 
 #include "wheelset/case/analyses.hpp"
+#include "wheelset/drive/campbell.hpp"
+#include "wheelset/drive/start_up.hpp"
 #include "wheelset/numerics/frequency_grid.hpp"
 
 namespace wheelset::analyses {
@@ -19,6 +21,8 @@ AnalysisReport forced(const AnalysisCase& c, const AnalysisOptions& o);
 AnalysisReport freeMotion(const AnalysisCase& c, const AnalysisOptions& o);
 AnalysisReport parameters(const AnalysisCase& c, const AnalysisOptions& o);
 AnalysisReport motor(const AnalysisCase& c, const AnalysisOptions& o);
+AnalysisReport campbell(const AnalysisCase& c, const AnalysisOptions& o);
+AnalysisReport startUp(const AnalysisCase& c, const AnalysisOptions& o);
 
 /// A frequency grid from the options fmin, fmax, points (with the analysis's defaults).
 struct GridDefaults {
@@ -50,5 +54,19 @@ MotorFamilyOptions motorFamilyOptions(const AnalysisOptions& o);
 
 /// The loss-of-contact warning every vertical analysis gives (fractions 0..1 of the time).
 void warnContactLoss(AnalysisReport& r, const std::string& what, double fraction1, double fraction2);
+
+// The Campbell diagram's and the start-up's options (campbell_analysis.cpp, start_up_analysis.cpp),
+// shared with their work estimates.
+struct SpeedRange {
+  double min_m_s = 0, max_m_s = 0;
+  int count = 0;
+};
+/// Option `name` as V1:V2:N (m/s, points); ValidationError naming the option otherwise.
+SpeedRange parseSpeedRange(const AnalysisOptions& o, const std::string& name);
+inline constexpr int kCampbellMaxSpeeds = 5000;         // 5000 rows x 22 columns: well inside a report
+CampbellOptions campbellOptions(const AnalysisOptions& o);
+inline constexpr double kStartUpMaxSamples = 1.5e5;     // 16 columns x 8 B x 1.5e5 = 19 MB at most
+inline constexpr int kStartUpCampbellSpeeds = 100;      // the critical speeds a start-up passes
+StartUpOptions startUpOptions(const AnalysisCase& c, const AnalysisOptions& o);
 
 }  // namespace wheelset::analyses

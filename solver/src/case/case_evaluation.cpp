@@ -3,6 +3,7 @@
 
 #include <algorithm>
 
+#include "wheelset/drive/campbell.hpp"
 #include "wheelset/numerics/numerical_error.hpp"
 #include "wheelset/numerics/validation.hpp"
 
@@ -22,6 +23,9 @@ const std::vector<OutputCostInfo>& outputCosts() {
       {C::kVerticalLoads, "vertical loads", "the stationary regime and the vertical wheel-rail response spectra", 0.03},
       {C::kLinearForcedResponse, "linearised forced response",
        "the vertical loads and the drive's linearised (frequency-domain) forced response", 0.03},
+      {C::kCampbellDiagram, "Campbell diagram",
+       "the drive's controlled regime, eigenvalues and harmonic responses at 200 speeds of the traction "
+       "characteristic (5-120 km/h) and the crossings' bisections", 0.05},
       {C::kTimeIntegration, "time-domain integration",
        "the vertical loads and the drive's nonlinear time integration (RK4) over the record; "
        "its time grows with duration_s and 1 / time_step_s", 0.16},
@@ -80,6 +84,16 @@ const std::vector<CaseOutputInfo>& caseOutputs() {
       {O::kReboundRealPart, "rebound_real_part_per_s", "1/s", "real part of the rebound mode's eigenvalue", C::kEigenvalues},
       {O::kTorsionRealPart, "torsion_real_part_per_s", "1/s",
        "real part of the first torsion mode's eigenvalue", C::kEigenvalues},
+      {O::kHarmonicTractionPeak, "harmonic_traction_force_peak_n", "N",
+       "largest linearised traction-force amplitude from the converter's 6 f1 and 12 f1 torque harmonics along the "
+       "traction characteristic, 5-120 km/h", C::kCampbellDiagram},
+      {O::kHarmonicCouplingPeak, "harmonic_coupling_torque_peak_nm", "N*m",
+       "largest linearised coupling-torque amplitude (at the wheelset) from those harmonics, 5-120 km/h",
+       C::kCampbellDiagram},
+      {O::kTorsionCrossingSpeed, "torsion_crossing_speed_m_s", "m/s",
+       "lowest speed at which 6 f1 crosses the first torsion mode (a critical speed)", C::kCampbellDiagram},
+      {O::kTorsionCrossingCoupling, "torsion_crossing_coupling_torque_nm", "N*m",
+       "linearised coupling-torque amplitude at that crossing", C::kCampbellDiagram},
   };
   return t;
 }
@@ -174,6 +188,19 @@ CaseEvaluation CaseEvaluator::evaluateValid(const AnalysisCase& c, const std::ve
     e.time = forcedResponse(op.model, op.regime, *loads_, time_options);
   }
   if (costs(outputs, OutputCost::kEigenvalues)) e.stability = linearStability(op.model, op.regime);
+  std::optional<CampbellDiagram> campbell;
+  const CampbellCrossing* torsion_crossing = nullptr;
+  double coupling_peak = 0;
+  if (costs(outputs, OutputCost::kCampbellDiagram)) {
+    campbell = campbellDiagram(caseDriveBase(c, t, w), caseSupplyMotor(c, t), caseTraction(t),
+                               TorqueHarmonics::fromTable(t), CampbellOptions{});
+    for (const CampbellPoint& p : campbell->points)
+      for (const HarmonicResponse& h : p.harmonic) coupling_peak = std::max(coupling_peak, h.coupling_amplitude_nm);
+    for (const CampbellCrossing& x : campbell->crossings) {
+      coupling_peak = std::max(coupling_peak, x.response.coupling_amplitude_nm);
+      if (!torsion_crossing && x.order == 6 && x.mode == "torsion 1") torsion_crossing = &x;
+    }
+  }
   for (CaseOutput o : outputs) {
     double v = 0;
     switch (o) {
@@ -212,6 +239,16 @@ CaseEvaluation CaseEvaluator::evaluateValid(const AnalysisCase& c, const std::ve
       case O::kStaticTractionForce: v = 2.0 * op.regime.friction_force_n; break;
       // The fixed point's rebound displacement: the balance 2 k_y x_0 = F_1 + F_2 solved by the regime.
       case O::kStaticGuidanceDeflection: v = op.regime.state[DriveModel::kRebound]; break;
+      case O::kHarmonicTractionPeak: v = campbell->peak_traction_amplitude_n; break;
+      case O::kHarmonicCouplingPeak: v = coupling_peak; break;
+      case O::kTorsionCrossingSpeed:
+      case O::kTorsionCrossingCoupling:
+        if (torsion_crossing == nullptr)
+          throw NumericalError(std::string(info(o).name),
+                               "does not exist: 6 f1 does not cross the first torsion mode between 5 and 120 km/h "
+                               "(or that mode is overdamped there)");
+        v = o == O::kTorsionCrossingSpeed ? torsion_crossing->speed_m_s : torsion_crossing->response.coupling_amplitude_nm;
+        break;
     }
     requireFiniteResult(info(o).name, v, "of the case");
     e.values[info(o).name] = v;

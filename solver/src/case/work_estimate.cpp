@@ -74,6 +74,15 @@ constexpr double kFreeMotionBytesPerSample = 15 * 8.0;
 constexpr int kFreeMotionColumns = 10;
 // What the small analyses (modes, creep, stationary, stability, parameters) take at most.
 constexpr double kSmallAnalysisSeconds = 20e-3;
+// Campbell diagram: a controlled regime, its linearisation, eigenvalues and two harmonic
+// responses per point (0.18 ms measured, 200 speeds in 35 ms); the crossings' bisections assumed
+// at most 8 of about 25 points each; 22 columns per speed.
+constexpr double kCampbellSecondsPerPoint = 0.3e-3;
+constexpr double kCampbellCrossings = 8, kCampbellCrossingPoints = 25, kCampbellColumns = 22;
+// Start-up: one RK4 step with controller, harmonics and rough-rail loads (2 us measured: 50 s at
+// 2.5e-4 s in 0.4 s); the recorded history is 16 columns of 8 B, kept twice (series and table).
+constexpr double kStartUpSecondsPerStep = 2.5e-6;
+constexpr double kStartUpColumns = 16, kStartUpBytesPerSample = 2 * 16 * 8;
 constexpr double kSmallAnalysisBytes = 4e6;
 
 // A case result's size: per output (name and value), the resolved case's JSON (the reference
@@ -330,6 +339,21 @@ WorkEstimate estimateAnalysis(AnalysisKind k, const AnalysisCase& c, const Analy
                                                             : static_cast<double>(m.supply_frequencies_hz.size());
       const std::string driver = o.has("points") ? o.field("points") : o.field("supply-frequency");
       return then(small(), reportCells(analyses::kMotorTableColumns * m.points * curves, driver));
+    }
+    case AnalysisKind::kCampbell: {
+      const CampbellOptions co = analyses::campbellOptions(o);
+      // The grid, and the crossings' bisections (about kCampbellCrossingPoints evaluations each).
+      const double points = co.speeds + kCampbellCrossings * kCampbellCrossingPoints;
+      const std::string driver = o.field("speeds");
+      return then(then(small(), {kCampbellSecondsPerPoint * points, 0.0, 0.0, driver}),
+                  reportCells(kCampbellColumns * co.speeds, driver));
+    }
+    case AnalysisKind::kStartUp: {
+      const StartUpOptions so = analyses::startUpOptions(c, o);
+      const double steps = so.max_duration_s / so.time_step_s, samples = so.max_duration_s * so.output_rate_hz;
+      WorkEstimate run{kStartUpSecondsPerStep * steps, kStartUpBytesPerSample * samples, 0.0, o.field("max-duration")};
+      if (so.rough_rails) run = then(verticalLines(c, case_field, kVerticalBytesPerLine), run);
+      return then(then(small(), run), reportCells(kStartUpColumns * samples, o.field("max-duration")));
     }
   }
   return small();

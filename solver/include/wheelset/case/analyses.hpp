@@ -29,6 +29,8 @@ enum class AnalysisKind {
   kFreeMotion,   // nonlinear free motion of the drive from its perturbed regime, limit cycle
   kParameters,   // the parameter set the case resolves to (reference or file, with overrides)
   kMotor,        // torque-speed family of the converter-fed motor over supply frequencies
+  kCampbell,     // Campbell diagram along the traction characteristic: modes against k f1, crossings
+  kStartUp,      // start-up of the train from a speed to a target speed (time domain, a job)
 };
 std::string_view toString(AnalysisKind k);
 /// By name ("modes", ..., "forced"); ValidationError naming `field` otherwise.

@@ -34,8 +34,13 @@ enum class CaseOutput {
   // Re(lambda) of the rebound and of the first torsion mode: the two modes that compete for the
   // stability margin on the descending branch; each smooth where their maximum has a kink.
   kReboundRealPart, kTorsionRealPart,
+  // The converter's torque harmonics along the traction characteristic (the Campbell diagram,
+  // campbell.hpp, 5-120 km/h): the largest linearised traction-force and coupling-torque
+  // amplitudes, and the lowest speed where 6 f1 crosses the first torsion mode with the
+  // coupling-torque amplitude there.
+  kHarmonicTractionPeak, kHarmonicCouplingPeak, kTorsionCrossingSpeed, kTorsionCrossingCoupling,
 };
-inline constexpr int kCaseOutputCount = 25;
+inline constexpr int kCaseOutputCount = 29;
 
 /// What computing an output takes, cheapest first: the evaluator does exactly this work for it
 /// (and shares it between the outputs that need the same), so the class is also what a study or
@@ -45,6 +50,7 @@ enum class OutputCost {
   kEigenvalues,             // + the linearised drive's eigenvalues
   kVerticalLoads,           // + the vertical wheel-rail response spectra (the contact forces)
   kLinearForcedResponse,    // + the vertical loads, then the drive's linearised forced response
+  kCampbellDiagram,         // the controlled regime, eigenvalues and harmonic responses along the speed range
   kTimeIntegration,         // + the vertical loads, then the drive's nonlinear time integration (RK4)
 };
 struct OutputCostInfo {

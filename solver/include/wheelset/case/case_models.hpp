@@ -10,6 +10,7 @@
 #include "wheelset/drive/start_up.hpp"
 #include "wheelset/drive/stationary_regime.hpp"
 #include "wheelset/drive/supply_motor.hpp"
+#include "wheelset/drive/traction_control.hpp"
 #include "wheelset/vertical/vertical_interaction.hpp"
 
 namespace wheelset {
@@ -36,6 +37,10 @@ DriveModel caseDriveBase(const AnalysisCase& c, const ParameterTable& t, const W
 /// The motor on the converter (motor.* keys, the case's R1 / X): at its nominal supply the
 /// motor of caseDriveBase.
 SupplyMotor caseSupplyMotor(const AnalysisCase& c, const ParameterTable& t);
+
+/// The traction characteristic of the set (drive.nominal_wheelset_torque, drive.nominal_speed,
+/// control.start_torque_ratio).
+TractionCharacteristic caseTraction(const ParameterTable& t);
 
 /// The operating point resolved: static friction, speed, the model there and its regime.
 struct OperatingPointResult {

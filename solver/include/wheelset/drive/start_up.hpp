@@ -64,7 +64,7 @@ struct StartUpOptions {
   double target_speed_m_s = 70.0 / 3.6; // > start
   double max_duration_s = 300;          // the run stops here if the target is not reached
   double time_step_s = 2.5e-4;          // RK4, fixed (<= 2.5e-4: 4 steps per period of 1 kHz)
-  double output_rate_hz = 500;          // recorded samples per second (a divisor of 1 / step)
+  double output_rate_hz = 250;          // recorded samples per second (rounded to whole steps): >= 4 per period of the 55 Hz torsion mode
   bool rough_rails = true;              // loads from the rough rails (else Q = Q0)
   bool anti_slip = true;
   bool harmonics = true;                // the converter's torque harmonics
