@@ -30,6 +30,9 @@ add_executable(wheelset
   command_drive.cpp
   command_forced.cpp
   command_motor.cpp
+  converter_common.cpp
+  command_campbell.cpp
+  command_start_up.cpp
   command_optimise.cpp
   command_pareto.cpp
   remote_design.cpp

@@ -51,6 +51,8 @@ AnalysisCommand analysisCommand(AnalysisKind kind) {
     case AnalysisKind::kFreeMotion: return driveCommand(kind);
     case AnalysisKind::kForced: return forcedCommand();
     case AnalysisKind::kMotor: return motorCommand();
+    case AnalysisKind::kCampbell: return campbellCommand();
+    case AnalysisKind::kStartUp: return startUpCommand();
   }
   throw std::logic_error("analysisCommand: unknown analysis kind");
 }
@@ -81,6 +83,9 @@ int runAnalysisCommand(const AnalysisCommand& command, const std::vector<std::st
   }
   const AnalysisOptions analysis(values, "--");
 
+  // One case with excitation options (start-up): --pads picks its preset.
+  if (!command.per_pad_preset && command.excitation_options && a.has("pads"))
+    base.pads = parsePadPreset(a.text("pads", ""), "--pads");
   std::vector<AnalysisCase> cases = {base};
   if (command.per_pad_preset) {
     // --pads (default both); a --case file without --pads keeps its own preset.

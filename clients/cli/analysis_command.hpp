@@ -55,6 +55,8 @@ AnalysisCommand forcesCommand();
 AnalysisCommand driveCommand(AnalysisKind kind);  // creep, stationary, stability, free-motion
 AnalysisCommand forcedCommand();
 AnalysisCommand motorCommand();
+AnalysisCommand campbellCommand();
+AnalysisCommand startUpCommand();
 /// The text output of the analyses run by their own commands (hopf, calibrate; identify's is
 /// printIdentificationSummary), from the report's summary.
 void printHopf(const nlohmann::json& summary);

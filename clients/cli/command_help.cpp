@@ -113,7 +113,7 @@ std::string jobHelp() {
              "result prints its state. rerun starts a new job with a finished job's request and prints its id;\n"
              "cancel stops a job; delete removes a finished job with its events and result; list prints every\n"
              "job with when it was created, how long it waited and ran. Jobs are shown in words (succeeded,\n"
-             "study), never as enum names. KIND: optimise, pareto, study, hopf, forced and the analysis commands,\n"
+             "study), never as enum names. KIND: optimise, pareto, study, hopf, forced, start-up and the analysis commands,\n"
              "with that command's options (one job per command: give --pads for forced).\n"
              "options:\n"
              "  --server HOST:PORT     the server (required)\n"
@@ -374,6 +374,63 @@ std::string commandHelp(const std::string& command) {
                          "  motor.voltage_boost (--set KEY=V); R1 / X: --stator-resistance-ratio with --motor circuit\n"
                          "  (the operating-point options are accepted for a shared --case; they do not change it)\n",
                          "wheelset motor --motor circuit --stator-resistance-ratio 0.1 --supply-frequency 10,25,50 --out-dir out")},
+      {"campbell", analysis("wheelset campbell [--speeds V1:V2:N] [case options] [--json]",
+                            "Computes the Campbell diagram of the converter-fed drive (MODEL.md 5b): at each running\n"
+                            "speed along the traction characteristic (the starting torque control.start_torque_ratio x\n"
+                            "C_n up to V_n, constant power above) the controlled regime (slip-frequency control on the\n"
+                            "converter), the damped natural frequencies of the drive linearised there (rotor-shaft,\n"
+                            "torsion 1, torsion 2, rebound; none where a mode is not oscillatory) and the converter's\n"
+                            "torque harmonics 6 f1 and 12 f1 (amplitudes converter.* of the set) with the linearised\n"
+                            "response to them. A crossing of a mode with k f1 is a critical speed, located by\n"
+                            "bisection; each is printed with its linearised traction-force and coupling-torque\n"
+                            "amplitudes, then the peak. Where the demand exceeds the adhesion limit (a wet rail) the\n"
+                            "regime is held just below the limit, as an anti-slip control would (adhesion_limited = 1).\n"
+                            "Writes DIR/campbell.csv (per speed: speed, supply and slip frequency, voltage, torque,\n"
+                            "creepage, adhesion_limited, the four mode frequencies and damping ratios, order6/order12\n"
+                            "frequencies and amplitudes) and DIR/campbell_crossings.csv.",
+                            "campbell options:\n"
+                            "  --speeds V1:V2:N       speeds from V1 to V2, m/s (not km/h), N points, 2..5000\n"
+                            "                         (default 1.389:33.33:200, i.e. 5 to 120 km/h)\n"
+                            "  traction characteristic: the set's drive.nominal_wheelset_torque, drive.nominal_speed,\n"
+                            "  control.start_torque_ratio; supply: motor.* (--set KEY=V); the rail: --condition, --mu-s\n"
+                            "  (--speed, --creepage-ratio and --operating-point are refused: the speeds are --speeds)\n",
+                            "wheelset campbell --condition wet --mu-s 0.30 --speeds 1.5:33:300 --out-dir out")},
+      {"start-up", analysis("wheelset start-up [--from-speed V] [--to-speed V] [--max-duration S] [--output-rate HZ]\n"
+                            "                  [--burst-threshold N] [--anti-slip on|off] [--harmonics on|off]\n"
+                            "                  [--rough-rails on|off] [case options] [excitation options] [--json]",
+                            "Simulates the train's start-up on the converter (MODEL.md 5b) in the time domain (RK4): the\n"
+                            "drive of MODEL.md 5 with the train's motion (m_eq dV/dt = T - resistance / n_d - gradient;\n"
+                            "train.* of the set), the slip-frequency control of the traction characteristic, the\n"
+                            "anti-slip control, the converter's torque harmonics and the rough rails' contact forces,\n"
+                            "from --from-speed until --to-speed, wheel spin or --max-duration. Prints the outcome\n"
+                            "(reached in X s, or wheel spin at V), the peak and RMS outputs, the events (descending\n"
+                            "branch, stick-slip, anti-slip, wheel spin) and the critical speeds passed (the Campbell\n"
+                            "crossings in the run's speed range, with the time the run passes each). A long run: on\n"
+                            "--server it is a job (cancellable with `wheelset job cancel ID`). Writes\n"
+                            "DIR/start_up_history.csv (time, speed, distance, f1, demand, torque factor, creepages,\n"
+                            "measured and adhesion-limit creepage, traction force, motor and coupling torques, friction\n"
+                            "forces) and DIR/start_up_events.csv (time, speed_kmh, event, duration, frequency,\n"
+                            "amplitude).",
+                            "start-up options:\n"
+                            "  --from-speed V         starting speed, m/s (not km/h), >= the drive's lowest running speed\n"
+                            "                         (default 1.389 = 5 km/h)\n"
+                            "  --to-speed V           target speed, m/s, > --from-speed (default 19.44 = 70 km/h)\n"
+                            "  --max-duration S       the run stops here if the target is not reached, s, <= 3600\n"
+                            "                         (default 300)\n"
+                            "  --output-rate HZ       recorded samples per second, Hz, at most 1 / (2 --time-step), rounded\n"
+                            "                         to whole steps per sample (default 500; --max-duration x\n"
+                            "                         --output-rate <= 4e5 samples)\n"
+                            "  --burst-threshold N    traction-force oscillation amplitude on the descending branch that\n"
+                            "                         counts towards a stick-slip burst, N (default 0: a tenth of the\n"
+                            "                         nominal tractive force C_n / R)\n"
+                            "  --anti-slip on|off     the anti-slip control (default on; thresholds control.* of the set)\n"
+                            "  --harmonics on|off     the converter's torque harmonics 6 f1, 12 f1 (default on)\n"
+                            "  --rough-rails on|off   contact-force variation from the rough rails (default on; the\n"
+                            "                         excitation options below shape it; --pads rigid|elastic, default rigid)\n"
+                            "  (--time-step is the RK4 step; --duration and --transient are refused, as are --speed,\n"
+                            "  --creepage-ratio and --operating-point: the speeds are --from-speed and --to-speed)\n",
+                            "wheelset start-up --condition wet --mu-s 0.30 --set control.start_torque_ratio=1.4 --out-dir out",
+                            true)},
   };
   if (command == "outputs") return outputsUsage();
   const auto it = kHelp.find(command);

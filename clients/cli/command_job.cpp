@@ -207,7 +207,8 @@ int start(const std::vector<std::string>& argv) {
       {"optimise", runOptimise}, {"pareto", runPareto}, {"study", runStudy},     {"forced", runForced},   {"modes", runModes},       {"receptance", runReceptance},
       {"track", runTrack},       {"frf", runFrf},         {"spectra", runSpectra},   {"forces", runForces},
       {"creep", runCreep},       {"stationary", runStationary}, {"stability", runStability},
-      {"hopf", runHopf},         {"identify", runIdentify}, {"calibrate", runCalibrate}, {"free-motion", runFreeMotion}};
+      {"hopf", runHopf},         {"identify", runIdentify}, {"calibrate", runCalibrate}, {"free-motion", runFreeMotion},
+      {"campbell", runCampbell}, {"start-up", runStartUp}};
   std::string list;
   for (const auto& [k, f] : kinds) list += (list.empty() ? "" : ", ") + k;
   if (argv.size() < 2) throw ValidationError("job start", "(missing)", "job start takes a kind: " + list);

@@ -21,6 +21,8 @@ int runFreeMotion(const std::vector<std::string>& args);  // nonlinear free moti
 int runHopf(const std::vector<std::string>& args);        // Hopf diagram over a damping degree
 int runForced(const std::vector<std::string>& args);      // forced response at an operating point
 int runMotor(const std::vector<std::string>& args);       // converter-fed motor: torque-speed family
+int runCampbell(const std::vector<std::string>& args);    // Campbell diagram: modes against 6 f1, 12 f1
+int runStartUp(const std::vector<std::string>& args);     // start-up at the adhesion limit (time domain)
 int runOptimise(const std::vector<std::string>& args);    // design optimisation (Ipopt)
 int runPareto(const std::vector<std::string>& args);      // Pareto front of two outputs (Ipopt)
 int runStudy(const std::vector<std::string>& args);       // design study: grid or Latin hypercube

@@ -15,6 +15,9 @@
 //   wheelset forced      [--pads ...] [--condition] [--mu-s] [--method time|linear|both] [--duration S]
 //                        [--seed N] [--df HZ]
 //   wheelset motor       [case options] [--supply-frequency LIST] [--points N] [--out-dir DIR]
+//   wheelset campbell    [case options] [--speeds V1:V2:N] [--out-dir DIR]
+//   wheelset start-up    [case options] [--from-speed V] [--to-speed V] [--max-duration S] [--output-rate HZ]
+//                        [--burst-threshold N] [--anti-slip on|off] [--harmonics on|off] [--rough-rails on|off]
 //   wheelset calibrate   [--out-dir DIR] [--stage 1|all] [--threads N] [--json]
 // Exit codes: 0 success, 2 invalid input (message names the field and the rule; also a case
 // outside the model's domain), 3 a server job failed or was cancelled, 4 the server is
@@ -57,6 +60,8 @@ const char* kUsage =
     "  hopf        Hopf diagram: limit-cycle amplitude against the coupling or guidance damping degree\n"
     "  forced      forced response at an operating point to the rough-track contact forces\n"
     "  motor       torque-speed family of the converter-fed motor over supply frequencies (CSV)\n"
+    "  campbell    Campbell diagram: drive modes against the converter's 6 f1, 12 f1, critical speeds (CSV)\n"
+    "  start-up    start-up of the train on the converter at the adhesion limit, anti-slip control (CSV)\n"
     "  optimise    design optimisation: guidance stiffness, coupling damping, crown position (Ipopt)\n"
     "  pareto      trade-off of two outputs: the Pareto front of the design problem (Ipopt, CSV + JSON)\n"
     "  study       design study: grid or Latin hypercube over case fields, any outputs (parallel)\n"
@@ -90,6 +95,8 @@ int main(int argc, char** argv) {
       {"hopf", wheelset::cli::runHopf},
       {"forced", wheelset::cli::runForced},
       {"motor", wheelset::cli::runMotor},
+      {"campbell", wheelset::cli::runCampbell},
+      {"start-up", wheelset::cli::runStartUp},
       {"optimise", wheelset::cli::runOptimise},
       {"study", wheelset::cli::runStudy},
       {"pareto", wheelset::cli::runPareto},

@@ -62,6 +62,8 @@ const char* rpcName(AnalysisKind k) {
     case AnalysisKind::kFreeMotion: return "StartAnalysis";  // a job (isLongAnalysis)
     case AnalysisKind::kParameters: return "Parameters";
     case AnalysisKind::kMotor: return "MotorCharacteristic";
+    case AnalysisKind::kCampbell: return "Campbell";
+    case AnalysisKind::kStartUp: return "StartAnalysis";  // a job (isLongAnalysis)
   }
   return "?";
 }
@@ -154,6 +156,8 @@ AnalysisReport RemoteClient::analyse(AnalysisKind kind, const AnalysisCase& c, c
     case AnalysisKind::kParameters: s = stub_->Parameters(&ctx, request, &reply); break;
     case AnalysisKind::kMotor: s = stub_->MotorCharacteristic(&ctx, request, &reply); break;
     case AnalysisKind::kFreeMotion: throw RemoteError(1, "free-motion is a job");  // isLongAnalysis: not reached
+    case AnalysisKind::kCampbell: s = stub_->Campbell(&ctx, request, &reply); break;
+    case AnalysisKind::kStartUp: throw RemoteError(1, "start-up is a job");  // isLongAnalysis: not reached
   }
   if (!s.ok()) throwRemote(s, rpcName(kind));
   return proto::fromMessage(reply);

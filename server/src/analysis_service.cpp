@@ -40,6 +40,7 @@ WHEELSET_ANALYSIS_RPC(StationaryRegimes, AnalysisKind::kStationary)
 WHEELSET_ANALYSIS_RPC(Stability, AnalysisKind::kStability)
 WHEELSET_ANALYSIS_RPC(Parameters, AnalysisKind::kParameters)
 WHEELSET_ANALYSIS_RPC(MotorCharacteristic, AnalysisKind::kMotor)
+WHEELSET_ANALYSIS_RPC(Campbell, AnalysisKind::kCampbell)
 #undef WHEELSET_ANALYSIS_RPC
 
 grpc::Status WheelsetService::LinearForcedResponse(grpc::ServerContext* ctx, const v1::AnalysisRequest* req,

@@ -75,6 +75,7 @@ class WheelsetService final : public v1::WheelsetService::Service {
   WHEELSET_ANALYSIS_RPC(LinearForcedResponse)
   WHEELSET_ANALYSIS_RPC(Parameters)
   WHEELSET_ANALYSIS_RPC(MotorCharacteristic)
+  WHEELSET_ANALYSIS_RPC(Campbell)
 #undef WHEELSET_ANALYSIS_RPC
   grpc::Status GetJob(grpc::ServerContext* ctx, const v1::GetJobRequest* req, v1::GetJobResponse* res) override;
   grpc::Status ListJobs(grpc::ServerContext* ctx, const v1::ListJobsRequest* req, v1::ListJobsResponse* res) override;

@@ -1,5 +1,6 @@
 // The Campbell diagram of a case's drive along its traction characteristic (MODEL.md §5b): the
 // report behind `wheelset campbell` and the server's Campbell RPC.
+#include <climits>
 #include <cmath>
 
 #include "analyses_internal.hpp"
@@ -45,8 +46,9 @@ CampbellOptions campbellOptions(const AnalysisOptions& o) {
   c.speed_min_m_s = r.min_m_s;
   c.speed_max_m_s = r.max_m_s;
   c.speeds = r.count;
-  namingAsTyped([&] { c.validate(); }, {{"speeds.min", o.field("speeds")}, {"speeds.max", o.field("speeds")},
-                                        {"speeds.count", o.field("speeds")}});
+  // The parts of V1:V2:N named apart, so that a rule between them reads "--speeds V2 > --speeds V1".
+  namingAsTyped([&] { c.validate(); }, {{"speeds.min", o.field("speeds") + " V1"}, {"speeds.max", o.field("speeds") + " V2"},
+                                        {"speeds.count", o.field("speeds") + " N"}});
   require(c.speeds <= kCampbellMaxSpeeds, o.field("speeds"), c.speeds,
           "at most " + std::to_string(kCampbellMaxSpeeds) + " speeds in " + o.field("speeds"));
   return c;
@@ -58,9 +60,10 @@ SpeedRange parseSpeedRange(const AnalysisOptions& o, const std::string& name) {
   if (a == std::string::npos || b == std::string::npos || text.find(':', b + 1) != std::string::npos)
     throw ValidationError(field, "'" + text + "'", field + " is V1:V2:N (speeds in m/s, N points)");
   SpeedRange r;
-  r.min_m_s = parseNumber(text.substr(0, a), field);
-  r.max_m_s = parseNumber(text.substr(a + 1, b - a - 1), field);
-  r.count = static_cast<int>(parseInteger(text.substr(b + 1), field, 2, kCampbellMaxSpeeds));
+  r.min_m_s = parseNumber(text.substr(0, a), field + " V1");
+  r.max_m_s = parseNumber(text.substr(a + 1, b - a - 1), field + " V2");
+  // Any integer here: the range is campbellOptions' rule (parseInteger would call 1 "not an integer").
+  r.count = static_cast<int>(parseInteger(text.substr(b + 1), field + " N", INT_MIN, INT_MAX));
   return r;
 }
 
