@@ -1,6 +1,7 @@
 #!/usr/bin/python3
 """Plots the service's results to PNG: receptances, FRFs, spectra, contact forces, the traction
-force in the time domain, creep curves, the converter-fed motor's torque-speed family, a Hopf diagram, a design study and an optimisation.
+force in the time domain, creep curves, the converter-fed motor's torque-speed family, the drive's
+Campbell diagram and a start-up on the converter, a Hopf diagram, a design study and an optimisation.
 
     clients/python/wheelset_plots.py --local --all --out-dir plots
     clients/python/wheelset_plots.py --server 127.0.0.1:50051 receptance creep --pads elastic
@@ -23,7 +24,7 @@ import main_job_plots  # noqa: E402
 
 try:  # the server modes need the generated stubs; --from-dir does not
     from wheelset_client import Client, ServerError, local_server  # noqa: E402
-    from wheelset_client import plots  # noqa: E402
+    from wheelset_client import converter_plots, plots  # noqa: E402
 except ImportError as _client_error:  # noqa: F841
     CLIENT_IMPORT_ERROR = _client_error
     ServerError = RuntimeError
@@ -104,6 +105,35 @@ def motor(c, out, s):
     return {"paths": [plots.motor_torque_speed(rep, _path(out, "motor_torque_speed"))], "data": {"motor": rep}}
 
 
+# The converter plots' rail: wet at mu_s 0.30 (the adhesion limit then binds over part of the
+# traction characteristic), unless --case gives the rail.
+CONVERTER_RAIL = {"rail_condition": "wet", "static_friction": 0.30}
+
+
+def campbell(c, out, s):
+    # From 1.1 m/s (the creep model's lowest speed is 1 m/s) to 120 km/h: the low-speed crossings too.
+    rep = c.analyse("campbell", {**CONVERTER_RAIL, **s.of()}, speeds=s.pick("1.1:33.34:400", "1.1:33.34:80"))
+    return {"paths": [converter_plots.campbell_diagram(rep, _path(out, "campbell"))], "data": {"campbell": rep}}
+
+
+def start_up(c, out, s):
+    # A starting torque of 1.4 C_n on the wet rail: above the adhesion limit at low speed, with the
+    # anti-slip control and without it (the wheels spin). --quick: to 20 km/h.
+    overrides = {**s.case.get("overrides", {}), "control.start_torque_ratio": 1.4}
+    case = {**CONVERTER_RAIL, **s.of(), "overrides": overrides}
+    to_speed = s.pick(70 / 3.6, 20 / 3.6)
+    paths, data = [], {}
+    for anti_slip in ("on", "off"):
+        job = c.wait(c.start_analysis("start-up", case, to_speed=to_speed, anti_slip=anti_slip,
+                                      output_rate=s.pick(500, 200)))
+        if job["state"] != "succeeded":
+            raise ServerError("FAILED", f"start-up job {job['job_id']}: {job['state']} {job['error_message']}")
+        name = "start_up" if anti_slip == "on" else "start_up_no_anti_slip"
+        paths.append(converter_plots.start_up_history(job["result"], _path(out, name)))
+        data[name] = job["result"]
+    return {"paths": paths, "data": data}
+
+
 def hopf(c, out, s):
     degrees = s.pick("0,0.005,0.01,0.015,0.02,0.03,0.05", "0,0.01,0.02,0.03")
     job = c.wait(c.start_analysis("hopf", s.of(), parameter="coupling", degrees=degrees))
@@ -140,7 +170,8 @@ def optimisation(c, out, s):
 
 
 PLOTS = {"receptance": receptance, "frf": frf, "spectra": spectra, "forces": forces, "traction": traction,
-         "creep": creep, "motor": motor, "hopf": hopf, "study": study, "optimisation": optimisation}
+         "creep": creep, "motor": motor, "campbell": campbell, "start-up": start_up, "hopf": hopf, "study": study,
+         "optimisation": optimisation}
 
 
 def main(argv=None):

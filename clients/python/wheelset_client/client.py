@@ -10,7 +10,8 @@ from ._stubs import pb, pb_grpc
 ANALYSIS_RPCS = {"modes": "Modes", "receptance": "Receptance", "track": "TrackReceptance",
                  "frf": "VerticalFrf", "spectra": "VerticalSpectra", "forces": "ContactForces",
                  "creep": "CreepCurve", "stationary": "StationaryRegimes", "stability": "Stability",
-                 "forced": "LinearForcedResponse", "params": "Parameters", "motor": "MotorCharacteristic"}
+                 "forced": "LinearForcedResponse", "params": "Parameters", "motor": "MotorCharacteristic",
+                 "campbell": "Campbell"}
 # start_job kind -> (RPC, request message).
 JOB_RPCS = {"study": ("StartStudy", pb.StartStudyRequest),
             "optimisation": ("StartOptimisation", pb.StartOptimisationRequest),
@@ -82,7 +83,7 @@ class Client:
 
     def analyse(self, name, case=None, **options):
         """A quick analysis (modes, receptance, track, frf, spectra, forces, creep, stationary,
-        stability, forced = linearised, params, motor) of one case -> Report. `case`: a dict of AnalysisCase
+        stability, forced = linearised, params, motor, campbell) of one case -> Report. `case`: a dict of AnalysisCase
         fields (or the message); options as in the CLI, e.g. model="bending", sample_rate=4000."""
         if name not in ANALYSIS_RPCS:
             raise ValueError(f"unknown analysis {name!r} (one of {', '.join(ANALYSIS_RPCS)})")
