@@ -133,6 +133,18 @@ add_test(NAME e2e.cli_motor
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/e2e/cli_motor.py $<TARGET_FILE:wheelset>
                  $<TARGET_FILE:wheelset-server> ${WHEELSET_PROTO_PYTHON_DIR})
 set_tests_properties(e2e.cli_motor PROPERTIES LABELS "e2e;server" TIMEOUT 120 ENVIRONMENT "MPLBACKEND=Agg")
+# `wheelset campbell`: the Campbell diagram locally and with --server (byte-identical JSON, text and
+# CSVs, the Campbell RPC), bad --speeds and --speed, and wheelset_plots.py campbell's PNG.
+add_test(NAME e2e.cli_campbell
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/e2e/cli_campbell.py $<TARGET_FILE:wheelset>
+                 $<TARGET_FILE:wheelset-server> ${WHEELSET_PROTO_PYTHON_DIR})
+set_tests_properties(e2e.cli_campbell PROPERTIES LABELS "e2e;server" TIMEOUT 120 ENVIRONMENT "MPLBACKEND=Agg")
+# `wheelset start-up`: a short start-up locally and as a server job (byte-identical JSON, text and
+# CSVs), wheel spin without anti-slip, bad options, a cancelled job, and wheelset_plots.py start-up's PNGs.
+add_test(NAME e2e.cli_start_up
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/e2e/cli_start_up.py $<TARGET_FILE:wheelset>
+                 $<TARGET_FILE:wheelset-server> ${WHEELSET_PROTO_PYTHON_DIR})
+set_tests_properties(e2e.cli_start_up PROPERTIES LABELS "e2e;server" TIMEOUT 120 ENVIRONMENT "MPLBACKEND=Agg")
 
 # Regression: the figures the README quotes against their baselines (tests/regression).
 add_test(NAME regression.readme_figures

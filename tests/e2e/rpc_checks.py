@@ -1,6 +1,7 @@
-"""Shared by the server's end-to-end tests (server_smoke.py, server_store.py): named checks that
+"""Shared by the end-to-end tests (server_smoke.py, server_store.py, cli_*.py): named checks that
 collect their failures, a check of a call's gRPC status code, and a server started on a free
-loopback port."""
+loopback port; a CSV as the program writes it, the calls a server logged and the plot script's PNGs."""
+import csv
 import json
 import os
 import signal
@@ -66,3 +67,35 @@ def finish(work, started, budget_s):
     if not failures:
         shutil.rmtree(work, ignore_errors=True)
     return 1 if failures else 0
+
+
+PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
+
+
+def csv_table(path):
+    """A CSV the program wrote: (header, rows of text), its '#' comment lines left out."""
+    with open(path) as f:
+        rows = [r for r in csv.reader(f) if r and not r[0].startswith("#")]
+    return rows[0], rows[1:]
+
+
+def plot_pngs(plots_script, address, proto_dir, out_dir, plot, names, timeout_s):
+    """Runs `wheelset_plots.py --server ADDRESS --quick PLOT` into out_dir; (ok, what): ok when it
+    exits 0 and writes each of names (without .png) as a PNG."""
+    env = {**os.environ, "MPLBACKEND": "Agg", "WHEELSET_PROTO_PYTHON": proto_dir}
+    p = subprocess.run([sys.executable, plots_script, "--server", address, "--quick", "--out-dir", out_dir, plot],
+                       capture_output=True, text=True, env=env, timeout=timeout_s)
+    ok = p.returncode == 0
+    for name in names:
+        path = os.path.join(out_dir, name + ".png")
+        if not (ok and os.path.exists(path)):
+            return False, f"{name}.png missing ({p.returncode}: {p.stderr.strip()[-300:]})"
+        with open(path, "rb") as f:
+            ok = f.read(8) == PNG_SIGNATURE
+    return ok, f"{p.returncode}: {p.stderr.strip()[-300:]}"
+
+
+def logged_calls(log, rpc):
+    """How many calls of `rpc` the server's log records as OK."""
+    with open(log) as f:
+        return sum(1 for line in f if f'"rpc":"{rpc}"' in line and '"code":"OK"' in line)
