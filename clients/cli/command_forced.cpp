@@ -36,6 +36,21 @@ void printForced(const nlohmann::json& j) {
       }
       std::printf("\n");
     }
+    if (p.contains("harmonics")) {
+      std::printf("  converter torque harmonics on the fixed supply f1 = %.3f Hz (a6 %.4g, a12 %.4g)%s\n",
+                  p["harmonics"]["supply_frequency_hz"].get<double>(), p["harmonics"]["order6_amplitude"].get<double>(),
+                  p["harmonics"]["order12_amplitude"].get<double>(),
+                  p.contains("linear") ? "; linearised lines:" : " (in the time domain)");
+      if (p.contains("linear"))
+        for (const auto& l : p["linear"]["harmonics"]) {
+          std::printf("    %2d f1 = %7.2f Hz, torque %7.1f N*m:", l["order"].get<int>(), l["frequency_hz"].get<double>(),
+                      l["torque_amplitude_nm"].get<double>());
+          for (int k = 0; k < kDriveOutputs; ++k)
+            std::printf("  %s %.4g %s", kDriveOutputNames[k], l["amplitude"][kDriveOutputNames[k]].get<double>(),
+                        kDriveOutputUnits[k]);
+          std::printf("\n");
+        }
+    }
   }
   std::printf("deviations from the thesis: README, \"Longitudinal drive (MODEL.md §5)\" (forced-response RMS) and "
               "\"Calibrated set\" (stage 2, and which torque the thesis's motor torque is)\n");

@@ -341,7 +341,8 @@ std::string commandHelp(const std::string& command) {
                         "  --perturbation P       relative perturbation of the regime, 1 (default 0.01)\n"
                         "  --threads N            OpenMP threads (default 0: all cores)\n",
                         "wheelset hopf --parameter guidance --degrees 0,0.02,0.05 --out-dir out")},
-      {"forced", analysis("wheelset forced [--method time|linear|both] [--history S] [case options] [excitation options]",
+      {"forced", analysis("wheelset forced [--method time|linear|both] [--history S] [--harmonics on|off] [case options]\n"
+                          "                [excitation options]",
                           "Computes the drive's forced response at the operating point to the rough-track contact\n"
                           "forces, in the time domain and linearised (RMS of traction force, motor and coupling\n"
                           "torque, friction per wheel; loss of contact reported); writes\n"
@@ -350,6 +351,10 @@ std::string commandHelp(const std::string& command) {
                           "  --method time|linear|both   which responses (default both)\n"
                           "  --history S            seconds of the record written as time histories, s (default 2;\n"
                           "                         0: none)\n"
+                          "  --harmonics on|off     the converter's torque harmonics on the motor's fixed supply f1:\n"
+                          "                         C_m [1 + a6 cos(2 pi 6 f1 t) + a12 cos(2 pi 12 f1 t)], a_k from\n"
+                          "                         converter.harmonic6/12_amplitude; in the time domain and as two\n"
+                          "                         more lines of the linearised RMS, listed per order (default off)\n"
                           "  --pads rigid|elastic|both   pad presets computed (default both)\n"
                           "  (operating point default: adhesion-limit, the reference case)\n",
                           "wheelset forced --pads elastic --method linear --json", true)},

@@ -31,7 +31,7 @@ const std::vector<KindInfo>& kinds() {
       {AnalysisKind::kCreep, "creep", analyses::creep, {}},
       {AnalysisKind::kStationary, "stationary", analyses::stationary, {}},
       {AnalysisKind::kStability, "stability", analyses::stability, {}},
-      {AnalysisKind::kForced, "forced", analyses::forced, {"method", "history"}},
+      {AnalysisKind::kForced, "forced", analyses::forced, {"method", "history", "harmonics"}},
       {AnalysisKind::kFreeMotion, "free-motion", analyses::freeMotion, {"duration", "perturbation"}},
       {AnalysisKind::kParameters, "params", analyses::parameters, {}},
       {AnalysisKind::kMotor, "motor", analyses::motor, {"supply-frequency", "points"}},

@@ -181,10 +181,20 @@ CaseEvaluation CaseEvaluator::evaluateValid(const AnalysisCase& c, const std::ve
       ++computed_;
     }
   }
-  if (need_linear) e.linear = linearForcedResponse(op.model, op.regime, *loads_, 1.0, keep_spectra_);
+  if (torque_harmonics_ && (need_linear || need_time)) {
+    e.harmonics = TorqueHarmonics::fromTable(t);
+    e.supply_frequency_hz = fixedSupplyFrequency(op.model, caseSupplyMotor(c, t).polePairs());
+  }
+  if (need_linear) {
+    e.linear = linearForcedResponse(op.model, op.regime, *loads_, 1.0, keep_spectra_);
+    if (e.harmonics)
+      addTorqueHarmonics(*e.linear, torqueHarmonicLines(op.model, op.regime, *e.harmonics, e.supply_frequency_hz));
+  }
   if (need_time) {
     ForcedResponseOptions time_options = caseTimeOptions(c);
     time_options.spectra = keep_spectra_;  // an output needs the RMS only
+    time_options.harmonics = e.harmonics;
+    time_options.supply_frequency_hz = e.supply_frequency_hz;
     e.time = forcedResponse(op.model, op.regime, *loads_, time_options);
   }
   if (costs(outputs, OutputCost::kEigenvalues)) e.stability = linearStability(op.model, op.regime);

@@ -108,6 +108,9 @@ AnalysisReport forced(const AnalysisCase& c, const AnalysisOptions& o) {
   const std::string method = o.text("method", "both");
   if (method != "time" && method != "linear" && method != "both")
     throw ValidationError(o.field("method"), "'" + method + "'", o.field("method") + " is time, linear or both");
+  const std::string harmonics = o.text("harmonics", "off");
+  if (harmonics != "on" && harmonics != "off")
+    throw ValidationError(o.field("harmonics"), "'" + harmonics + "'", o.field("harmonics") + " is on or off");
   std::vector<CaseOutput> outputs = {CaseOutput::kContactForceWheel1Rms, CaseOutput::kContactForceWheel2Rms};
   if (method != "time")
     outputs.insert(outputs.end(), {CaseOutput::kTractionForceRms, CaseOutput::kMotorTorqueRms,
@@ -117,7 +120,7 @@ AnalysisReport forced(const AnalysisCase& c, const AnalysisOptions& o) {
     outputs.insert(outputs.end(), {CaseOutput::kTractionForceRmsTime, CaseOutput::kMotorTorqueRmsTime,
                                    CaseOutput::kFrictionWheel1RmsTime, CaseOutput::kFrictionWheel2RmsTime,
                                    CaseOutput::kCouplingTorqueRmsTime});
-  CaseEvaluator evaluator(/*keep_spectra=*/true);
+  CaseEvaluator evaluator(/*keep_spectra=*/true, /*torque_harmonics=*/harmonics == "on");
   const CaseEvaluation e = evaluator.evaluate(c, outputs);
   AnalysisReport r;
   nlohmann::json& p = r.summary;
@@ -140,7 +143,24 @@ AnalysisReport forced(const AnalysisCase& c, const AnalysisOptions& o) {
     r.tables.push_back(std::move(t));
     p["linear"] = {{"method", e.linear->method}};
     for (int k = 0; k < kDriveOutputs; ++k) p["linear"]["rms"][kDriveOutputNames[k]] = e.linear->rms[k];
+    if (e.harmonics) {
+      // The harmonic lines apart from the load lines' table: their amplitudes per output, and the
+      // loads' RMS alone (rms^2 = loads_rms^2 + 1/2 sum_k amplitude_k^2).
+      nlohmann::json lines = nlohmann::json::array();
+      for (const TorqueHarmonicLine& l : e.linear->harmonics) {
+        nlohmann::json line = {{"order", l.order}, {"frequency_hz", l.frequency_hz}, {"torque_amplitude_nm", l.torque_amplitude_nm}};
+        for (int k = 0; k < kDriveOutputs; ++k) line["amplitude"][kDriveOutputNames[k]] = std::abs(l.response[k]);
+        lines.push_back(std::move(line));
+      }
+      p["linear"]["harmonics"] = std::move(lines);
+      for (int k = 0; k < kDriveOutputs; ++k) p["linear"]["loads_rms"][kDriveOutputNames[k]] = e.linear->loads_rms[k];
+    }
   }
+  if (e.harmonics)
+    p["harmonics"] = {{"supply_frequency_hz", e.supply_frequency_hz},
+                      {"order6_amplitude", e.harmonics->order6_amplitude},
+                      {"order12_amplitude", e.harmonics->order12_amplitude},
+                      {"torque", "C_m [1 + a6 cos(2 pi 6 f1 t) + a12 cos(2 pi 12 f1 t)] on the fixed supply f1"}};
   if (e.time) {
     const ForcedResponse& tr = *e.time;
     ReportTable t = driveSpectrumTable("drive_spectra_time_" + stem, tr.method);

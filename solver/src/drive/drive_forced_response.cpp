@@ -3,8 +3,11 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <numbers>
 #include <sstream>
 
+#include "wheelset/drive/campbell.hpp"
+#include "wheelset/drive/torque_response.hpp"
 #include "wheelset/numerics/cancellation.hpp"
 #include "wheelset/numerics/integrators.hpp"
 #include "wheelset/numerics/numerical_error.hpp"
@@ -18,6 +21,16 @@ void ForcedResponseOptions::validate() const {
   requireNonNegative("forced.transient", transient_s);
   requirePositive("forced.record", record_s);
   requireNonNegative("forced.load_scale", load_scale);
+  if (harmonics) {
+    harmonics->validate();
+    requirePositive("forced.supply_frequency", supply_frequency_hz);
+    // The highest order present on the step's grid as the load lines are: 4 steps per period.
+    const int order = harmonics->order12_amplitude > 0 ? 12 : 6;
+    const double limit_hz = 1.0 / (4.0 * kMaxTimeStep_s) / order;
+    require(supply_frequency_hz <= limit_hz, "forced.supply_frequency", supply_frequency_hz,
+            "forced.supply_frequency <= " + formatValue(limit_hz) + " Hz (its " + std::to_string(order) +
+                "th harmonic at most 1000 Hz: 4 steps per period)");
+  }
 }
 
 namespace {
@@ -83,10 +96,6 @@ ForcedResponse forcedResponse(const DriveModel& m, const StationaryRegime& r, co
   // Sample of time t on the stage grid (t = n h / 2), wrapped into the period.
   auto sample = [&](double t) { return static_cast<std::size_t>(std::lround(t * grid.sample_rate_hz)) % samples; };
   using State = DriveModel::State<double>;
-  const auto f = [&](double t, const State& y) {
-    const std::size_t k = sample(t);
-    return m.derivative(y, terms[0][k], terms[1][k]);
-  };
   const long steps = size.steps;
   const long first_recorded = steps - size.recorded_steps;
   for (int c = 0; c < kDriveOutputs; ++c) {
@@ -94,22 +103,37 @@ ForcedResponse forcedResponse(const DriveModel& m, const StationaryRegime& r, co
     out.channels[c].unit = kDriveOutputUnits[c];
     out.channels[c].series.reserve(static_cast<std::size_t>(steps - first_recorded));
   }
-  State y = r.state;
-  DriveModel::Outputs<double> z{};
-  // First same as last: the evaluation at a step's end gives both its outputs and the next
-  // step's first stage.
-  State k1 = m.derivative(y, terms[0][0], terms[1][0], &z);
-  for (long k = 0; k < steps; ++k) {
-    if (k % kCancellationStride == 0) checkCancelled("the time-domain forced response");
-    const double t = k * h;
-    y = rk4StepFromSlope(f, t, y, k1, h);
-    const std::size_t end = sample((k + 1) * h);
-    k1 = m.derivative(y, terms[0][end], terms[1][end], &z);
-    if (k + 1 > first_recorded) {
-      const double v[kDriveOutputs] = {z.traction_force_n, z.motor_torque_wheelset, z.friction1_n, z.friction2_n,
-                                       z.coupling_torque_wheelset};
-      for (int c = 0; c < kDriveOutputs; ++c) out.channels[c].series.push_back(v[c]);
+  // The integration with the motor torque's factor at time t (1 without harmonics: the
+  // characteristic exactly, the same values as before the option existed).
+  const auto integrate = [&](const auto& torque_factor) {
+    const auto f = [&](double t, const State& y) {
+      const std::size_t k = sample(t);
+      return m.derivative(y, terms[0][k], terms[1][k], nullptr, torque_factor(t));
+    };
+    State y = r.state;
+    DriveModel::Outputs<double> z{};
+    // First same as last: the evaluation at a step's end gives both its outputs and the next
+    // step's first stage.
+    State k1 = m.derivative(y, terms[0][0], terms[1][0], &z, torque_factor(0.0));
+    for (long k = 0; k < steps; ++k) {
+      if (k % kCancellationStride == 0) checkCancelled("the time-domain forced response");
+      const double t = k * h;
+      y = rk4StepFromSlope(f, t, y, k1, h);
+      const std::size_t end = sample((k + 1) * h);
+      k1 = m.derivative(y, terms[0][end], terms[1][end], &z, torque_factor((k + 1) * h));
+      if (k + 1 > first_recorded) {
+        const double v[kDriveOutputs] = {z.traction_force_n, z.motor_torque_wheelset, z.friction1_n, z.friction2_n,
+                                         z.coupling_torque_wheelset};
+        for (int c = 0; c < kDriveOutputs; ++c) out.channels[c].series.push_back(v[c]);
+      }
     }
+  };
+  if (o.harmonics) {
+    const TorqueHarmonics harmonics = *o.harmonics;
+    const double omega1 = 2.0 * std::numbers::pi * o.supply_frequency_hz;  // the supply's phase rate
+    integrate([&](double t) { return harmonics.factor(omega1 * t); });
+  } else {
+    integrate([](double) { return 1.0; });
   }
   // Contact over the record (the loads at the step ends, as the outputs see them).
   // Counted in place: a copy of the record per wheel would cost more than the count.
@@ -136,6 +160,9 @@ ForcedResponse forcedResponse(const DriveModel& m, const StationaryRegime& r, co
   d << "time domain, nonlinear: RK4 with fixed step " << h << " s, loads synthesised at " << grid.sample_rate_hz
     << " Hz (one load period, read cyclically), transient " << out.transient_s << " s discarded, record " << out.record_s << " s; load scale "
     << o.load_scale;
+  if (o.harmonics)
+    d << "; converter torque harmonics on the fixed supply f1 = " << o.supply_frequency_hz << " Hz: C_m [1 + "
+      << o.harmonics->order6_amplitude << " cos(2 pi 6 f1 t) + " << o.harmonics->order12_amplitude << " cos(2 pi 12 f1 t)]";
   out.method = d.str();
   return out;
 }
@@ -160,7 +187,48 @@ LinearForcedResponse linearForcedResponse(const DriveFrequencyResponse& h, const
     out.rms[c] = std::sqrt(0.5 * sum[c]);
     requireFiniteResult(kDriveOutputNames[c], out.rms[c], "RMS of the linearised response");
   }
+  out.loads_rms = out.rms;
   return out;
+}
+
+double fixedSupplyFrequency(const DriveModel& m, int pole_pairs) {
+  if (m.usesEquivalentCircuit()) return m.motorCircuit()->supply_frequency_hz;
+  require(pole_pairs >= 1, "motor.pole_pairs", pole_pairs, "motor.pole_pairs >= 1");
+  return pole_pairs * m.synchronousSpeed() / (2.0 * std::numbers::pi);
+}
+
+std::vector<TorqueHarmonicLine> torqueHarmonicLines(const DriveModel& m, const StationaryRegime& r,
+                                                    const TorqueHarmonics& h, double f1) {
+  h.validate();
+  requirePositive("forced.supply_frequency", f1);
+  const TorqueFrequencyResponse response(m, linearise(m, r));
+  const double mean_shaft_torque = r.motor_torque_nm / m.gearRatio();
+  const double amplitude[kHarmonicOrders] = {h.order6_amplitude, h.order12_amplitude};
+  std::vector<TorqueHarmonicLine> lines;
+  for (int k = 0; k < kHarmonicOrders; ++k) {
+    TorqueHarmonicLine l;
+    l.order = kHarmonicOrder[k];
+    l.frequency_hz = l.order * f1;
+    l.torque_amplitude_nm = amplitude[k] * mean_shaft_torque;
+    const auto z = response(l.frequency_hz);
+    for (int c = 0; c < kDriveOutputs; ++c) l.response[c] = z[c] * l.torque_amplitude_nm;
+    lines.push_back(l);
+  }
+  return lines;
+}
+
+void addTorqueHarmonics(LinearForcedResponse& r, std::vector<TorqueHarmonicLine> lines) {
+  for (int c = 0; c < kDriveOutputs; ++c) {
+    double sum = r.loads_rms[c] * r.loads_rms[c];
+    for (const TorqueHarmonicLine& l : lines) sum += 0.5 * std::norm(l.response[c]);
+    r.rms[c] = std::sqrt(sum);
+    requireFiniteResult(kDriveOutputNames[c], r.rms[c], "RMS of the linearised response with the torque harmonics");
+  }
+  r.method += "; with the converter torque harmonics";
+  for (const TorqueHarmonicLine& l : lines)
+    r.method += ", " + std::to_string(l.order) + " f1 = " + formatValue(l.frequency_hz) + " Hz";
+  r.method += " (separate lines, incoherent with the loads')";
+  r.harmonics = std::move(lines);
 }
 
 LinearForcedResponse linearForcedResponse(const DriveModel& m, const StationaryRegime& r, const VerticalSpectra& loads,

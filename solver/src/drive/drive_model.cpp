@@ -161,9 +161,11 @@ void DriveModel::setDampingCoefficients() {
 }
 
 DriveModel::State<double> DriveModel::derivative(const State<double>& y, const PolachCreepModel::LoadTerms& q1,
-                                                 const PolachCreepModel::LoadTerms& q2, Outputs<double>* out) const {
+                                                 const PolachCreepModel::LoadTerms& q2, Outputs<double>* out,
+                                                 double torque_factor) const {
   const double v = speed();
-  return derivativeWith<double>(y, [&](int j, double s) { return creep_.force(s, v, j == 0 ? q1 : q2); }, out);
+  return derivativeWith<double>(y, [&](int j, double s) { return creep_.force(s, v, j == 0 ? q1 : q2); }, out,
+                                torque_factor);
 }
 
 DriveModel DriveModel::reference(RailCondition c, std::optional<double> mu_s, const DriveParameters* drive,

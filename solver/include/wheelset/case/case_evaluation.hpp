@@ -87,6 +87,11 @@ struct CaseEvaluation {
   std::optional<LinearForcedResponse> linear;
   std::optional<ForcedResponse> time;
   std::string model;                     // the drive model's description
+  /// With the converter's torque harmonics (CaseEvaluator's torque_harmonics): their amplitudes
+  /// (converter.*) and the fixed supply's frequency f1 they pulsate at; the forced responses
+  /// (linear and time) and their RMS outputs include them.
+  std::optional<TorqueHarmonics> harmonics;
+  double supply_frequency_hz = 0;
 };
 
 /// Evaluates cases; keeps the vertical loads of the last case and reuses them when the next
@@ -97,7 +102,11 @@ class CaseEvaluator {
  public:
   /// keep_spectra: CaseEvaluation::linear keeps its line spectra and CaseEvaluation::time its
   /// amplitude spectra (the forced analysis's tables); an objective needs the RMS only.
-  explicit CaseEvaluator(bool keep_spectra = false) : keep_spectra_(keep_spectra) {}
+  /// torque_harmonics: the forced responses carry the converter's torque harmonics at 6 f1 and
+  /// 12 f1 of the motor's fixed supply (drive_forced_response.hpp; the forced analysis's option
+  /// harmonics); off, every output as without them.
+  explicit CaseEvaluator(bool keep_spectra = false, bool torque_harmonics = false)
+      : keep_spectra_(keep_spectra), torque_harmonics_(torque_harmonics) {}
   /// Throws ValidationError for a bad case, NumericalError (with the operating point as its
   /// context) for a case the model could not solve.
   CaseEvaluation evaluate(const AnalysisCase& c, const std::vector<CaseOutput>& outputs);
@@ -109,6 +118,7 @@ class CaseEvaluator {
   // evaluate() on a validated case; `context` gains the resolved operating point.
   CaseEvaluation evaluateValid(const AnalysisCase& c, const std::vector<CaseOutput>& outputs, std::string& context);
   bool keep_spectra_ = false;
+  bool torque_harmonics_ = false;
   std::string loads_key_;
   std::optional<VerticalSpectra> loads_;
   bool loads_full_ = false;  // every vertical output, not the contact force only

@@ -10,12 +10,24 @@
 //    time domain for small excitation.
 // Outputs: traction force variation (the force in the guidance), motor torque at the wheelset,
 // friction forces on wheel 1 and wheel 2, and the torque the coupling transmits at the wheelset.
+//
+// Converter torque harmonics (MODEL.md §5b, opt-in): with the motor on its fixed supply f1 (the
+// stationary regime's supply), the motor torque pulsates,
+//   C(t) = C_m(Omega) [1 + a6 cos(2 pi 6 f1 t) + a12 cos(2 pi 12 f1 t)]   (phases 0 at t = 0),
+// in the rotor's equation and in the motor-torque output (the electromagnetic torque carries it).
+// Time domain: that factor on the RK4 stage times (t = 0 the start of the transient). Linearised:
+// two more lines z_k = H_t(k f1) a_k C̄ (torque_response.hpp; C̄ the regime's shaft torque) added
+// to each output's RMS as separate lines, RMS^2 = RMS_loads^2 + 1/2 sum_k |z_k|^2: incoherent with
+// the rough-rail lines, whose frequencies differ (where k f1 falls on a load line n df exactly,
+// the cross term's expected value over that line's random phase is zero, and it is left out).
 
 #include <array>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "wheelset/drive/drive_linear.hpp"
+#include "wheelset/drive/traction_control.hpp"
 #include "wheelset/numerics/signal_analysis.hpp"
 #include "wheelset/vertical/vertical_interaction.hpp"
 
@@ -33,6 +45,11 @@ struct ForcedResponseOptions {
   /// The outputs' amplitude spectra (the forced analysis's tables): an RMS needs none, and a long
   /// record's five FFTs cost as much as its integration.
   bool spectra = true;
+  /// The converter's torque harmonics on the motor's fixed supply (none: the motor's
+  /// characteristic alone, every result as without this option) and that supply's frequency f1
+  /// (Hz, > 0 when harmonics are given; fixedSupplyFrequency below).
+  std::optional<TorqueHarmonics> harmonics;
+  double supply_frequency_hz = 0;
   /// 4 steps per period of a 1000 Hz load line (the highest by default; the outputs, sampled
   /// at every step, then resolve it below their Nyquist frequency) and about 9 per period of
   /// the second torsion mode (423 Hz), well inside RK4's stability limit (|lambda h| < 2.8).
@@ -71,11 +88,21 @@ struct ForcedResponse {
 ForcedResponse forcedResponse(const DriveModel& m, const StationaryRegime& r, const VerticalSpectra& loads,
                               const ForcedResponseOptions& o = {});
 
+/// One harmonic order's line in the linearised response: z = H_t(k f1) a_k C̄ per output.
+struct TorqueHarmonicLine {
+  int order = 6;                    // k
+  double frequency_hz = 0;          // k f1
+  double torque_amplitude_nm = 0;   // a_k C̄ at the motor shaft
+  std::array<Complex, kDriveOutputs> response{};  // the outputs' complex amplitudes (cos phase 0 at t = 0)
+};
+
 struct LinearForcedResponse {
   std::string method;
   std::vector<double> frequency_hz;                       // empty without lines
-  std::array<std::vector<Complex>, kDriveOutputs> lines;  // empty without lines
-  std::array<double, kDriveOutputs> rms{};
+  std::array<std::vector<Complex>, kDriveOutputs> lines;  // empty without lines (the load lines only)
+  std::array<double, kDriveOutputs> rms{};                // all lines: the loads' and the harmonics'
+  std::array<double, kDriveOutputs> loads_rms{};          // the load lines' alone (= rms without harmonics)
+  std::vector<TorqueHarmonicLine> harmonics;              // empty without harmonics
 };
 /// keep_lines false: the RMS only (what an objective needs), no line spectra kept.
 LinearForcedResponse linearForcedResponse(const DriveModel& m, const StationaryRegime& r, const VerticalSpectra& loads,
@@ -83,5 +110,16 @@ LinearForcedResponse linearForcedResponse(const DriveModel& m, const StationaryR
 /// The same with a precomputed frequency response (the optimiser's inner loop).
 LinearForcedResponse linearForcedResponse(const DriveFrequencyResponse& h, const VerticalSpectra& loads,
                                           double load_scale = 1.0, bool keep_lines = true);
+
+/// The supply frequency f1 (Hz) of a drive model's fixed supply: the equivalent circuit's, or
+/// p Omega_sync / 2 pi of the Kloss motor (p pole pairs, motor.pole_pairs).
+double fixedSupplyFrequency(const DriveModel& m, int pole_pairs);
+/// The harmonic orders' lines (6 f1, 12 f1; an order of amplitude 0 too) at a regime on the
+/// fixed supply f1.
+std::vector<TorqueHarmonicLine> torqueHarmonicLines(const DriveModel& m, const StationaryRegime& r,
+                                                    const TorqueHarmonics& h, double supply_frequency_hz);
+/// Adds harmonic lines to a linearised response: each output's rms becomes
+/// sqrt(rms^2 + 1/2 sum_k |z_k|^2), loads_rms keeps the loads' part, `harmonics` lists the lines.
+void addTorqueHarmonics(LinearForcedResponse& r, std::vector<TorqueHarmonicLine> lines);
 
 }  // namespace wheelset

@@ -114,9 +114,12 @@ class DriveModel {
   /// The time-domain forced response's right-hand side: the wheel loads given by their creep
   /// terms (precomputed per load sample), and, when `out` is given, the outputs at y from the
   /// same evaluation (a step's end outputs are the next step's first stage). The same equations
-  /// as derivative<double> (derivativeWith below), equal to round-off.
+  /// as derivative<double> (derivativeWith below), equal to round-off. `torque_factor` multiplies
+  /// the motor's torque C_m(Omega) (the converter's torque harmonics, drive_forced_response.hpp):
+  /// in the rotor's equation and in the motor-torque output; 1 leaves every value as it is.
   State<double> derivative(const State<double>& y, const PolachCreepModel::LoadTerms& q1,
-                           const PolachCreepModel::LoadTerms& q2, Outputs<double>* out = nullptr) const;
+                           const PolachCreepModel::LoadTerms& q2, Outputs<double>* out = nullptr,
+                           double torque_factor = 1.0) const;
 
   // Model data.
   const WheelsetParameters& wheelset() const { return w_; }
@@ -166,9 +169,10 @@ class DriveModel {
   /// c_a and c_y from the damping degrees (or the given coefficients) of d_.
   void setDampingCoefficients();
   /// The equations once, for every route: creep(j, s_j) is the creep force of wheel j at
-  /// creepage s_j; the outputs at y are written to `out` when it is given.
+  /// creepage s_j; the outputs at y are written to `out` when it is given; the motor torque is
+  /// C_m(Omega) torque_factor (1: the motor's characteristic, exactly).
   template <class T, class Creep>
-  State<T> derivativeWith(const State<T>& y, const Creep& creep, Outputs<T>* out) const;
+  State<T> derivativeWith(const State<T>& y, const Creep& creep, Outputs<T>* out, double torque_factor = 1.0) const;
 };
 
 /// Coupling stiffness k_a (N m/rad) for which the undamped rotor-against-wheelset frequency is
@@ -181,12 +185,13 @@ std::vector<double> couplingFrequencies(const TorsionModel& torsion, double roto
 // ---- template definitions -------------------------------------------------------------
 
 template <class T, class Creep>
-DriveModel::State<T> DriveModel::derivativeWith(const State<T>& y, const Creep& creep, Outputs<T>* out) const {
+DriveModel::State<T> DriveModel::derivativeWith(const State<T>& y, const Creep& creep, Outputs<T>* out,
+                                                double torque_factor) const {
   const double i = gearRatio(), v = speed(), r = radius_;
   const T crown_speed = phi_b_[0] * y[kV0] + phi_b_[1] * y[kV1] + phi_b_[2] * y[kV2];
   const T twist_rate = y[kRotorSpeed] - i * crown_speed;
   const T ta = k_a_ * y[kTwist] + c_a_ * twist_rate;
-  const T cm = motorTorque(T(i * v / r + y[kRotorSpeed]));
+  const T cm = motorTorque(T(i * v / r + y[kRotorSpeed])) * torque_factor;
   T wheel_speed[2];
   T s[2];
   T f[2];
