@@ -2,11 +2,17 @@
 // 4 s transient + a 26 s record, which the solver rounds up to 28 s, whole 4 s periods of the
 // 0.25 Hz load lines; 32 s simulated: 128 000 RK4 steps at the default 2.5e-4 s, 640 000 at the
 // former 5e-5 s), the linearised frequency-domain RMS (the optimiser's inner loop), and the
-// pieces it is made of. Run: build/tests/bench_drive.
+// pieces it is made of; and the converter-fed drive (MODEL.md §5b): the Campbell diagram over 200
+// speeds and a 60 s start-up. Run: build/tests/bench_drive.
 
 #include <benchmark/benchmark.h>
 
+#include "wheelset/case/case_models.hpp"
 #include "wheelset/drive/adhesion_limit_case.hpp"
+#include "wheelset/drive/campbell.hpp"
+#include "wheelset/drive/start_up.hpp"
+
+#include "../support/converter_case.hpp"
 
 namespace {
 
@@ -82,5 +88,48 @@ void BM_StationaryRegimes(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(stationaryRegimes(c.model));
 }
 BENCHMARK(BM_StationaryRegimes)->Unit(benchmark::kMicrosecond);
+
+// The converter-fed drive of the reference set on a wet rail (mu_s 0.30), its models and loads
+// built once (the tests' ConverterCase).
+struct WetConverterCase : ConverterCase {
+  LoadLinesAtSpeed rough = loads();
+  WetConverterCase() : ConverterCase(wetConverterCase(0.30)) {}
+};
+
+const WetConverterCase& converterCase() {
+  static const WetConverterCase c;
+  return c;
+}
+
+void BM_CampbellDiagram(benchmark::State& state) {
+  const auto& c = converterCase();
+  const CampbellOptions o;  // 5..120 km/h, 200 speeds
+  std::size_t crossings = 0;
+  for (auto _ : state) {
+    const CampbellDiagram g = campbellDiagram(c.base, c.motor, c.demand(1.0), TorqueHarmonics::fromTable(c.t), o);
+    crossings = g.crossings.size();
+    benchmark::DoNotOptimize(g);
+  }
+  state.SetLabel("wet mu_s 0.30, 200 speeds (regime + eigen-solution + 2 harmonic responses each), " +
+                 std::to_string(crossings) + " crossings by bisection to 1e-7 m/s");
+}
+BENCHMARK(BM_CampbellDiagram)->Unit(benchmark::kMillisecond);
+
+void BM_StartUp60s(benchmark::State& state) {
+  const auto& c = converterCase();
+  StartUpOptions o;  // rough rails, harmonics, anti-slip on; RK4 at 2.5e-4 s
+  o.target_speed_m_s = 150.0 / 3.6;  // not reached in 60 s
+  o.max_duration_s = 60.0;
+  double reached = 0;
+  for (auto _ : state) {
+    const StartUpResult r = startUp(c.base, c.motor, c.demand(1.4), ControlParameters::fromTable(c.t),
+                                    TorqueHarmonics::fromTable(c.t), TrainParameters::fromTable(c.t), c.rough, o);
+    reached = r.outputs.final_speed_m_s;
+    benchmark::DoNotOptimize(r);
+  }
+  state.SetLabel("wet mu_s 0.30, demand 1.4 C_n: 240000 RK4 steps, 15 load records, to " +
+                 std::to_string(static_cast<int>(reached * 3.6)) + " km/h");
+}
+BENCHMARK(BM_StartUp60s)->Unit(benchmark::kMillisecond);
 
 }  // namespace
