@@ -39,6 +39,12 @@ CaseModels ascendingCase() {
   return assembleCase(c);
 }
 
+// Products and sums of a few doubles: a few ulp.
+constexpr double kRoundOffRel = 1e-12;
+// f1 of the Kloss motor (p Omega_sync / 2 pi) against the supply model's nominal frequency: the
+// same quantity through two routes of divisions and products.
+constexpr double kSupplyRouteRel = 1e-9;
+
 int polePairs() { return static_cast<int>(ParameterTable::reference().get("motor.pole_pairs", "1")); }
 
 // The amplitude of a series' line at f (Hz) by a single-frequency DFT over the largest whole
@@ -76,9 +82,9 @@ TEST(ForcedHarmonics, TimeDomainLineAtSixF1EqualsTheLinearisedOneWithoutLoads) {
   const std::vector<TorqueHarmonicLine> lines = torqueHarmonicLines(c.model, c.regime, h, f1);
   ASSERT_EQ(lines.size(), 2u);
   EXPECT_EQ(lines[0].order, 6);
-  EXPECT_NEAR(lines[0].frequency_hz, 6 * f1, 1e-12 * f1);
+  EXPECT_NEAR(lines[0].frequency_hz, 6 * f1, kRoundOffRel * f1);
   EXPECT_NEAR(lines[0].torque_amplitude_nm, kSmallAmplitude * c.regime.motor_torque_nm / c.model.gearRatio(),
-              1e-12 * c.regime.motor_torque_nm);
+              kRoundOffRel * c.regime.motor_torque_nm);
   // The record starts after the transient: its first sample is at the transient's end + one step.
   const double t0 = t.transient_s + 1.0 / t.sample_rate_hz;
   for (const int channel : {0, kCouplingTorqueChannel, kMotorTorqueChannel}) {
@@ -125,7 +131,6 @@ TEST(ForcedHarmonics, OffIsBitIdenticalAndZeroAmplitudesChangeNothing) {
 }
 
 TEST(ForcedHarmonics, LinearisedRmsAddsTheHarmonicLinesIncoherently) {
-  constexpr double kRoundOffRel = 1e-12;
   const CaseModels c = ascendingCase();
   const double f1 = fixedSupplyFrequency(c.model, polePairs());
   const TorqueHarmonics h = TorqueHarmonics::fromTable(ParameterTable::reference());
@@ -135,7 +140,7 @@ TEST(ForcedHarmonics, LinearisedRmsAddsTheHarmonicLinesIncoherently) {
   addTorqueHarmonics(with, lines);
   ASSERT_EQ(with.harmonics.size(), 2u);
   EXPECT_EQ(with.harmonics[1].order, 12);
-  EXPECT_NEAR(with.harmonics[1].frequency_hz, 12 * f1, 1e-12 * f1);
+  EXPECT_NEAR(with.harmonics[1].frequency_hz, 12 * f1, kRoundOffRel * f1);
   // The load lines' table is untouched.
   EXPECT_EQ(with.frequency_hz, loads.frequency_hz);
   for (int k = 0; k < kDriveOutputs; ++k) {
@@ -154,7 +159,6 @@ TEST(ForcedHarmonics, LinearisedRmsAddsTheHarmonicLinesIncoherently) {
 }
 
 TEST(ForcedHarmonics, ForcedAnalysisReportsTheLinesAndTheFixedSupply) {
-  constexpr double kRoundOffRel = 1e-12;
   AnalysisCase ac;
   ac.pads = PadPreset::kRigid;
   const AnalysisReport r =
@@ -166,7 +170,7 @@ TEST(ForcedHarmonics, ForcedAnalysisReportsTheLinesAndTheFixedSupply) {
   EXPECT_NEAR(s["harmonics"]["supply_frequency_hz"].get<double>(), f1, kRoundOffRel * f1);
   // Kloss on the nominal supply: p Omega_sync / 2 pi is the supply's nominal frequency.
   const SupplyMotor supply = caseSupplyMotor(ac, m.table);
-  EXPECT_NEAR(f1, supply.nominalSupplyFrequency(), 1e-9 * f1);
+  EXPECT_NEAR(f1, supply.nominalSupplyFrequency(), kSupplyRouteRel * f1);
   const auto& lines = s["linear"]["harmonics"];
   ASSERT_EQ(lines.size(), 2u);
   for (int k = 0; k < kDriveOutputs; ++k) {
@@ -183,7 +187,7 @@ TEST(ForcedHarmonics, ForcedAnalysisReportsTheLinesAndTheFixedSupply) {
   const AnalysisReport rc =
       runAnalysis(AnalysisKind::kForced, circuit, AnalysisOptions({{"method", "linear"}, {"harmonics", "on"}}, "--"));
   EXPECT_NEAR(rc.summary["harmonics"]["supply_frequency_hz"].get<double>(), supply.nominalSupplyFrequency(),
-              1e-9 * supply.nominalSupplyFrequency());
+              kSupplyRouteRel * supply.nominalSupplyFrequency());
   // A bad value names the option.
   try {
     runAnalysis(AnalysisKind::kForced, ac, AnalysisOptions({{"method", "linear"}, {"harmonics", "yes"}}, "--"));
