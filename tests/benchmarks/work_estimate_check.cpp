@@ -4,7 +4,7 @@
 // estimate is computed first, from the same request, without any work. A benchmark program, not a
 // test (the figures depend on the machine): run it by hand, the README keeps its table.
 //
-// usage: build/tests/work_estimate_check [--quick]
+// usage: build/tests/work_estimate_check [--quick] [TEXT] (TEXT: only the runs whose label contains it)
 // Memory is compared above the baseline of a child that does nothing; below kMinComparedBytes
 // (the allocator's and the loader's own variation) and kMinComparedSeconds (start-up noise) a
 // ratio says nothing and is not counted.
@@ -118,6 +118,15 @@ std::vector<Run> runs() {
       study("study 400 linear cases (k_y x b)", stiffnessStudy(20, lin, 20), true),
       study("study 8 time-domain cases", stiffnessStudy(8, time)),
       study("study 32 time-domain cases", stiffnessStudy(32, time), true),
+      // The converter-fed drive (issue 17): the motor family, the Campbell diagram, the start-up
+      // (to 70 km/h from 5: neither run reaches it within its max-duration, so each runs it all).
+      analysis("motor, Fig. 47 family (5 x 201)", K::kMotor, withSet({}), {}),
+      analysis("motor 20 x 10000 points", K::kMotor, withSet({}),
+               {{"supply-frequency", "5,10,15,20,25,30,35,40,45,50,55,60,65,70,75,80,85,90,95,100"}, {"points", "10000"}}, true),
+      analysis("campbell 200 speeds", K::kCampbell, withSet({}), {}),
+      analysis("campbell 2000 speeds", K::kCampbell, withSet({}), {{"speeds", "1.389:33.33:2000"}}, true),
+      analysis("start-up 10 s", K::kStartUp, withSet({}), {{"max-duration", "10"}}),
+      analysis("start-up 120 s", K::kStartUp, withSet({}), {{"max-duration", "120"}, {"to-speed", "33"}}, true),
   };
 }
 
@@ -125,13 +134,15 @@ std::vector<Run> runs() {
 
 int main(int argc, char** argv) {
   wheelset::tuneAllocatorForLargeResults();  // as the server and the command line run
-  const bool quick = argc > 1 && std::strcmp(argv[1], "--quick") == 0;
+  bool quick = false;
+  std::string only;  // a part of the labels to run (all when empty)
+  for (int i = 1; i < argc; ++i) (std::strcmp(argv[i], "--quick") == 0 ? (void)(quick = true) : (void)(only = argv[i]));
   const Measured baseline = inChild([] {});
   std::printf("baseline child: %.1f MiB resident\n", baseline.peak_bytes / 1048576.0);
   std::printf("%-36s %10s %10s %6s   %10s %10s %6s\n", "work", "cpu s", "est. s", "ratio", "peak MiB", "est. MiB", "ratio");
   double worst = 1;
   for (const Run& r : runs()) {
-    if (quick && r.large) continue;
+    if ((quick && r.large) || r.label.find(only) == std::string::npos) continue;
     const WorkEstimate e = r.estimate();
     const Measured m = inChild(r.work);
     const double extra = std::max(0.0, m.peak_bytes - baseline.peak_bytes);

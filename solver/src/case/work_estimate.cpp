@@ -75,14 +75,24 @@ constexpr int kFreeMotionColumns = 10;
 // What the small analyses (modes, creep, stationary, stability, parameters) take at most.
 constexpr double kSmallAnalysisSeconds = 20e-3;
 // Campbell diagram: a controlled regime, its linearisation, eigenvalues and two harmonic
-// responses per point (0.18 ms measured, 200 speeds in 35 ms); the crossings' bisections assumed
-// at most 8 of about 25 points each; 22 columns per speed.
-constexpr double kCampbellSecondsPerPoint = 0.3e-3;
-constexpr double kCampbellCrossings = 8, kCampbellCrossingPoints = 25, kCampbellColumns = 22;
+// responses per point (work_estimate_check, 2026-12-17, beside a build: 2000 speeds in 0.35 s,
+// 0.16-0.17 ms a point); the crossings' bisections, from the default grid's 0.16 m/s to 1e-7 m/s,
+// 21 points each, assumed 4 (the reference set has 2 dry, 3 wet at mu_s 0.30); 22 columns per
+// speed. Measured against this: 200 speeds 0.046 s (estimate 0.071), 2000 speeds 0.35 s (0.40).
+constexpr double kCampbellSecondsPerPoint = 0.18e-3;
+constexpr double kCampbellCrossings = 4, kCampbellCrossingPoints = 21, kCampbellColumns = 22;
 // Start-up: one RK4 step with controller, harmonics and rough-rail loads (2 us measured: 50 s at
-// 2.5e-4 s in 0.4 s); the recorded history is 16 columns of 8 B, kept twice (series and table).
+// 2.5e-4 s in 0.4 s; work_estimate_check: 10 s in 0.12 s, 120 s in 1.1 s, with the loads' lines
+// and the critical speeds' Campbell diagram); the recorded history is 16 columns of 8 B, kept
+// twice (series and table); the loads' record of one load period on the RK4 stage grid, as the
+// forced response's (kLoadBytesPerSample), twice: the current record lives while the next one is
+// synthesised (8 MB at df 0.25 Hz, most of a short run's 10 MB measured).
 constexpr double kStartUpSecondsPerStep = 2.5e-6;
 constexpr double kStartUpColumns = 16, kStartUpBytesPerSample = 2 * 16 * 8;
+constexpr double kStartUpSmoothLoadPeriod_s = 1.0;  // the record's period on smooth rails (start_up.cpp)
+// The motor family: the torque of one point on the circuit and its table row (work_estimate_check:
+// 20 curves x 10000 points in 0.033 s, 0.15 us a point; the generic 80 ns a report cell is 4x it).
+constexpr double kMotorSecondsPerPoint = 0.15e-6;
 constexpr double kSmallAnalysisBytes = 4e6;
 
 // A case result's size: per output (name and value), the resolved case's JSON (the reference
@@ -338,7 +348,9 @@ WorkEstimate estimateAnalysis(AnalysisKind k, const AnalysisCase& c, const Analy
       const double curves = m.supply_frequencies_hz.empty() ? std::size(analyses::kFig47SupplyFrequencies_hz) + 1.0
                                                             : static_cast<double>(m.supply_frequencies_hz.size());
       const std::string driver = o.has("points") ? o.field("points") : o.field("supply-frequency");
-      return then(small(), reportCells(analyses::kMotorTableColumns * m.points * curves, driver));
+      WorkEstimate table = reportCells(analyses::kMotorTableColumns * m.points * curves, driver);
+      table.cpu_seconds = kMotorSecondsPerPoint * m.points * curves;  // the table's numbers are the torques
+      return then(small(), table);
     }
     case AnalysisKind::kCampbell: {
       const CampbellOptions co = analyses::campbellOptions(o);
@@ -351,7 +363,10 @@ WorkEstimate estimateAnalysis(AnalysisKind k, const AnalysisCase& c, const Analy
     case AnalysisKind::kStartUp: {
       const StartUpOptions so = analyses::startUpOptions(c, o);
       const double steps = so.max_duration_s / so.time_step_s, samples = so.max_duration_s * so.output_rate_hz;
-      WorkEstimate run{kStartUpSecondsPerStep * steps, kStartUpBytesPerSample * samples, 0.0, o.field("max-duration")};
+      const double load_period_s = so.rough_rails ? 1.0 / c.line_spacing_hz : kStartUpSmoothLoadPeriod_s;
+      const double load_samples = 2.0 * load_period_s / so.time_step_s;
+      WorkEstimate run{kStartUpSecondsPerStep * steps, kStartUpBytesPerSample * samples + 2 * kLoadBytesPerSample * load_samples,
+                       0.0, o.field("max-duration")};
       if (so.rough_rails) run = then(verticalLines(c, case_field, kVerticalBytesPerLine), run);
       return then(then(small(), run), reportCells(kStartUpColumns * samples, o.field("max-duration")));
     }
