@@ -55,7 +55,38 @@ def figures(cli):
     stationary = run(cli, "stationary")
     f["nominal_speed_regime_creepage"] = stationary["regimes"][0]["creepage"]
     f["hopf_point_coupling"] = run(cli, "hopf")["hopf_point"]
+    # The converter-fed drive (issue 17). The motor family under U/f constant: one breakdown torque
+    # (at the wheelset) and one slip frequency for every supply frequency up to the base one.
+    motor = run(cli, "motor")
+    f["motor_breakdown_wheelset_torque_nm"] = same(c["breakdown"]["torque_wheelset_nm"] for c in motor["curves"])
+    f["motor_breakdown_slip_frequency_hz"] = same(c["breakdown"]["slip_frequency_hz"] for c in motor["curves"])
+    # The wet rail at mu_s 0.30: the 6 f1 x first-torsion critical speed and its linearised
+    # coupling-torque amplitude.
+    wet = ("--condition", "wet", "--mu-s", "0.30")
+    crossing = [c for c in run(cli, "campbell", *wet)["crossings"] if c["order"] == 6 and c["mode"] == "torsion 1"]
+    f["wet_campbell_6f1_torsion1_speed_m_s"] = crossing[0]["speed_m_s"] if crossing else NAN
+    f["wet_campbell_6f1_torsion1_coupling_nm"] = crossing[0]["coupling_amplitude_nm"] if crossing else NAN
+    # The start-up 5 -> 70 km/h at 1.4 C_n on that rail: with anti-slip it reaches the target; without,
+    # the wheels spin.
+    start = ("start-up", *wet, "--set", "control.start_torque_ratio=1.4")
+    held = run(cli, *start, "--anti-slip", "on")["outputs"]
+    f["wet_start_up_time_to_target_s"] = held["time_to_target_s"] if held["target_reached"] else NAN
+    f["wet_start_up_anti_slip_interventions"] = held["anti_slip_interventions"]
+    f["wet_start_up_traction_force_peak_n"] = held["traction_force_peak_n"]
+    spun = run(cli, *start, "--anti-slip", "off")["outputs"]
+    f["wet_start_up_wheel_spin_speed_m_s"] = spun["final_speed_m_s"] if spun["wheel_spin"] else NAN
     return f
+
+
+NAN = float("nan")  # a figure that does not exist: it fails against any baseline
+
+
+def same(values):
+    """The one value a list holds (equal within RELATIVE_TOLERANCE), else NaN."""
+    v = list(values)
+    if not v or any(abs(x - v[0]) > RELATIVE_TOLERANCE * abs(v[0]) for x in v):
+        return NAN
+    return v[0]
 
 
 def flatten(value):
