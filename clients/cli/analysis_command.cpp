@@ -6,7 +6,9 @@
 
 #include "case_options.hpp"
 #include "common.hpp"
+#include "progress_line.hpp"
 #include "remote_client.hpp"
+#include "wheelset/numerics/progress.hpp"
 #include "vertical_common.hpp"
 #include "wheelset/numerics/validation.hpp"
 
@@ -108,7 +110,24 @@ int runAnalysisCommand(const AnalysisCommand& command, const std::vector<std::st
   for (const AnalysisCase& c : cases)
     if (!remote) checkLocalBudget(estimateAnalysis(command.kind, c, analysis), "the " + std::string(toString(command.kind)) + " analysis");
   for (const AnalysisCase& c : cases) {
-    AnalysisReport r = remote ? remote->analyse(command.kind, c, analysis) : runAnalysis(command.kind, c, analysis);
+    // Live progress on stderr from the analyses that report it (the start-up), local or a job's.
+    ProgressLine line(std::string(toString(command.kind)));
+    bool shown = false;
+    const auto show = [&](const std::string& text, bool last) {
+      line.update(text, /*force=*/last);
+      shown = true;
+    };
+    AnalysisReport r;
+    if (remote) {
+      r = remote->analyse(command.kind, c, analysis, [&](const v1::JobEvent& e) {
+        if (e.evaluations_total() > 0 && !e.message().empty())
+          show(e.message(), e.evaluations_done() >= e.evaluations_total());
+      });
+    } else {
+      const ProgressScope progress([&](const Progress& p) { show(p.message, p.done >= p.total); });
+      r = runAnalysis(command.kind, c, analysis);
+    }
+    if (shown) line.finish();
     writeTables(a, r);
     addReport(command, std::string(toString(c.pads)), std::move(r.summary), out);
   }

@@ -134,10 +134,11 @@ void RemoteClient::prepare(grpc::ClientContext& ctx, double deadline_s) const {
   if (!token_.empty()) ctx.AddMetadata("authorization", "Bearer " + token_);
 }
 
-AnalysisReport RemoteClient::analyse(AnalysisKind kind, const AnalysisCase& c, const AnalysisOptions& options) {
+AnalysisReport RemoteClient::analyse(AnalysisKind kind, const AnalysisCase& c, const AnalysisOptions& options,
+                                     const std::function<void(const v1::JobEvent&)>& on_event) {
   const v1::AnalysisRequest request = proto::toRequest(c, options);
   if (isLongAnalysis(kind, options) || detach_jobs || largeReport(kind, c, options))
-    return analyse(std::string(toString(kind)), c, options);
+    return analyse(std::string(toString(kind)), request, on_event);
   grpc::ClientContext ctx;
   prepare(ctx, kQuickCallDeadline_s);
   v1::AnalysisReport reply;

@@ -48,7 +48,9 @@ class RemoteClient {
   static RemoteClient fromArgs(const Args& a);
 
   /// One analysis of one case: a unary call, or (isLongAnalysis) a job watched to the end.
-  AnalysisReport analyse(AnalysisKind kind, const AnalysisCase& c, const AnalysisOptions& options);
+  /// A job's events (its progress) go to `on_event`.
+  AnalysisReport analyse(AnalysisKind kind, const AnalysisCase& c, const AnalysisOptions& options,
+                         const std::function<void(const v1::JobEvent&)>& on_event = {});
   /// Any analysis the server runs as a job, by name (e.g. "hopf"), watched to the end.
   AnalysisReport analyse(const std::string& analysis, const AnalysisCase& c, const AnalysisOptions& options);
   /// The same with the request as built by the caller (e.g. identify's measurements), its job's

@@ -12,6 +12,7 @@
 #include "report_message.hpp"
 #include "translate.hpp"
 #include "wheelset/numerics/cancellation.hpp"
+#include "wheelset/numerics/progress.hpp"
 #include "wheelset/optimiser/calibration_report.hpp"
 #include "wheelset/optimiser/hopf_report.hpp"
 #include "wheelset/optimiser/identification_report.hpp"
@@ -143,6 +144,11 @@ optimiser::FitMonitor fitEvents(const JobContext& ctx) {
 // Any analysis of one case (e.g. forced in the time domain), the Hopf diagram, an identification
 // or the calibration. A cancellation stops the fits at their next Ceres iteration (they keep the
 // partial report) and the others inside their integrators and loops (no result).
+// An analysis's progress as job events: per mille, at most one every half second (each is a
+// row in the job store).
+constexpr double kProgressScale = 1000;
+constexpr double kAnalysisProgressInterval_s = 0.5;
+
 v1::JobResult runAnalysisJob(const v1::StartAnalysisRequest& r, const JobContext& ctx) {
   const AnalysisSpec spec = toAnalysis(r);
   v1::JobResult result;
@@ -154,8 +160,20 @@ v1::JobResult runAnalysisJob(const v1::StartAnalysisRequest& r, const JobContext
     report = optimiser::identificationReport(spec.analysis_case, spec.measurements, spec.options, ctx.threads, fitEvents(ctx));
   else if (spec.optimiser_analysis == optimiser::kCalibrateAnalysis)
     report = optimiser::calibrationReport(spec.options, ctx.threads, fitEvents(ctx));
-  else
+  else {
+    // The analyses that report progress (the start-up) reach the job's events through the
+    // library's ambient sink (numerics/progress.hpp), in per mille of their total.
+    const ProgressScope progress(
+        [&ctx](const Progress& p) {
+          v1::JobEvent e;
+          e.set_evaluations_done(std::llround(kProgressScale * std::min(1.0, p.done / p.total)));
+          e.set_evaluations_total(static_cast<long long>(kProgressScale));
+          e.set_message(p.message);
+          ctx.progress(e);
+        },
+        kAnalysisProgressInterval_s);
     report = runAnalysis(spec.kind, spec.analysis_case, spec.options);
+  }
   proto::toMessage(report, modelVersion(), result.mutable_analysis());
   v1::JobEvent ev;
   ev.set_evaluations_done(1);

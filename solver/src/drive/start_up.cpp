@@ -11,6 +11,7 @@
 #include "wheelset/numerics/cancellation.hpp"
 #include "wheelset/numerics/integrators.hpp"
 #include "wheelset/numerics/numerical_error.hpp"
+#include "wheelset/numerics/progress.hpp"
 #include "wheelset/numerics/validation.hpp"
 
 namespace wheelset {
@@ -294,10 +295,21 @@ StartUpResult startUp(const DriveModel& base, const SupplyMotor& motor, const Tr
       if (0.5 * (z.s1 + z.s2) > o.wheel_spin_creepage) { stop = "wheel-spin"; break; }
       if (k >= max_steps) break;
     }
-    if (k % kCancellationStride == 0) checkCancelled("the start-up simulation");
+    if (k % kCancellationStride == 0) {
+      checkCancelled("the start-up simulation");
+      // Progress in speed gained towards the target (the duration limit may end it first).
+      reportProgress(std::max(0.0, y[kSpeed] - o.start_speed_m_s), o.target_speed_m_s - o.start_speed_m_s, [&] {
+        return "t = " + formatFixed(t, 1) + " s, " + formatFixed(3.6 * y[kSpeed], 1) + " of " +
+               formatFixed(3.6 * o.target_speed_m_s, 1) + " km/h, f1 = " + formatFixed(hist.supply_frequency_hz.back(), 1) +
+               " Hz";
+      });
+    }
     y = rk4Step(f, t, y, h);
   }
   const double t_end = k * h;
+  reportProgress(1.0, 1.0, [&] {
+    return "t = " + formatFixed(t_end, 1) + " s, " + formatFixed(3.6 * y[kSpeed], 1) + " km/h: " + stop;
+  });
   events.finish(hist, o.anti_slip, stop, out.events);
   StartUpOutputs& r = out.outputs;
   r = events.outputs(hist);

@@ -42,6 +42,9 @@ SupplyMotor::SupplyMotor(const KlossMotor& kloss, const SupplyParameters& s) : s
   l_ = x_n / omega_n;
   r2_ = kloss.breakdownSlip() * x_n;
   r1_ = s_.stator_resistance_ratio * x_n;
+  slip_bound_hz_ = r2_ / (2 * pi * l_);
+  const double psi_b = s_.base_phase_voltage_v / (2 * pi * s_.base_frequency_hz);
+  ck_base_ = 3.0 * s_.pole_pairs * psi_b * psi_b / (2.0 * l_);
 }
 
 double SupplyMotor::voltage(double f1_hz) const {
@@ -78,36 +81,50 @@ SupplyMotor::Breakdown SupplyMotor::breakdown(double f1_hz, double u1_v) const {
 
 double SupplyMotor::controllerBreakdownTorque(double f1_hz) const {
   requirePositive("supply_frequency", f1_hz);
-  const double psi = s_.base_phase_voltage_v / (2 * pi * std::max(f1_hz, s_.base_frequency_hz));
+  return breakdownUnchecked(f1_hz);
+}
+
+double SupplyMotor::breakdownUnchecked(double f1_hz) const {
+  if (f1_hz <= s_.base_frequency_hz) return ck_base_;
+  const double psi = s_.base_phase_voltage_v / (2 * pi * f1_hz);
   return 3.0 * s_.pole_pairs * psi * psi / (2.0 * l_);
 }
 
-double SupplyMotor::slipFrequencyFor(double torque_nm, double f1_hz) const {
-  requireFinite("torque", torque_nm);
-  const double ck = controllerBreakdownTorque(f1_hz);
+double SupplyMotor::slipUnchecked(double torque_nm, double ck) const {
   // u = L omega2 / R2 solves C u^2 - 2 C_k u + C = 0; the stable root, in the form without
   // cancellation at small C: u = C / (C_k + sqrt(C_k^2 - C^2)).
   const double u = std::abs(torque_nm) >= ck ? std::copysign(1.0, torque_nm)
                                              : torque_nm / (ck + std::sqrt(ck * ck - torque_nm * torque_nm));
-  return u * r2_ / (2 * pi * l_);
+  return u * slip_bound_hz_;
 }
+
+double SupplyMotor::slipFrequencyFor(double torque_nm, double f1_hz) const {
+  requireFinite("torque", torque_nm);
+  return slipUnchecked(torque_nm, controllerBreakdownTorque(f1_hz));
+}
+
+double SupplyMotor::slipFrequencyBound() const { return slip_bound_hz_; }
 
 double SupplyMotor::controlledFrequency(double torque_nm, double rotor_speed_rad_s) const {
   requireFinite("rotor_speed", rotor_speed_rad_s);
+  requireFinite("torque", torque_nm);
   const double f_rotor = s_.pole_pairs * rotor_speed_rad_s / (2 * pi);
-  // The flux, and so f2, depends on f1 only above the base frequency, where f2 << f1: the
-  // fixed point contracts by |df2/df1| = 2 f2 / f1 << 1.
+  const auto positive = [](double f1) {
+    requireInDomain(f1 > 0, "supply_frequency", f1,
+                    "the controller's supply frequency > 0 (rotor speed and torque give f1 = p Omega / 2 pi + f2 > 0)");
+    return f1;
+  };
+  // Below the base frequency the flux is the base one whatever f1: one pass is exact (the
+  // start-up's controller calls this in every right-hand side).
+  if (f_rotor + slip_bound_hz_ <= s_.base_frequency_hz) return positive(f_rotor + slipUnchecked(torque_nm, ck_base_));
+  // Above it the flux, and so f2, depends on f1, where f2 << f1: the fixed point contracts by
+  // |df2/df1| = 2 f2 / f1 << 1.
   constexpr double kFrequencyTol_hz = 1e-12;
   constexpr int kMaxIterations = 50;
   double f1 = std::max(f_rotor, s_.base_frequency_hz * 1e-3);
   for (int k = 0; k < kMaxIterations; ++k) {
-    const double next = f_rotor + slipFrequencyFor(torque_nm, std::max(f1, s_.base_frequency_hz * 1e-3));
-    if (std::abs(next - f1) <= kFrequencyTol_hz * std::max(1.0, std::abs(next))) {
-      f1 = next;
-      requireInDomain(f1 > 0, "supply_frequency", f1,
-                      "the controller's supply frequency > 0 (rotor speed and torque give f1 = p Omega / 2 pi + f2 > 0)");
-      return f1;
-    }
+    const double next = f_rotor + slipUnchecked(torque_nm, breakdownUnchecked(std::max(f1, s_.base_frequency_hz * 1e-3)));
+    if (std::abs(next - f1) <= kFrequencyTol_hz * std::max(1.0, std::abs(next))) return positive(next);
     f1 = next;
   }
   throw ConvergenceError("the slip-frequency controller's supply frequency (fixed point in f1)");

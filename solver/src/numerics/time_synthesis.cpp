@@ -61,6 +61,11 @@ std::vector<double> synthesise(const std::vector<double>& f, const std::vector<C
   require(phase.size() == f.size(), "lines.phase", static_cast<double>(phase.size()),
           "as many phases as frequencies (" + std::to_string(f.size()) + ")");
   for (std::size_t i = 0; i < f.size(); ++i) {
+    // The checks' field names are built only for a line that fails (a name per line per call
+    // was a tenth of a start-up's time, which synthesises a record every 4 s).
+    const bool ok = std::isfinite(f[i]) && f[i] > 0 && (i == 0 || f[i - 1] < f[i]) && std::isfinite(z[i].real()) &&
+                    std::isfinite(z[i].imag()) && std::isfinite(phase[i]);
+    if (ok) continue;
     requirePositive(indexedField("lines.frequency", i), f[i]);
     if (i > 0) requireLess(indexedField("lines.frequency", i - 1), f[i - 1], indexedField("lines.frequency", i), f[i]);
     requireFinite(indexedField("lines.amplitude", i) + ".real", z[i].real());

@@ -90,10 +90,16 @@ class SupplyMotor {
   /// The supply the slip-frequency controller sets for shaft torque C at rotor speed Omega:
   /// f1 = p Omega / 2 pi + f2(C, f1) (a fixed point in f1 through the flux, solved to 1e-12 Hz).
   double controlledFrequency(double torque_nm, double rotor_speed_rad_s) const;
+  /// The largest slip frequency the controller sets: the breakdown's, R2 / (2 pi L) (Hz).
+  double slipFrequencyBound() const;
 
  private:
   SupplyParameters s_;
   double f_nominal_ = 0, r1_ = 0, r2_ = 0, l_ = 0;
+  double slip_bound_hz_ = 0;  // R2 / (2 pi L), the breakdown slip frequency
+  double ck_base_ = 0;        // the controller model's breakdown torque up to the base frequency
+  double breakdownUnchecked(double f1_hz) const;
+  double slipUnchecked(double torque_nm, double ck) const;
 };
 
 }  // namespace wheelset

@@ -56,7 +56,8 @@ struct TorqueHarmonics {
   void validate() const;
   static TorqueHarmonics fromTable(const ParameterTable& t);
   double factor(double supply_phase_rad) const {
-    return 1.0 + order6_amplitude * std::cos(6.0 * supply_phase_rad) + order12_amplitude * std::cos(12.0 * supply_phase_rad);
+    const double c6 = std::cos(6.0 * supply_phase_rad);  // cos 12x = 2 cos^2 6x - 1: one cos call
+    return 1.0 + order6_amplitude * c6 + order12_amplitude * (2.0 * c6 * c6 - 1.0);
   }
 };
 
