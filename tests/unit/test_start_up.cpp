@@ -333,6 +333,37 @@ TEST(StartUp, OnAWetRailWithoutAntiSlipTheWheelsSpinAndWithItTheTargetIsReached)
               held.outputs.duration_s, held.outputs.anti_slip_interventions, held.outputs.min_torque_factor);
 }
 
+TEST(StartUp, AControlThatLetsTheWheelSlipFarGivesStickSlipBurstsOnTheDescendingBranch) {
+  // Dry rail at mu_s 0.25 (the adhesion limit at a creepage of about 0.03), 1.4 C_n: with the
+  // anti-slip threshold at 0.15 and no rate threshold the wheel slips deep into the descending
+  // branch before the control cuts the torque, and each re-adhesion rings the traction force; with
+  // the set's 0.06 the control holds it near the limit and no burst passes the threshold.
+  AnalysisCase c = dryCase();
+  c.static_friction = 0.25;
+  const CaseDrive s(c);
+  StartUpOptions o;
+  o.rough_rails = false;  // the bursts are the drive's, not the rails'
+  o.target_speed_m_s = 8.0;
+  ControlParameters loose = s.control();
+  loose.anti_slip_creepage = 0.15;
+  loose.anti_slip_creepage_rate_per_s = 100;
+  const StartUpResult r = startUp(s.base, s.motor, s.demand(1.4), loose, s.harmonics(), s.train(), {}, o);
+  ASSERT_TRUE(r.outputs.target_reached);
+  EXPECT_GT(r.outputs.stick_slip_bursts, 0);
+  const double threshold = 0.1 * s.demand(1.0).nominal_wheelset_torque_nm / s.base.wheelRadius();
+  EXPECT_GT(r.outputs.stick_slip_peak_amplitude_n, threshold);
+  EXPECT_GT(r.outputs.descending_branch_time_s, 0.0);
+  for (const StartUpEvent& e : r.events)
+    if (e.kind == "stick-slip") {
+      EXPECT_GT(e.amplitude_n, threshold) << e.time_s;
+      EXPECT_GT(e.duration_s, 0.0) << e.time_s;
+      EXPECT_GT(e.frequency_hz, 0.0) << e.time_s;
+    }
+  const StartUpResult held = startUp(s.base, s.motor, s.demand(1.4), s.control(), s.harmonics(), s.train(), {}, o);
+  EXPECT_EQ(held.outputs.stick_slip_bursts, 0);
+  EXPECT_LT(held.outputs.creepage_peak, r.outputs.creepage_peak);
+}
+
 TEST(StartUp, BadOptionsNameTheirField) {
   const CaseDrive s(dryCase());
   const auto run = [&](const StartUpOptions& o) {
