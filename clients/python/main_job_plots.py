@@ -8,7 +8,9 @@ thesis's published values (MODEL.md section 6) are drawn as markers labelled "th
 Each figure is a function fig_<name>(files) -> matplotlib Figure (FIGURES); a data curve carries
 its key as the Line2D's gid ("data:<key>"), a thesis marker "thesis:<what>", a reference line of
 ours "ours:<what>" (tests/e2e/main_job_plot_data.py compares every data curve with its CSV column).
-Needs only numpy and matplotlib (no server, no stubs).
+Needs only numpy and matplotlib (no server, no stubs); the converter-fed drive's figures (motor,
+Campbell diagram, start-up) are the Python client's (wheelset_client.plots, .converter_plots, which
+import without the stubs) drawn from the files, with the thesis's values added.
 """
 import json
 import math
@@ -26,6 +28,9 @@ import matplotlib.ticker as mticker  # noqa: E402
 import matplotlib.transforms as mtransforms  # noqa: E402
 import numpy as np  # noqa: E402
 
+from wheelset_client import converter_plots  # noqa: E402
+from wheelset_client import plots as client_plots  # noqa: E402
+
 DPI = 110
 PADS = ("rigid", "elastic")
 # The thesis's published figures (MODEL.md section 6; solver/include/wheelset/parameters/published.hpp).
@@ -37,6 +42,8 @@ THESIS = {
     "wheelset_on_track_hz": {"rigid": 40.0, "elastic": 36.0},
     "rail_antiresonance_hz": {"rigid": 200.0, "elastic": 150.0},
     "rebound_hz": 19.8,
+    "rotor_shaft_hz": 22.5,                      # undamped, creep-free (k_a is calibrated to it)
+    "fig47_supply_hz": (25.0, 45.0, 48.0, 50.0),  # Fig. 47: the converter-fed stand motor's family
     "nominal_speed_kmh": 71.4,
     "nominal_wheelset_torque_nm": 29443.0,
     "static_wheel_load_n": 100e3,
@@ -51,7 +58,8 @@ THESIS = {
 # Where the README explains the deviations from the thesis (section names).
 README_SECTIONS = {"modes": "The models > Torsion and bending", "track": "The models > Track",
                    "vertical": "The models > Vertical interaction",
-                   "drive": "The models > Longitudinal drive", "calibrated": "The models > Calibrated set"}
+                   "drive": "The models > Longitudinal drive", "calibrated": "The models > Calibrated set",
+                   "converter": "The models > The drive on a converter"}
 # A ratio of two line spectra is drawn only where its denominator (the linearised amplitude) is at
 # least this fraction of that spectrum's largest line: below it both lines are tiny (the 0.25 Hz
 # line carries no load, lines far above the modes are 1e-4 of the peak and less) and the ratio
@@ -930,6 +938,72 @@ def fig_pareto(d):
                    case + ("; " + "; ".join(notes) if notes else "") + f" (README: '{README_PARETO}')")
 
 
+def _thesis_at_y(ax, f, label, color="k"):
+    """A thesis frequency on a frequency y axis: a triangle on the left edge at f (y in data units)."""
+    trans = mtransforms.blended_transform_factory(ax.transAxes, ax.transData)
+    line, = ax.plot([0.012], [f], ">", transform=trans, color=color, ms=7, mec="k", mew=0.6, clip_on=False,
+                    gid=f"thesis:{label}", label=label, zorder=5)
+    return line
+
+
+def fig_motor_torque_speed(d):
+    """motor_torque_speed.csv, motor.json: the client's torque-speed family (one curve per supply
+    frequency), with the supply frequencies of the thesis's Fig. 47 at their synchronous speeds and
+    the thesis's nominal wheelset torque."""
+    s = d.json("motor.json")
+    t, _ = d.csv("motor_torque_speed.csv")
+    fig, ax, title, text = client_plots.draw_motor_torque_speed(t, s)
+    fig.set_size_inches(12, 6.5)  # the legend beside the axes, the thesis's entries in it
+    pole_pairs = s["supply_law"]["pole_pairs"]
+    fig47 = THESIS["fig47_supply_hz"]
+    label = f"thesis Fig. 47's f1 = {', '.join(f'{f:g}' for f in fig47)} Hz:\ntheir synchronous speeds"
+    for f1 in fig47:
+        _thesis_at(ax, 60 * f1 / pole_pairs, label, color="r")
+    ax.plot([0.995], [THESIS["nominal_wheelset_torque_nm"] / 1e3], "<", color="r", ms=8, mec="k", mew=0.6,
+            transform=mtransforms.blended_transform_factory(ax.transAxes, ax.transData), clip_on=False, zorder=5,
+            gid="thesis:nominal_torque",
+            label=f"thesis: nominal wheelset torque\n{THESIS['nominal_wheelset_torque_nm'] / 1e3:g} kN·m")
+    _dedup_legend(ax, loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0.0, fontsize=8)
+    ours = sorted(c["supply_frequency_hz"] for c in s["curves"])
+    missing = [f for f in fig47 if not any(abs(f - o) < 1e-9 for o in ours)]
+    text += ("; every Fig. 47 frequency drawn" if not missing
+             else f"; Fig. 47 frequencies not in the file: {', '.join(f'{f:g}' for f in missing)} Hz")
+    return _finish(fig, title, text + f" (README: {README_SECTIONS['converter']})")
+
+
+def fig_campbell(d):
+    """campbell.csv, campbell_crossings.csv, campbell.json: the client's Campbell diagram, with the
+    thesis's fixed-supply mode frequencies on the left edge and ours at the base speed beside them."""
+    s = d.json("campbell.json")
+    t, _ = d.csv("campbell.csv")
+    x, _ = d.csv("campbell_crossings.csv")
+    fig, (a1, _a2), title, text = converter_plots.draw_campbell_diagram(t, x, s)
+    colors = {ln.get_gid(): ln.get_color() for ln in a1.get_lines()}
+    v_base = s["traction_characteristic"]["base_speed_m_s"] * 3.6
+    notes = []
+    for mode, words, f, remark in (("rotor_shaft", "rotor-shaft", THESIS["rotor_shaft_hz"], " (undamped, creep-free)"),
+                                   ("torsion_1", "torsion 1", THESIS["torsion_hz"][0], ""),
+                                   ("rebound", "rebound", THESIS["rebound_hz"], "")):
+        _thesis_at_y(a1, f, f"thesis, fixed supply: {words} {f:g} Hz", colors.get(f"data:mode/{mode}", "k"))
+        ours = float(np.interp(v_base, t["speed_kmh"], t[mode + "_hz"]))
+        notes.append(f"{words} {ours:.1f} Hz vs {f:g} Hz{remark}")
+    _legend_outside(a1, fontsize=7.5)
+    text += (f"\nthesis (fixed supply; ▶ on the left edge) against ours at the base speed {v_base:.1f} km/h: "
+             + ", ".join(notes) + f" (README: {README_SECTIONS['converter']})")
+    return _finish(fig, title, text)
+
+
+def fig_start_up(d):
+    """start_up_history.csv, start_up_events.csv, start_up.json: the client's start-up history (the
+    thesis names a start-up at the adhesion limit as future work, §7.3: no published values)."""
+    s = d.json("start_up.json")
+    h, _ = d.csv("start_up_history.csv")
+    ev, _ = d.csv("start_up_events.csv")
+    fig, _, title, text = converter_plots.draw_start_up_history(h, ev, s)
+    return _finish(fig, title, text + f"; the thesis has no start-up (future work, §7.3; README: "
+                                      f"{README_SECTIONS['converter']})")
+
+
 # name -> (function, files it reads)
 FIGURES = {
     "receptance": (fig_receptance, ("receptance_torsion.csv", "receptance_bending.csv", "modes.json")),
@@ -944,6 +1018,9 @@ FIGURES = {
                       + ("forced.json",)),
     "optimisation_history": (fig_optimisation, ("optimise.json",)),
     "pareto": (fig_pareto, ("pareto.csv", "pareto.json")),
+    "motor_torque_speed": (fig_motor_torque_speed, ("motor_torque_speed.csv", "motor.json")),
+    "campbell": (fig_campbell, ("campbell.csv", "campbell_crossings.csv", "campbell.json")),
+    "start_up": (fig_start_up, ("start_up_history.csv", "start_up_events.csv", "start_up.json")),
 }
 
 

@@ -5,14 +5,17 @@ usage: main_job_plot_data.py [PATH_TO_WHEELSET]   (default build/clients/cli/whe
 
 Runs the `wheelset` program locally (no server) as scripts/main.sh does, shorter (a 2 s contact-
 force record, a 6 s forced response on 0.5 Hz lines, 2 optimiser iterations, a 4-point Pareto
-front), into a temporary directory; draws every figure of clients/python/main_job_plots.py from it
-(matplotlib Agg) and compares the x/y data of every data curve (Line2D gid "data:<key>") of every
-axis with the CSV column this test expects for that key (its own table, its own CSV reader and
-1/3-octave bands): a curve drawn from a wrong column, or a column left out, fails. Also: no empty
-axes, no axis label that is an identifier, the case in the titles, the thesis's values where
-drawn, the command line's --from-dir writing every PNG, and the Pareto plot's reference design,
-optimum and margin limit where optimise.json puts them. A last test plots a copy of the files
-with two columns swapped and checks that the comparison then fails.
+front; the converter-fed drive's motor, Campbell diagram and start-up as main.sh runs them, about
+a second), into a temporary directory; draws every figure of clients/python/main_job_plots.py
+from it (matplotlib Agg) and compares the x/y data of every data curve (Line2D gid "data:<key>")
+of every axis with the CSV column this test expects for that key (its own table, its own CSV
+reader and 1/3-octave bands): a curve drawn from a wrong column, or a column left out, fails.
+Also: no empty axes, no axis label that is an identifier, the case in the titles, the thesis's
+values where drawn (the Campbell diagram's fixed-supply mode frequencies, the motor's Fig. 47
+supply frequencies), the command line's --from-dir writing every PNG without the gRPC stubs, and
+the Pareto plot's reference design, optimum and margin limit where optimise.json puts them. A
+last test plots a copy of the files with two columns swapped and checks that the comparison then
+fails.
 """
 import csv
 import json
@@ -47,6 +50,19 @@ THESIS_BENDING_HZ = (80.3, 213.1)
 THESIS_ON_TRACK_HZ = {"rigid": 40.0, "elastic": 36.0}
 THESIS_ANTIRESONANCE_HZ = {"rigid": 200.0, "elastic": 150.0}
 THESIS_NOMINAL_SPEED_KMH = 71.4
+THESIS_NOMINAL_TORQUE_KNM = 29.443
+THESIS_FIG47_HZ = (25.0, 45.0, 48.0, 50.0)             # §6.2 Fig. 47, the converter-fed stand motor
+THESIS_FIXED_SUPPLY_MODES_HZ = (22.5, 54.5, 19.8)      # rotor-shaft, torsion, rebound
+CAMPBELL_MODES = ("rotor_shaft", "torsion_1", "torsion_2", "rebound")
+# the start-up's curves: key -> (columns of start_up_history.csv summed, factor)
+START_UP_CURVES = {"speed": (("speed_kmh",), 1.0), "supply_frequency": (("supply_frequency_hz",), 1.0),
+                   "motor_torque": (("motor_torque_wheelset_nm",), 1e-3),
+                   "demand": (("demand_wheelset_torque_nm",), 1e-3), "torque_factor": (("torque_factor",), 1.0),
+                   "mean_creepage": (("creepage_wheel1", "creepage_wheel2"), 0.5),
+                   "measured_creepage": (("measured_creepage",), 1.0),
+                   "adhesion_limit_creepage": (("adhesion_limit_creepage",), 1.0),
+                   "traction_force": (("traction_force_n",), 1e-3),
+                   "coupling_torque": (("coupling_torque_wheelset_nm",), 1e-3)}
 IDENTIFIER = re.compile(r"[a-z0-9]+_[a-z0-9]+_[a-z0-9]+")  # e.g. traction_force_rms_n
 
 
@@ -76,6 +92,11 @@ def make_main_job_files(d):
     # 4 points instead of 12 (~4 s), on optimise's problem and case so that its reference design and
     # optimum are drawn (--df 0.5 would change the objective's case, and saves nothing: 4.0 s)
     run("pareto", "--points", "4", "--out-dir", d)
+    # the drive on a converter, as main.sh runs it (each under a second)
+    to_json("motor", "motor", "--out-dir", d)
+    to_json("campbell", "campbell", "--condition", "wet", "--mu-s", "0.30", "--out-dir", d)
+    to_json("start_up", "start-up", "--condition", "wet", "--mu-s", "0.30", "--set", "control.start_torque_ratio=1.4",
+            "--out-dir", d)
 
 
 def read(path):
@@ -194,6 +215,22 @@ def expected(d):
                    "front/guidance_stiffness_n_m": (margin, t["guidance_stiffness_n_m"] / 1e6),
                    "front/coupling_damping_degree": (margin, t["coupling_damping_degree"]),
                    "front/crown_position_m": (margin, t["crown_position_m"])}
+    t = read(os.path.join(d, "motor_torque_speed.csv"))
+    e["motor_torque_speed"] = {}
+    for f1 in sorted(set(t["supply_frequency_hz"])):
+        s = t["supply_frequency_hz"] == f1
+        e["motor_torque_speed"][f"f1_{f1:.6g}_hz/torque_wheelset"] = (t["rotor_speed_rpm"][s],
+                                                                      t["torque_wheelset_nm"][s] / 1e3)
+    t = read(os.path.join(d, "campbell.csv"))
+    x = read(os.path.join(d, "campbell_crossings.csv"))
+    cd = e["campbell"] = {f"mode/{m}": (t["speed_kmh"], t[f"{m}_hz"]) for m in CAMPBELL_MODES}
+    for k in (6, 12):
+        cd[f"order{k}/frequency"] = (t["speed_kmh"], t[f"order{k}_hz"])
+        cd[f"order{k}/traction_amplitude"] = (t["speed_kmh"], t[f"order{k}_traction_amplitude_n"])
+    cd["crossings"] = (x["speed_kmh"], x["frequency_hz"])
+    t = read(os.path.join(d, "start_up_history.csv"))
+    e["start_up"] = {k: (t["time_s"], factor * sum(t[c] for c in cols))
+                     for k, (cols, factor) in START_UP_CURVES.items()}
     return e
 
 
@@ -260,7 +297,9 @@ class MainJobPlots(unittest.TestCase):
                     self.assertTrue(ax.get_ylabel(), "an axis without a label")
                     for label in (ax.get_xlabel(), ax.get_ylabel()):
                         self.assertIsNone(IDENTIFIER.search(label), f"identifier in the label {label!r}")
-                self.assertTrue(fig.axes[-1].get_xlabel())
+                # the bottom panel (a twin axis, added last, shares its parent's place)
+                low = min(ax.get_position().y0 for ax in fig.axes)
+                self.assertTrue(any(ax.get_xlabel() for ax in fig.axes if ax.get_position().y0 == low))
 
     def test_titles_state_the_case(self):
         for name in ("frf", "spectra", "contact_forces", "traction_history", "drive_spectra"):
@@ -286,6 +325,9 @@ class MainJobPlots(unittest.TestCase):
     def thesis_x(self, name):
         return {float(ln.get_xdata()[0]) for lines in self.thesis(name).values() for ln in lines}
 
+    def thesis_y(self, name):
+        return {float(ln.get_ydata()[0]) for lines in self.thesis(name).values() for ln in lines}
+
     def test_thesis_values_drawn(self):
         self.assertEqual(self.thesis_x("receptance"), set(THESIS_TORSION_HZ + THESIS_BENDING_HZ))
         self.assertEqual(self.thesis_x("frf"), set(THESIS_ON_TRACK_HZ.values()) | set(THESIS_ANTIRESONANCE_HZ.values()))
@@ -297,15 +339,39 @@ class MainJobPlots(unittest.TestCase):
             for k, v in forced[pads]["published_rms"].items():
                 self.assertEqual(mjp.THESIS["forced_rms"][pads][k], v)
         self.assertIn("thesis:traction_force_rms", self.thesis("traction_history"))
+        # the converter-fed drive: Fig. 47's supply frequencies at their synchronous speeds (60 f1 / p
+        # rpm), each with a curve of ours; the nominal torque; the fixed-supply mode frequencies
+        with open(os.path.join(self.dir, "motor.json")) as f:
+            pole_pairs = json.load(f)["supply_law"]["pole_pairs"]
+        motor = self.thesis("motor_torque_speed")
+        self.assertEqual({float(ln.get_xdata()[0]) for gid, lines in motor.items() if "Fig. 47" in gid for ln in lines},
+                         {60 * f / pole_pairs for f in THESIS_FIG47_HZ})
+        self.assertEqual(float(motor["thesis:nominal_torque"][0].get_ydata()[0]), THESIS_NOMINAL_TORQUE_KNM)
+        drawn = curves(self.figs["motor_torque_speed"])[0]
+        for f1 in THESIS_FIG47_HZ:
+            self.assertIn(f"f1_{f1:g}_hz/torque_wheelset", drawn)
+        self.assertEqual(self.thesis_y("campbell"), set(THESIS_FIXED_SUPPLY_MODES_HZ))
+
+    def test_converter_titles(self):
+        """The converter figures' titles: the case (wet rail, mu_s 0.30, the starting torque), the
+        crossings and the thesis comparison, the README section."""
+        campbell, start_up = (self.figs[n]._suptitle.get_text() for n in ("campbell", "start_up"))
+        for text in ("wet rail", "static_friction = 0.3", "3 crossings", "vs 54.5 Hz", "README"):
+            self.assertIn(text, campbell)
+        for text in ("wet rail", "control.start_torque_ratio = 1.4", "anti-slip on", "reached 70.0 km/h", "README"):
+            self.assertIn(text, start_up)
+        self.assertIn("Fig. 47", self.figs["motor_torque_speed"]._suptitle.get_text())
 
     def test_command_line_writes_every_png(self):
         out = os.path.join(self.dir, "plots")
         p = subprocess.run([sys.executable, str(REPO / "clients" / "python" / "wheelset_plots.py"), "--from-dir",
-                            self.dir, "--out-dir", out, "nominal_torque_speed", "optimisation_history", "pareto"],
+                            self.dir, "--out-dir", out, "nominal_torque_speed", "optimisation_history", "pareto",
+                            "motor_torque_speed", "campbell", "start_up"],
                            capture_output=True, text=True, timeout=120,
                            env=dict(os.environ, WHEELSET_PROTO_PYTHON="/nonexistent"))  # no stubs needed
         self.assertEqual(p.returncode, 0, p.stderr)
-        for name in ("nominal_torque_speed", "optimisation_history", "pareto"):
+        for name in ("nominal_torque_speed", "optimisation_history", "pareto", "motor_torque_speed", "campbell",
+                     "start_up"):
             with open(os.path.join(out, name + ".png"), "rb") as f:
                 self.assertEqual(f.read(8), b"\x89PNG\r\n\x1a\n")
 
@@ -346,7 +412,9 @@ class MainJobPlots(unittest.TestCase):
     def test_a_swapped_column_fails(self):
         """The comparison can fail: Q1 and Q2 swapped in a copy of a file, the traction force with
         the friction force of wheel 1 in another, the coupling damping with the crown position along
-        the Pareto front in a third."""
+        the Pareto front in a third; the motor's torque at the wheelset with the motor's own, the
+        first torsion mode with the rebound in the Campbell diagram, the measured creepage with the
+        adhesion-limit creepage in the start-up."""
         bad = os.path.join(self.dir, "swapped")
         os.makedirs(bad)
         for n in os.listdir(self.dir):
@@ -355,7 +423,10 @@ class MainJobPlots(unittest.TestCase):
         for name, a, b in (("contact_forces_rigid.csv", "q1_n", "q2_n"),
                            ("drive_spectra_linear_elastic.csv", "traction_force_amplitude_N",
                             "friction_wheel1_amplitude_N"),
-                           ("pareto.csv", "coupling_damping_degree", "crown_position_m")):
+                           ("pareto.csv", "coupling_damping_degree", "crown_position_m"),
+                           ("motor_torque_speed.csv", "torque_wheelset_nm", "torque_motor_nm"),
+                           ("campbell.csv", "torsion_1_hz", "rebound_hz"),
+                           ("start_up_history.csv", "measured_creepage", "adhesion_limit_creepage")):
             path = os.path.join(bad, name)
             with open(path) as f:
                 text = f.read().replace(a, "@").replace(b, a).replace("@", b)
@@ -364,7 +435,9 @@ class MainJobPlots(unittest.TestCase):
         files = mjp.MainJobFiles(bad)
         for fig_name, key in (("contact_forces", "rigid/q1_n/record"),
                               ("drive_spectra", "elastic/linear/traction_force"),
-                              ("pareto", "front/coupling_damping_degree")):
+                              ("pareto", "front/coupling_damping_degree"),
+                              ("motor_torque_speed", "f1_25_hz/torque_wheelset"),
+                              ("campbell", "mode/torsion_1"), ("start_up", "measured_creepage")):
             fig = mjp.FIGURES[fig_name][0](files)
             found = mismatches(fig, self.want[fig_name])
             plt.close(fig)

@@ -5,10 +5,23 @@
         r = srv.client.analyse("receptance", {"pads": "elastic"}, model="bending")
         r.table("receptance_")["frequency_hz"]
 
-The generated stubs come from $WHEELSET_PROTO_PYTHON (default <repo>/build/proto/python).
+The generated stubs come from $WHEELSET_PROTO_PYTHON (default <repo>/build/proto/python). The
+client's names load on first use, so the drawing modules (wheelset_client.plots,
+wheelset_client.converter_plots) import without grpc, protobuf or the stubs (main_job_plots.py
+draws the main job's files with them).
 """
-from .client import ANALYSIS_RPCS, Client, ServerError
-from .messages import FINAL_STATES, Report
-from .server import LocalServer, local_server
+import importlib
 
-__all__ = ["ANALYSIS_RPCS", "Client", "FINAL_STATES", "LocalServer", "Report", "ServerError", "local_server"]
+# name -> the submodule that defines it
+_NAMES = {"ANALYSIS_RPCS": "client", "Client": "client", "ServerError": "client", "FINAL_STATES": "messages",
+          "Report": "messages", "LocalServer": "server", "local_server": "server"}
+
+__all__ = sorted(_NAMES)
+
+
+def __getattr__(name):
+    if name not in _NAMES:
+        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+    value = getattr(importlib.import_module(f".{_NAMES[name]}", __name__), name)
+    globals()[name] = value
+    return value

@@ -259,7 +259,14 @@ def creep_curve(reports, path):
 def motor_torque_speed(rep, path):
     """The converter-fed motor's torque at the wheelset against rotor speed, one curve per supply
     frequency (the V/f law's U1), the breakdown points marked; train speed at ideal rolling on top."""
-    t, s = rep.table("motor_torque_speed"), rep.summary
+    fig, _, title, text = draw_motor_torque_speed(rep.table("motor_torque_speed"), rep.summary)
+    return _finish(fig, title, text, path)
+
+
+def draw_motor_torque_speed(t, s):
+    """motor_torque_speed's figure from the table (column -> array, motor_torque_speed.csv) and the
+    summary (`wheelset motor --json`): (figure, axes, title, text). Each curve's gid is
+    "data:f1_<f1 (Hz), 6 digits>_hz/torque_wheelset"; breakdown points and synchronous speeds "ours:..."."""
     law, gear, radius = s["supply_law"], s["gear_ratio"], s["reference_wheel_radius_m"]
     kmh_per_rpm = 2 * np.pi / 60 * radius / gear * 3.6
     fig, ax = plt.subplots(figsize=(10, 6))
@@ -268,11 +275,12 @@ def motor_torque_speed(rep, path):
         sel = f == curve["supply_frequency_hz"]
         b = curve["breakdown"]
         ax.plot(t["rotor_speed_rpm"][sel], t["torque_wheelset_nm"][sel] / 1e3, color=color,
+                gid=f"data:f1_{curve['supply_frequency_hz']:.6g}_hz/torque_wheelset",
                 label=f"f1 = {curve['supply_frequency_hz']:.4g} Hz, U1 = {curve['supply_voltage_v']:.0f} V")
-        ax.plot(b["rotor_speed_rpm"], b["torque_wheelset_nm"] / 1e3, "o", color=color, ms=5)
-        ax.axvline(curve["synchronous_speed_rpm"], color=color, lw=0.6, ls=":")
-    ax.axhline(0, color="k", lw=0.8)
-    ax.axhline(s["nominal_wheelset_torque_nm"] / 1e3, color="0.4", lw=0.8, ls="--")
+        ax.plot(b["rotor_speed_rpm"], b["torque_wheelset_nm"] / 1e3, "o", color=color, ms=5, gid="ours:breakdown")
+        ax.axvline(curve["synchronous_speed_rpm"], color=color, lw=0.6, ls=":", gid="ours:synchronous_speed")
+    ax.axhline(0, color="k", lw=0.8, gid="ours:zero")
+    ax.axhline(s["nominal_wheelset_torque_nm"] / 1e3, color="0.4", lw=0.8, ls="--", gid="ours:nominal_torque")
     ax.annotate(f"nominal torque {s['nominal_wheelset_torque_nm'] / 1e3:.1f} kN·m", (0.01, s["nominal_wheelset_torque_nm"] / 1e3),
                 xycoords=("axes fraction", "data"), xytext=(0, 3), textcoords="offset points", fontsize=8, color="0.3")
     ax.plot([], [], "o", color="0.3", ms=5, label="breakdown (maximum torque)")
@@ -289,7 +297,7 @@ def motor_torque_speed(rep, path):
             f"p = {law['pole_pairs']}, boost b = {law['voltage_boost']:g}, R1/X = {law['stator_resistance_ratio']:g}, "
             f"gear ratio {gear:g}; cf. thesis §6.2 Fig. 47 (25, 45, 48, 50 Hz, converter-fed stand):\n"
             "the shapes compare, not the values (the stand's motor is not the locomotive's)")
-    return _finish(fig, "Torque-speed family of the converter-fed traction motor", text, path)
+    return fig, ax, "Torque-speed family of the converter-fed traction motor", text
 
 
 # Marker and colour per state of the free motion; None: any other state.
