@@ -54,14 +54,7 @@ SupplyMotor caseSupplyMotor(const AnalysisCase& c, const ParameterTable& t) {
   return SupplyMotor(KlossMotor(MotorParameters::fromTable(t)), SupplyParameters::fromTable(t, c.stator_resistance_ratio));
 }
 
-TractionCharacteristic caseTraction(const ParameterTable& t) {
-  TractionCharacteristic d;
-  d.nominal_wheelset_torque_nm = t.get("drive.nominal_wheelset_torque", "N*m");
-  d.base_speed_m_s = t.get("drive.nominal_speed", "m/s");
-  d.demand_ratio = t.get("control.start_torque_ratio", "1");
-  namingAsTyped([&] { d.validate(); }, {{"demand", "control.start_torque_ratio"}});
-  return d;
-}
+TractionCharacteristic caseTraction(const ParameterTable& t) { return TractionCharacteristic::fromTable(t); }
 
 DriveModel caseDriveBase(const AnalysisCase& c, const ParameterTable& t, const WheelsetParameters& w) {
   DriveParameters d = DriveParameters::fromTable(t);

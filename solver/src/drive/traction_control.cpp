@@ -15,6 +15,15 @@ void TractionCharacteristic::validate() const {
           "0 < demand <= 2.5 (a fraction of the nominal torque, below the motor's breakdown)");
 }
 
+TractionCharacteristic TractionCharacteristic::fromTable(const ParameterTable& t) {
+  TractionCharacteristic d;
+  d.nominal_wheelset_torque_nm = t.get("drive.nominal_wheelset_torque", "N*m");
+  d.base_speed_m_s = t.get("drive.nominal_speed", "m/s");
+  d.demand_ratio = t.get("control.start_torque_ratio", "1");
+  namingAsTyped([&] { d.validate(); }, {{"demand", "control.start_torque_ratio"}});
+  return d;
+}
+
 double TractionCharacteristic::demand(double speed_m_s) const {
   return std::min(demand_ratio * nominal_wheelset_torque_nm, nominal_wheelset_torque_nm * base_speed_m_s / speed_m_s);
 }

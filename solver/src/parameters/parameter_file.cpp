@@ -4,6 +4,7 @@
 
 #include "wheelset/contact/creep_force.hpp"
 #include "wheelset/drive/drive_model.hpp"
+#include "wheelset/drive/start_up.hpp"
 #include "wheelset/vertical/track.hpp"
 #include "wheelset/numerics/validation.hpp"
 #include "wheelset/vertical/vertical_vehicle.hpp"
@@ -25,6 +26,12 @@ void validateParameterFile(const ParameterTable& t) {
   DriveParameters::fromTable(copy);
   MotorParameters::fromTable(copy);
   for (RailCondition c : {RailCondition::kDry, RailCondition::kWet}) PolachParameters::fromTable(copy, c);
+  // The drive on a converter (MODEL.md §5b).
+  SupplyParameters::fromTable(copy, 0.0);
+  TractionCharacteristic::fromTable(copy);
+  ControlParameters::fromTable(copy);
+  TorqueHarmonics::fromTable(copy);
+  TrainParameters::fromTable(copy);
   for (const std::string& key : copy.unusedKeys()) {
     if (kDocumentationKeys.count(key)) continue;
     throw ValidationError(copy.origin() + ":" + std::to_string(copy.entry(key).line) + " " + key, "(unknown key)",

@@ -30,6 +30,8 @@ struct TractionCharacteristic {
   double demand_ratio = 1.0;                    // r in (0, 2.5]: starting torque / C_n
 
   void validate() const;
+  /// drive.nominal_wheelset_torque, drive.nominal_speed and control.start_torque_ratio.
+  static TractionCharacteristic fromTable(const ParameterTable& t);
   /// C_d(V), N m at the wheelset.
   double demand(double speed_m_s) const;
 };
