@@ -192,7 +192,12 @@ TEST(CaseComparison, FieldDiffNamesEveryDifferingFieldAndOverrideKey) {
 // The model itself, through evaluateBatch: the same case twice differs in nothing.
 TEST(CaseComparison, IdenticalCasesGiveZeroDifferencesInEveryOutput) {
   const auto outputs = allOutputs();
-  const CaseComparison c = compareCases({AnalysisCase{}, AnalysisCase{}}, {"a", "b"}, outputs, localBatchEvaluator(2));
+  // A wet rail at mu_s 0.30: there every output exists (on a dry one the steep creep curve
+  // overdamps the first torsion mode along the traction characteristic: no 6 f1 crossing).
+  AnalysisCase wet;
+  wet.rail_condition = RailCondition::kWet;
+  wet.static_friction = 0.30;
+  const CaseComparison c = compareCases({wet, wet}, {"a", "b"}, outputs, localBatchEvaluator(2));
   EXPECT_TRUE(c.field_differences.empty());
   for (std::size_t o = 0; o < outputs.size(); ++o) {
     ASSERT_TRUE(c.cell(0, o).ok()) << info(outputs[o]).name << ": " << c.cell(0, o).error;
