@@ -14,13 +14,12 @@ wheelset_plots.py campbell draws a PNG from the server.
 """
 import json
 import os
-import subprocess
 import sys
 import tempfile
 import time
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from rpc_checks import check, csv_table, finish, logged_calls, plot_pngs, start_server, stop_server  # noqa: E402
+from rpc_checks import check, csv_table, finish, logged_calls, plot_pngs, run_command, start_store_server, stop_server  # noqa: E402
 
 CLI, SERVER, PROTO = (os.path.abspath(p) for p in sys.argv[1:4])
 PLOTS = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "clients", "python", "wheelset_plots.py")
@@ -36,9 +35,7 @@ CROSSING_REL_TOL = 1e-6    # a crossing's frequency is k f1 there (bisection to 
 
 
 def campbell(args, cwd, server=None):
-    extra = ["--server", server] if server else []
-    return subprocess.run([CLI, "campbell", *RAIL, *args, *extra], capture_output=True, text=True, cwd=cwd,
-                          timeout=COMMAND_TIMEOUT_S)
+    return run_command(CLI, "campbell", [*RAIL, *args], cwd, server, COMMAND_TIMEOUT_S)
 
 
 
@@ -80,10 +77,7 @@ if os.path.exists(crossings_table):
     check(len(rows) == len(crossings) and all(r[header.index("mode")] == c["mode"] for r, c in zip(rows, crossings)),
           f"campbell_crossings.csv: the JSON's crossings ({len(rows)} rows)")
 
-log = os.path.join(tmp, "server.log")
-proc, port = start_server([SERVER, "--listen", "127.0.0.1:0", "--store", os.path.join(tmp, "jobs.db")], log,
-                          STARTUP_TIMEOUT_S)
-address = f"127.0.0.1:{port}"
+proc, address, log = start_store_server(SERVER, tmp, STARTUP_TIMEOUT_S)
 try:
     remote = campbell(["--speeds", SPEEDS, "--json", "--out-dir", "out"], remote_dir, address)
     check(remote.returncode == 0 and remote.stdout == local.stdout,

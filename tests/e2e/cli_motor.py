@@ -21,7 +21,7 @@ import tempfile
 import time
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from rpc_checks import check, finish, start_server, stop_server  # noqa: E402
+from rpc_checks import check, finish, logged_calls, run_command, start_store_server, stop_server  # noqa: E402
 
 CLI, SERVER, PROTO = (os.path.abspath(p) for p in sys.argv[1:4])
 PLOTS = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "clients", "python", "wheelset_plots.py")
@@ -38,9 +38,7 @@ PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
 
 
 def motor(args, cwd, server=None):
-    extra = ["--server", server] if server else []
-    return subprocess.run([CLI, "motor", *args, *extra], capture_output=True, text=True, cwd=cwd,
-                          timeout=COMMAND_TIMEOUT_S)
+    return run_command(CLI, "motor", [*args], cwd, server, COMMAND_TIMEOUT_S)
 
 
 def read_csv(path):
@@ -83,10 +81,7 @@ if os.path.exists(csv_path):
               mine[-1][3] > c["synchronous_speed_rpm"],
               f"{c['supply_frequency_hz']:g} Hz: from standstill past synchronism into generating")
 
-log = os.path.join(tmp, "server.log")
-proc, port = start_server([SERVER, "--listen", "127.0.0.1:0", "--store", os.path.join(tmp, "jobs.db")], log,
-                          STARTUP_TIMEOUT_S)
-address = f"127.0.0.1:{port}"
+proc, address, log = start_store_server(SERVER, tmp, STARTUP_TIMEOUT_S)
 try:
     remote = motor(["--json", "--out-dir", "out"], remote_dir, address)
     check(remote.returncode == 0 and remote.stdout == local.stdout,
@@ -99,8 +94,7 @@ try:
     check(text_local.returncode == 0 and text_local.stdout == text_remote.stdout and
           text_local.stdout.count(" f1 ") == 4 and "breakdown" in text_local.stdout,
           f"the text print, one line per frequency: the same both ways ({text_local.stderr.strip()[-200:]})")
-    with open(log) as f:
-        calls = sum(1 for line in f if '"rpc":"MotorCharacteristic"' in line and '"code":"OK"' in line)
+    calls = logged_calls(log, "MotorCharacteristic")
     check(calls == 2, f"--server: through MotorCharacteristic ({calls} calls)")
 
     for server in (None, address):

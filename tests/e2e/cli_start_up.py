@@ -23,7 +23,7 @@ import tempfile
 import time
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from rpc_checks import check, csv_table, finish, logged_calls, plot_pngs, start_server, stop_server  # noqa: E402
+from rpc_checks import check, csv_table, finish, logged_calls, plot_pngs, run_command, start_store_server, stop_server  # noqa: E402
 
 CLI, SERVER, PROTO = (os.path.abspath(p) for p in sys.argv[1:4])
 PLOTS = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "clients", "python", "wheelset_plots.py")
@@ -41,9 +41,7 @@ LONG = ["--set", "train.trailing_mass=2e7", "--max-duration", "3600", "--output-
 
 
 def start_up(args, cwd, server=None):
-    extra = ["--server", server] if server else []
-    return subprocess.run([CLI, "start-up", *args, *extra], capture_output=True, text=True, cwd=cwd,
-                          timeout=COMMAND_TIMEOUT_S)
+    return run_command(CLI, "start-up", [*args], cwd, server, COMMAND_TIMEOUT_S)
 
 
 
@@ -85,10 +83,7 @@ check(spin.returncode == 0 and "WHEEL SPIN" in spin.stdout and "wheels spin" in 
       f"wet rail, 1.4 C_n, no anti-slip: wheel spin in the text and a warning ({spin.returncode}: "
       f"{spin.stdout.strip()[-300:]} {spin.stderr.strip()[-300:]})")
 
-log = os.path.join(tmp, "server.log")
-proc, port = start_server([SERVER, "--listen", "127.0.0.1:0", "--store", os.path.join(tmp, "jobs.db")], log,
-                          STARTUP_TIMEOUT_S)
-address = f"127.0.0.1:{port}"
+proc, address, log = start_store_server(SERVER, tmp, STARTUP_TIMEOUT_S)
 try:
     remote = start_up([*SHORT, "--json", "--out-dir", "out"], remote_dir, address)
     check(remote.returncode == 0 and remote.stdout == local.stdout and "start-up: job job-" in remote.stderr,

@@ -49,6 +49,21 @@ def start_server(args, log, timeout_s):
     sys.exit(f"the server did not start: {open(log).read()[-2000:]}")
 
 
+def start_store_server(server, tmp, timeout_s):
+    """A wheelset-server on a free loopback port with a store in `tmp`; returns (process, address,
+    log path)."""
+    log = os.path.join(tmp, "server.log")
+    proc, port = start_server([server, "--listen", "127.0.0.1:0", "--store", os.path.join(tmp, "jobs.db")], log,
+                              timeout_s)
+    return proc, f"127.0.0.1:{port}", log
+
+
+def run_command(cli, command, args, cwd, server, timeout_s):
+    """`wheelset COMMAND ARGS` in `cwd` (with --server when `server` is given), its output captured."""
+    extra = ["--server", server] if server else []
+    return subprocess.run([cli, command, *args, *extra], capture_output=True, text=True, cwd=cwd, timeout=timeout_s)
+
+
 def stop_server(proc, timeout_s):
     """SIGTERM, then SIGKILL if it has not exited within timeout_s."""
     proc.send_signal(signal.SIGTERM)

@@ -14,6 +14,13 @@ bool AnalysisOptions::flag(const std::string& name) const {
   throw ValidationError(field(name), "'" + it->second + "'", field(name) + " is true or false");
 }
 
+bool AnalysisOptions::onOff(const std::string& name, bool fallback) const {
+  const std::string v = text(name, fallback ? "on" : "off");
+  if (v == "on") return true;
+  if (v == "off") return false;
+  throw ValidationError(field(name), "'" + v + "'", field(name) + " is on or off");
+}
+
 std::string AnalysisOptions::text(const std::string& name, const std::string& fallback) const {
   const auto it = values_.find(name);
   return it == values_.end() ? fallback : it->second;

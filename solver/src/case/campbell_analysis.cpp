@@ -72,7 +72,7 @@ AnalysisReport campbell(const AnalysisCase& c, const AnalysisOptions& o) {
   const ParameterTable t = parameterTable(c);
   const DriveModel base = caseDriveBase(c, t, caseWheelset(c, t));
   const SupplyMotor motor = caseSupplyMotor(c, t);
-  const TractionCharacteristic demand = caseTraction(t);
+  const TractionCharacteristic demand = TractionCharacteristic::fromTable(t);
   const TorqueHarmonics harmonics = TorqueHarmonics::fromTable(t);
   const CampbellDiagram g = campbellDiagram(base, motor, demand, harmonics, opt);
 

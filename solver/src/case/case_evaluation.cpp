@@ -202,7 +202,7 @@ CaseEvaluation CaseEvaluator::evaluateValid(const AnalysisCase& c, const std::ve
   const CampbellCrossing* torsion_crossing = nullptr;
   double coupling_peak = 0;
   if (costs(outputs, OutputCost::kCampbellDiagram)) {
-    campbell = campbellDiagram(caseDriveBase(c, t, w), caseSupplyMotor(c, t), caseTraction(t),
+    campbell = campbellDiagram(caseDriveBase(c, t, w), caseSupplyMotor(c, t), TractionCharacteristic::fromTable(t),
                                TorqueHarmonics::fromTable(t), CampbellOptions{});
     for (const CampbellPoint& p : campbell->points)
       for (const HarmonicResponse& h : p.harmonic) coupling_peak = std::max(coupling_peak, h.coupling_amplitude_nm);

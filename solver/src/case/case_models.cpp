@@ -54,8 +54,6 @@ SupplyMotor caseSupplyMotor(const AnalysisCase& c, const ParameterTable& t) {
   return SupplyMotor(KlossMotor(MotorParameters::fromTable(t)), SupplyParameters::fromTable(t, c.stator_resistance_ratio));
 }
 
-TractionCharacteristic caseTraction(const ParameterTable& t) { return TractionCharacteristic::fromTable(t); }
-
 DriveModel caseDriveBase(const AnalysisCase& c, const ParameterTable& t, const WheelsetParameters& w) {
   DriveParameters d = DriveParameters::fromTable(t);
   d.coupling_damping_degree = c.coupling_damping_degree.value_or(d.coupling_damping_degree);

@@ -108,9 +108,7 @@ AnalysisReport forced(const AnalysisCase& c, const AnalysisOptions& o) {
   const std::string method = o.text("method", "both");
   if (method != "time" && method != "linear" && method != "both")
     throw ValidationError(o.field("method"), "'" + method + "'", o.field("method") + " is time, linear or both");
-  const std::string harmonics = o.text("harmonics", "off");
-  if (harmonics != "on" && harmonics != "off")
-    throw ValidationError(o.field("harmonics"), "'" + harmonics + "'", o.field("harmonics") + " is on or off");
+  const bool harmonics = o.onOff("harmonics", false);
   std::vector<CaseOutput> outputs = {CaseOutput::kContactForceWheel1Rms, CaseOutput::kContactForceWheel2Rms};
   if (method != "time")
     outputs.insert(outputs.end(), {CaseOutput::kTractionForceRms, CaseOutput::kMotorTorqueRms,
@@ -120,7 +118,7 @@ AnalysisReport forced(const AnalysisCase& c, const AnalysisOptions& o) {
     outputs.insert(outputs.end(), {CaseOutput::kTractionForceRmsTime, CaseOutput::kMotorTorqueRmsTime,
                                    CaseOutput::kFrictionWheel1RmsTime, CaseOutput::kFrictionWheel2RmsTime,
                                    CaseOutput::kCouplingTorqueRmsTime});
-  CaseEvaluator evaluator(/*keep_spectra=*/true, /*torque_harmonics=*/harmonics == "on");
+  CaseEvaluator evaluator(/*keep_spectra=*/true, /*torque_harmonics=*/harmonics);
   const CaseEvaluation e = evaluator.evaluate(c, outputs);
   AnalysisReport r;
   nlohmann::json& p = r.summary;

@@ -15,13 +15,6 @@ namespace {
 
 constexpr double kKmhPerMPerS = 3.6;
 
-bool onOff(const AnalysisOptions& o, const std::string& name, bool fallback) {
-  const std::string v = o.text(name, fallback ? "on" : "off");
-  if (v == "on") return true;
-  if (v == "off") return false;
-  throw ValidationError(o.field(name), "'" + v + "'", o.field(name) + " is on or off");
-}
-
 // The time at which the recorded speed first reaches V (linear between samples); NaN if never.
 double timeAtSpeed(const StartUpHistory& h, double v) {
   for (std::size_t k = 1; k < h.speed_m_s.size(); ++k)
@@ -41,9 +34,9 @@ StartUpOptions startUpOptions(const AnalysisCase& c, const AnalysisOptions& o) {
   s.max_duration_s = o.number("max-duration", s.max_duration_s);
   s.output_rate_hz = o.number("output-rate", s.output_rate_hz);
   s.burst_amplitude_n = o.number("burst-threshold", s.burst_amplitude_n);
-  s.anti_slip = onOff(o, "anti-slip", true);
-  s.harmonics = onOff(o, "harmonics", true);
-  s.rough_rails = onOff(o, "rough-rails", true);
+  s.anti_slip = o.onOff("anti-slip", true);
+  s.harmonics = o.onOff("harmonics", true);
+  s.rough_rails = o.onOff("rough-rails", true);
   s.time_step_s = c.time_step_s;
   namingAsTyped([&] { s.validate(); }, {{"start_speed", o.field("from-speed")},
                                         {"target_speed", o.field("to-speed")},
@@ -63,7 +56,7 @@ AnalysisReport startUp(const AnalysisCase& c, const AnalysisOptions& o) {
   const WheelsetParameters w = caseWheelset(c, t);
   const DriveModel base = caseDriveBase(c, t, w);
   const SupplyMotor motor = caseSupplyMotor(c, t);
-  const TractionCharacteristic demand = caseTraction(t);
+  const TractionCharacteristic demand = TractionCharacteristic::fromTable(t);
   const ControlParameters control = ControlParameters::fromTable(t);
   const TorqueHarmonics harmonics = TorqueHarmonics::fromTable(t);
   const TrainParameters train = TrainParameters::fromTable(t);

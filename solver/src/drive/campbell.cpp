@@ -86,7 +86,7 @@ CampbellPoint campbellPoint(const DriveModel& base, const SupplyMotor& motor, co
   p.supply_voltage_v = c.supply_voltage_v;
   p.creepage = c.regime.creepage;
   const LinearDrive lin = linearise(c.model, c.regime);
-  const StabilityResult st = linearStability(c.model, c.regime);
+  const StabilityResult st = linearStability(c.model, lin);
   p.mode_hz.fill(kNaN);
   p.damping_ratio.fill(kNaN);
   for (const auto& [mode, group] : assignModes(st)) {

@@ -73,7 +73,10 @@ std::string classify(const DriveModel& m, const Eigen::Matrix<std::complex<doubl
 }  // namespace
 
 StabilityResult linearStability(const DriveModel& m, const StationaryRegime& r, double critical) {
-  const LinearDrive lin = linearise(m, r);
+  return linearStability(m, linearise(m, r), critical);
+}
+
+StabilityResult linearStability(const DriveModel& m, const LinearDrive& lin, double critical) {
   Eigen::EigenSolver<Eigen::Matrix<double, 9, 9>> es(lin.a);
   if (es.info() != Eigen::Success) throw ConvergenceError("eigenvalues of the linearised drive (Eigen's QR iteration)");
   for (int k = 0; k < 9; ++k) {

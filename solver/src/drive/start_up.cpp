@@ -21,8 +21,8 @@ using std::numbers::pi;
 void TrainParameters::validate() const {
   requirePositive("train.locomotive_mass", locomotive_mass_kg);
   requireNonNegative("train.trailing_mass", trailing_mass_kg);
-  require(driven_wheelsets >= 1 && driven_wheelsets <= 64, "train.driven_wheelsets", driven_wheelsets,
-          "1 <= train.driven_wheelsets <= 64");
+  require(driven_wheelsets >= 1 && driven_wheelsets <= kMaxDrivenWheelsets, "train.driven_wheelsets", driven_wheelsets,
+          "1 <= train.driven_wheelsets <= " + std::to_string(kMaxDrivenWheelsets));
   requireNonNegative("train.resistance_a", resistance_a_n);
   requireNonNegative("train.resistance_b", resistance_b_ns_m);
   requireNonNegative("train.resistance_c", resistance_c_ns2_m2);
@@ -34,10 +34,7 @@ TrainParameters TrainParameters::fromTable(const ParameterTable& t) {
   TrainParameters p;
   p.locomotive_mass_kg = t.get("train.locomotive_mass", "kg");
   p.trailing_mass_kg = t.get("train.trailing_mass", "kg");
-  const double n = t.get("train.driven_wheelsets", "1");
-  require(n == std::round(n), "train.driven_wheelsets", n, "train.driven_wheelsets is a whole number");
-  require(n >= 1 && n <= 64, "train.driven_wheelsets", n, "1 <= train.driven_wheelsets <= 64");
-  p.driven_wheelsets = static_cast<int>(n);
+  p.driven_wheelsets = t.getCount("train.driven_wheelsets", 1, TrainParameters::kMaxDrivenWheelsets);
   p.resistance_a_n = t.get("train.resistance_a", "N");
   p.resistance_b_ns_m = t.get("train.resistance_b", "N*s/m");
   p.resistance_c_ns2_m2 = t.get("train.resistance_c", "N*s^2/m^2");
@@ -99,10 +96,8 @@ class StartUpSystem {
       phi_b_[n] = m.modeAtCrown(n);
       phi_w_[0][n] = m.modeAtWheel(n, 0);
       phi_w_[1][n] = m.modeAtWheel(n, 1);
+      zeta_[n] = m.modeDamping(n);
     }
-    zeta_[0] = 0.0;
-    // The modal damping ratios as the drive model has them (the torsion modes' damping).
-    for (int n = 1; n < 3; ++n) zeta_[n] = m.wheelset().modal_damping_ratio;
     m_t_ = train.equivalentMass() - m.drive().wheelset_mass_kg;
     require(m_t_ > 0, "train.locomotive_mass", train.locomotive_mass_kg,
             "the mass per driven wheelset exceeds the wheelset's own longitudinal mass");
@@ -230,8 +225,8 @@ StartUpResult startUp(const DriveModel& base, const SupplyMotor& motor, const Tr
   control.validate();
   harmonics.validate();
   train.validate();
-  // The creep law at the train's instantaneous speed: the model is used for its modal data, its
-  // coupling and guidance coefficients and its creep law (whose speed enters as an argument).
+  // The model gives its modal data, its coupling and guidance coefficients and its creep law
+  // (whose speed enters as an argument: the train's instantaneous one); its own speed is unused.
   const DriveModel& m = base;
   const StartUpSystem sys(m, motor, demand, control, harmonics, train, o);
   // The loads' record: one load period 1/df of the lines, with the step rounded down to a whole

@@ -10,7 +10,8 @@ namespace wheelset {
 using std::numbers::pi;
 
 void SupplyParameters::validate() const {
-  require(pole_pairs >= 1 && pole_pairs <= 12, "motor.pole_pairs", pole_pairs, "1 <= motor.pole_pairs <= 12");
+  require(pole_pairs >= 1 && pole_pairs <= kMaxPolePairs, "motor.pole_pairs", pole_pairs,
+          "1 <= motor.pole_pairs <= " + std::to_string(kMaxPolePairs));
   requirePositive("motor.base_frequency", base_frequency_hz);
   requirePositive("motor.base_phase_voltage", base_phase_voltage_v);
   requireFinite("motor.voltage_boost", voltage_boost);
@@ -21,10 +22,7 @@ void SupplyParameters::validate() const {
 
 SupplyParameters SupplyParameters::fromTable(const ParameterTable& t, double stator_resistance_ratio) {
   SupplyParameters s;
-  const double p = t.get("motor.pole_pairs", "1");
-  require(p == std::round(p), "motor.pole_pairs", p, "motor.pole_pairs is a whole number");
-  require(p >= 1 && p <= 12, "motor.pole_pairs", p, "1 <= motor.pole_pairs <= 12");
-  s.pole_pairs = static_cast<int>(p);
+  s.pole_pairs = t.getCount("motor.pole_pairs", 1, kMaxPolePairs);
   s.base_frequency_hz = t.get("motor.base_frequency", "Hz");
   s.base_phase_voltage_v = t.get("motor.base_phase_voltage", "V");
   s.voltage_boost = t.get("motor.voltage_boost", "1");

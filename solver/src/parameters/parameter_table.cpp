@@ -117,6 +117,13 @@ const ParameterEntry& ParameterTable::entry(const std::string& key) const {
   return it->second;
 }
 
+int ParameterTable::getCount(const std::string& key, int lo, int hi) const {
+  const double v = get(key, "1");
+  require(v == std::round(v), key, v, key + " is a whole number");
+  require(v >= lo && v <= hi, key, v, std::to_string(lo) + " <= " + key + " <= " + std::to_string(hi));
+  return static_cast<int>(v);
+}
+
 double ParameterTable::get(const std::string& key, std::string_view unit, bool allow_inf) const {
   const ParameterEntry& e = entry(key);
   const std::string where = origin_ + ":" + std::to_string(e.line) + " " + key;

@@ -19,6 +19,8 @@ class AnalysisOptions {
   bool has(const std::string& name) const { return values_.count(name) != 0; }
   /// A flag is given as "true" / "false" (or "" meaning true).
   bool flag(const std::string& name) const;
+  /// A switch given as "on" / "off" (`fallback` when absent).
+  bool onOff(const std::string& name, bool fallback) const;
   std::string text(const std::string& name, const std::string& fallback) const;
   double number(const std::string& name, double fallback) const;  // finite
   int integer(const std::string& name, int fallback) const;

@@ -38,10 +38,6 @@ DriveModel caseDriveBase(const AnalysisCase& c, const ParameterTable& t, const W
 /// motor of caseDriveBase.
 SupplyMotor caseSupplyMotor(const AnalysisCase& c, const ParameterTable& t);
 
-/// The traction characteristic of the set (drive.nominal_wheelset_torque, drive.nominal_speed,
-/// control.start_torque_ratio).
-TractionCharacteristic caseTraction(const ParameterTable& t);
-
 /// The operating point resolved: static friction, speed, the model there and its regime.
 struct OperatingPointResult {
   double static_friction = 0;  // mu_s = mu_0 in use

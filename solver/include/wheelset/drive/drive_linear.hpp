@@ -56,6 +56,8 @@ struct StabilityResult {
 /// `critical_damping_ratio`: |Re lambda| at or below it times |lambda| (oscillatory modes) or
 /// times the largest |lambda| (real modes) counts as zero real part.
 StabilityResult linearStability(const DriveModel& m, const StationaryRegime& r, double critical_damping_ratio = 1e-7);
+/// The same from a linearisation the caller already has (linearise(m, r)).
+StabilityResult linearStability(const DriveModel& m, const LinearDrive& lin, double critical_damping_ratio = 1e-7);
 
 /// Frequency response of the outputs to the wheel loads, H(f) = C (i w I - A)^-1 B + D, by
 /// the eigen-decomposition of A (done once): each frequency costs O(states x outputs). If the

@@ -136,6 +136,7 @@ class DriveModel {
   double guidanceDamping() const { return c_y_; }
   /// Torsion modal data: omega_n (rad/s), zeta_n, mode values at the crown and the wheels.
   double modeFrequency(int n) const { return omega_[n]; }
+  double modeDamping(int n) const { return zeta_[n]; }
   double modeAtCrown(int n) const { return phi_b_[n]; }
   double modeAtWheel(int n, int wheel) const { return phi_w_[wheel][n]; }
   /// Wheel-1 minus wheel-2 rotation (rad) of a state: the twist of the axle between the wheels.

@@ -43,6 +43,7 @@ namespace wheelset {
 struct TrainParameters {
   double locomotive_mass_kg = 120000;
   double trailing_mass_kg = 600000;
+  static constexpr int kMaxDrivenWheelsets = 64;  // a long multiple unit
   int driven_wheelsets = 6;
   double resistance_a_n = 8000;          // A, whole train
   double resistance_b_ns_m = 200;        // B

@@ -31,7 +31,8 @@
 namespace wheelset {
 
 struct SupplyParameters {
-  int pole_pairs = 2;                   // p >= 1
+  static constexpr int kMaxPolePairs = 12;  // beyond any traction motor (24 poles)
+  int pole_pairs = 2;                   // p in [1, kMaxPolePairs]
   double base_frequency_hz = 56.23;     // f_b > 0, end of the constant-flux range
   double base_phase_voltage_v = 1000;   // U_b > 0 (scales the circuit's impedances only)
   double voltage_boost = 0.0;           // b = U(0) / U_b in [0, 1)

@@ -36,6 +36,9 @@ class ParameterTable {
   /// Value of `key`, which must exist with unit `unit`. `allow_inf` admits +inf (e.g. a
   /// flat transverse radius); NaN never passes. Marks the key as used.
   double get(const std::string& key, std::string_view unit, bool allow_inf = false) const;
+  /// A dimensionless count (unit "1"): a whole number in [lo, hi], ValidationError naming the key
+  /// otherwise (e.g. pole pairs, driven wheelsets).
+  int getCount(const std::string& key, int lo, int hi) const;
   bool contains(const std::string& key) const { return entries_.count(key) != 0; }
   const ParameterEntry& entry(const std::string& key) const;
   const std::map<std::string, ParameterEntry>& entries() const { return entries_; }
