@@ -7,13 +7,16 @@
 
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <cmath>
 #include <numbers>
 #include <string>
 
 #include "converter_case.hpp"
 #include "rejected_field.hpp"
+#include "wheelset/case/analyses.hpp"
 #include "wheelset/drive/campbell.hpp"
+#include "wheelset/numerics/cancellation.hpp"
 
 namespace wheelset {
 namespace {
@@ -217,6 +220,32 @@ TEST(Campbell, BadOptionsNameTheirField) {
   o = CampbellOptions{};
   o.speeds = 3;
   EXPECT_EQ(run(o), "");
+}
+
+TEST(Campbell, ACancelledTokenStopsTheDiagramBetweenSpeeds) {
+  const CaseDrive s(wetCase());
+  std::atomic<int> calls{0};
+  constexpr int kCancelAtCall = 5;  // the fifth speed of 200: well inside the grid
+  const CancellationToken token;
+  token.setProbe([&] { return ++calls >= kCancelAtCall; }, "the test's probe");
+  const CancellationScope scope(&token);
+  EXPECT_THROW(campbellDiagram(s.base, s.motor, s.demand(1.0), TorqueHarmonics{}, CampbellOptions{}), CancelledError);
+  EXPECT_EQ(calls.load(), kCancelAtCall);  // one check per speed: stopped there, not after the grid
+}
+
+TEST(Campbell, TheAnalysisRefusesMoreSpeedsThanItsBoundBeforeAnyWork) {
+  AnalysisCase c;
+  c.rail_condition = RailCondition::kWet;
+  c.static_friction = 0.30;
+  constexpr int kFarTooMany = 1000000;  // beyond the analysis's bound and the diagram's own
+  const AnalysisOptions too_many({{"speeds", "1.4:30:" + std::to_string(kFarTooMany)}}, "--");
+  std::string field;
+  try {
+    runAnalysis(AnalysisKind::kCampbell, c, too_many);
+  } catch (const ValidationError& e) {
+    field = e.field();
+  }
+  EXPECT_EQ(field.rfind("--speeds", 0), 0u) << field;
 }
 
 }  // namespace
