@@ -14,6 +14,7 @@ packages=(
   openmpi-bin libopenmpi-dev
   python3-grpcio python3-numpy python3-matplotlib python3-protobuf
   clang-14 libclang-rt-14-dev
+  auto-07p gfortran
 )
 
 missing=()

@@ -150,3 +150,41 @@ set_tests_properties(e2e.cli_start_up PROPERTIES LABELS "e2e;server" TIMEOUT 120
 add_test(NAME regression.readme_figures
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/regression/check_figures.py $<TARGET_FILE:wheelset>)
 set_tests_properties(regression.readme_figures PROPERTIES LABELS "regression" TIMEOUT 600)
+
+# AUTO-07p (Debian's auto-07p) as an independent check of the continuation library: AUTO's
+# objects linked with our equations file (tests/support/auto07p/drive.c) and the drive model's
+# right-hand side behind a C shim; run_auto_drive.py continues the reference regime's equilibria
+# and its cycles in zeta_a and writes the cycle branch to the build tree (AUTO's own error, NTST
+# 200 against 100, below 1e-5). Only when the package is installed (scripts/install_deps.sh
+# installs it) and gfortran links its objects.
+set(WHEELSET_AUTO07P_DIR /usr/lib/auto-07p CACHE PATH "AUTO-07p's directory (lib/*.o, libauto_c.a)")
+find_path(WHEELSET_AUTO07P_INCLUDE_DIR auto_f2c.h)
+find_program(WHEELSET_GFORTRAN gfortran)
+if(WHEELSET_AUTO07P_INCLUDE_DIR AND WHEELSET_GFORTRAN AND EXISTS ${WHEELSET_AUTO07P_DIR}/lib/libauto_c.a)
+  enable_language(C)
+  execute_process(COMMAND ${WHEELSET_GFORTRAN} -print-file-name=libgfortran.so
+                  OUTPUT_VARIABLE WHEELSET_LIBGFORTRAN OUTPUT_STRIP_TRAILING_WHITESPACE)
+  # AUTO's library objects, as cmds.make links them ($(AUTO_DIR)/lib/*.o -lauto_c).
+  file(GLOB WHEELSET_AUTO07P_OBJECTS ${WHEELSET_AUTO07P_DIR}/lib/*.o)
+  set(auto_support ${CMAKE_CURRENT_SOURCE_DIR}/support/auto07p)
+  add_library(wheelset_auto07p_shim STATIC ${auto_support}/drive_rhs_shim.cpp)
+  target_include_directories(wheelset_auto07p_shim PUBLIC ${auto_support})
+  target_link_libraries(wheelset_auto07p_shim PUBLIC wheelset_solver)
+  add_executable(wheelset_auto_drive ${auto_support}/drive.c ${WHEELSET_AUTO07P_OBJECTS})
+  target_include_directories(wheelset_auto_drive SYSTEM PRIVATE ${WHEELSET_AUTO07P_INCLUDE_DIR})
+  # AUTO's interface passes every user function arguments it does not use.
+  set_source_files_properties(${auto_support}/drive.c PROPERTIES COMPILE_OPTIONS -Wno-unused-parameter)
+  # AUTO's objects are built with -fopenmp (libgomp) and need the Fortran runtime.
+  target_link_libraries(wheelset_auto_drive PRIVATE wheelset_auto07p_shim ${WHEELSET_AUTO07P_DIR}/lib/libauto_c.a
+                        ${WHEELSET_LIBGFORTRAN} -fopenmp)
+  set_target_properties(wheelset_auto_drive PROPERTIES LINKER_LANGUAGE CXX)
+  add_executable(wheelset_auto_drive_info ${auto_support}/drive_case_info.cpp)
+  target_link_libraries(wheelset_auto_drive_info PRIVATE wheelset_auto07p_shim)
+  add_test(NAME auto07p.drive_cycles
+           COMMAND /usr/bin/python3 ${auto_support}/run_auto_drive.py --auto-exe $<TARGET_FILE:wheelset_auto_drive>
+                   --info-exe $<TARGET_FILE:wheelset_auto_drive_info> --auto-dir ${WHEELSET_AUTO07P_DIR}
+                   --out ${CMAKE_CURRENT_BINARY_DIR}/auto07p/drive_cycles.csv --mesh-check --max-mesh-difference 1e-5)
+  set_tests_properties(auto07p.drive_cycles PROPERTIES LABELS "auto07p" TIMEOUT 600)
+else()
+  message(STATUS "AUTO-07p not found (auto-07p, gfortran): the auto07p.drive_cycles check is not built")
+endif()
