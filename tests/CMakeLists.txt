@@ -185,6 +185,16 @@ if(WHEELSET_AUTO07P_INCLUDE_DIR AND WHEELSET_GFORTRAN AND EXISTS ${WHEELSET_AUTO
                    --info-exe $<TARGET_FILE:wheelset_auto_drive_info> --auto-dir ${WHEELSET_AUTO07P_DIR}
                    --out ${CMAKE_CURRENT_BINARY_DIR}/auto07p/drive_cycles.csv --mesh-check --max-mesh-difference 1e-5)
   set_tests_properties(auto07p.drive_cycles PROPERTIES LABELS "auto07p" TIMEOUT 600)
+  # The undamped drive at mu_s 0.25 (kappa 2): its two coexisting stable cycles at zero damping,
+  # the torsion cycle from its Hopf point in zeta_t and the rebound cycle from its one in zeta_y.
+  foreach(parameter zeta_t zeta_y)
+    add_test(NAME auto07p.undamped_cycles_${parameter}
+             COMMAND /usr/bin/python3 ${auto_support}/run_auto_drive.py --auto-exe $<TARGET_FILE:wheelset_auto_drive>
+                     --info-exe $<TARGET_FILE:wheelset_auto_drive_info> --auto-dir ${WHEELSET_AUTO07P_DIR}
+                     --case undamped --parameter ${parameter}
+                     --out ${CMAKE_CURRENT_BINARY_DIR}/auto07p/undamped_cycles_${parameter}.csv)
+    set_tests_properties(auto07p.undamped_cycles_${parameter} PROPERTIES LABELS "auto07p" TIMEOUT 600)
+  endforeach()
 else()
   message(STATUS "AUTO-07p not found (auto-07p, gfortran): the auto07p.drive_cycles check is not built")
 endif()

@@ -8,7 +8,8 @@
  * V (wheelset_drive_rhs.h); PAR(11) is AUTO's period. PAR(12), PAR(13) (pvls): half peak-to-peak
  * of the rebound x (m) and of the twist u (rad) over the stored mesh of a periodic solution.
  * The case comes from the environment: WHEELSET_AUTO_UNDAMPED (0/1), WHEELSET_AUTO_MU (<= 0 or
- * unset: the static friction of the nominal adhesion limit), WHEELSET_AUTO_KAPPA (default 2). */
+ * unset: the static friction of the nominal adhesion limit), WHEELSET_AUTO_KAPPA (default 2), and
+ * the start's damping WHEELSET_AUTO_ZETA_A, _ZETA_Y, _ZETA_T (default: the case's). */
 
 #include <pthread.h>
 #include <stdio.h>
@@ -60,19 +61,17 @@ int func(integer ndim, const doublereal* u, const integer* icp, const doublereal
   }
   scaled_rhs(u, par, f, ijac >= 1 ? dfdu : NULL);
   if (ijac >= 2) {
-    /* df/dPAR(k), k = 1..5: central differences (the model is rebuilt per parameter vector);
-     * one-sided at a modal damping ratio within a step of 0, which the model refuses below 0
-     * (negative zeta_a and zeta_y the shim extends to: wheelset_drive_rhs.h). */
+    /* df/dPAR(k), k = 1..5: central differences (the model is rebuilt per parameter vector; the
+     * shim extends it to negative damping: wheelset_drive_rhs.h). */
     for (k = 0; k < WHEELSET_DRIVE_PARAMETERS; ++k) {
       double p[WHEELSET_DRIVE_PARAMETERS], fp[WHEELSET_DRIVE_STATES], fm[WHEELSET_DRIVE_STATES];
       const double h = 1e-6 * (1.0 + fabs(par[k]));
-      const double lo = (k == 2 && par[k] - h < 0) ? par[k] : par[k] - h;
       for (i = 0; i < WHEELSET_DRIVE_PARAMETERS; ++i) p[i] = par[i];
       p[k] = par[k] + h;
       scaled_rhs(u, p, fp, NULL);
-      p[k] = lo;
+      p[k] = par[k] - h;
       scaled_rhs(u, p, fm, NULL);
-      for (i = 0; i < WHEELSET_DRIVE_STATES; ++i) dfdp[i + ndim * k] = (fp[i] - fm[i]) / (par[k] + h - lo);
+      for (i = 0; i < WHEELSET_DRIVE_STATES; ++i) dfdp[i + ndim * k] = (fp[i] - fm[i]) / (2 * h);
     }
   }
   return 0;
@@ -83,8 +82,10 @@ int stpnt(integer ndim, doublereal t, doublereal* u, doublereal* par) {
   (void)t;
   pthread_once(&drive_once, drive_setup);
   for (i = 0; i < WHEELSET_DRIVE_PARAMETERS; ++i) par[i] = drive_case.par[i];
-  /* The start of the damped case's coupling branch unless the environment gives zeta_a. */
+  /* The case's damping unless the environment gives the start of a branch. */
   par[0] = env_number("WHEELSET_AUTO_ZETA_A", par[0]);
+  par[1] = env_number("WHEELSET_AUTO_ZETA_Y", par[1]);
+  par[2] = env_number("WHEELSET_AUTO_ZETA_T", par[2]);
   for (i = 0; i < ndim; ++i) u[i] = 0.0;
   return 0;
 }

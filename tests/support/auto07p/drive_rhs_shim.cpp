@@ -142,10 +142,12 @@ int evaluate(const double* par, const double* y, double* dy, double* dfdy);
 }
 
 extern "C" int wheelset_drive_rhs(const double* par, const double* y, double* dy, double* dfdy) {
-  // Below zero damping (AUTO's steps may pass zeta = 0, where the model refuses a damping degree):
-  // f is affine in zeta_a and in zeta_y (c_a and c_y enter linearly, and each is proportional to
-  // its degree), so f(zeta) = f(0) + zeta / zeta_1 (f(zeta_1) - f(0)) extends it exactly.
-  for (int k = 0; k < 2; ++k) {
+  // Below zero damping (AUTO's steps may pass zeta = 0, where the model refuses a damping degree
+  // or ratio): f is affine in zeta_a, zeta_y and zeta_t (c_a and c_y enter linearly, each
+  // proportional to its degree; the elastic modes' damping terms 2 zeta_t omega_n v_n, with the
+  // modes independent of the damping), so f(zeta) = f(0) + zeta / zeta_1 (f(zeta_1) - f(0))
+  // extends it exactly.
+  for (int k = 0; k < 3; ++k) {
     if (par[k] >= 0) continue;
     constexpr double kOne = 0.1;
     constexpr int n = WHEELSET_DRIVE_STATES;

@@ -6,21 +6,24 @@ right-hand side behind drive_rhs_shim.cpp) non-interactively in a temporary dire
 own driver would (constants in fort.2, restart solutions in fort.3; branches in fort.7,
 solutions in fort.8, diagnostics in fort.9):
 
-  1. equilibria of the case's stationary regime in PAR(1) = zeta_a from the start value (0.1,
-     stable) down to 0: AUTO's Hopf points (HB), with their frequency from the period AUTO starts
-     the cycles with;
+  1. equilibria of the case's stationary regime in a damping parameter (--parameter: PAR(1) =
+     zeta_a by default, from 0.1, stable, down to 0; from 0 upwards when it starts at 0): AUTO's
+     Hopf points (HB), with their frequency from the period AUTO starts the cycles with;
   2. the periodic orbits from the first HB (IPS=2): period, amplitudes, stability (Floquet
      multipliers, fort.9) and AUTO's special points (LP: fold of cycles, PD, TR) along the branch,
-     with user points (UZ) at round values of zeta_a for comparisons.
+     with user points (UZ) at the multiples of 0.0005 below the Hopf point, for comparisons.
+The Hopf point's criticality follows from AUTO's branch: the cycles on the side where the critical
+pair is unstable (fewer stable eigenvalues of the equilibrium) mean supercritical (l1 < 0).
 
 Amplitudes are half peak-to-peak over AUTO's piecewise-polynomial solution (its NCOL + 1 stored
 points per mesh interval, Lagrange-interpolated on a fine grid): traction T = 2 k_y x + 2 c_y x'
 (c_y = zeta_y sqrt(2 k_y m_w)), rebound x, twist u. Writes the cycle branch as CSV
-(zeta_a, period_s, traction_amplitude_n, rebound_amplitude_m, stable, label, ...) and a JSON
-summary beside it (the Hopf point, the special points, the run time).
+(zeta_a, period_s, traction_amplitude_n, rebound_amplitude_m, stable, label, ...; the first column
+is named after --parameter) and a JSON summary beside it (the Hopf point, the special points,
+the run time).
 
 Usage: run_auto_drive.py --auto-exe EXE --info-exe EXE --out CSV [--case reference|undamped]
-       [--mu MU] [--kappa K] [--ntst N] [--mesh-check [--max-mesh-difference D]] [--keep DIR]
+       [--parameter zeta_a|zeta_y|zeta_t] [--start Z] [--mu MU] [--kappa K] [--ntst N] [--mesh-check [--max-mesh-difference D]] [--keep DIR]
 Exit status 0 when the branch is found and plausible (the checks printed), 1 otherwise.
 """
 
@@ -42,8 +45,14 @@ PAR_NAMES = {1: "zeta_a", 2: "zeta_y", 3: "zeta_t", 4: "mu_s", 5: "V", 11: "T", 
 STATE_NAMES = {1: "u", 2: "wm", 3: "q1", 4: "q2", 5: "v0", 6: "v1", 7: "v2", 8: "x", 9: "xd"}
 # AUTO's point types (fort.7 TY, fort.8 ITP mod 10).
 TYPE_NAMES = {1: "BP", 2: "LP", 3: "HB", 4: "", -4: "UZ", 5: "LP", 6: "BP", 7: "PD", 8: "TR", 9: "EP", -9: "MX"}
-# Round values of zeta_a where AUTO stores a solution (UZR) for comparisons.
-USER_POINTS = [0.012, 0.0115, 0.011, 0.0105, 0.01, 0.009, 0.008, 0.007, 0.006, 0.005, 0.004, 0.003, 0.002, 0.001]
+PARAMETERS = {"zeta_a": 1, "zeta_y": 2, "zeta_t": 3}
+# Spacing of the round parameter values where AUTO stores a cycle (UZR) for comparisons.
+USER_POINT_STEP = 0.0005
+
+
+def user_points(hopf_value):
+    n = int(math.floor(hopf_value / USER_POINT_STEP - 1e-9))
+    return [round(k * USER_POINT_STEP, 10) for k in range(n, 0, -1)]
 
 
 def constants(**kw):
@@ -120,41 +129,50 @@ def read_solutions(path):
     return sols
 
 
-def read_multipliers(path):
-    """fort.9: Floquet multipliers per (branch, |point|), in AUTO's order (the trivial 1 included)."""
-    out = {}
-    pat = re.compile(r"^\s*(-?\d+)\s+(-?\d+)\s+Multiplier\s+\d+\s+(\S+)\s+(\S+)\s+Abs\. Val\.\s+(\S+)")
+def matching_lines(path, pattern):
+    """The matches of a regular expression on the lines of an AUTO file."""
+    pat = re.compile(pattern)
     with open(path) as f:
         for line in f:
             m = pat.match(line)
             if m:
-                key = (abs(int(m.group(1))), abs(int(m.group(2))))
-                out.setdefault(key, []).append(complex(number(m.group(3)), number(m.group(4))))
+                yield m
+
+
+def read_multipliers(path):
+    """fort.9: Floquet multipliers per (branch, |point|), in AUTO's order (the trivial 1 included)."""
+    out = {}
+    for m in matching_lines(path, r"^\s*(-?\d+)\s+(-?\d+)\s+Multiplier\s+\d+\s+(\S+)\s+(\S+)\s+Abs\. Val\."):
+        key = (abs(int(m.group(1))), abs(int(m.group(2))))
+        out.setdefault(key, []).append(complex(number(m.group(3)), number(m.group(4))))
     # A point's multipliers may be printed more than once (steps retried): keep the last 9.
     return {k: v[-STATES:] for k, v in out.items()}
 
 
-def lagrange_extrema(t, values, ncol, sub=16):
-    """Max and min of AUTO's piecewise polynomial (degree ncol per mesh interval, ncol + 1 points)."""
-    vmax, vmin = -math.inf, math.inf
+def read_stable_counts(path):
+    """fort.9 of an equilibrium run: the number of stable eigenvalues per |point| (the last print)."""
+    return {abs(int(m.group(1))): int(m.group(2))
+            for m in matching_lines(path, r"^\s*-?\d+\s+(-?\d+)\s+Eigenvalues\s*:\s*Stable:\s*(\d+)")}
+
+
+def lagrange_extrema(values, ncol, sub=16):
+    """Max and min of AUTO's piecewise polynomial (degree ncol per mesh interval, its ncol + 1
+    stored points equally spaced in the interval), evaluated sub times finer."""
     s = np.linspace(0.0, 1.0, sub * ncol + 1)
     nodes = np.linspace(0.0, 1.0, ncol + 1)
-    # Lagrange basis on the nodes, evaluated at s: weights[i, j] = l_j(s_i).
+    # Lagrange basis on the nodes at s: w[i, j] = l_j(s_i).
     w = np.ones((len(s), ncol + 1))
     for j in range(ncol + 1):
         for m in range(ncol + 1):
             if m != j:
                 w[:, j] *= (s - nodes[m]) / (nodes[j] - nodes[m])
-    n_int = (len(t) - 1) // ncol
-    for k in range(n_int):
-        seg = values[k * ncol:k * ncol + ncol + 1]
-        v = w @ seg
-        vmax = max(vmax, float(v.max()))
-        vmin = min(vmin, float(v.min()))
-    return vmax, vmin
+    n_int = (len(values) - 1) // ncol
+    segments = np.array([values[k * ncol:k * ncol + ncol + 1] for k in range(n_int)])
+    v = segments @ w.T
+    return float(v.max()), float(v.min())
 
 
-def cycle_row(sol, info, branch_row, multipliers):
+def cycle_row(sol, info, branch_row, multipliers, par_index=1):
     par = sol["par"]
     y0 = np.array(info["equilibrium"])
     scale = np.array(info["scale"])
@@ -164,7 +182,7 @@ def cycle_row(sol, info, branch_row, multipliers):
     traction = 2 * k_y * y[:, 7] + 2 * c_y * y[:, 8]
 
     def amp(v):
-        hi, lo = lagrange_extrema(sol["t"], v, sol["ncol"])
+        hi, lo = lagrange_extrema(v, sol["ncol"])
         return 0.5 * (hi - lo)
 
     mult = multipliers.get((abs(sol["br"]), abs(sol["pt"])), [])
@@ -173,7 +191,7 @@ def cycle_row(sol, info, branch_row, multipliers):
     stable = branch_row["pt"] < 0 if branch_row else (max(abs(z) for z in nontrivial) < 1 if nontrivial else None)
     label = TYPE_NAMES.get(sol["ty"], str(sol["ty"]))
     return {
-        "zeta_a": par[0],
+        "p": par[par_index - 1],
         "period_s": par[10],
         "traction_amplitude_n": amp(traction),
         "rebound_amplitude_m": amp(y[:, 7]),
@@ -188,13 +206,13 @@ def cycle_row(sol, info, branch_row, multipliers):
     }
 
 
-COLUMNS = ["zeta_a", "period_s", "traction_amplitude_n", "rebound_amplitude_m", "stable", "label", "auto_type",
+COLUMNS = ["p", "period_s", "traction_amplitude_n", "rebound_amplitude_m", "stable", "label", "auto_type",
            "auto_label", "frequency_hz", "twist_amplitude_rad", "max_nontrivial_multiplier_abs"]
 
 
-def write_csv(path, rows):
+def write_csv(path, rows, parameter="zeta_a"):
     with open(path, "w") as f:
-        f.write(",".join(COLUMNS) + "\n")
+        f.write(",".join(parameter if c == "p" else c for c in COLUMNS) + "\n")
         for r in rows:
             cells = []
             for c in COLUMNS:
@@ -209,16 +227,15 @@ def write_csv(path, rows):
 
 
 def cycle_branch(exe, workdir, info, env, ntst, hopf_label, eq_solutions, par_index=1, ds=0.0005, dsmax=0.01,
-                 nmx=400, npr=5, uzr=None, uzstop=None):
+                 nmx=1500, npr=5, uzr=None, uzstop=None):
     consts = constants(IPS=2, IRS=hopf_label, ICP=[par_index, 11, 12, 13], NTST=ntst, NMX=nmx, NPR=npr, DS=ds,
-                       DSMAX=dsmax, UZR=uzr if uzr is not None else {1: USER_POINTS},
-                       UZSTOP=uzstop if uzstop is not None else {1: [0.0, 0.5]})
+                       DSMAX=dsmax, UZR=uzr or {}, UZSTOP=uzstop if uzstop is not None else {par_index: [0.0, 0.5]})
     out, elapsed = run_auto(exe, workdir, consts, restart=eq_solutions, env=env)
     branch = read_branch(os.path.join(workdir, "fort.7"))
     sols = read_solutions(os.path.join(workdir, "fort.8"))
     mults = read_multipliers(os.path.join(workdir, "fort.9"))
     by_label = {r["lab"]: r for r in branch if r["lab"] > 0}
-    rows = [cycle_row(s, info, by_label.get(s["lab"]), mults) for s in sols]
+    rows = [cycle_row(s, info, by_label.get(s["lab"]), mults, par_index) for s in sols]
     return rows, branch, out, elapsed
 
 
@@ -231,7 +248,9 @@ def main():
     ap.add_argument("--case", choices=["reference", "undamped"], default="reference")
     ap.add_argument("--mu", type=float, default=None, help="static friction (default: nominal adhesion limit)")
     ap.add_argument("--kappa", type=float, default=2.0)
-    ap.add_argument("--zeta-start", type=float, default=0.1, help="zeta_a of the equilibria's start")
+    ap.add_argument("--parameter", choices=sorted(PARAMETERS), default="zeta_a", help="the continuation parameter")
+    ap.add_argument("--start", type=float, default=None,
+                    help="the parameter at the equilibria's start (default: the case's, 0.1 or 0 undamped)")
     ap.add_argument("--ntst", type=int, default=200)
     ap.add_argument("--mesh-check", action="store_true", help="also run with NTST/2 and report the differences")
     ap.add_argument("--max-mesh-difference", type=float, default=None,
@@ -241,81 +260,96 @@ def main():
 
     undamped = 1 if a.case == "undamped" else 0
     mu = a.mu if a.mu is not None else (0.25 if undamped else 0.0)
+    pi = PARAMETERS[a.parameter]
+    name = a.parameter
     t_start = time.monotonic()
     info = json.loads(subprocess.run([a.info_exe, str(undamped), repr(mu), repr(a.kappa)], check=True,
                                      stdout=subprocess.PIPE, text=True).stdout)
+    start = a.start if a.start is not None else info["par"][pi - 1]
     env = dict(os.environ, OMP_NUM_THREADS="1", WHEELSET_AUTO_UNDAMPED=str(undamped), WHEELSET_AUTO_MU=repr(mu),
-               WHEELSET_AUTO_KAPPA=repr(a.kappa), WHEELSET_AUTO_ZETA_A=repr(a.zeta_start))
+               WHEELSET_AUTO_KAPPA=repr(a.kappa))
+    env["WHEELSET_AUTO_" + name.upper()] = repr(start)
     workdir = a.keep or tempfile.mkdtemp(prefix="auto07p_drive_")
     os.makedirs(workdir, exist_ok=True)
     os.makedirs(os.path.dirname(os.path.abspath(a.out)), exist_ok=True)
-    summary = {"case": a.case, "auto_dir": a.auto_dir, "ntst": a.ntst, "ncol": 4, "epsl": 1e-10, "epsu": 1e-10,
-               "epss": 1e-8, "info": info}
+    summary = {"case": a.case, "parameter": name, "start": start, "auto_dir": a.auto_dir, "ntst": a.ntst, "ncol": 4,
+               "epsl": 1e-10, "epsu": 1e-10, "epss": 1e-8, "info": info}
+    summary_path = os.path.splitext(a.out)[0] + ".json"
     try:
-        # 1. Equilibria in zeta_a, downward from the start.
-        _, t_eq = run_auto(a.auto_exe, workdir, constants(NTST=a.ntst, DS=-0.001 if a.zeta_start > 0 else 0.001),
-                           env=env)
-        eq_branch = read_branch(os.path.join(workdir, "fort.7"))
+        # 1. Equilibria in the parameter: down from a positive start, up from 0.
+        _, t_eq = run_auto(a.auto_exe, workdir, constants(ICP=[pi], NTST=a.ntst, DS=-0.001 if start > 0 else 0.001,
+                                                          UZSTOP={pi: [0.0, 0.5]}), env=env)
         eq_sols = read_solutions(os.path.join(workdir, "fort.8"))
-        shutil.copy(os.path.join(workdir, "fort.7"), os.path.join(workdir, "b.eq"))
-        shutil.copy(os.path.join(workdir, "fort.8"), os.path.join(workdir, "s.eq"))
-        shutil.copy(os.path.join(workdir, "fort.9"), os.path.join(workdir, "d.eq"))
+        eq_branch = read_branch(os.path.join(workdir, "fort.7"))
+        stable_counts = read_stable_counts(os.path.join(workdir, "fort.9"))
+        for ext in ("7", "8", "9"):
+            shutil.copy(os.path.join(workdir, "fort." + ext), os.path.join(workdir, "eq." + ext))
         hopf = [s for s in eq_sols if s["ty"] == 3]
         summary["equilibria_seconds"] = t_eq
-        summary["equilibrium_points"] = [{"zeta_a": s["par"][0], "type": TYPE_NAMES.get(s["ty"], str(s["ty"])),
+        summary["equilibrium_points"] = [{name: s["par"][pi - 1], "type": TYPE_NAMES.get(s["ty"], str(s["ty"])),
                                           "label": s["lab"]} for s in eq_sols]
         if not hopf:
-            print("run_auto_drive: no Hopf point on the equilibria from zeta_a = %g" % a.zeta_start)
+            print("run_auto_drive: no Hopf point on the equilibria from %s = %g" % (name, start))
             summary["hopf"] = []
-            with open(os.path.splitext(a.out)[0] + ".json", "w") as f:
+            with open(summary_path, "w") as f:
                 json.dump(summary, f, indent=1)
             return 1
-        summary["hopf"] = [{"zeta_a": s["par"][0], "period_s": s["par"][10],
-                            "frequency_hz": 1.0 / s["par"][10] if s["par"][10] else None, "label": s["lab"]}
-                           for s in hopf]
+        summary["hopf"] = []
+        for s in hopf:
+            # The critical pair's unstable side: the neighbouring point with fewer stable eigenvalues.
+            pt = next(abs(r["pt"]) for r in eq_branch if r["lab"] == s["lab"])
+            before, after = stable_counts.get(pt - 1), stable_counts.get(pt + 1)
+            pts = {abs(r["pt"]): r["values"][0] for r in eq_branch}
+            side = None
+            if before is not None and after is not None and before != after and pt - 1 in pts:
+                fewer_before = before < after
+                before_lower = pts[pt - 1] < s["par"][pi - 1]
+                side = "below" if fewer_before == before_lower else "above"
+            summary["hopf"].append({name: s["par"][pi - 1], "period_s": s["par"][10],
+                                    "frequency_hz": 1.0 / s["par"][10] if s["par"][10] else None, "label": s["lab"],
+                                    "critical_pair_unstable": side})
         for h in summary["hopf"]:
-            print("HB: zeta_a = %.10g, frequency %.8g Hz (AUTO label %d)" % (h["zeta_a"], h["frequency_hz"], h["label"]))
+            print("HB: %s = %.10g, frequency %.8g Hz (AUTO label %d); the critical pair is unstable %s it" %
+                  (name, h[name], h["frequency_hz"], h["label"], h["critical_pair_unstable"]))
 
         # 2. Cycles from the first Hopf point.
         h = hopf[0]
+        hopf_value = h["par"][pi - 1]
+        uzr = {pi: user_points(hopf_value)}
         rows, branch, _, t_cyc = cycle_branch(a.auto_exe, workdir, info, env, a.ntst, h["lab"],
-                                              os.path.join(workdir, "s.eq"))
-        for name in ("fort.7", "fort.8", "fort.9"):
-            shutil.copy(os.path.join(workdir, name), os.path.join(workdir, name.replace("fort.", "cyc.")))
-        hb_row = {"zeta_a": h["par"][0], "period_s": h["par"][10], "traction_amplitude_n": 0.0,
-                  "rebound_amplitude_m": 0.0, "stable": None, "label": "HB", "auto_type": "HB",
+                                              os.path.join(workdir, "eq.8"), par_index=pi, uzr=uzr)
+        for ext in ("7", "8", "9"):
+            shutil.copy(os.path.join(workdir, "fort." + ext), os.path.join(workdir, "cyc." + ext))
+        hb_row = {"p": hopf_value, "period_s": h["par"][10], "traction_amplitude_n": 0.0,
+                  "rebound_amplitude_m": 0.0, "stable": "", "label": "HB", "auto_type": "HB",
                   "auto_label": h["lab"], "frequency_hz": 1.0 / h["par"][10], "twist_amplitude_rad": 0.0,
                   "max_nontrivial_multiplier_abs": float("nan")}
         # AUTO's first stored cycle is the Hopf point itself (amplitude 0): the HB row replaces it.
         rows = [hb_row] + [r for r in rows if r["traction_amplitude_n"] > 0]
-        hb_row["stable"] = ""
-        write_csv(a.out, rows)
+        write_csv(a.out, rows, name)
         summary["cycles_seconds"] = t_cyc
-        summary["special_points"] = [r for r in rows if r["label"] in ("LP", "PD", "TR", "BP")]
-        # Direction of the branch: cycles below zeta_H (where the equilibrium is unstable) and
-        # stable = supercritical (l1 < 0); above it and unstable = subcritical.
+        summary["special_points"] = [dict(r, **{name: r["p"]}) for r in rows if r["label"] in ("LP", "PD", "TR", "BP")]
         first = rows[1] if len(rows) > 1 else None
         if first:
-            below = first["zeta_a"] < h["par"][0]
-            summary["branch_direction"] = "decreasing zeta_a" if below else "increasing zeta_a"
+            below = first["p"] < hopf_value
+            summary["branch_direction"] = "decreasing " + name if below else "increasing " + name
             summary["first_cycles_stable"] = first["stable"]
-            summary["criticality"] = ("supercritical (l1 < 0)" if below and first["stable"] else
-                                      "subcritical (l1 > 0)" if (not below) and not first["stable"] else
-                                      "undetermined")
+            side = summary["hopf"][0]["critical_pair_unstable"]
+            summary["criticality"] = ("undetermined" if side is None else
+                                      "supercritical (l1 < 0)" if (side == "below") == below else "subcritical (l1 > 0)")
         summary["rows"] = len(rows)
 
         mesh_ok = True
         if a.mesh_check:
             coarse, _, _, t_c = cycle_branch(a.auto_exe, workdir, info, env, a.ntst // 2, h["lab"],
-                                             os.path.join(workdir, "s.eq"))
-            fine_uz = {round(r["zeta_a"], 12): r for r in rows if r["auto_type"] == "UZ"}
+                                             os.path.join(workdir, "eq.8"), par_index=pi, uzr=uzr)
+            fine_uz = {round(r["p"], 9): r for r in rows if r["auto_type"] == "UZ"}
             diffs = []
             for r in coarse:
-                f = fine_uz.get(round(r["zeta_a"], 12))
+                f = fine_uz.get(round(r["p"], 9))
                 if f is None or r["auto_type"] != "UZ":
                     continue
-                diffs.append({"zeta_a": r["zeta_a"],
-                              "period_rel": abs(r["period_s"] / f["period_s"] - 1),
+                diffs.append({name: r["p"], "period_rel": abs(r["period_s"] / f["period_s"] - 1),
                               "traction_rel": abs(r["traction_amplitude_n"] / f["traction_amplitude_n"] - 1),
                               "rebound_rel": abs(r["rebound_amplitude_m"] / f["rebound_amplitude_m"] - 1)})
             summary["mesh_check"] = {"ntst_coarse": a.ntst // 2, "seconds": t_c, "points": diffs}
@@ -326,15 +360,14 @@ def main():
                 print("run_auto_drive: the mesh check exceeds %g" % a.max_mesh_difference)
                 mesh_ok = False
         summary["total_seconds"] = time.monotonic() - t_start
-        with open(os.path.splitext(a.out)[0] + ".json", "w") as f:
+        with open(summary_path, "w") as f:
             json.dump(summary, f, indent=1, default=str)
 
-        print("cycles: %d rows, zeta_a %.6g .. %.6g, AUTO %.2f s + %.2f s (total %.2f s); %s" %
-              (len(rows), min(r["zeta_a"] for r in rows), max(r["zeta_a"] for r in rows), t_eq, t_cyc,
-               summary["total_seconds"], a.out))
+        print("cycles: %d rows, AUTO %.2f s + %.2f s (total %.2f s); %s" %
+              (len(rows), t_eq, t_cyc, summary["total_seconds"], a.out))
         for r in summary["special_points"]:
-            print("%s: zeta_a = %.10g, period %.10g s, traction amplitude %.8g N" %
-                  (r["label"], r["zeta_a"], r["period_s"], r["traction_amplitude_n"]))
+            print("%s: %s = %.10g, period %.10g s, traction amplitude %.8g N" %
+                  (r["label"], name, r[name], r["period_s"], r["traction_amplitude_n"]))
         print("criticality:", summary.get("criticality"))
         ok = len(rows) >= 3 and all(r["period_s"] > 0 and math.isfinite(r["traction_amplitude_n"]) for r in rows)
         return 0 if ok and mesh_ok else 1

@@ -41,9 +41,9 @@ typedef struct {
 int wheelset_drive_setup(int undamped, double mu_s, double kappa, wheelset_drive_case* out);
 
 /* dy = f(y, par); when dfdy is not NULL also df/dy (column-major, 9 x 9, from dual numbers).
- * Thread-safe (models are cached per parameter vector). Returns 0, or -1. f is affine in zeta_a
- * and in zeta_y, and is extended so below 0 (where the model refuses a damping degree): AUTO's
- * steps may pass zeta = 0. */
+ * Thread-safe (models are cached per parameter vector). Returns 0, or -1. f is affine in zeta_a,
+ * zeta_y and zeta_t, and is extended so below 0 (where the model refuses a damping degree or
+ * ratio): AUTO's steps may pass zeta = 0. */
 int wheelset_drive_rhs(const double* par, const double* y, double* dy, double* dfdy);
 
 /* Traction force to the bogie T = 2 k_y x + 2 c_y x' at y, par. */
