@@ -44,8 +44,10 @@ configure_file(${CMAKE_CURRENT_SOURCE_DIR}/wheelset_build_info.hpp.in
 #   contact     Hertz contact, Kalker coefficients, creep-force law
 #   vertical    track, roughness, vehicle, wheel-rail vertical interaction
 #   drive       motor, drive model, stationary regimes, linearised and time-domain responses
+#   continuation  equilibria and periodic orbits continued in parameters: Hopf and fold points,
+#               Floquet multipliers, folds of cycles, period doubling, two-parameter curves
 #   case        the analysis case (the description every front-end shares) and its evaluation
-set(WHEELSET_SOLVER_FAMILIES numerics parameters wheelset contact vertical drive case)
+set(WHEELSET_SOLVER_FAMILIES numerics parameters wheelset contact vertical drive continuation case)
 set(WHEELSET_SOLVER_GLOBS)
 foreach(family ${WHEELSET_SOLVER_FAMILIES})
   list(APPEND WHEELSET_SOLVER_GLOBS ${CMAKE_CURRENT_SOURCE_DIR}/src/${family}/*.cpp)

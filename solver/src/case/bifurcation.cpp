@@ -1,0 +1,199 @@
+#include "wheelset/case/bifurcation.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "wheelset/case/case_models.hpp"
+#include "wheelset/drive/drive_free_motion.hpp"
+#include "wheelset/numerics/validation.hpp"
+
+namespace wheelset {
+
+using namespace continuation;
+
+void BifurcationRequest::validate() const {
+  require(!parameter.empty(), "bifurcation.parameter", NAN, "bifurcation.parameter names a case field or parameter key");
+  requireFinite("bifurcation.from", from);
+  requireFinite("bifurcation.to", to);
+  require(from != to, "bifurcation.to", to, "bifurcation.to differs from bifurcation.from (" + formatValue(from) + ")");
+  if (!second.empty()) {
+    require(second != parameter, "bifurcation.second", NAN, "bifurcation.second differs from bifurcation.parameter");
+    requireFinite("bifurcation.second_from", second_from);
+    requireFinite("bifurcation.second_to", second_to);
+    require(second_from != second_to, "bifurcation.second_to", second_to,
+            "bifurcation.second_to differs from bifurcation.second_from (" + formatValue(second_from) + ")");
+  }
+  if (simulation_perturbation) requirePositive("bifurcation.perturbation", *simulation_perturbation);
+  require(max_cycle_branches >= 0 && max_cycle_branches <= 16, "bifurcation.max_cycle_branches", max_cycle_branches,
+          "0 <= bifurcation.max_cycle_branches <= 16");
+  equilibria.validate("bifurcation.equilibria");
+  cycles.validate("bifurcation.cycles");
+  shooting.validate("bifurcation.shooting");
+}
+
+namespace {
+
+bool isDampingDegree(const std::string& name) {
+  return name == "coupling_damping_degree" || name == "guidance_damping_degree";
+}
+
+// The damping degree the parameter sets, applied after the case is built: it acts even where the
+// case says --undamped (which zeroes every degree it does not name).
+DriveModel withDegree(const DriveModel& m, const std::string& name, double value) {
+  DriveParameters d = m.drive();
+  (name == "coupling_damping_degree" ? d.coupling_damping_degree : d.guidance_damping_degree) = value;
+  return m.withDrive(d);
+}
+
+OperatingPointResult caseOperatingPoint(const AnalysisCase& c) {
+  const ParameterTable t = parameterTable(c);
+  return resolveOperatingPoint(c, caseDriveBase(c, t, caseWheelset(c, t)));
+}
+
+AnalysisCase caseAt(AnalysisCase c, const std::string& parameter, const std::string& second, const Parameters& p) {
+  c.set(parameter, p.primary);
+  if (!second.empty()) c.set(second, p.secondary);
+  return c;
+}
+
+}  // namespace
+
+DriveFamily caseDriveFamily(const AnalysisCase& c, const std::string& parameter, const std::string& second) {
+  c.validate();
+  const bool fast = isDampingDegree(parameter) && (second.empty() || isDampingDegree(second));
+  if (fast) {
+    // The regime does not depend on the damping: build the case once, change the degrees only.
+    const auto base = std::make_shared<const DriveModel>(caseOperatingPoint(c).model);
+    return [base, parameter, second](const Parameters& p) {
+      DriveModel m = withDegree(*base, parameter, p.primary);
+      return second.empty() ? m : withDegree(m, second, p.secondary);
+    };
+  }
+  return [c, parameter, second](const Parameters& p) {
+    AnalysisCase at = caseAt(c, parameter, second, p);
+    at.validate();
+    DriveModel m = caseOperatingPoint(at).model;
+    if (isDampingDegree(parameter)) m = withDegree(m, parameter, p.primary);
+    if (isDampingDegree(second)) m = withDegree(m, second, p.secondary);
+    return m;
+  };
+}
+
+namespace {
+
+ContinuationOptions bounded(ContinuationOptions o, double from, double to) {
+  o.parameter_min = std::min(from, to);
+  o.parameter_max = std::max(from, to);
+  o.direction = to > from ? +1 : -1;
+  return o;
+}
+
+// The cycle a time simulation reaches from the regime at p perturbed by `perturbation`, both
+// ways along the branch through it (the reverse half first, reversed).
+CycleBranch simulatedCycleBranch(const DriveSystem& sys, const StationaryRegime& regime, const Parameters& p,
+                                 double perturbation, const ContinuationOptions& o, const ShootingOptions& so) {
+  FreeMotionOptions fm;
+  fm.perturbation = perturbation;
+  const FreeMotionResult f = freeMotion(*sys.model(p), regime, fm);
+  requireInDomain(f.cycle.exists && f.cycle.frequency_hz > 0, "bifurcation.perturbation", perturbation,
+                  "the free motion from the regime perturbed by it ends on a limit cycle (it " + f.cycle.state + ")");
+  const Cycle start = correctCycle(sys, f.final_state, 1.0 / f.cycle.frequency_hz, p, so);
+  ContinuationOptions back = o;
+  back.direction = -o.direction;
+  CycleBranch reverse = continueCycles(sys, start, back, so);
+  CycleBranch forward = continueCycles(sys, start, o, so);
+  CycleBranch joined;
+  for (auto it = reverse.cycles.rbegin(); it != reverse.cycles.rend(); ++it) joined.cycles.push_back(*it);
+  const std::size_t offset = joined.cycles.size() - 1;  // the start, shared
+  for (auto k : reverse.special) joined.special.push_back(reverse.cycles.size() - 1 - k);
+  for (std::size_t k = 1; k < forward.cycles.size(); ++k) joined.cycles.push_back(forward.cycles[k]);
+  for (auto k : forward.special)
+    if (k > 0) joined.special.push_back(offset + k);
+  std::sort(joined.special.begin(), joined.special.end());
+  joined.end = forward.end;
+  return joined;
+}
+
+}  // namespace
+
+BifurcationDiagram bifurcationDiagram(const AnalysisCase& c, const BifurcationRequest& r) {
+  r.validate();
+  c.validate();
+  BifurcationDiagram d;
+  d.parameter = r.parameter;
+  d.second = r.second;
+  const Parameters p0{r.from, r.second.empty() ? 0.0 : r.second_from};
+  const DriveSystem sys(caseDriveFamily(c, r.parameter, r.second), r.parameter, r.second);
+  const OperatingPointResult op = caseOperatingPoint(caseAt(c, r.parameter, r.second, p0));
+  d.speed_m_s = op.speed_m_s;
+  d.equilibria = continueEquilibria(sys, toVector(op.regime.state), p0, bounded(r.equilibria, r.from, r.to));
+  const ContinuationOptions cycle_options = bounded(r.cycles, r.from, r.to);
+  for (std::size_t k : d.equilibria.special) {
+    const EquilibriumPoint& e = d.equilibria.points[k];
+    if (e.event != EquilibriumEvent::kHopf) continue;
+    if (static_cast<int>(d.cycle_branches.size()) >= r.max_cycle_branches) break;
+    d.cycle_branches.push_back({static_cast<int>(k), continueCyclesFromHopf(sys, e, cycle_options, r.shooting)});
+  }
+  if (r.simulation_perturbation)
+    d.cycle_branches.push_back(
+        {-1, simulatedCycleBranch(sys, op.regime, p0, *r.simulation_perturbation, cycle_options, r.shooting)});
+  if (!r.second.empty()) {
+    TwoParameterOptions two;
+    two.secondary_min = std::min(r.second_from, r.second_to);
+    two.secondary_max = std::max(r.second_from, r.second_to);
+    two.curve = cycle_options;
+    for (std::size_t k : d.equilibria.special)
+      if (d.equilibria.points[k].event == EquilibriumEvent::kHopf)
+        d.hopf_curves.push_back(continueHopfCurve(sys, d.equilibria.points[k], two));
+    for (const auto& b : d.cycle_branches)
+      for (std::size_t k : b.branch.special)
+        if (b.branch.cycles[k].event == CycleEvent::kFold)
+          d.fold_curves.push_back(continueCycleFoldCurve(sys, b.branch.cycles[k], two, r.shooting));
+  }
+  return d;
+}
+
+CoexistenceMargin coexistenceMargin(const AnalysisCase& c) {
+  const double degree = caseOperatingPoint(c).model.drive().coupling_damping_degree;
+  // The Hopf point of the coupling damping between the design's degree and none: the
+  // equilibrium branch (the regime does not change with the degree, only its stability).
+  constexpr double kHighestDegree = 0.5;  // well above any coupling's (0.1 in the set)
+  BifurcationRequest r;
+  r.parameter = "coupling_damping_degree";
+  r.from = kHighestDegree;
+  r.to = 0.0;
+  r.max_cycle_branches = 1;
+  r.equilibria.max_step = 0.02;
+  const DriveSystem sys(caseDriveFamily(c, r.parameter), r.parameter);
+  const Parameters p0{r.from, 0.0};
+  const OperatingPointResult op = caseOperatingPoint(caseAt(c, r.parameter, "", p0));
+  const EquilibriumBranch eq = continueEquilibria(sys, toVector(op.regime.state), p0, bounded(r.equilibria, r.from, r.to));
+  CoexistenceMargin m;
+  const EquilibriumPoint* hopf = nullptr;  // the first from above: where the regime loses stability
+  for (std::size_t k : eq.special)
+    if (eq.points[k].event == EquilibriumEvent::kHopf) {
+      hopf = &eq.points[k];
+      break;
+    }
+  if (!hopf) {
+    // Stable (or unstable) at every degree: the margin is the degree itself, or -1 when unstable.
+    m.margin = eq.points.front().stable() ? degree : -1.0;
+    return m;
+  }
+  m.hopf_degree = hopf->parameters.primary;
+  m.first_lyapunov = hopf->first_lyapunov;
+  double boundary = m.hopf_degree;
+  if (hopf->first_lyapunov > 0) {
+    // Subcritical: the unstable cycles live above the Hopf point and fold back into stable ones.
+    const CycleBranch b = continueCyclesFromHopf(sys, *hopf, bounded(r.cycles, 0.0, kHighestDegree), r.shooting);
+    for (std::size_t k : b.special)
+      if (b.cycles[k].event == CycleEvent::kFold) {
+        m.fold_degree = std::max(m.fold_degree, b.cycles[k].parameters.primary);
+      }
+    boundary = std::max(boundary, m.fold_degree);
+  }
+  m.margin = degree - boundary;
+  return m;
+}
+
+}  // namespace wheelset
