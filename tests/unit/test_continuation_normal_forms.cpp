@@ -83,6 +83,33 @@ class BautinForm : public DynamicalSystem {
   double omega_;
 };
 
+// Two oscillators, the second driven by the first's energy: z1' = (mu + i w1) z1 - z1 |z1|^2,
+// z2' = (nu + a |z1|^2 + i w2) z2 - z2 |z2|^2 (z1 = x1 + i y1, z2 = x2 + i y2; mu = primary,
+// nu = secondary). On the cycle |z1|^2 = mu, z2 = 0 the z2 plane is linear with exponents
+// nu + a mu +- i w2: a Neimark-Sacker point at mu = -nu / a.
+class DrivenOscillators : public DynamicalSystem {
+ public:
+  DrivenOscillators(double w1, double w2, double a) : w1_(w1), w2_(w2), a_(a) {}
+  int dimension() const override { return 4; }
+  Vector rhs(const Vector& x, const Parameters& p, Matrix* jacobian) const override {
+    const double rho1 = x[0] * x[0] + x[1] * x[1], rho2 = x[2] * x[2] + x[3] * x[3];
+    const double g1 = p.primary - rho1, g2 = p.secondary + a_ * rho1 - rho2;
+    Vector f(4);
+    f << g1 * x[0] - w1_ * x[1], w1_ * x[0] + g1 * x[1], g2 * x[2] - w2_ * x[3], w2_ * x[2] + g2 * x[3];
+    if (jacobian) {
+      jacobian->resize(4, 4);
+      *jacobian << g1 - 2 * x[0] * x[0], -w1_ - 2 * x[0] * x[1], 0, 0,  //
+          w1_ - 2 * x[0] * x[1], g1 - 2 * x[1] * x[1], 0, 0,             //
+          2 * a_ * x[0] * x[2], 2 * a_ * x[1] * x[2], g2 - 2 * x[2] * x[2], -w2_ - 2 * x[2] * x[3],
+          2 * a_ * x[0] * x[3], 2 * a_ * x[1] * x[3], w2_ - 2 * x[2] * x[3], g2 - 2 * x[3] * x[3];
+    }
+    return f;
+  }
+
+ private:
+  double w1_, w2_, a_;
+};
+
 // Lur'e: x' = y, y' = z, z' = -alpha z - beta y - x + x^2; alpha = primary, beta = secondary.
 class LureSystem : public DynamicalSystem {
  public:
@@ -249,6 +276,8 @@ TEST(NormalFormSystems, ExactJacobiansMatchDifferences) {
   }
   for (const Vector& x : {vec({0, 0, 0}), vec({0.7, -0.3, 0.5}), vec({-0.4, 1.2, -0.9})})
     for (double alpha : {0.6, 1.0}) expectExactJacobian(LureSystem(), x, {alpha, 1.0});
+  for (const Vector& x : {vec({0, 0, 0, 0}), vec({0.6, -0.2, 0.3, 0.5}), vec({-0.9, 0.4, -0.7, 0.1})})
+    for (double mu : {-0.3, 0.2}) expectExactJacobian(DrivenOscillators(2.0, 1.3, 1.0), x, {mu, -0.2});
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -566,6 +595,60 @@ TEST(LureSystem, HopfAtAlphaOneThenPeriodDoublingThenTheDoubledCycle) {
   Vector last = orbit.states[orbit.states.size() - 2];
   rk4(last, orbit.time_s.back() - orbit.time_s[orbit.time_s.size() - 2]);
   EXPECT_LT((last - start).norm(), 1e-8);
+}
+
+// ---------------------------------------------------------------------------------------------
+// A Neimark-Sacker point in closed form: the driven oscillators' cycle |z1|^2 = mu, period
+// T = 2 pi / w1, multipliers 1, exp(-2 mu T) and exp((nu + a mu +- i w2) T).
+
+// The test function |m| - 1 = exp((nu + a mu) T) - 1 is smooth, located to 1e-10 of the step; the
+// RK4 map's transverse exponent is off by ~(w2 h)^4 / 120 ~ 1e-10 (400 steps a period).
+constexpr double kNeimarkSackerTolerance = 1e-8;
+
+TEST(DrivenOscillators, CycleBranchHasANeimarkSackerPointAtMuMinusNuOverA) {
+  constexpr double kW1 = 2.0, kW2 = 1.3, kA = 1.0, kNu = -0.2;
+  const DrivenOscillators s(kW1, kW2, kA);
+  const EquilibriumPoint h = theOnlyHopf(s, vec({0, 0, 0, 0}), {-0.5, kNu}, branchOptions(-0.5, 0.5, +1));
+  ASSERT_EQ(h.event, EquilibriumEvent::kHopf);
+  EXPECT_NEAR(h.parameters.primary, 0.0, kHopfLocationTolerance);
+  EXPECT_NEAR(h.hopf_frequency_rad_s, kW1, kEigenvalueTolerance + kHopfLocationTolerance);
+  EXPECT_NEAR(h.first_lyapunov, expectedLyapunov(-1, kW1), kLyapunovTolerance);
+  const ShootingOptions so;
+  const CycleBranch b = continueCyclesFromHopf(s, h, branchOptions(-0.5, 0.5, +1), so);
+  EXPECT_EQ(b.end, BranchEnd::kParameterBound);
+  const std::size_t ns_index = theOnlyCycleEvent(b, CycleEvent::kNeimarkSacker);
+  ASSERT_LT(ns_index, b.cycles.size());
+  const double mu_ns = -kNu / kA, period = 2 * pi / kW1;
+  const Cycle& ns = b.cycles[ns_index];
+  EXPECT_NEAR(ns.parameters.primary, mu_ns, kNeimarkSackerTolerance);
+  // The pair on the unit circle at the angle w2 T (mod 2 pi).
+  const std::complex<double> expected_pair = std::polar(1.0, kW2 * period);
+  double pair_error = INFINITY;
+  for (const auto& m : ns.multipliers) pair_error = std::min(pair_error, std::abs(m - expected_pair));
+  EXPECT_LT(pair_error, kMultiplierTolerance);
+  int checked = 0;
+  for (const Cycle& c : b.cycles) {
+    const double mu = c.parameters.primary;
+    SCOPED_TRACE("mu = " + std::to_string(mu));
+    EXPECT_NEAR(c.period_s, period, kPeriodTolerance * period);
+    if (mu < kAwayFromHopf) continue;
+    EXPECT_NEAR(radiusOf(c), std::sqrt(mu), kRadiusTolerance);
+    EXPECT_LT(c.segment_starts.front().tail(2).norm(), kRadiusTolerance);  // z2 = 0
+    ASSERT_EQ(c.multipliers.size(), 4u);
+    // Sorted by decreasing modulus: the pair, 1, exp(-2 mu T) or 1, the pair, ... : compare as sets.
+    const std::complex<double> pair = std::exp(std::complex<double>(kNu + kA * mu, kW2) * period);
+    const std::complex<double> radial = std::exp(-2 * mu * period);
+    for (const std::complex<double> expected : {std::complex<double>(1.0), radial, pair, std::conj(pair)}) {
+      double nearest = INFINITY;
+      for (const auto& m : c.multipliers) nearest = std::min(nearest, std::abs(m - expected));
+      EXPECT_LT(nearest, kMultiplierTolerance) << expected;
+    }
+    if (std::abs(mu - mu_ns) > 1e-3) {
+      EXPECT_EQ(c.unstable, mu > mu_ns ? 2 : 0);
+      ++checked;
+    }
+  }
+  EXPECT_GE(checked, 8);
 }
 
 // ---------------------------------------------------------------------------------------------
