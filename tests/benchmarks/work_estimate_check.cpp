@@ -90,6 +90,21 @@ StudySpec stiffnessStudy(int levels, CaseOutput output, int crown_levels = 1) {
   return s;
 }
 
+// `wheelset hopf`'s regime: 2 x the adhesion-limit creepage at the reference case's mu_s.
+AnalysisCase hopfRegime() {
+  AnalysisCase c = withSet({});
+  c.operating_point = OperatingPointKind::kCreepageRatio;
+  c.creepage_ratio = 2.0;
+  c.static_friction = 0.2958472953407431;  // the adhesion-limit case's (the hopf command's)
+  return c;
+}
+
+std::map<std::string, std::string> bifurcationOptions(std::map<std::string, std::string> more) {
+  std::map<std::string, std::string> o = {{"parameter", "coupling_damping_degree"}, {"from", "0.05"}, {"to", "0"}};
+  o.insert(more.begin(), more.end());
+  return o;
+}
+
 std::vector<Run> runs() {
   using K = AnalysisKind;
   const CaseOutput lin = CaseOutput::kTractionForceRms, time = CaseOutput::kTractionForceRmsTime;
@@ -127,6 +142,14 @@ std::vector<Run> runs() {
       analysis("campbell 2000 speeds", K::kCampbell, withSet({}), {{"speeds", "1.389:33.33:2000"}}, true),
       analysis("start-up 10 s", K::kStartUp, withSet({}), {{"max-duration", "10"}}),
       analysis("start-up 120 s", K::kStartUp, withSet({}), {{"max-duration", "120"}, {"to-speed", "33"}}, true),
+      // The bifurcation diagram on `wheelset hopf`'s regime (kappa 2 at the reference mu_s), in the
+      // coupling damping degree: the Hopf point's cycle branch; the default 400 points, and a second
+      // parameter (the creepage ratio: no fast path, each point resolves the operating point).
+      analysis("bifurcation 100 points", K::kBifurcation, hopfRegime(), bifurcationOptions({{"points", "100"}})),
+      analysis("bifurcation 400 points, 800 steps", K::kBifurcation, hopfRegime(),
+               bifurcationOptions({{"steps-per-period", "800"}}), true),
+      analysis("bifurcation 40 points, 2nd: kappa", K::kBifurcation, hopfRegime(),
+               bifurcationOptions({{"points", "40"}, {"second", "creepage_ratio"}, {"second-range", "2:2.6"}})),
   };
 }
 

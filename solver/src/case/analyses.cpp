@@ -38,6 +38,8 @@ const std::vector<KindInfo>& kinds() {
       {AnalysisKind::kCampbell, "campbell", analyses::campbell, {"speeds"}},
       {AnalysisKind::kStartUp, "start-up", analyses::startUp,
        {"from-speed", "to-speed", "max-duration", "output-rate", "burst-threshold", "anti-slip", "harmonics", "rough-rails"}},
+      {AnalysisKind::kBifurcation, "bifurcation", analyses::bifurcation,
+       {"parameter", "from", "to", "second", "second-range", "perturbation", "points", "segments", "steps-per-period"}},
   };
   return k;
 }
@@ -73,7 +75,8 @@ AnalysisReport runAnalysis(AnalysisKind k, const AnalysisCase& c, const Analysis
 }
 
 bool isLongAnalysis(AnalysisKind k, const AnalysisOptions& options) {
-  return k == AnalysisKind::kFreeMotion || k == AnalysisKind::kStartUp || (k == AnalysisKind::kForced && options.text("method", "both") != "linear");
+  return k == AnalysisKind::kFreeMotion || k == AnalysisKind::kStartUp || k == AnalysisKind::kBifurcation ||
+         (k == AnalysisKind::kForced && options.text("method", "both") != "linear");
 }
 
 namespace analyses {

@@ -2,6 +2,7 @@
 // The analyses behind runAnalysis (analyses.cpp), one file per model family.
 
 #include "wheelset/case/analyses.hpp"
+#include "wheelset/case/bifurcation.hpp"
 #include "wheelset/drive/campbell.hpp"
 #include "wheelset/drive/start_up.hpp"
 #include "wheelset/numerics/frequency_grid.hpp"
@@ -23,6 +24,7 @@ AnalysisReport parameters(const AnalysisCase& c, const AnalysisOptions& o);
 AnalysisReport motor(const AnalysisCase& c, const AnalysisOptions& o);
 AnalysisReport campbell(const AnalysisCase& c, const AnalysisOptions& o);
 AnalysisReport startUp(const AnalysisCase& c, const AnalysisOptions& o);
+AnalysisReport bifurcation(const AnalysisCase& c, const AnalysisOptions& o);
 
 /// A frequency grid from the options fmin, fmax, points (with the analysis's defaults).
 struct GridDefaults {
@@ -68,5 +70,19 @@ CampbellOptions campbellOptions(const AnalysisOptions& o);
 inline constexpr double kStartUpMaxSamples = 1.5e5;     // 16 columns x 8 B x 1.5e5 = 19 MB at most
 inline constexpr int kStartUpCampbellSpeeds = 100;      // the critical speeds a start-up passes
 StartUpOptions startUpOptions(const AnalysisCase& c, const AnalysisOptions& o);
+
+// The bifurcation diagram's options (bifurcation_analysis.cpp), shared with its work estimate.
+// Points per branch: 2000 rows x 15 columns per cycle branch is well inside a report, and at the
+// largest steps-per-period (20000 RK4 steps of the 9 + 81 variational states per Newton iterate)
+// a branch of 2000 cycles is hours of work: the budget refuses it before it starts.
+inline constexpr int kBifurcationDefaultPoints = 400;  // ContinuationOptions{}.max_points
+inline constexpr int kBifurcationMinPoints = 2, kBifurcationMaxPoints = 2000;
+inline constexpr int kBifurcationMaxSegments = 64;
+inline constexpr int kBifurcationMaxStepsPerPeriod = 20000;
+inline constexpr double kBifurcationMaxPerturbation = 1.0;  // relative, as free-motion's
+/// Options parameter, from, to (required), second + second-range LO:HI, perturbation, points,
+/// segments, steps-per-period: checked (ValidationError naming the option) before any work.
+BifurcationRequest bifurcationRequest(const AnalysisCase& c, const AnalysisOptions& o);
+nlohmann::json bifurcationRequestJson(const BifurcationRequest& r);
 
 }  // namespace wheelset::analyses

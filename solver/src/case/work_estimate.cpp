@@ -93,6 +93,28 @@ constexpr double kStartUpSmoothLoadPeriod_s = 1.0;  // the record's period on sm
 // The motor family: the torque of one point on the circuit and its table row (work_estimate_check:
 // 20 curves x 10000 points in 0.033 s, 0.15 us a point; the generic 80 ns a report cell is 4x it).
 constexpr double kMotorSecondsPerPoint = 0.15e-6;
+// The bifurcation diagram (bifurcation_analysis.cpp; case/bifurcation.hpp): an equilibrium
+// point of the branch (Newton with the exact Jacobian, the 9 x 9 eigenvalues, the model at the
+// parameter: a damping degree takes the fast path, any other field resolves the operating point
+// anew); a cycle point is a few Newton iterates, each a period of RK4 steps with the 9 + 81
+// variational states plus the parameter column's two flows by central differences; a
+// two-parameter curve point costs as a branch point times the augmented system's extra columns.
+// The estimate assumes one Hopf point (the drive's first torsion mode is the one that loses
+// stability in the reference sweeps) whose cycle branch runs --points cycles, +1 branch from a
+// simulation (its free motion priced as free-motion's): a branch that reaches the parameter
+// bound first costs less (work_estimate_check, 2026-12-17: 100 points 0.61 s measured, the
+// branch ends at the bound after 64 cycles; 400 points at 800 steps 1.2 s, 64 cycles; 40 points
+// with the creepage ratio as second parameter 1.4 s), and up to max_cycle_branches (4) Hopf
+// points cost as many branches. Per cycle point 22 us per RK4 step measured (all its Newton
+// iterates), 27 us modelled.
+constexpr double kBifurcationSecondsPerEquilibrium = 0.2e-3;
+constexpr double kBifurcationSecondsPerFieldModel = 1.0e-3;  // the operating point resolved anew
+constexpr double kBifurcationSecondsPerVariationalStep = 4.0e-6;
+constexpr double kBifurcationNewtonIterates = 4;
+constexpr double kBifurcationCurveFactor = 4;                // a curve point over a branch point
+constexpr double kBifurcationFreeMotionSeconds = 20;         // FreeMotionOptions{}.duration_s
+constexpr double kBifurcationBytesPerCycle = 4e3;            // segment starts, multipliers, amplitudes
+constexpr double kBifurcationEquilibriumColumns = 11, kBifurcationCycleColumns = 15, kBifurcationCurveColumns = 10;
 constexpr double kSmallAnalysisBytes = 4e6;
 
 // A case result's size: per output (name and value), the resolved case's JSON (the reference
@@ -359,6 +381,30 @@ WorkEstimate estimateAnalysis(AnalysisKind k, const AnalysisCase& c, const Analy
       const std::string driver = o.field("speeds");
       return then(then(small(), {kCampbellSecondsPerPoint * points, 0.0, 0.0, driver}),
                   reportCells(kCampbellColumns * co.speeds, driver));
+    }
+    case AnalysisKind::kBifurcation: {
+      const BifurcationRequest r = analyses::bifurcationRequest(c, o);
+      const double points = r.equilibria.max_points;
+      const bool fast = r.parameter.find("damping_degree") != std::string::npos &&
+                        (r.second.empty() || r.second.find("damping_degree") != std::string::npos);
+      const double equilibrium = kBifurcationSecondsPerEquilibrium + (fast ? 0.0 : kBifurcationSecondsPerFieldModel);
+      // A cycle point: Newton iterates of one period with its variational equations and the
+      // parameter column's two flows (without them: a third of a variational step each).
+      const double cycle = kBifurcationNewtonIterates * r.shooting.steps_per_period * kBifurcationSecondsPerVariationalStep *
+                           (1.0 + 2.0 / 3.0);
+      const double branches = 1.0 + (r.simulation_perturbation ? 1.0 : 0.0);
+      const std::string driver = o.field("points") + " x " + o.field("steps-per-period");
+      WorkEstimate run{points * equilibrium + branches * points * cycle, branches * points * kBifurcationBytesPerCycle, 0.0,
+                       driver};
+      if (r.simulation_perturbation)
+        run.cpu_seconds += kFreeMotionSecondsPerSimulatedSecond * kBifurcationFreeMotionSeconds;
+      double cells = points * kBifurcationEquilibriumColumns + branches * points * kBifurcationCycleColumns;
+      if (!r.second.empty()) {
+        // A Hopf curve per Hopf point and a fold curve per fold of cycles: as many as branches.
+        run.cpu_seconds += kBifurcationCurveFactor * branches * points * (equilibrium + cycle);
+        cells += 2 * branches * points * kBifurcationCurveColumns;
+      }
+      return then(then(small(), run), reportCells(cells, driver));
     }
     case AnalysisKind::kStartUp: {
       const StartUpOptions so = analyses::startUpOptions(c, o);

@@ -31,6 +31,7 @@ enum class AnalysisKind {
   kMotor,        // torque-speed family of the converter-fed motor over supply frequencies
   kCampbell,     // Campbell diagram along the traction characteristic: modes against k f1, crossings
   kStartUp,      // start-up of the train from a speed to a target speed (time domain, a job)
+  kBifurcation,  // numerical continuation: regime, Hopf points, limit cycles, two-parameter curves (a job)
 };
 std::string_view toString(AnalysisKind k);
 /// By name ("modes", ..., "forced"); ValidationError naming `field` otherwise.
@@ -45,7 +46,8 @@ const std::set<std::string>& analysisOptionNames(AnalysisKind k);
 /// (ConvergenceError among them).
 AnalysisReport runAnalysis(AnalysisKind k, const AnalysisCase& c, const AnalysisOptions& options);
 
-/// True when the analysis integrates in time (forced with method time or both, free-motion): the
+/// True when the analysis integrates in time (forced with method time or both, free-motion,
+/// start-up) or continues branches of limit cycles (bifurcation): the
 /// server runs it as a job, not as a quick call.
 bool isLongAnalysis(AnalysisKind k, const AnalysisOptions& options);
 
