@@ -33,6 +33,7 @@ add_executable(wheelset
   converter_common.cpp
   command_campbell.cpp
   command_start_up.cpp
+  command_bifurcation.cpp
   command_optimise.cpp
   command_pareto.cpp
   remote_design.cpp

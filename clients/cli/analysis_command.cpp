@@ -55,6 +55,7 @@ AnalysisCommand analysisCommand(AnalysisKind kind) {
     case AnalysisKind::kMotor: return motorCommand();
     case AnalysisKind::kCampbell: return campbellCommand();
     case AnalysisKind::kStartUp: return startUpCommand();
+    case AnalysisKind::kBifurcation: return bifurcationCommand();
   }
   throw std::logic_error("analysisCommand: unknown analysis kind");
 }

@@ -57,9 +57,12 @@ AnalysisCommand forcedCommand();
 AnalysisCommand motorCommand();
 AnalysisCommand campbellCommand();
 AnalysisCommand startUpCommand();
+AnalysisCommand bifurcationCommand();
 /// The text output of the analyses run by their own commands (hopf, calibrate; identify's is
 /// printIdentificationSummary), from the report's summary.
 void printHopf(const nlohmann::json& summary);
 void printCalibration(const nlohmann::json& summary);
+/// The bifurcation analysis's text (`bifurcation`, and `hopf --method continuation`).
+void printBifurcationReport(const nlohmann::json& summary);
 
 }  // namespace wheelset::cli

@@ -3,6 +3,9 @@
 #include <sstream>
 
 #include "local_budget.hpp"
+#include "progress_line.hpp"
+#include "wheelset/case/work_estimate.hpp"
+#include "wheelset/numerics/progress.hpp"
 #include "wheelset/optimiser/work_estimate.hpp"
 #include "commands.hpp"
 #include "analysis_command.hpp"
@@ -16,6 +19,13 @@ namespace wheelset::cli {
 
 namespace {
 
+// The thesis's Hopf point over the coupling damping degree (MODEL.md 6), next to ours.
+void printThesisHopf(double point, const std::string& which) {
+  constexpr double kThesisHopfCoupling = 0.01;
+  if (which == "coupling")
+    std::printf(" (thesis %.2f, %+.0f %%; README \"Longitudinal drive (MODEL.md §5)\")", kThesisHopfCoupling,
+                100.0 * (point / kThesisHopfCoupling - 1.0));
+}
 
 void printCreep(const nlohmann::json& j) {
   const std::string condition = j["condition"].get<std::string>();
@@ -128,28 +138,104 @@ void printHopf(const nlohmann::json& j) {
                 cy["frequency_hz"].get<double>(), cy["twist_amplitude_rad"].get<double>(),
                 cy["rebound_amplitude_m"].get<double>());
   }
-  constexpr double kThesisHopfCoupling = 0.01;  // MODEL.md 6: the Hopf point over the coupling damping degree
   const double point = j["hopf_point"].get<double>();
   if (point >= 0) {
     std::printf("%s point: %.4f", j["crossing"].get<std::string>().c_str(), point);
-    if (j["parameter"].get<std::string>() == "coupling")
-      std::printf(" (thesis %.2f, %+.0f %%; README \"Longitudinal drive (MODEL.md §5)\")", kThesisHopfCoupling,
-                  100.0 * (point / kThesisHopfCoupling - 1.0));
+    printThesisHopf(point, j["parameter"].get<std::string>());
     std::printf(" -> %s\n", j["csv"].get<std::string>().c_str());
   } else {
     std::printf("no Hopf point in the range -> %s\n", j["csv"].get<std::string>().c_str());
   }
 }
 
+namespace {
+
+// `hopf --method continuation`: the bifurcation analysis in the chosen damping degree over the
+// --degrees range (from its largest value towards its smallest: from the stable side), on the
+// sweep's regime (kappa x the adhesion-limit creepage, mu_s of the reference case unless given).
+int runHopfContinuation(const Args& a, const AnalysisCase& c, const std::string& which) {
+  for (const char* o : {"duration", "threads"})
+    if (a.has(o))
+      throw ValidationError(std::string("--") + o, a.text(o, ""), std::string("--") + o + " applies to --method sweep");
+  // The sweep's own checks of --parameter, --degrees and the case's operating point.
+  std::map<std::string, std::string> sweep;
+  for (const char* o : {"parameter", "degrees"})
+    if (a.has(o)) sweep[o] = a.text(o, "");
+  optimiser::validateHopf(c, AnalysisOptions(sweep, "--"));
+  std::vector<double> degrees;
+  {
+    std::stringstream list(a.text("degrees", optimiser::kDefaultHopfDegrees));
+    for (std::string item; std::getline(list, item, ',');) degrees.push_back(parseNumber(item, "--degrees"));
+  }
+  if (degrees.size() < 2)
+    throw ValidationError("--degrees", a.text("degrees", ""),
+                          "--degrees has at least two values with --method continuation (the range continued over)");
+  AnalysisCase regime = c;
+  regime.operating_point = OperatingPointKind::kCreepageRatio;
+  regime.creepage_ratio = c.creepage_ratio.value_or(2.0);  // the sweep's default kappa
+  if (!c.static_friction) {
+    const ParameterTable t = parameterTable(c);
+    regime.static_friction = staticFrictionForNominalAdhesionLimit(caseDriveBase(c, t, caseWheelset(c, t)));
+  }
+  std::map<std::string, std::string> values = {{"parameter", which + "_damping_degree"},
+                                               {"from", formatValue(degrees.back())},
+                                               {"to", formatValue(degrees.front())}};
+  for (const char* o : {"points", "perturbation"})
+    if (a.has(o)) values[o] = a.text(o, "");
+  const AnalysisOptions options(values, "--");
+  AnalysisReport r;
+  ProgressLine line("hopf");
+  bool shown = false;
+  const auto show = [&](const std::string& text, bool last) {
+    line.update(text, /*force=*/last);
+    shown = true;
+  };
+  if (a.has("server")) {
+    r = RemoteClient::fromArgs(a).analyse(AnalysisKind::kBifurcation, regime, options, [&](const v1::JobEvent& e) {
+      if (e.evaluations_total() > 0 && !e.message().empty()) show(e.message(), e.evaluations_done() >= e.evaluations_total());
+    });
+  } else {
+    checkLocalBudget(estimateAnalysis(AnalysisKind::kBifurcation, regime, options), "this Hopf continuation");
+    const ProgressScope progress([&](const Progress& p) { show(p.message, p.done >= p.total); });
+    r = runAnalysis(AnalysisKind::kBifurcation, regime, options);
+  }
+  if (shown) line.finish();
+  r.summary["method"] = "continuation";
+  writeTables(a, r);
+  if (a.flag("json")) {
+    std::cout << r.summary.dump(2) << '\n';
+    return 0;
+  }
+  printBifurcationReport(r.summary);
+  const auto& hopf = r.summary["first_hopf"];
+  if (hopf.is_object()) {
+    const double point = hopf["parameter"].get<double>();
+    std::printf("Hopf point: %.4f", point);
+    printThesisHopf(point, which);
+    std::printf("\n");
+  } else {
+    std::printf("no Hopf point in the range\n");
+  }
+  return 0;
+}
+
+}  // namespace
+
 int runHopf(const std::vector<std::string>& argv) {
   auto opts = driveOptionNames();
-  opts.insert({"parameter", "degrees", "duration", "perturbation", "threads", "server", "token"});
+  opts.insert({"parameter", "degrees", "duration", "perturbation", "threads", "server", "token", "method", "points"});
   const Args a(argv, opts, driveFlagNames());
+  const std::string method = a.text("method", "sweep");
+  if (method != "sweep" && method != "continuation")
+    throw ValidationError("--method", "'" + method + "'", "--method is sweep or continuation");
+  if (method == "sweep" && a.has("points"))
+    throw ValidationError("--points", a.text("points", ""), "--points applies to --method continuation");
   const std::string which = a.text("parameter", "coupling");
   // The diagram sets the speed (for kappa) and the swept damping degree itself.
   for (const char* o : {"speed", "operating-point", which == "coupling" ? "coupling-damping" : "guidance-damping"})
     if (a.has(o)) throw ValidationError(std::string("--") + o, a.text(o, ""), "is set by the Hopf diagram itself");
   const AnalysisCase c = caseFromArgs(a, OperatingPointKind::kAdhesionLimit, /*forced_options=*/false);
+  if (method == "continuation") return runHopfContinuation(a, c, which);
   std::map<std::string, std::string> values;
   for (const auto& o : optimiser::hopfOptionNames())
     if (a.has(o)) values[o] = a.text(o, "");

@@ -113,8 +113,8 @@ std::string jobHelp() {
              "result prints its state. rerun starts a new job with a finished job's request and prints its id;\n"
              "cancel stops a job; delete removes a finished job with its events and result; list prints every\n"
              "job with when it was created, how long it waited and ran. Jobs are shown in words (succeeded,\n"
-             "study), never as enum names. KIND: optimise, pareto, study, hopf, forced, start-up and the analysis commands,\n"
-             "with that command's options (one job per command: give --pads for forced).\n"
+             "study), never as enum names. KIND: optimise, pareto, study, hopf, forced, start-up, bifurcation\n"
+             "and the analysis commands, with that command's options (one job per command: give --pads for forced).\n"
              "options:\n"
              "  --server HOST:PORT     the server (required)\n"
              "  --token T              the server's shared token (default $WHEELSET_SERVER_TOKEN)\n"
@@ -328,19 +328,30 @@ std::string commandHelp(const std::string& command) {
                                "                         (default 0.01)\n"
                                "  (operating point default: speed, V_n)\n",
                                "wheelset free-motion --creepage-ratio 2 --coupling-damping 0.005 --out-dir out")},
-      {"hopf", analysis("wheelset hopf [--parameter coupling|guidance] [--degrees LIST] [case options] [--json]",
+      {"hopf", analysis("wheelset hopf [--method sweep|continuation] [--parameter coupling|guidance] [--degrees LIST]\n"
+                        "              [case options] [--json]",
                         "Computes the Hopf diagram: stability margin and limit-cycle amplitude of the regime at\n"
-                        "K x the adhesion-limit creepage against the coupling or guidance damping degree, in\n"
-                        "parallel; writes DIR/hopf_<parameter>.csv.",
+                        "K x the adhesion-limit creepage against the coupling or guidance damping degree.\n"
+                        "--method sweep: at each of --degrees the eigenvalues and a free motion from the perturbed\n"
+                        "regime (limit-cycle detection), in parallel; writes DIR/hopf_<parameter>.csv.\n"
+                        "--method continuation: the bifurcation analysis (`wheelset bifurcation --help`) in\n"
+                        "coupling_damping_degree or guidance_damping_degree from the largest of --degrees towards the\n"
+                        "smallest: the Hopf point located on the continued regime with its first Lyapunov\n"
+                        "coefficient, and the cycles born there with their folds; writes DIR/bifurcation_*.csv and\n"
+                        "prints the bifurcation's text with the Hopf point (and the thesis's, for coupling).",
                         "hopf options:\n"
+                        "  --method sweep|continuation   free-motion sweep or numerical continuation (default sweep)\n"
                         "  --parameter coupling|guidance   the damping degree swept (default coupling)\n"
                         "  --degrees LIST         increasing damping degrees, 1, comma-separated\n"
-                        "                         (default 0,0.005,0.01,0.015,0.02,0.03,0.05)\n"
+                        "                         (default 0,0.005,0.01,0.015,0.02,0.03,0.05; continuation: its range)\n"
                         "  --creepage-ratio K     the regime's creepage ratio, 1 (default 2)\n"
-                        "  --duration S           free motion per point, s (default 20)\n"
-                        "  --perturbation P       relative perturbation of the regime, 1 (default 0.01)\n"
-                        "  --threads N            OpenMP threads (default 0: all cores)\n",
-                        "wheelset hopf --parameter guidance --degrees 0,0.02,0.05 --out-dir out")},
+                        "  --duration S           sweep: free motion per point, s (default 20)\n"
+                        "  --perturbation P       relative perturbation of the regime, 1 (sweep: default 0.01;\n"
+                        "                         continuation: also continue the cycle a free motion reaches, default none)\n"
+                        "  --points N             continuation: points per branch, 2..2000 (default 400)\n"
+                        "  --threads N            sweep: OpenMP threads (default 0: all cores)\n",
+                        "wheelset hopf --parameter guidance --degrees 0,0.02,0.05 --out-dir out\n"
+                        "  wheelset hopf --method continuation --degrees 0,0.05 --out-dir out")},
       {"forced", analysis("wheelset forced [--method time|linear|both] [--history S] [--harmonics on|off] [case options]\n"
                           "                [excitation options]",
                           "Computes the drive's forced response at the operating point to the rough-track contact\n"
@@ -436,6 +447,51 @@ std::string commandHelp(const std::string& command) {
                             "  --creepage-ratio and --operating-point: the speeds are --from-speed and --to-speed)\n",
                             "wheelset start-up --condition wet --mu-s 0.30 --set control.start_torque_ratio=1.4 --out-dir out",
                             true)},
+      {"bifurcation",
+       analysis("wheelset bifurcation --parameter NAME --from LO --to HI [--second NAME --second-range LO:HI]\n"
+                "                     [--perturbation P] [--points N] [--segments M] [--steps-per-period N]\n"
+                "                     [case options] [--json]",
+                "Computes the bifurcation diagram of the drive (MODEL.md 5) by numerical continuation: the\n"
+                "stationary regime of the case's operating point continued in one case field or parameter key\n"
+                "from --from towards --to (pseudo-arclength, the eigenvalues of the linearised drive at every\n"
+                "point), its Hopf points (with the first Lyapunov coefficient l1: < 0 supercritical, a stable\n"
+                "limit cycle is born on the unstable side; > 0 subcritical, an unstable cycle exists on the stable\n"
+                "side) and folds; the branch of limit cycles born at each Hopf point (at most 4), continued by\n"
+                "multiple shooting with their Floquet multipliers, folds of cycles (LP), period doublings (PD) and\n"
+                "Neimark-Sacker points (NS); with --perturbation also the cycle a free-motion simulation reaches\n"
+                "from the regime perturbed by P at --from. With --second: the curves of Hopf points and of folds\n"
+                "of cycles in the plane of the two parameters (between them a stable regime and a stable\n"
+                "stick-slip cycle coexist). Prints the special points and why each branch ended. A long\n"
+                "analysis: on --server it is a job (progress per branch point; `wheelset job cancel ID`).\n"
+                "Writes DIR/bifurcation_equilibria.csv (parameter, second, stable 0/1, unstable eigenvalues,\n"
+                "max_real_part_per_s and its frequency, event \"\"|Hopf|fold, first_lyapunov, traction_force_n,\n"
+                "coupling_torque_nm, creepage_wheel1), DIR/bifurcation_cycles.csv (branch, origin \"hopf N\"|\n"
+                "simulation, parameter, second, period_s, frequency_hz, the amplitudes (half peak-to-peak) of\n"
+                "traction_force, coupling_torque, creepage_wheel1, rebound, wheel_twist, max_multiplier_modulus,\n"
+                "unstable, stable, event \"\"|fold|period doubling|Neimark-Sacker, or Hopf: the zero-amplitude\n"
+                "cycle at a Hopf point) and with --second\n"
+                "DIR/bifurcation_hopf_curve.csv and DIR/bifurcation_fold_curve.csv (curve, p1, p2, frequency_hz,\n"
+                "first_lyapunov or period_s). The JSON carries the case, the request, the speed, the special points\n"
+                "(kind, parameter, frequency, l1, period, amplitudes, multipliers) and each branch's end.\n"
+                "Plot: clients/python/wheelset_plots.py bifurcation (amplitude against the parameter).",
+                "bifurcation options:\n"
+                "  --parameter NAME       the case field or parameter key continued, in its SI unit (required;\n"
+                "                         e.g. coupling_damping_degree, guidance_damping_degree, static_friction,\n"
+                "                         drive.guidance_stiffness; `wheelset params` lists the keys)\n"
+                "  --from LO              where the branch starts, the parameter's unit (required)\n"
+                "  --to HI                where it runs to (required; != --from; either order)\n"
+                "  --second NAME          a second case field or parameter key: two-parameter curves (default\n"
+                "                         none; needs --second-range)\n"
+                "  --second-range LO:HI   the second parameter's range, its unit (with --second)\n"
+                "  --perturbation P       also continue the cycle a free motion from the regime perturbed by P\n"
+                "                         (relative, 0 < |P| <= 1, as free-motion's) reaches at --from (default: none)\n"
+                "  --points N             points per branch at most, 2..2000 (default 400)\n"
+                "  --segments M           shooting segments per cycle, 1..64 (default 4)\n"
+                "  --steps-per-period N   RK4 steps over one period, a multiple of --segments, >= 8 per\n"
+                "                         segment, <= 20000 (default 400)\n"
+                "  (operating point default: speed, V_n; --creepage-ratio K puts the regime on the descending\n"
+                "  branch, where the drive's stick-slip cycles live)\n",
+                "wheelset bifurcation --parameter coupling_damping_degree --from 0.1 --to 0 --creepage-ratio 2 --out-dir out")},
   };
   if (command == "outputs") return outputsUsage();
   const auto it = kHelp.find(command);

@@ -208,7 +208,7 @@ int start(const std::vector<std::string>& argv) {
       {"track", runTrack},       {"frf", runFrf},         {"spectra", runSpectra},   {"forces", runForces},
       {"creep", runCreep},       {"stationary", runStationary}, {"stability", runStability},
       {"hopf", runHopf},         {"identify", runIdentify}, {"calibrate", runCalibrate}, {"free-motion", runFreeMotion},
-      {"campbell", runCampbell}, {"start-up", runStartUp}};
+      {"campbell", runCampbell}, {"start-up", runStartUp}, {"bifurcation", runBifurcation}};
   std::string list;
   for (const auto& [k, f] : kinds) list += (list.empty() ? "" : ", ") + k;
   if (argv.size() < 2) throw ValidationError("job start", "(missing)", "job start takes a kind: " + list);

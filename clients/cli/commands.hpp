@@ -23,6 +23,7 @@ int runForced(const std::vector<std::string>& args);      // forced response at 
 int runMotor(const std::vector<std::string>& args);       // converter-fed motor: torque-speed family
 int runCampbell(const std::vector<std::string>& args);    // Campbell diagram: modes against 6 f1, 12 f1
 int runStartUp(const std::vector<std::string>& args);     // start-up at the adhesion limit (time domain)
+int runBifurcation(const std::vector<std::string>& args); // continuation: regime, Hopf points, limit cycles
 int runOptimise(const std::vector<std::string>& args);    // design optimisation (Ipopt)
 int runPareto(const std::vector<std::string>& args);      // Pareto front of two outputs (Ipopt)
 int runStudy(const std::vector<std::string>& args);       // design study: grid or Latin hypercube

@@ -18,6 +18,8 @@
 //   wheelset campbell    [case options] [--speeds V1:V2:N] [--out-dir DIR]
 //   wheelset start-up    [case options] [--from-speed V] [--to-speed V] [--max-duration S] [--output-rate HZ]
 //                        [--burst-threshold N] [--anti-slip on|off] [--harmonics on|off] [--rough-rails on|off]
+//   wheelset bifurcation --parameter NAME --from LO --to HI [--second NAME --second-range LO:HI]
+//                        [--perturbation P] [--points N] [--segments M] [--steps-per-period N] [case options]
 //   wheelset calibrate   [--out-dir DIR] [--stage 1|all] [--threads N] [--json]
 // Exit codes: 0 success, 2 invalid input (message names the field and the rule; also a case
 // outside the model's domain), 3 a server job failed or was cancelled, 4 the server is
@@ -62,6 +64,7 @@ const char* kUsage =
     "  motor       torque-speed family of the converter-fed motor over supply frequencies (CSV)\n"
     "  campbell    Campbell diagram: drive modes against the converter's 6 f1, 12 f1, critical speeds (CSV)\n"
     "  start-up    start-up of the train on the converter at the adhesion limit, anti-slip control (CSV)\n"
+    "  bifurcation bifurcation diagram by continuation: regime, Hopf points, limit cycles and their folds (CSV)\n"
     "  optimise    design optimisation: guidance stiffness, coupling damping, crown position (Ipopt)\n"
     "  pareto      trade-off of two outputs: the Pareto front of the design problem (Ipopt, CSV + JSON)\n"
     "  study       design study: grid or Latin hypercube over case fields, any outputs (parallel)\n"
@@ -97,6 +100,7 @@ int main(int argc, char** argv) {
       {"motor", wheelset::cli::runMotor},
       {"campbell", wheelset::cli::runCampbell},
       {"start-up", wheelset::cli::runStartUp},
+      {"bifurcation", wheelset::cli::runBifurcation},
       {"optimise", wheelset::cli::runOptimise},
       {"study", wheelset::cli::runStudy},
       {"pareto", wheelset::cli::runPareto},

@@ -64,6 +64,7 @@ const char* rpcName(AnalysisKind k) {
     case AnalysisKind::kMotor: return "MotorCharacteristic";
     case AnalysisKind::kCampbell: return "Campbell";
     case AnalysisKind::kStartUp: return "StartAnalysis";  // a job (isLongAnalysis)
+    case AnalysisKind::kBifurcation: return "StartAnalysis";  // a job (isLongAnalysis)
   }
   return "?";
 }
@@ -159,6 +160,7 @@ AnalysisReport RemoteClient::analyse(AnalysisKind kind, const AnalysisCase& c, c
     case AnalysisKind::kFreeMotion: throw RemoteError(1, "free-motion is a job");  // isLongAnalysis: not reached
     case AnalysisKind::kCampbell: s = stub_->Campbell(&ctx, request, &reply); break;
     case AnalysisKind::kStartUp: throw RemoteError(1, "start-up is a job");  // isLongAnalysis: not reached
+    case AnalysisKind::kBifurcation: throw RemoteError(1, "bifurcation is a job");  // isLongAnalysis: not reached
   }
   if (!s.ok()) throwRemote(s, rpcName(kind));
   return proto::fromMessage(reply);
