@@ -1,14 +1,18 @@
 #!/usr/bin/python3
 """Plots the service's results to PNG: receptances, FRFs, spectra, contact forces, the traction
 force in the time domain, creep curves, the converter-fed motor's torque-speed family, the drive's
-Campbell diagram and a start-up on the converter, a Hopf diagram, a design study and an optimisation.
+Campbell diagram and a start-up on the converter, a Hopf diagram, a bifurcation diagram (limit
+cycles by continuation), a design study and an optimisation.
 
     clients/python/wheelset_plots.py --local --all --out-dir plots
     clients/python/wheelset_plots.py --server 127.0.0.1:50051 receptance creep --pads elastic
     clients/python/wheelset_plots.py --from-dir out --out-dir out/plots     # the main job's files
+    clients/python/wheelset_plots.py --from-dir out --out-dir out bifurcation  # `wheelset bifurcation`'s
 
 --from-dir draws every figure from the CSV and JSON files scripts/main.sh wrote (main_job_plots.py:
-the same method, speed, pads and duration as the files beside the PNGs; no server).
+the same method, speed, pads and duration as the files beside the PNGs; no server). Named
+bifurcation, it draws `wheelset bifurcation --out-dir DIR`'s CSV files instead (and DIR/
+bifurcation.json, the command's --json document, when saved there: titles and Hopf notes).
 
 Each plot is a function fetch(client, out_dir, settings) -> {"paths": [...], "data": {...}}
 (PLOTS); the test calls them with --quick settings.
@@ -24,7 +28,7 @@ import main_job_plots  # noqa: E402
 
 try:  # the server modes need the generated stubs; --from-dir does not
     from wheelset_client import Client, ServerError, local_server  # noqa: E402
-    from wheelset_client import converter_plots, plots  # noqa: E402
+    from wheelset_client import bifurcation_plots, converter_plots, plots  # noqa: E402
 except ImportError as _client_error:  # noqa: F841
     CLIENT_IMPORT_ERROR = _client_error
     ServerError = RuntimeError
@@ -142,6 +146,26 @@ def hopf(c, out, s):
     return {"paths": [plots.hopf(job["result"], _path(out, "hopf_coupling"))], "data": {"hopf": job["result"]}}
 
 
+def bifurcation(c, out, s):
+    # `wheelset hopf`'s regime: 2 x the adhesion-limit creepage at the reference case's mu_s (the
+    # adhesion limit carries the nominal torque: the static_friction the case's evaluation uses),
+    # continued in the coupling damping degree from 0.05 down to 0: the Hopf point (the sweep's
+    # 0.012) and the cycles born there. --quick: fewer points, a coarser shooting.
+    mu = s.case.get("static_friction") or c.evaluate(["static_friction"], s.of(operating_point="adhesion-limit"))["static_friction"]
+    case = {**s.of(), "operating_point": "creepage-ratio", "creepage_ratio": 2.0, "static_friction": mu}
+    case.pop("speed_m_s", None)
+    options = dict(parameter="coupling_damping_degree", to=0, points=s.pick(400, 40), steps_per_period=s.pick(400, 200))
+    options["from"] = 0.05
+    job = c.wait(c.start_analysis("bifurcation", case, **options))
+    if job["state"] != "succeeded":
+        raise ServerError("FAILED", f"bifurcation job {job['job_id']}: {job['state']} {job['error_message']}")
+    rep = job["result"]
+    paths = [bifurcation_plots.bifurcation_diagram(rep, _path(out, "bifurcation"))]
+    if "bifurcation_hopf_curve" in rep.tables:
+        paths.append(bifurcation_plots.two_parameter_diagram(rep, _path(out, "bifurcation_two_parameter")))
+    return {"paths": paths, "data": {"bifurcation": rep}}
+
+
 def study(c, out, s):
     variables = [{"name": "guidance_stiffness_n_m", "lower": 5e6, "upper": 4e7, "levels": s.pick(8, 3)}]
     if not s.quick:
@@ -170,8 +194,20 @@ def optimisation(c, out, s):
 
 
 PLOTS = {"receptance": receptance, "frf": frf, "spectra": spectra, "forces": forces, "traction": traction,
-         "creep": creep, "motor": motor, "campbell": campbell, "start-up": start_up, "hopf": hopf, "study": study,
+         "creep": creep, "motor": motor, "campbell": campbell, "start-up": start_up, "hopf": hopf, "bifurcation": bifurcation,
+         "study": study,
          "optimisation": optimisation}
+
+
+def _bifurcation_files(directory, out_dir):
+    # Imported here: the drawing module needs no stubs, but the package's client names do.
+    from wheelset_client import bifurcation_plots as bp
+    return bp.from_dir(directory, out_dir)
+
+
+# Figures drawn from one CLI command's files (--from-dir DIR NAME): `wheelset bifurcation --out-dir
+# DIR` (and its --json document saved as DIR/bifurcation.json, for the titles and the Hopf notes).
+FILE_FIGURES = {"bifurcation": _bifurcation_files}
 
 
 def main(argv=None):
@@ -197,10 +233,20 @@ def main(argv=None):
     p.add_argument("plots", nargs="*", metavar="PLOT", help="plots to write (see below)")
     a = p.parse_args(argv)
     if a.from_dir:
-        unknown = [n for n in a.plots if n not in main_job_plots.FIGURES]
+        unknown = [n for n in a.plots if n not in main_job_plots.FIGURES and n not in FILE_FIGURES]
         if unknown:
-            p.error(f"unknown figure {unknown[0]!r} (one of {', '.join(main_job_plots.FIGURES)})")
-        paths, failed = main_job_plots.write_all(a.from_dir, a.out_dir, a.plots or None)
+            p.error(f"unknown figure {unknown[0]!r} (one of {', '.join([*main_job_plots.FIGURES, *FILE_FIGURES])})")
+        paths, failed = [], 0
+        for name in (n for n in a.plots if n in FILE_FIGURES):  # a CLI command's files, not the main job's
+            try:
+                paths += FILE_FIGURES[name](a.from_dir, a.out_dir)
+            except (KeyError, ValueError, IndexError, OSError) as e:
+                print(f"wheelset_plots: {name}: {type(e).__name__}: {e}", file=sys.stderr)
+                failed += 1
+        main = [n for n in a.plots if n not in FILE_FIGURES]
+        if main or not a.plots:
+            more, failed_main = main_job_plots.write_all(a.from_dir, a.out_dir, main or None)
+            paths, failed = paths + more, failed + failed_main
         for path in paths:
             print(path, flush=True)
         return 1 if failed else 0
