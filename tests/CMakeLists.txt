@@ -145,6 +145,12 @@ add_test(NAME e2e.cli_start_up
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/e2e/cli_start_up.py $<TARGET_FILE:wheelset>
                  $<TARGET_FILE:wheelset-server> ${WHEELSET_PROTO_PYTHON_DIR})
 set_tests_properties(e2e.cli_start_up PROPERTIES LABELS "e2e;server" TIMEOUT 120 ENVIRONMENT "MPLBACKEND=Agg")
+# `wheelset bifurcation`: the Hopf point and its cycles by continuation locally and as a server job
+# (byte-identical JSON, text and CSVs), hopf --method continuation, bad options, the plots.
+add_test(NAME e2e.cli_bifurcation
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/e2e/cli_bifurcation.py $<TARGET_FILE:wheelset>
+                 $<TARGET_FILE:wheelset-server> ${WHEELSET_PROTO_PYTHON_DIR})
+set_tests_properties(e2e.cli_bifurcation PROPERTIES LABELS "e2e;server" TIMEOUT 120 ENVIRONMENT "MPLBACKEND=Agg")
 
 # Regression: the figures the README quotes against their baselines (tests/regression).
 add_test(NAME regression.readme_figures
