@@ -490,7 +490,8 @@ std::string commandHelp(const std::string& command) {
                 "  --steps-per-period N   RK4 steps over one period, a multiple of --segments, >= 8 per\n"
                 "                         segment, <= 20000 (default 400)\n"
                 "  (operating point default: speed, V_n; --creepage-ratio K puts the regime on the descending\n"
-                "  branch, where the drive's stick-slip cycles live)\n",
+                "  branch, where the drive's stick-slip cycles live: at K = 2 with the set's mu_0 0.55 the\n"
+                "  coupling Hopf point is near 0.052; with --mu-s 0.2958, `wheelset hopf`'s regime, near 0.012)\n",
                 "wheelset bifurcation --parameter coupling_damping_degree --from 0.1 --to 0 --creepage-ratio 2 --out-dir out")},
   };
   if (command == "outputs") return outputsUsage();
