@@ -396,11 +396,14 @@ TEST_P(HopfNormalFormTest, CyclesFromTheHopfPointFollowTheClosedForm) {
 }
 
 // From a cycle at mu = 0.25 down towards the Hopf point: the radius sqrt(mu) shrinks monotonically
-// to zero, and there is no fold of cycles on the way (mu = r^2 turns only in r = 0, the Hopf point,
-// where the orbit r -> -r is the same one half a period on).
-// DISABLED: the library reports a kFold at mu ~ 5e-11 (r ~ 6e-6), the zero-amplitude cycle, and
+// to zero, there is no fold of cycles on the way (mu = r^2 turns only in r = 0, the Hopf point,
+// where the orbit r -> -r is the same one half a period on), and the branch ends there
+// (BranchEnd::kAtEquilibrium).
+// DISABLED: the library reports a kFold at mu ~ 2e-10 (r ~ 1.5e-5), the zero-amplitude cycle, and
 // then retraces the same cycles back up to mu = 0.5 (cycle_continuation.cpp, runBranch: the
-// tangent's parameter component changes sign at r = 0). Enable when the Hopf end is recognised.
+// tangent's parameter component changes sign at r = 0; the second-unit-multiplier guard cannot
+// tell, a vanishing cycle's multipliers being exp(+-i w T) = 1, and the shrink guard looks only at
+// the step's end, r = 0.04 on the mirror side). Enable when the Hopf end is recognised.
 TEST(HopfNormalFormCycles, DISABLED_BranchTowardsTheHopfPointHasNoFold) {
   const HopfNormalForm s(kOmega, -1);
   const Cycle start = correctCycle(s, vec({0.5, 0}), pi, {0.25, 0});
@@ -418,6 +421,7 @@ TEST(HopfNormalFormCycles, DISABLED_BranchTowardsTheHopfPointHasNoFold) {
   EXPECT_EQ(rising, 0) << "cycles where mu rises again";
   EXPECT_EQ(below_hopf, 0) << "cycles at mu < 0, where there are none";
   EXPECT_LT(smallest_mu, 1e-2);  // it gets to the Hopf point (r < 0.1)
+  EXPECT_EQ(b.end, BranchEnd::kAtEquilibrium) << toString(b.end);
 }
 
 INSTANTIATE_TEST_SUITE_P(Sigma, HopfNormalFormTest, ::testing::Values(-1.0, +1.0),
