@@ -12,7 +12,9 @@ branch born there ("hopf 1") starts at amplitude 0 and grows as the damping fall
 continuation` gives the same point on the same regime. With a second parameter (the creepage ratio)
 the Hopf curve passes through the one-parameter Hopf point. With --server (a wheelset-server on a
 free loopback port, fresh store): the JSON, the text and the CSVs are byte-identical, through a
-StartAnalysis job. Bad options exit 2 naming the option, both ways. wheelset_plots.py draws the
+StartAnalysis job; `job start bifurcation` and `job get` print the same text; a long diagram is
+cancelled while `bifurcation --server` watches it (exit 3). Bad options exit 2 naming the option,
+both ways. wheelset_plots.py draws the
 diagram from the server (bifurcation --quick) and from the local files (--from-dir DIR bifurcation).
 """
 import json
@@ -23,16 +25,19 @@ import tempfile
 import time
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from rpc_checks import (PNG_SIGNATURE, check, csv_table, finish, logged_calls, plot_pngs, run_command,  # noqa: E402
+from rpc_checks import (PNG_SIGNATURE, cancel_while_watched, check, csv_table, finish, logged_calls, plot_pngs, run_command,  # noqa: E402
                         start_store_server, stop_server)
 
 CLI, SERVER, PROTO = (os.path.abspath(p) for p in sys.argv[1:4])
 PLOTS = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "clients", "python", "wheelset_plots.py")
 STARTUP_TIMEOUT_S = 10.0   # the server logs its port
 COMMAND_TIMEOUT_S = 60.0   # one diagram of 30 points: under a second here
+CANCEL_TIMEOUT_S = 20.0    # a cancelled job stops within a cancellation stride; the watcher then exits
 PLOT_TIMEOUT_S = 120.0     # matplotlib's import and one figure
 SHUTDOWN_TIMEOUT_S = 15.0  # SIGTERM to exit
 TEST_BUDGET_S = 30.0       # the whole test (some 10 s here, most of it the plots)
+# A diagram of minutes' work (2000 points per branch, 20000 RK4 steps per period), cancelled while it runs.
+LONG = ["--points", "2000", "--steps-per-period", "20000"]
 POINTS = 30
 DIAGRAM = ["--parameter", "coupling_damping_degree", "--from", "0.05", "--to", "0", "--creepage-ratio", "2",
            "--points", str(POINTS)]
@@ -180,6 +185,21 @@ try:
             r = wheelset("bifurcation", args, local_dir, server)
             check(r.returncode == 2 and option in r.stderr,
                   f"{' '.join(args[-4:])} {where}: exit 2 naming {option} ({r.returncode}: {r.stderr.strip()[-240:]})")
+    # `job start` prints the job's id; `job get` prints its result as the command does.
+    j = wheelset("job", ["start", "bifurcation", *DIAGRAM, *RAIL], local_dir, address)
+    job_id = j.stdout.strip()
+    deadline, state, got = time.monotonic() + CANCEL_TIMEOUT_S, "", None
+    while j.returncode == 0 and time.monotonic() < deadline and state not in ("succeeded", "failed", "cancelled"):
+        got = wheelset("job", ["get", job_id, "--out-dir", "text"], remote_dir, address)
+        words = got.stdout.split()  # "<id>  analysis bifurcation   <state>  created ..."
+        state = words[3] if got.returncode == 0 and len(words) > 3 else state
+        time.sleep(0.05)
+    check(state == "succeeded" and got is not None and got.stdout.split("\n", 1)[-1] == text_local.stdout,
+          f"job start bifurcation, job get: the command's text ({state}: {j.stderr.strip()[-200:]})")
+
+    cancel_while_watched(CLI, "bifurcation", [*diagram_with("--points", LONG[1]), *LONG[2:], *RAIL, "--out-dir", "long"],
+                         remote_dir, address, "long diagram", COMMAND_TIMEOUT_S, CANCEL_TIMEOUT_S)
+
     r = wheelset("hopf", ["--method", "newton"], local_dir)
     check(r.returncode == 2 and "--method" in r.stderr, f"hopf --method newton: exit 2 naming --method ({r.stderr.strip()})")
 

@@ -16,14 +16,13 @@ wheelset_plots.py start-up draws its PNGs from the server.
 """
 import json
 import os
-import re
-import subprocess
 import sys
 import tempfile
 import time
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from rpc_checks import check, csv_table, finish, logged_calls, plot_pngs, run_command, start_store_server, stop_server  # noqa: E402
+from rpc_checks import (cancel_while_watched, check, csv_table, finish, logged_calls, plot_pngs, run_command,  # noqa: E402
+                        start_store_server, stop_server)
 
 CLI, SERVER, PROTO = (os.path.abspath(p) for p in sys.argv[1:4])
 PLOTS = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "clients", "python", "wheelset_plots.py")
@@ -114,30 +113,8 @@ try:
                   f"{option} {where}: exit 2, refused ({r.returncode}: {r.stderr.strip()})")
 
     # Cancelled while `start-up --server` watches it: the watcher exits 3 and the job is cancelled.
-    watcher = subprocess.Popen([CLI, "start-up", *LONG, "--out-dir", "long", "--server", address], cwd=remote_dir,
-                               stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-    line = watcher.stderr.readline()
-    job = re.search(r"job (job-[0-9a-f]+)", line)
-    check(job is not None, f"the long start-up is a job ({line.strip()})")
-    if job:
-        deadline = time.monotonic() + CANCEL_TIMEOUT_S
-        state = ""
-        while time.monotonic() < deadline and state != "running":
-            g = subprocess.run([CLI, "job", "get", job.group(1), "--server", address, "--json"], capture_output=True,
-                               text=True, timeout=COMMAND_TIMEOUT_S)
-            state = json.loads(g.stdout or "{}").get("state", "") if g.returncode == 0 else state
-            time.sleep(0.05)
-        check(state == "running", f"the job runs ({state})")
-        c = subprocess.run([CLI, "job", "cancel", job.group(1), "--server", address], capture_output=True, text=True,
-                           timeout=COMMAND_TIMEOUT_S)
-        check(c.returncode == 0, f"job cancel: exit 0 ({c.stderr.strip()})")
-    try:
-        _, err = watcher.communicate(timeout=CANCEL_TIMEOUT_S)
-    except subprocess.TimeoutExpired:
-        watcher.kill()
-        _, err = watcher.communicate()
-    check(watcher.returncode == 3 and "cancelled" in err,
-          f"start-up --server cancelled: exit 3 naming the state ({watcher.returncode}: {err.strip()[-300:]})")
+    cancel_while_watched(CLI, "start-up", [*LONG, "--out-dir", "long"], remote_dir, address, "long start-up",
+                         COMMAND_TIMEOUT_S, CANCEL_TIMEOUT_S)
 
     ok, what = plot_pngs(PLOTS, address, PROTO, os.path.join(tmp, "plots"), "start-up",
                          ["start_up", "start_up_no_anti_slip"], PLOT_TIMEOUT_S)

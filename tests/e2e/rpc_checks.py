@@ -1,9 +1,11 @@
 """Shared by the end-to-end tests (server_smoke.py, server_store.py, cli_*.py): named checks that
 collect their failures, a check of a call's gRPC status code, and a server started on a free
-loopback port; a CSV as the program writes it, the calls a server logged and the plot script's PNGs."""
+loopback port; a CSV as the program writes it, the calls a server logged and the plot script's PNGs;
+a watched job cancelled."""
 import csv
 import json
 import os
+import re
 import signal
 import shutil
 import subprocess
@@ -114,3 +116,32 @@ def logged_calls(log, rpc):
     """How many calls of `rpc` the server's log records as OK."""
     with open(log) as f:
         return sum(1 for line in f if f'"rpc":"{rpc}"' in line and '"code":"OK"' in line)
+
+
+def cancel_while_watched(cli, command, args, cwd, address, what, command_timeout_s, cancel_timeout_s):
+    """`wheelset COMMAND ARGS --server ADDRESS` (a job the command watches) cancelled with `job
+    cancel` once it runs: checks that it is a job, that it runs, that the cancel succeeds and that
+    the watcher exits 3 naming the state (`what` names the work in the checks)."""
+    watcher = subprocess.Popen([cli, command, *args, "--server", address], cwd=cwd, stdout=subprocess.PIPE,
+                               stderr=subprocess.PIPE, text=True)
+    line = watcher.stderr.readline()
+    job = re.search(r"job (job-[0-9a-f]+)", line)
+    check(job is not None, f"the {what} is a job ({line.strip()})")
+    if job:
+        deadline, state = time.monotonic() + cancel_timeout_s, ""
+        while time.monotonic() < deadline and state != "running":
+            g = subprocess.run([cli, "job", "get", job.group(1), "--server", address, "--json"], capture_output=True,
+                               text=True, timeout=command_timeout_s)
+            state = json.loads(g.stdout or "{}").get("state", "") if g.returncode == 0 else state
+            time.sleep(0.05)
+        check(state == "running", f"the job runs ({state})")
+        c = subprocess.run([cli, "job", "cancel", job.group(1), "--server", address], capture_output=True, text=True,
+                           timeout=command_timeout_s)
+        check(c.returncode == 0, f"job cancel: exit 0 ({c.stderr.strip()})")
+    try:
+        _, err = watcher.communicate(timeout=cancel_timeout_s)
+    except subprocess.TimeoutExpired:
+        watcher.kill()
+        _, err = watcher.communicate()
+    check(watcher.returncode == 3 and "cancelled" in err,
+          f"{command} --server cancelled: exit 3 naming the state ({watcher.returncode}: {err.strip()[-300:]})")
