@@ -209,6 +209,7 @@ constexpr double kMultiplierTolerance = 1e-6;  // absolute, of multipliers of si
 // Half peak-to-peak from samples at every RK4 step: each extreme may fall up to half a step
 // (pi / N of phase) from a sample, r (1 - cos(pi / N)) ~ r (pi / N)^2 / 2 low.
 double amplitudeSamplingTolerance(int steps_per_period) {
+  EXPECT_GT(steps_per_period, 0);  // the cycle's own shooting steps, never the automatic 0
   return 0.5 * (pi / steps_per_period) * (pi / steps_per_period) + 1e-8;
 }
 // Near the Hopf point the cycles are tiny and their multiplier ~1: radius, multiplier and
@@ -379,7 +380,7 @@ TEST_P(HopfNormalFormTest, CyclesFromTheHopfPointFollowTheClosedForm) {
     ASSERT_EQ(c.state_amplitudes.size(), 2);
     for (int k = 0; k < 2; ++k) {
       EXPECT_LE(c.state_amplitudes[k], r * (1 + 1e-8));
-      EXPECT_GE(c.state_amplitudes[k], r * (1 - amplitudeSamplingTolerance(so.steps_per_period)));
+      EXPECT_GE(c.state_amplitudes[k], r * (1 - amplitudeSamplingTolerance(c.steps_per_period)));
     }
     ASSERT_EQ(c.multipliers.size(), 2u);
     ASSERT_GE(c.trivial_index, 0);
@@ -587,7 +588,7 @@ TEST(LureSystem, HopfAtAlphaOneThenPeriodDoublingThenTheDoubledCycle) {
   const Cycle t1 = correctCycle(s, single.cycles.back().segment_starts.front(), single.cycles.back().period_s, p, so);
   EXPECT_FALSE(t1.stable());
   EXPECT_NEAR(doubled.period_s / t1.period_s, 2.0, 0.01);
-  const OrbitSamples orbit = sampleOrbit(s, doubled, so);
+  const OrbitSamples orbit = sampleOrbit(s, doubled);
   ASSERT_GE(orbit.states.size(), 3u);
   const Vector& start = orbit.states.front();
   double far_at_half = 0;
@@ -807,7 +808,7 @@ TEST(TwoParameterCurves, BautinFoldOfCyclesCurveIsMuMinusNuSquaredOverFour) {
     EXPECT_NEAR(c.state.head(2).squaredNorm(), nu / 2, kFoldCurveRadiusTolerance);
     ASSERT_EQ(c.output_amplitudes.size(), 2);
     EXPECT_NEAR(c.output_amplitudes[0], std::sqrt(nu / 2),
-                std::sqrt(nu / 2) * amplitudeSamplingTolerance(so.steps_per_period) + kFoldCurveRadiusTolerance);
+                std::sqrt(nu / 2) * amplitudeSamplingTolerance(b.cycles[fold_index].steps_per_period) + kFoldCurveRadiusTolerance);
     nu_lo = std::min(nu_lo, nu);
     nu_hi = std::max(nu_hi, nu);
   }

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 
 #include "wheelset/case/case_models.hpp"
 #include "wheelset/drive/drive_free_motion.hpp"
@@ -153,47 +154,54 @@ BifurcationDiagram bifurcationDiagram(const AnalysisCase& c, const BifurcationRe
   return d;
 }
 
-CoexistenceMargin coexistenceMargin(const AnalysisCase& c) {
-  const double degree = caseOperatingPoint(c).model.drive().coupling_damping_degree;
-  // The Hopf point of the coupling damping between the design's degree and none: the
-  // equilibrium branch (the regime does not change with the degree, only its stability).
-  constexpr double kHighestDegree = 0.5;  // well above any coupling's (0.1 in the set)
-  BifurcationRequest r;
-  r.parameter = "coupling_damping_degree";
-  r.from = kHighestDegree;
-  r.to = 0.0;
-  r.max_cycle_branches = 1;
-  r.equilibria.max_step = 0.02;
-  const DriveSystem sys(caseDriveFamily(c, r.parameter), r.parameter);
-  const Parameters p0{r.from, 0.0};
-  const OperatingPointResult op = caseOperatingPoint(caseAt(c, r.parameter, "", p0));
-  const EquilibriumBranch eq = continueEquilibria(sys, toVector(op.regime.state), p0, bounded(r.equilibria, r.from, r.to));
-  CoexistenceMargin m;
+namespace {
+
+DampingBoundary dampingBoundary(const AnalysisCase& c, const std::string& parameter, double degree) {
+  // The regime does not change with the degree, only its stability: the equilibrium branch from
+  // a degree well above any drive's (0.1 in the set) down to none finds the Hopf point.
+  constexpr double kHighestDegree = 0.5;
+  DampingBoundary b;
+  b.parameter = parameter;
+  b.degree = degree;
+  ContinuationOptions eq;
+  eq.max_step = 0.02;
+  const DriveSystem sys(caseDriveFamily(c, parameter), parameter);
+  const Parameters p0{kHighestDegree, 0.0};
+  const OperatingPointResult op = caseOperatingPoint(caseAt(c, parameter, "", p0));
+  const EquilibriumBranch branch = continueEquilibria(sys, toVector(op.regime.state), p0, bounded(eq, kHighestDegree, 0.0));
   const EquilibriumPoint* hopf = nullptr;  // the first from above: where the regime loses stability
-  for (std::size_t k : eq.special)
-    if (eq.points[k].event == EquilibriumEvent::kHopf) {
-      hopf = &eq.points[k];
+  for (std::size_t k : branch.special)
+    if (branch.points[k].event == EquilibriumEvent::kHopf) {
+      hopf = &branch.points[k];
       break;
     }
   if (!hopf) {
-    // Stable (or unstable) at every degree: the margin is the degree itself, or -1 when unstable.
-    m.margin = eq.points.front().stable() ? degree : -1.0;
-    return m;
+    b.margin = branch.points.front().stable() ? degree : -1.0;
+    return b;
   }
-  m.hopf_degree = hopf->parameters.primary;
-  m.first_lyapunov = hopf->first_lyapunov;
-  double boundary = m.hopf_degree;
+  b.hopf_degree = hopf->parameters.primary;
+  b.first_lyapunov = hopf->first_lyapunov;
+  b.hopf_frequency_hz = hopf->hopf_frequency_rad_s / (2 * std::numbers::pi);
+  double boundary = b.hopf_degree;
   if (hopf->first_lyapunov > 0) {
-    // Subcritical: the unstable cycles live above the Hopf point and fold back into stable ones.
-    const CycleBranch b = continueCyclesFromHopf(sys, *hopf, bounded(r.cycles, 0.0, kHighestDegree), r.shooting);
-    for (std::size_t k : b.special)
-      if (b.cycles[k].event == CycleEvent::kFold) {
-        m.fold_degree = std::max(m.fold_degree, b.cycles[k].parameters.primary);
-      }
-    boundary = std::max(boundary, m.fold_degree);
+    const CycleBranch cycles = continueCyclesFromHopf(sys, *hopf, bounded(ContinuationOptions{}, 0.0, kHighestDegree));
+    for (std::size_t k : cycles.special)
+      if (cycles.cycles[k].event == CycleEvent::kFold) b.fold_degree = std::max(b.fold_degree, cycles.cycles[k].parameters.primary);
+    boundary = std::max(boundary, b.fold_degree);
   }
-  m.margin = degree - boundary;
-  return m;
+  b.margin = degree - boundary;
+  return b;
+}
+
+}  // namespace
+
+CoexistenceMargin coexistenceMargin(const AnalysisCase& c) {
+  const DriveModel m = caseOperatingPoint(c).model;
+  CoexistenceMargin out;
+  out.coupling = dampingBoundary(c, "coupling_damping_degree", m.drive().coupling_damping_degree);
+  out.guidance = dampingBoundary(c, "guidance_damping_degree", m.drive().guidance_damping_degree);
+  out.margin = std::min(out.coupling.margin, out.guidance.margin);
+  return out;
 }
 
 }  // namespace wheelset

@@ -56,6 +56,9 @@ ArcProblem cycleProblem(const DynamicalSystem& s, const ShootingLayout& l, const
 // the branch has come back to a Hopf point (continuing would cross onto its phase-shifted mirror).
 constexpr double kShrunkToEquilibrium = 1e-3;
 
+// Halvings allowed to separate two crossings: down to this many minimal steps.
+constexpr double kSeparatingSteps = 16;
+
 struct BranchRun {
   const DynamicalSystem& s;
   const ContinuationOptions& o;
@@ -100,8 +103,16 @@ void runBranch(const BranchRun& run, Vector u, Vector t, CycleBranch& branch, do
       }
       last = true;
     }
-    Cycle b = detail::makeCycle(s, l, so, next->u, base, phis);
+    Cycle b = detail::makeCycle(s, l, next->u, base, phis);
     const Cycle& a = branch.cycles.back();
+    // Two crossings in one step (two pairs through the circle, two multipliers through -1) are
+    // located one by one: a shorter step separates them.
+    if ((std::abs(detail::countTorus(a) - detail::countTorus(b)) > 2 ||
+         std::abs(detail::countPeriodDoubling(a) - detail::countPeriodDoubling(b)) > 1) &&
+        ds_try > kSeparatingSteps * o.min_step) {
+      ds = 0.5 * ds_try;
+      continue;
+    }
     const double ta = t[l.parameterIndex()], tb = next->tangent[l.parameterIndex()];
     CycleEvent event = CycleEvent::kNone;
     if ((ta > 0) != (tb > 0) && ta != 0) event = CycleEvent::kFold;
@@ -114,13 +125,18 @@ void runBranch(const BranchRun& run, Vector u, Vector t, CycleBranch& branch, do
         if (event == CycleEvent::kPeriodDoubling) return detail::nearest(c.multipliers, -1.0).real() + 1.0;
         return std::abs(detail::nearest(c.multipliers, target)) - 1.0;
       };
-      if (event == CycleEvent::kNeimarkSacker) {  // the complex multiplier that crossed: nearest the circle at b
+      if (event == CycleEvent::kNeimarkSacker) {
+        // The pair that crossed: a complex multiplier of b whose nearest at a lies on the other
+        // side of the circle; the one nearest the circle if several did.
         double best = INFINITY;
-        for (const auto& mu : b.multipliers)
-          if (detail::isComplex(mu) && std::abs(std::abs(mu) - 1.0) < best) {
+        for (const auto& mu : b.multipliers) {
+          if (!detail::isComplex(mu)) continue;
+          const bool outside_b = std::abs(mu) > 1.0, outside_a = std::abs(detail::nearest(a.multipliers, mu)) > 1.0;
+          if (outside_a != outside_b && std::abs(std::abs(mu) - 1.0) < best) {
             best = std::abs(std::abs(mu) - 1.0);
             target = mu;
           }
+        }
       }
       const double psi_b = psi_of(b, next->tangent);
       const std::complex<double> target_b = target;
@@ -131,7 +147,7 @@ void runBranch(const BranchRun& run, Vector u, Vector t, CycleBranch& branch, do
       auto psi_at = [&](double sigma) -> std::optional<double> {
         const std::optional<ArcPoint> pt = detail::correctArc(problem, u, t, sigma, o.newton_tolerance, o.max_newton_iterations);
         if (!pt) return std::nullopt;
-        located = detail::makeCycle(s, l, so, pt->u, base, phis);
+        located = detail::makeCycle(s, l, pt->u, base, phis);
         if (event == CycleEvent::kNeimarkSacker) target = detail::nearest(located->multipliers, target);
         return psi_of(*located, pt->tangent);
       };
@@ -177,7 +193,7 @@ void runBranch(const BranchRun& run, Vector u, Vector t, CycleBranch& branch, do
 Cycle correctCycle(const DynamicalSystem& s, const Vector& x0, double period_guess_s, const Parameters& p,
                    const ShootingOptions& so, double tolerance, int max_iterations) {
   requirePositive("cycle.period_guess", period_guess_s);
-  const ShootingLayout l = detail::layoutOf(s, so);
+  const ShootingLayout l = detail::layoutOf(s, so, x0, p, period_guess_s);
   const int n = l.n, m = l.m, size = n * m + 1;
   Vector u(l.size());
   Vector x = x0;
@@ -203,7 +219,7 @@ Cycle correctCycle(const DynamicalSystem& s, const Vector& x0, double period_gue
     reached = scaled.norm();
     if (reached < tolerance) {
       (void)detail::shootingResidual(s, l, u, p, x0, direction, &j, &phis);
-      return detail::makeCycle(s, l, so, u, p, phis);
+      return detail::makeCycle(s, l, u, p, phis);
     }
   }
   throw ConvergenceError("Newton's method on the periodic orbit (multiple shooting) from the given start", tolerance,
@@ -213,7 +229,9 @@ Cycle correctCycle(const DynamicalSystem& s, const Vector& x0, double period_gue
 CycleBranch continueCycles(const DynamicalSystem& s, const Cycle& start, const ContinuationOptions& o,
                            const ShootingOptions& so) {
   o.validate();
-  const ShootingLayout l = detail::layoutOf(s, so);
+  require(!start.segment_starts.empty(), "cycle.start", start.parameters.primary, "the start cycle has its segments");
+  const ShootingLayout l =
+      detail::layoutOf(s, so, start.segment_starts.front(), start.parameters, start.period_s, start.steps_per_period);
   require(static_cast<int>(start.segment_starts.size()) == l.m, "cycle.segments", static_cast<double>(start.segment_starts.size()),
           "the start cycle has the shooting options' segments");
   const Vector u = packCycle(l, start);
@@ -235,7 +253,8 @@ CycleBranch continueCyclesFromHopf(const DynamicalSystem& s, const EquilibriumPo
   o.validate();
   require(hopf.event == EquilibriumEvent::kHopf && hopf.hopf_frequency_rad_s > 0, "cycle.start", hopf.parameters.primary,
           "the start is a located Hopf point");
-  const ShootingLayout l = detail::layoutOf(s, so);
+  const ShootingLayout l =
+      detail::layoutOf(s, so, hopf.state, hopf.parameters, 2 * std::numbers::pi / hopf.hopf_frequency_rad_s);
   const int n = l.n, m = l.m;
   const double period = 2 * std::numbers::pi / hopf.hopf_frequency_rad_s;
   // The zero-amplitude cycle at the Hopf point and the direction of the critical ellipse
@@ -263,6 +282,7 @@ CycleBranch continueCyclesFromHopf(const DynamicalSystem& s, const EquilibriumPo
   for (int k = 1; k < n; ++k)
     if (std::abs(h.multipliers[k] - 1.0) < std::abs(h.multipliers[h.trivial_index] - 1.0)) h.trivial_index = k;
   h.unstable = hopf.unstable;
+  h.steps_per_period = l.steps_per_segment * m;
   h.event = CycleEvent::kHopf;
   h.state_amplitudes = Vector::Zero(n);
   h.output_amplitudes = Vector::Zero(static_cast<int>(s.outputNames().size()));
@@ -286,7 +306,7 @@ CycleBranch continueCyclesFromHopf(const DynamicalSystem& s, const EquilibriumPo
     branch.end = BranchEnd::kStepTooSmall;
     return branch;
   }
-  branch.cycles.push_back(detail::makeCycle(s, l, so, first->u, hopf.parameters, phis));
+  branch.cycles.push_back(detail::makeCycle(s, l, first->u, hopf.parameters, phis));
   runBranch(BranchRun{s, o, so, l, hopf.parameters}, first->u, first->tangent, branch, ds);
   return branch;
 }

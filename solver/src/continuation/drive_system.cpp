@@ -1,6 +1,7 @@
 #include "wheelset/continuation/drive_system.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <numbers>
 
@@ -15,13 +16,29 @@ constexpr std::size_t kCachedModels = 64;
 }  // namespace
 
 DriveSystem::DriveSystem(DriveFamily family, std::string primary_name, std::string secondary_name)
-    : family_(std::move(family)), names_{std::move(primary_name), std::move(secondary_name)} {}
+    : family_(std::move(family)), names_{std::move(primary_name), std::move(secondary_name)} {
+  static std::atomic<std::uint64_t> next_id{1};
+  id_ = next_id++;
+}
 
 std::shared_ptr<const DriveModel> DriveSystem::model(const Parameters& p) const {
   const std::pair<double, double> key{p.primary, p.secondary};
+  // The integrator asks for the same model thousands of times in a row: remember the last one
+  // per thread (this system's, at these parameters) before taking the lock.
+  struct Last {
+    std::uint64_t owner = 0;  // the system's id, not its address: a new system may reuse that
+    std::pair<double, double> key;
+    std::shared_ptr<const DriveModel> model;
+  };
+  thread_local Last last;
+  if (last.owner == id_ && last.key == key && last.model) return last.model;
+  auto remember = [&](std::shared_ptr<const DriveModel> m) {
+    last = Last{id_, key, m};
+    return m;
+  };
   {
     std::lock_guard<std::mutex> lock(mutex_);
-    if (auto it = cache_.find(key); it != cache_.end()) return it->second;
+    if (auto it = cache_.find(key); it != cache_.end()) return remember(it->second);
   }
   auto m = std::make_shared<const DriveModel>(family_(p));  // built outside the lock
   std::lock_guard<std::mutex> lock(mutex_);
@@ -32,7 +49,7 @@ std::shared_ptr<const DriveModel> DriveSystem::model(const Parameters& p) const 
       order_.erase(order_.begin());
     }
   }
-  return m;
+  return remember(m);
 }
 
 Vector DriveSystem::rhs(const Vector& x, const Parameters& p, Matrix* jacobian) const {

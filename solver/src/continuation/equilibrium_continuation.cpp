@@ -165,6 +165,15 @@ EquilibriumBranch continueEquilibria(const DynamicalSystem& s, const Vector& x0,
     }
     EquilibriumPoint b = equilibriumPoint(s, next->u.head(n), parametersOf(next->u, n, p0));
     const EquilibriumPoint& a = branch.points.back();
+    // Two pairs (or two real eigenvalues) crossing in one step are located one by one: a
+    // shorter step separates them.
+    constexpr double kSeparatingSteps = 16;  // halvings allowed: down to this many minimal steps
+    if ((std::abs(detail::countUnstableComplex(a.eigenvalues) - detail::countUnstableComplex(b.eigenvalues)) > 2 ||
+         std::abs(detail::countUnstableReal(a.eigenvalues) - detail::countUnstableReal(b.eigenvalues)) > 1) &&
+        ds_try > kSeparatingSteps * o.min_step) {
+      ds = 0.5 * ds_try;
+      continue;
+    }
     const Crossing c = findCrossing(a, b);
     if (c.event != EquilibriumEvent::kNone) {
       std::complex<double> target = c.target;

@@ -14,9 +14,10 @@ namespace wheelset::continuation {
 
 void ShootingOptions::validate(const std::string& field) const {
   require(segments >= 1 && segments <= 64, field + ".segments", segments, "1 <= " + field + ".segments <= 64");
-  require(steps_per_period >= 8 * segments && steps_per_period % segments == 0 && steps_per_period <= 200000,
+  require(steps_per_period == 0 ||
+              (steps_per_period >= 8 * segments && steps_per_period % segments == 0 && steps_per_period <= 200000),
           field + ".steps_per_period", steps_per_period,
-          field + ".steps_per_period is a multiple of the segments (" + std::to_string(segments) +
+          field + ".steps_per_period is 0 (automatic) or a multiple of the segments (" + std::to_string(segments) +
               "), at least 8 per segment and at most 200000");
 }
 
@@ -49,17 +50,27 @@ Vector flow(const DynamicalSystem& s, const Vector& x0, const Parameters& p, dou
   const int n = static_cast<int>(x0.size());
   Matrix& f = *phi;
   f = Matrix::Identity(n, n);
-  Matrix j1, j2, j3, j4;
+  // Preallocated stages and coefficient-wise (lazy) products: the variational step runs n^3
+  // flops four times per step; for a state of ~10 the allocations and the blocked GEMM's
+  // packing would cost more than the products themselves.
+  Matrix j(n, n), l1(n, n), l2(n, n), l3(n, n), l4(n, n), stage(n, n);
+  Vector xs(n);
   for (int k = 0; k < steps; ++k) {
     if ((k & 255) == 0) checkCancelled("cycle shooting (RK4 steps)");
-    const Vector k1 = s.rhs(x, p, &j1);
-    const Matrix l1 = j1 * f;
-    const Vector k2 = s.rhs(x + 0.5 * h * k1, p, &j2);
-    const Matrix l2 = j2 * (f + 0.5 * h * l1);
-    const Vector k3 = s.rhs(x + 0.5 * h * k2, p, &j3);
-    const Matrix l3 = j3 * (f + 0.5 * h * l2);
-    const Vector k4 = s.rhs(x + h * k3, p, &j4);
-    const Matrix l4 = j4 * (f + h * l3);
+    const Vector k1 = s.rhs(x, p, &j);
+    l1.noalias() = j.lazyProduct(f);
+    xs = x + 0.5 * h * k1;
+    const Vector k2 = s.rhs(xs, p, &j);
+    stage = f + 0.5 * h * l1;
+    l2.noalias() = j.lazyProduct(stage);
+    xs = x + 0.5 * h * k2;
+    const Vector k3 = s.rhs(xs, p, &j);
+    stage = f + 0.5 * h * l2;
+    l3.noalias() = j.lazyProduct(stage);
+    xs = x + h * k3;
+    const Vector k4 = s.rhs(xs, p, &j);
+    stage = f + h * l3;
+    l4.noalias() = j.lazyProduct(stage);
     x += (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
     f += (h / 6.0) * (l1 + 2.0 * l2 + 2.0 * l3 + l4);
   }
@@ -77,9 +88,21 @@ Vector flowParameterDerivative(const DynamicalSystem& s, const Vector& x, const 
   return parameterDifference(at, h);
 }
 
-ShootingLayout layoutOf(const DynamicalSystem& s, const ShootingOptions& so) {
+ShootingLayout layoutOf(const DynamicalSystem& s, const ShootingOptions& so, const Vector& x, const Parameters& p,
+                        double period, int fixed_steps) {
   so.validate();
-  return ShootingLayout{s.dimension(), so.segments, so.steps_per_period / so.segments};
+  int steps = fixed_steps > 0 ? fixed_steps : so.steps_per_period;
+  if (steps == 0) {
+    Matrix j;
+    (void)s.rhs(x, p, &j);
+    double fastest = 0;
+    for (const auto& lambda : sortedEigenvalues(j)) fastest = std::max(fastest, std::abs(lambda));
+    constexpr int kMaxAutoSteps = 100000;  // a bound on the work: 2.5e5 RK4 steps per period
+    const double wanted = std::ceil(period * fastest / ShootingOptions::kMaxStepPhase);
+    steps = static_cast<int>(std::clamp(wanted, double(ShootingOptions::kMinAutoSteps), double(kMaxAutoSteps)));
+  }
+  const int per_segment = std::max(8, (steps + so.segments - 1) / so.segments);
+  return ShootingLayout{s.dimension(), so.segments, per_segment};
 }
 
 Parameters cycleParameters(const ShootingLayout& l, const Vector& u, const Parameters& base) {
@@ -124,10 +147,11 @@ namespace {
 constexpr double kUnitCircle = 1e-7;
 }  // namespace
 
-Cycle makeCycle(const DynamicalSystem& s, const ShootingLayout& l, const ShootingOptions& so, const Vector& u,
-                const Parameters& base, const std::vector<Matrix>& phis) {
+Cycle makeCycle(const DynamicalSystem& s, const ShootingLayout& l, const Vector& u, const Parameters& base,
+                const std::vector<Matrix>& phis) {
   const int n = l.n, m = l.m;
   Cycle c;
+  c.steps_per_period = l.steps_per_segment * m;
   c.parameters = cycleParameters(l, u, base);
   c.period_s = u[l.periodIndex()];
   for (int k = 0; k < m; ++k) c.segment_starts.push_back(u.segment(k * n, n));
@@ -144,7 +168,7 @@ Cycle makeCycle(const DynamicalSystem& s, const ShootingLayout& l, const Shootin
   for (int k = 0; k < n; ++k)
     if (k != c.trivial_index && std::abs(c.multipliers[k]) > 1.0 + kUnitCircle) ++c.unstable;
   // Amplitudes over the orbit, at every RK4 step.
-  const OrbitSamples orbit = sampleOrbit(s, c, so);
+  const OrbitSamples orbit = sampleOrbit(s, c);
   const int no = static_cast<int>(s.outputNames().size());
   Vector xmin = orbit.states.front(), xmax = xmin;
   Vector o0 = s.outputs(orbit.states.front(), c.parameters);
@@ -191,9 +215,11 @@ double scaledAmplitude(const DynamicalSystem& s, const Cycle& c) {
 
 }  // namespace detail
 
-OrbitSamples sampleOrbit(const DynamicalSystem& s, const Cycle& c, const ShootingOptions& so) {
+OrbitSamples sampleOrbit(const DynamicalSystem& s, const Cycle& c) {
   const int m = static_cast<int>(c.segment_starts.size());
-  const int steps = so.steps_per_period / std::max(m, 1);
+  require(m >= 1 && c.steps_per_period >= m, "cycle.steps_per_period", c.steps_per_period,
+          "the cycle carries its shooting's segments and steps");
+  const int steps = c.steps_per_period / m;
   const double h = c.period_s / (m * steps);
   OrbitSamples out;
   for (int k = 0; k < m; ++k) {

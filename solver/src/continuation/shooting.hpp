@@ -25,7 +25,10 @@ struct ShootingLayout {
   int periodIndex() const { return n * m; }
   int parameterIndex() const { return n * m + 1; }
 };
-ShootingLayout layoutOf(const DynamicalSystem& s, const ShootingOptions& so);
+/// The layout for a cycle near x at p of about `period`: so's steps, or `fixed_steps` (a
+/// branch's) when > 0, or the automatic choice (ShootingOptions::steps_per_period = 0).
+ShootingLayout layoutOf(const DynamicalSystem& s, const ShootingOptions& so, const Vector& x, const Parameters& p,
+                        double period, int fixed_steps = 0);
 
 /// Residual [phi(x_k, T/m) - x_{k+1} (k < m), f(x̂)·(x_0 - x̂)] and, when `jacobian` is given,
 /// its derivative in U ((m n + 1) x (m n + 2)), the segments' Phi_k in `phis`.
@@ -34,7 +37,7 @@ Vector shootingResidual(const DynamicalSystem& s, const ShootingLayout& l, const
                         std::vector<Matrix>* phis = nullptr);
 
 /// The cycle at U from its segments' Phi_k: multipliers, stability, amplitudes.
-Cycle makeCycle(const DynamicalSystem& s, const ShootingLayout& l, const ShootingOptions& so, const Vector& u,
+Cycle makeCycle(const DynamicalSystem& s, const ShootingLayout& l, const Vector& u,
                 const Parameters& base, const std::vector<Matrix>& phis);
 
 Parameters cycleParameters(const ShootingLayout& l, const Vector& u, const Parameters& base);

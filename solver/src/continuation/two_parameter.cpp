@@ -159,7 +159,9 @@ TwoParameterCurve continueHopfCurve(const DynamicalSystem& s, const EquilibriumP
 TwoParameterCurve continueCycleFoldCurve(const DynamicalSystem& s, const Cycle& fold, const TwoParameterOptions& o,
                                          const ShootingOptions& so) {
   validateTwo(o);
-  const detail::ShootingLayout l = detail::layoutOf(s, so);
+  require(!fold.segment_starts.empty(), "two_parameter.start", fold.parameters.primary, "the start cycle has its segments");
+  const detail::ShootingLayout l =
+      detail::layoutOf(s, so, fold.segment_starts.front(), fold.parameters, fold.period_s, fold.steps_per_period);
   const int n = l.n, m = l.m, nm = n * m;
   require(static_cast<int>(fold.segment_starts.size()) == m, "two_parameter.start", fold.parameters.primary,
           "the start cycle has the shooting options' segments");
@@ -258,7 +260,7 @@ TwoParameterCurve continueCycleFoldCurve(const DynamicalSystem& s, const Cycle& 
     };
     return p;
   };
-  run.point_of = [&s, &so, l, nm, n, params](const Vector& u) {
+  run.point_of = [&s, l, nm, n, params](const Vector& u) {
     CurvePoint c;
     c.parameters = params(u);
     c.period_s = u[nm];
@@ -267,8 +269,9 @@ TwoParameterCurve continueCycleFoldCurve(const DynamicalSystem& s, const Cycle& 
     Cycle cyc;
     cyc.parameters = c.parameters;
     cyc.period_s = c.period_s;
+    cyc.steps_per_period = l.steps_per_segment * l.m;
     for (int k = 0; k < l.m; ++k) cyc.segment_starts.push_back(u.segment(k * n, n));
-    const OrbitSamples orbit = sampleOrbit(s, cyc, so);
+    const OrbitSamples orbit = sampleOrbit(s, cyc);
     Vector lo = s.outputs(orbit.states.front(), c.parameters), hi = lo;
     for (const auto& x : orbit.states) {
       const Vector y = s.outputs(x, c.parameters);

@@ -53,16 +53,27 @@ continuation::DriveFamily caseDriveFamily(const AnalysisCase& c, const std::stri
 
 BifurcationDiagram bifurcationDiagram(const AnalysisCase& c, const BifurcationRequest& r);
 
-/// The coexistence margin of a design (named output coexistence_margin): the case's coupling
-/// damping degree minus the degree above which no stable stick–slip cycle survives (the larger
-/// of the Hopf point and the fold of the cycles born there; the Hopf point alone when the Hopf
-/// bifurcation is supercritical). Positive: a disturbance of any size decays; negative: a large
-/// enough disturbance tips the drive into a limit cycle (or the regime is unstable).
+/// The coexistence margin of a design (named output coexistence_margin), per damping degree of
+/// the drive (coupling zeta_a, guidance zeta_y): the case's degree minus the degree above which
+/// every disturbance decays — the larger of the Hopf point (where the regime loses stability,
+/// continuing the degree down from 0.5) and, when that Hopf bifurcation is subcritical, the fold
+/// of the cycles born there (the unstable cycles live above the Hopf point and fold back into
+/// stable stick–slip cycles: between the two, a stable regime and a stable cycle coexist). The
+/// margin is the smaller of the two: positive, a disturbance of any size decays; negative, a
+/// large enough one tips the drive into a limit cycle (or the regime is unstable).
+struct DampingBoundary {
+  std::string parameter;       // coupling_damping_degree or guidance_damping_degree
+  double degree = 0;           // the case's
+  double hopf_degree = -1;     // -1: no Hopf point in [0, 0.5]
+  double fold_degree = -1;     // -1: no fold of cycles (supercritical, or no Hopf point)
+  double first_lyapunov = 0;   // at the Hopf point
+  double hopf_frequency_hz = 0;
+  double margin = 0;           // degree - max(hopf, fold); the degree itself without a Hopf
+                               // point and a stable regime; -1 without one and unstable
+};
 struct CoexistenceMargin {
-  double margin = 0;                 // damping degree, 1
-  double hopf_degree = -1;           // -1: no Hopf point in [0, 1)
-  double fold_degree = -1;           // -1: no fold of cycles (supercritical)
-  double first_lyapunov = 0;
+  double margin = 0;  // min of the two boundaries' margins, 1
+  DampingBoundary coupling, guidance;
 };
 CoexistenceMargin coexistenceMargin(const AnalysisCase& c);
 

@@ -22,8 +22,14 @@ namespace wheelset::continuation {
 
 struct ShootingOptions {
   int segments = 4;            // m >= 1
-  int steps_per_period = 400;  // RK4 steps over one period (a multiple of segments), >= 8 per segment
-  /// Samples of the outputs over the orbit (every RK4 step) for the amplitudes.
+  /// RK4 steps over one period (a multiple of segments, >= 8 per segment); 0: chosen at the
+  /// branch's start so that the fastest eigenvalue lambda_max of df/dx turns by at most
+  /// kMaxStepPhase per step (RK4 damps an oscillation of phase wh per step by (wh)^6 / 144, which
+  /// over a period misplaces a multiplier's modulus; 0.1 rad keeps that below 1e-5), at least
+  /// kMinAutoSteps. A branch keeps its number of steps: the discrete problem stays one.
+  int steps_per_period = 0;
+  static constexpr double kMaxStepPhase = 0.1;  // rad
+  static constexpr int kMinAutoSteps = 400;
   void validate(const std::string& field = "shooting") const;
 };
 
@@ -37,6 +43,7 @@ struct Cycle {
   std::vector<std::complex<double>> multipliers;  // decreasing modulus, the trivial one included
   int trivial_index = -1;              // the multiplier taken as the trivial 1
   int unstable = 0;                    // non-trivial multipliers with modulus > 1
+  int steps_per_period = 0;            // RK4 steps its shooting used
   bool stable() const { return unstable == 0; }
   CycleEvent event = CycleEvent::kNone;
   /// Half peak-to-peak of each state and of each output over the orbit (at every RK4 step), and
@@ -63,11 +70,11 @@ CycleBranch continueCyclesFromHopf(const DynamicalSystem& s, const EquilibriumPo
 CycleBranch continueCycles(const DynamicalSystem& s, const Cycle& start, const ContinuationOptions& o,
                            const ShootingOptions& so = {});
 
-/// The orbit of a cycle sampled at every RK4 step: times (s) and states (one column each).
+/// The orbit of a cycle sampled at every RK4 step of its shooting: times (s) and states.
 struct OrbitSamples {
   std::vector<double> time_s;
   std::vector<Vector> states;
 };
-OrbitSamples sampleOrbit(const DynamicalSystem& s, const Cycle& c, const ShootingOptions& so = {});
+OrbitSamples sampleOrbit(const DynamicalSystem& s, const Cycle& c);
 
 }  // namespace wheelset::continuation

@@ -5,6 +5,7 @@
 // case layer: case/bifurcation.hpp). Models are built once per parameter pair and cached, so the
 // integrator's many evaluations at one parameter cost no rebuild.
 
+#include <cstdint>
 #include <functional>
 #include <map>
 #include <memory>
@@ -47,6 +48,7 @@ class DriveSystem : public DynamicalSystem {
  private:
   DriveFamily family_;
   std::string names_[2];
+  std::uint64_t id_ = 0;  // unique per system: the key of the per-thread last-model cache
   mutable std::mutex mutex_;
   mutable std::map<std::pair<double, double>, std::shared_ptr<const DriveModel>> cache_;
   mutable std::vector<std::pair<double, double>> order_;  // insertion order, for eviction
