@@ -400,12 +400,7 @@ TEST_P(HopfNormalFormTest, CyclesFromTheHopfPointFollowTheClosedForm) {
 // to zero, there is no fold of cycles on the way (mu = r^2 turns only in r = 0, the Hopf point,
 // where the orbit r -> -r is the same one half a period on), and the branch ends there
 // (BranchEnd::kAtEquilibrium).
-// DISABLED: the library reports a kFold at mu ~ 2e-10 (r ~ 1.5e-5), the zero-amplitude cycle, and
-// then retraces the same cycles back up to mu = 0.5 (cycle_continuation.cpp, runBranch: the
-// tangent's parameter component changes sign at r = 0; the second-unit-multiplier guard cannot
-// tell, a vanishing cycle's multipliers being exp(+-i w T) = 1, and the shrink guard looks only at
-// the step's end, r = 0.04 on the mirror side). Enable when the Hopf end is recognised.
-TEST(HopfNormalFormCycles, DISABLED_BranchTowardsTheHopfPointHasNoFold) {
+TEST(HopfNormalFormCycles, BranchTowardsTheHopfPointHasNoFold) {
   const HopfNormalForm s(kOmega, -1);
   const Cycle start = correctCycle(s, vec({0.5, 0}), pi, {0.25, 0});
   ASSERT_NEAR(radiusOf(start), 0.5, kRadiusTolerance);

@@ -79,7 +79,7 @@ inline constexpr int kBifurcationDefaultPoints = 400;  // ContinuationOptions{}.
 inline constexpr int kBifurcationMinPoints = 2, kBifurcationMaxPoints = 2000;
 inline constexpr int kBifurcationMaxSegments = 64;
 inline constexpr int kBifurcationMaxStepsPerPeriod = 20000;
-inline constexpr double kBifurcationMaxPerturbation = 1.0;  // relative, as free-motion's
+inline constexpr double kBifurcationMaxPerturbation = 100.0;  // relative: the stick-slip cycle needs >= 2
 /// Options parameter, from, to (required), second + second-range LO:HI, perturbation, points,
 /// segments, steps-per-period: checked (ValidationError naming the option) before any work.
 BifurcationRequest bifurcationRequest(const AnalysisCase& c, const AnalysisOptions& o);

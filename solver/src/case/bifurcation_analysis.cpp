@@ -188,8 +188,8 @@ BifurcationRequest bifurcationRequest(const AnalysisCase& c, const AnalysisOptio
   }
   if (o.has("perturbation")) {
     const double p = o.number("perturbation", 0.0);
-    require(p != 0 && std::abs(p) <= kBifurcationMaxPerturbation, o.field("perturbation"), p,
-            "0 < |" + o.field("perturbation") + "| <= " + formatValue(kBifurcationMaxPerturbation) +
+    require(p > 0 && p <= kBifurcationMaxPerturbation, o.field("perturbation"), p,
+            "0 < " + o.field("perturbation") + " <= " + formatValue(kBifurcationMaxPerturbation) +
                 " (relative to the regime's rebound and twists)");
     r.simulation_perturbation = p;
   }
@@ -207,9 +207,9 @@ BifurcationRequest bifurcationRequest(const AnalysisCase& c, const AnalysisOptio
           r.shooting.steps_per_period,
           o.field("steps-per-period") + " <= " + std::to_string(kBifurcationMaxStepsPerPeriod));
   const int m = r.shooting.segments, n = r.shooting.steps_per_period;
-  require(n % m == 0 && n >= 8 * m, o.field("steps-per-period"), n,
-          o.field("steps-per-period") + " is a multiple of " + o.field("segments") + " (" + std::to_string(m) +
-              ") and at least 8 x " + o.field("segments") + " (" + std::to_string(8 * m) + ")");
+  require(n == 0 || (n % m == 0 && n >= 8 * m), o.field("steps-per-period"), n,
+          o.field("steps-per-period") + " is 0 (automatic) or a multiple of " + o.field("segments") + " (" +
+              std::to_string(m) + ") and at least 8 x " + o.field("segments") + " (" + std::to_string(8 * m) + ")");
   // The shooting's own rules (>= 8 steps per segment, a multiple of the segments), then the
   // request's, named as typed.
   namingAsTyped([&] { r.shooting.validate("shooting"); },

@@ -56,6 +56,10 @@ ArcProblem cycleProblem(const DynamicalSystem& s, const ShootingLayout& l, const
 // the branch has come back to a Hopf point (continuing would cross onto its phase-shifted mirror).
 constexpr double kShrunkToEquilibrium = 1e-3;
 
+// A turn of the branch with cycles this small against its largest is at a Hopf point, not a fold
+// of cycles (the cycles shrink as the square root of the parameter's distance to it).
+constexpr double kTurnAtEquilibrium = 1e-2;
+
 // Halvings allowed to separate two crossings: down to this many minimal steps.
 constexpr double kSeparatingSteps = 16;
 
@@ -153,8 +157,17 @@ void runBranch(const BranchRun& run, Vector u, Vector t, CycleBranch& branch, do
       };
       if ((psi_a < 0) != (psi_b < 0)) {
         (void)detail::locateOnArc(psi_at, psi_a, step, psi_b, o.locate_tolerance, o.max_locate_iterations);
-        // A fold of cycles has a second multiplier at 1; a turn without one is the branch
-        // passing through a Hopf point onto its own phase-shifted mirror, not a fold.
+        // A turn at (nearly) zero amplitude is the branch arriving at a Hopf point, where it
+        // would go on onto its own phase-shifted mirror: the branch ends there.
+        if (located && event == CycleEvent::kFold &&
+            detail::scaledAmplitude(s, *located) < kTurnAtEquilibrium * largest) {
+          located->event = CycleEvent::kHopf;
+          branch.special.push_back(branch.cycles.size());
+          branch.cycles.push_back(std::move(*located));
+          branch.end = BranchEnd::kAtEquilibrium;
+          break;
+        }
+        // A fold of cycles has a second multiplier at 1; a turn without one is not a fold.
         if (located && event == CycleEvent::kFold && !detail::hasSecondUnitMultiplier(*located)) located.reset();
         if (located) {
           located->event = event;
@@ -230,6 +243,8 @@ CycleBranch continueCycles(const DynamicalSystem& s, const Cycle& start, const C
                            const ShootingOptions& so) {
   o.validate();
   require(!start.segment_starts.empty(), "cycle.start", start.parameters.primary, "the start cycle has its segments");
+  require(start.parameters.primary >= o.parameter_min && start.parameters.primary <= o.parameter_max, "continuation.start",
+          start.parameters.primary, "continuation.parameter_min <= the start cycle's parameter <= continuation.parameter_max");
   const ShootingLayout l =
       detail::layoutOf(s, so, start.segment_starts.front(), start.parameters, start.period_s, start.steps_per_period);
   require(static_cast<int>(start.segment_starts.size()) == l.m, "cycle.segments", static_cast<double>(start.segment_starts.size()),

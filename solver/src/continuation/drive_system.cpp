@@ -54,15 +54,15 @@ std::shared_ptr<const DriveModel> DriveSystem::model(const Parameters& p) const 
 
 Vector DriveSystem::rhs(const Vector& x, const Parameters& p, Matrix* jacobian) const {
   const auto m = model(p);
-  const double q0 = m->staticLoad();
+  const PolachCreepModel::LoadTerms& q0 = m->staticLoadTerms();
   if (!jacobian) {
-    DriveModel::State<double> y = x;
-    return m->derivative<double>(y, q0, q0);
+    const DriveModel::State<double> y = x;
+    return m->derivativeAtLoads<double>(y, q0, q0);
   }
   using D = Dual<DriveModel::kStates>;
   DriveModel::State<D> y;
   for (int k = 0; k < DriveModel::kStates; ++k) y[k] = D::variable(x[k], k);
-  const DriveModel::State<D> dy = m->derivative<D>(y, D(q0), D(q0));
+  const DriveModel::State<D> dy = m->derivativeAtLoads<D>(y, q0, q0);
   Vector f(DriveModel::kStates);
   jacobian->resize(DriveModel::kStates, DriveModel::kStates);
   for (int k = 0; k < DriveModel::kStates; ++k) {

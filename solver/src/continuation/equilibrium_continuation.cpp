@@ -116,6 +116,9 @@ EquilibriumBranch continueEquilibria(const DynamicalSystem& s, const Vector& x0,
                                      const ContinuationOptions& o) {
   o.validate();
   requireFinite("continuation.start", p0.primary);
+  require(p0.primary >= o.parameter_min && p0.primary <= o.parameter_max, "continuation.start", p0.primary,
+          "continuation.parameter_min (" + formatValue(o.parameter_min) + ") <= continuation.start <= continuation.parameter_max (" +
+              formatValue(o.parameter_max) + ")");
   const int n = s.dimension();
   const Vector x_start = solveEquilibrium(s, x0, p0);
   Vector weights(n + 1);

@@ -81,7 +81,8 @@ TwoParameterCurve runBothWays(const CurveRun& run, const TwoParameterOptions& o,
   TwoParameterCurve joined;
   joined.points.assign(down.points.rbegin(), down.points.rend());
   joined.points.insert(joined.points.end(), up.points.begin() + 1, up.points.end());
-  joined.end = up.end;
+  // The curve's end is the worse of its two ends' (a failed corrector before a bound).
+  joined.end = down.end == BranchEnd::kStepTooSmall ? down.end : up.end;
   return joined;
 }
 
@@ -159,7 +160,8 @@ TwoParameterCurve continueHopfCurve(const DynamicalSystem& s, const EquilibriumP
 TwoParameterCurve continueCycleFoldCurve(const DynamicalSystem& s, const Cycle& fold, const TwoParameterOptions& o,
                                          const ShootingOptions& so) {
   validateTwo(o);
-  require(!fold.segment_starts.empty(), "two_parameter.start", fold.parameters.primary, "the start cycle has its segments");
+  require(fold.event == CycleEvent::kFold && !fold.segment_starts.empty(), "two_parameter.start", fold.parameters.primary,
+          "the start is a located fold of cycles");
   const detail::ShootingLayout l =
       detail::layoutOf(s, so, fold.segment_starts.front(), fold.parameters, fold.period_s, fold.steps_per_period);
   const int n = l.n, m = l.m, nm = n * m;

@@ -134,7 +134,8 @@ DriveModel::DriveModel(const WheelsetParameters& w, const DriveParameters& d, co
       creep_(makeCreep(w, creep, contact)),
       torsion_(w, pinionAtCrown(d, m)),
       static_load_(contact.static_wheel_load_n),
-      radius_(w.wheelRadius()) {
+      radius_(w.wheelRadius()),
+      static_terms_(creep_.loadTerms(static_load_)) {
   const double i = m.gear_ratio;
   const auto modes = torsion_.modes(kElasticModes);
   for (int n = 0; n < 3; ++n) {
@@ -202,6 +203,7 @@ DriveModel DriveModel::withStaticFriction(double mu_s) const {
   // Only the creep law changes: the torsion modes, k_a and the Hertz contact are kept.
   DriveModel m = *this;
   m.creep_ = PolachCreepModel(creep_.parameters().withStaticFriction(mu_s), creep_.contact());
+  m.static_terms_ = m.creep_.loadTerms(m.static_load_);
   return m;
 }
 

@@ -87,12 +87,15 @@ class PolachCreepModel {
   LoadTerms loadTerms(double load_n) const;
   /// force(creepage, speed, Q) from the load's terms: the same formula, factored (equal to
   /// round-off; test_motor_creep compares them).
-  double force(double creepage, double speed_m_s, const LoadTerms& q) const {
-    if (q.load_n <= 0.0) return 0.0;
-    const double mu = friction(creepage * speed_m_s);
-    const double eps = q.eps_per_creepage_mu * creepage / mu;
-    const double ka_eps = p_.initial_slope_reduction * eps;
-    return q.force_per_friction_n * mu * (ka_eps / (1.0 + ka_eps * ka_eps) + std::atan(p_.slip_slope_reduction * eps));
+  /// Templated like force(creepage, speed, Q) (dual numbers for exact Jacobians at constant loads).
+  template <class T>
+  T force(const T& creepage, double speed_m_s, const LoadTerms& q) const {
+    using std::atan;
+    if (q.load_n <= 0.0) return T(0.0);
+    const T mu = friction(T(creepage * speed_m_s));
+    const T eps = q.eps_per_creepage_mu * creepage / mu;
+    const T ka_eps = p_.initial_slope_reduction * eps;
+    return q.force_per_friction_n * mu * (ka_eps / (1.0 + ka_eps * ka_eps) + atan(T(p_.slip_slope_reduction * eps)));
   }
 
   /// Linear Kalker force per unit creepage at load Q: G a b c11 (N).

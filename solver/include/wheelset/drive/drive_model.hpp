@@ -121,6 +121,15 @@ class DriveModel {
                            const PolachCreepModel::LoadTerms& q2, Outputs<double>* out = nullptr,
                            double torque_factor = 1.0) const;
 
+  /// The right-hand side at constant wheel loads given by their creep terms, in any scalar (dual
+  /// numbers: the exact Jacobian of the fixed-load drive, without a Q^(2/3) per evaluation).
+  template <class T>
+  State<T> derivativeAtLoads(const State<T>& y, const PolachCreepModel::LoadTerms& q1,
+                             const PolachCreepModel::LoadTerms& q2) const {
+    const double v = speed();
+    return derivativeWith<T>(y, [&](int j, const T& s) { return creep_.force(s, v, j == 0 ? q1 : q2); }, nullptr);
+  }
+
   // Model data.
   const WheelsetParameters& wheelset() const { return w_; }
   const DriveParameters& drive() const { return d_; }
@@ -128,6 +137,8 @@ class DriveModel {
   const PolachCreepModel& creep() const { return creep_; }
   const TorsionModel& torsion() const { return torsion_; }
   double staticLoad() const { return static_load_; }
+  /// The creep law's terms at the static wheel load Q0 (for derivativeAtLoads).
+  const PolachCreepModel::LoadTerms& staticLoadTerms() const { return static_terms_; }
   double speed() const { return d_.speed_m_s; }
   double wheelRadius() const { return radius_; }
   double gearRatio() const { return motor_.parameters().gear_ratio; }
@@ -163,6 +174,7 @@ class DriveModel {
   PolachCreepModel creep_;
   TorsionModel torsion_;
   double static_load_, radius_;
+  PolachCreepModel::LoadTerms static_terms_;
   double k_a_, c_a_, c_y_;
   double coupling_omega_;  // undamped rotor-against-wheelset frequency omega_c, rad/s
   double omega_[3], zeta_[3], phi_b_[3], phi_w_[2][3];
