@@ -128,7 +128,15 @@ def draw_bifurcation_diagram(eq, cy, s):
         ax.set_ylabel(ylabel)
         amplitudes = _column(cy, column, cn)
         top = np.nanmax(amplitudes) if cn and np.isfinite(amplitudes).any() else 0.0
-        if top > 0:  # amplitude 0 (the regime) just above the lower edge
+        # Branches of very different size (a torsion cycle of 0.2 kN beside a stick-slip cycle of
+        # 200 kN): a symmetric-log axis, linear below the smallest branch's size, keeps both and
+        # the regime's zero in view.
+        tops = [np.nanmax(amplitudes[branch == b]) for b in branches] if cn else []
+        tops = [t for t in tops if np.isfinite(t) and t > 0]
+        if tops and max(tops) > 100 * min(tops):
+            ax.set_yscale("symlog", linthresh=0.5 * min(tops))
+            ax.set_ylim(0, 2 * top)
+        elif top > 0:  # amplitude 0 (the regime) just above the lower edge
             ax.set_ylim(-0.05 * top, 1.1 * top)
         _grid(ax)
     # The parameter runs from `from` to `to`: keep that direction left to right only when it increases.
@@ -142,9 +150,12 @@ def draw_bifurcation_diagram(eq, cy, s):
                matplotlib.lines.Line2D([], [], color="0.3", ls="--", lw=1.6, label="unstable (dashed)"),
                matplotlib.lines.Line2D([], [], color="k", lw=2.2, label="stationary regime (amplitude 0)")]
     for b in branches:
-        first = int(np.flatnonzero(branch == b)[0])
+        idx = np.flatnonzero(branch == b)
+        freq = _column(cy, "frequency_hz", cn)[idx]
+        freq = freq[np.isfinite(freq)]
+        words = f"{np.median(freq):.1f} Hz " if freq.size else ""
         handles.append(matplotlib.lines.Line2D([], [], color=colors[b], lw=1.6,
-                                               label=f"cycles of branch {b} ({origin[first]})"))
+                                               label=f"{words}cycles, branch {b} ({origin[int(idx[0])]})"))
     shown = {"Hopf" for e in events_eq if e == "Hopf"} | {"fold_eq" for e in events_eq if e == "fold"} | \
             {e for e in events_cy if e in CYCLE_EVENTS}
     for kind in SPECIAL:

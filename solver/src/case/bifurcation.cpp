@@ -143,6 +143,10 @@ BifurcationDiagram bifurcationDiagram(const AnalysisCase& c, const BifurcationRe
     two.secondary_min = std::min(r.second_from, r.second_to);
     two.secondary_max = std::max(r.second_from, r.second_to);
     two.curve = cycle_options;
+    // A curve's points cost a few shootings each: longer steps than a branch's (its unknowns
+    // change smoothly along it), the corrector's jump guard still applies.
+    constexpr double kCurveStepFactor = 5;
+    two.curve.max_step = kCurveStepFactor * cycle_options.max_step;
     for (std::size_t k : d.equilibria.special)
       if (d.equilibria.points[k].event == EquilibriumEvent::kHopf)
         d.hopf_curves.push_back(continueHopfCurve(sys, d.equilibria.points[k], two));

@@ -3,6 +3,7 @@
 #include <Eigen/LU>
 #include <Eigen/SVD>
 #include <cmath>
+#include <future>
 #include <memory>
 #include <numbers>
 
@@ -253,9 +254,21 @@ TwoParameterCurve continueCycleFoldCurve(const DynamicalSystem& s, const Cycle& 
         Vector dir = Vector::Zero(size);
         dir.head(nm + 1) = v;
         const double eps = kScaledStep / std::max(dir.cwiseProduct(weights).norm(), 1e-300);
+        // The two evaluations are independent: one on a second thread (the caller's
+        // cancellation token with it), the machine's two cores busy.
         Matrix jp, jm;
-        (void)full(u + eps * dir, &jp);
-        (void)full(u - eps * dir, &jm);
+        const CancellationToken* token = currentCancellation();
+        auto plus = std::async(std::launch::async, [&] {
+          const CancellationScope scope(token);
+          (void)full(u + eps * dir, &jp);
+        });
+        try {
+          (void)full(u - eps * dir, &jm);
+        } catch (...) {
+          plus.wait();
+          throw;
+        }
+        plus.get();
         j->row(nm + 1) = -((jp - jm).transpose() * w).transpose() / (2 * eps);
       }
       return out;
