@@ -17,9 +17,11 @@ std::string outputsUsage() {
          "Lists every named output that study --outputs, optimise --objective / --constraint and identify's\n"
          "outputs measurements accept: its name (with its unit), its unit, its meaning, and what a case\n"
          "evaluates to compute it (its cost, cheapest first: stationary regime, linear eigenvalues,\n"
-         "vertical loads, linearised forced response, time-domain integration), then each cost's typical\n"
-         "time for one case (one thread, the adhesion-limit reference case, measured on 2 cores). Outputs of\n"
-         "one case share the work: asking for several of one cost costs about as much as one. Writes no file.\n"
+         "vertical loads, linearised forced response, Campbell diagram, time-domain integration,\n"
+         "bifurcation (continuation)), then each cost's typical time for one case (one thread, the\n"
+         "adhesion-limit reference case, measured on 2 cores; the bifurcation's with a subcritical Hopf\n"
+         "point, whose cycles are continued: without one it takes about 0.005 s). Outputs of one case\n"
+         "share the work: asking for several of one cost costs about as much as one. Writes no file.\n"
          "options:\n"
          "  --json                 print {model_version, outputs: [{name, unit, meaning, cost}],\n"
          "                         costs: [{cost, work, typical_seconds}]} on stdout\n"
@@ -47,7 +49,8 @@ int runOutputs(const std::vector<std::string>& argv) {
   for (const CaseOutputInfo& o : caseOutputs())
     std::printf("  %-38s %-6s %-27s %s\n", o.name, o.unit, info(o.cost).name, o.meaning);
   std::printf("what a case evaluates for each cost (outputs of one case share the work), and its typical time\n"
-              "(one case, one thread, the adhesion-limit reference case, measured on 2 cores):\n");
+              "(one case, one thread, the adhesion-limit reference case, measured on 2 cores; the bifurcation's\n"
+              "with a subcritical Hopf point):\n");
   for (const OutputCostInfo& c : outputCosts())
     std::printf("  %-27s ~%5.2f s  %s\n", c.name, c.typical_seconds, c.work);
   return 0;

@@ -246,13 +246,19 @@ void analyseOptimum(DesignModel& m, const std::vector<double>& x, const std::vec
 std::vector<ScenarioOutputs> compareOutputs(DesignModel& m, const std::vector<double>& x,
                                             const std::vector<double>& x_ref, bool time_domain) {
   const DesignProblem& p = m.problem();
+  // The coexistence margins (a continuation per case, seconds with a subcritical Hopf point) only
+  // when the problem names one: its objective or a constraint.
+  bool bifurcation = info(p.objective).cost == OutputCost::kBifurcation;
+  for (const auto& b : p.constraints) bifurcation = bifurcation || info(b.output).cost == OutputCost::kBifurcation;
   std::vector<AnalysisCase> cases;
   std::vector<std::vector<CaseOutput>> outputs;
   for (const auto* point : {&x, &x_ref})
     for (std::size_t s = 0; s < p.scenarios.size(); ++s) {
       std::vector<CaseOutput> list;
       for (const auto& i : caseOutputs())
-        if (!isTimeDomain(i.output) || (time_domain && p.scenarios[s].in_objective)) list.push_back(i.output);
+        if ((!isTimeDomain(i.output) || (time_domain && p.scenarios[s].in_objective)) &&
+            (i.cost != OutputCost::kBifurcation || bifurcation))
+          list.push_back(i.output);
       cases.push_back(m.caseAt(s, *point));
       outputs.push_back(list);
     }

@@ -20,7 +20,8 @@ void analyseOptimum(DesignModel& model, const std::vector<double>& x, const std:
 
 /// Every named output of every scenario at the optimum and the reference design, in one batch:
 /// the time-domain ones at the objective scenarios when `time_domain` (they re-check the
-/// objective), the others everywhere.
+/// objective), the coexistence margins (cost class bifurcation) only when the objective or a
+/// constraint is one of them, the others everywhere.
 std::vector<ScenarioOutputs> compareOutputs(DesignModel& model, const std::vector<double>& x,
                                             const std::vector<double>& x_ref, bool time_domain);
 

@@ -91,7 +91,7 @@ try:
     doc = json.loads(local.stdout or "{}")
     check(doc.get("reference") == "ref" and [c["label"] for c in doc.get("cases", [])] == ["ref", "overdamped", "soft"],
           "labels: the file stems, the first case the reference")
-    check(len(doc.get("outputs", [])) == 29, f"every named output by default ({len(doc.get('outputs', []))})")
+    check(len(doc.get("outputs", [])) == 32, f"every named output by default ({len(doc.get('outputs', []))})")
     rebound = output(doc, "rebound_frequency_hz")["cases"]
     check(rebound[0]["value"] is not None and rebound[1]["value"] is None and "overdamped" in rebound[1]["error"] and
           rebound[1]["difference"] is None and rebound[2]["value"] is not None,

@@ -94,11 +94,13 @@ def check_outputs(stub):
     doc = json.loads(r.stdout) if r.returncode == 0 else {}
     outputs = doc.get("outputs", [])
     costs = [c["cost"] for c in doc.get("costs", [])]
-    check(len(outputs) == 29 and [o["name"] for o in outputs[-2:]] ==
-          ["torsion_crossing_speed_m_s", "torsion_crossing_coupling_torque_nm"], f"outputs --json: 29 outputs ({len(outputs)})")
+    check(len(outputs) == 32 and [o["name"] for o in outputs[-3:]] ==
+          ["coexistence_margin", "coexistence_margin_coupling", "coexistence_margin_guidance"],
+          f"outputs --json: 32 outputs ({len(outputs)})")
     check(costs == ["stationary regime", "linear eigenvalues", "vertical loads", "linearised forced response",
-                    "Campbell diagram", "time-domain integration"] and all(c["typical_seconds"] > 0 for c in doc["costs"]),
-          f"outputs --json: the six cost classes, cheapest first, each with a time ({costs})")
+                    "Campbell diagram", "time-domain integration", "bifurcation (continuation)"] and
+          all(c["typical_seconds"] > 0 for c in doc["costs"]),
+          f"outputs --json: the seven cost classes, cheapest first, each with a time ({costs})")
     check(all(o["cost"] in costs and o["unit"] and o["meaning"] for o in outputs),
           "outputs --json: each output's unit, meaning and cost class")
     info = stub.GetModelInfo(pb.GetModelInfoRequest(), timeout=RPC_TIMEOUT_S)

@@ -109,8 +109,8 @@ def main():
     # GetModelInfo.
     info = s.GetModelInfo(pb.GetModelInfoRequest(), timeout=RPC_TIMEOUT_S)
     outputs = {o.name for o in info.outputs}
-    # 25 named outputs (case_evaluation.hpp), the rebound and torsion real parts the last two.
-    check(info.model_version != "" and "torsion_crossing_coupling_torque_nm" in outputs and len(outputs) == 29,
+    # 32 named outputs (case_evaluation.hpp), the coexistence margins the last three.
+    check(info.model_version != "" and "coexistence_margin_guidance" in outputs and len(outputs) == 32,
           f"GetModelInfo: {info.model_version}, {len(outputs)} outputs")
 
     # Evaluate, then the same case again from the evaluation cache.

@@ -125,6 +125,36 @@ TEST(RequestValidation, OptimisationBoundsAndOptionsAreChecked) {
   EXPECT_TRUE(statusOf([&] { ws::toDesignProblem(ok); }).ok());
 }
 
+TEST(RequestValidation, StudiesAndOptimisationsNameTheCoexistenceMargins) {
+  // The outputs of the bifurcation cost class by name: a study's outputs, an optimisation's
+  // objective and constraint, the Pareto front's versus.
+  v1::StartStudyRequest study;
+  for (const char* name : {"coexistence_margin", "coexistence_margin_coupling", "coexistence_margin_guidance"})
+    study.add_outputs(name);
+  auto* v = study.add_variables();
+  v->set_name("guidance_damping_degree");
+  v->set_lower(0.01);
+  v->set_upper(0.1);
+  const wheelset::optimiser::StudySpec s = ws::toStudySpec(study);
+  EXPECT_EQ(s.outputs, (std::vector<wheelset::CaseOutput>{wheelset::CaseOutput::kCoexistenceMargin,
+                                                         wheelset::CaseOutput::kCoexistenceMarginCoupling,
+                                                         wheelset::CaseOutput::kCoexistenceMarginGuidance}));
+  v1::StartOptimisationRequest r;
+  r.set_objective("coexistence_margin_coupling");
+  auto* c = r.add_constraints();
+  c->set_output("coexistence_margin");
+  c->set_lower(0.01);
+  const wheelset::optimiser::DesignProblem p = ws::toDesignProblem(r);
+  EXPECT_EQ(p.objective, wheelset::CaseOutput::kCoexistenceMarginCoupling);
+  // The request's bound first, the reference problem's after it (no scenarios given).
+  ASSERT_GE(p.constraints.size(), 1u);
+  EXPECT_EQ(p.constraints[0].output, wheelset::CaseOutput::kCoexistenceMargin);
+  EXPECT_EQ(p.constraints[0].lower, 0.01);
+  // A misspelt one is refused naming the field and listing the names.
+  r.mutable_constraints(0)->set_output("coexistence_margins");
+  expectInvalid(statusOf([&] { ws::toDesignProblem(r); }), "constraints[0].output", "'coexistence_margins'");
+}
+
 // Fuzz findings (tests/fuzz; the inputs are also in tests/fuzz/regressions/request_validation).
 // A study (one output) or a design problem over one variable `name` in [lower, upper].
 v1::StartStudyRequest studyOver(const std::string& name, double lower, double upper) {

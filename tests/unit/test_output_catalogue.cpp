@@ -76,7 +76,7 @@ TEST(OutputCost, EveryOutputHasTheClassOfTheWorkTheEvaluatorDoesForIt) {
 }
 
 TEST(OutputCost, ClassesAreListedCheapestFirstWithWhatTheyComputeAndATime) {
-  ASSERT_EQ(outputCosts().size(), 6u);
+  ASSERT_EQ(outputCosts().size(), 7u);
   for (std::size_t k = 0; k < outputCosts().size(); ++k) {
     const OutputCostInfo& c = outputCosts()[k];
     EXPECT_EQ(static_cast<std::size_t>(c.cost), k);
@@ -89,6 +89,7 @@ TEST(OutputCost, ClassesAreListedCheapestFirstWithWhatTheyComputeAndATime) {
   }
   EXPECT_STREQ(info(info(CaseOutput::kStaticGuidanceDeflection).cost).name, "stationary regime");
   EXPECT_STREQ(info(info(CaseOutput::kTractionForceRmsTime).cost).name, "time-domain integration");
+  EXPECT_STREQ(info(info(CaseOutput::kCoexistenceMargin).cost).name, "bifurcation (continuation)");
 }
 
 TEST(Version, TextNamesProgramProjectGitModelAndLibraries) {

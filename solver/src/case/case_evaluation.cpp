@@ -3,6 +3,7 @@
 
 #include <algorithm>
 
+#include "wheelset/case/bifurcation.hpp"
 #include "wheelset/drive/campbell.hpp"
 #include "wheelset/numerics/numerical_error.hpp"
 #include "wheelset/numerics/validation.hpp"
@@ -29,6 +30,13 @@ const std::vector<OutputCostInfo>& outputCosts() {
       {C::kTimeIntegration, "time-domain integration",
        "the vertical loads and the drive's nonlinear time integration (RK4) over the record; "
        "its time grows with duration_s and 1 / time_step_s", 0.16},
+      // Measured as above on the descending regime at creepage ratio 5, mu_s 0.29585, zeta_y 0.0119
+      // (a subcritical guidance Hopf point: its cycles continued, 246 of 1348 RK4 steps each):
+      // 8.4-9.6 s beside other work; 0.005 s when no cycle branch is continued.
+      {C::kBifurcation, "bifurcation (continuation)",
+       "the regime continued in the coupling and in the guidance damping degree from 0.5 down to 0 (its "
+       "Hopf points and their first Lyapunov coefficients) and, at a subcritical Hopf point, the limit "
+       "cycles born there continued through their fold: about 0.005 s without, seconds with a cycle branch", 9.0},
   };
   return t;
 }
@@ -94,6 +102,16 @@ const std::vector<CaseOutputInfo>& caseOutputs() {
        "lowest speed at which 6 f1 crosses the first torsion mode (a critical speed)", C::kCampbellDiagram},
       {O::kTorsionCrossingCoupling, "torsion_crossing_coupling_torque_nm", "N*m",
        "linearised coupling-torque amplitude at that crossing", C::kCampbellDiagram},
+      {O::kCoexistenceMargin, "coexistence_margin", "1",
+       "smaller of the coupling's and the guidance's coexistence margins: > 0, a disturbance of any size decays; "
+       "< 0, a large enough one tips the drive into a stick-slip limit cycle (or the regime is unstable)",
+       C::kBifurcation},
+      {O::kCoexistenceMarginCoupling, "coexistence_margin_coupling", "1",
+       "coupling damping degree minus the degree above which every disturbance decays (its Hopf point, or "
+       "the fold of the cycles born at a subcritical one); the degree itself without a Hopf point in [0, 0.5], "
+       "-1 when the regime is unstable at every degree there", C::kBifurcation},
+      {O::kCoexistenceMarginGuidance, "coexistence_margin_guidance", "1",
+       "guidance damping degree minus the degree above which every disturbance decays (idem)", C::kBifurcation},
   };
   return t;
 }
@@ -211,6 +229,20 @@ CaseEvaluation CaseEvaluator::evaluateValid(const AnalysisCase& c, const std::ve
       if (!torsion_crossing && x.order == 6 && x.mode == "torsion 1") torsion_crossing = &x;
     }
   }
+  // The coexistence margin: one computation for the three outputs of its class. A failure
+  // names the outputs asked for (the evaluator's context adds the operating point).
+  std::optional<CoexistenceMargin> coexistence;
+  if (costs(outputs, OutputCost::kBifurcation)) {
+    try {
+      coexistence = coexistenceMargin(c);
+    } catch (const NumericalError& err) {
+      std::string names;
+      for (CaseOutput o : outputs)
+        if (info(o).cost == OutputCost::kBifurcation) names += (names.empty() ? "" : ", ") + std::string(info(o).name);
+      throw NumericalError(names, "could not be computed: " + err.failed() + (err.why().empty() ? "" : " " + err.why()) +
+                                      (err.context().empty() ? "" : " (" + err.context() + ")"));
+    }
+  }
   for (CaseOutput o : outputs) {
     double v = 0;
     switch (o) {
@@ -259,6 +291,9 @@ CaseEvaluation CaseEvaluator::evaluateValid(const AnalysisCase& c, const std::ve
                                "(or that mode is overdamped there)");
         v = o == O::kTorsionCrossingSpeed ? torsion_crossing->speed_m_s : torsion_crossing->response.coupling_amplitude_nm;
         break;
+      case O::kCoexistenceMargin: v = coexistence->margin; break;
+      case O::kCoexistenceMarginCoupling: v = coexistence->coupling.margin; break;
+      case O::kCoexistenceMarginGuidance: v = coexistence->guidance.margin; break;
     }
     requireFiniteResult(info(o).name, v, "of the case");
     e.values[info(o).name] = v;

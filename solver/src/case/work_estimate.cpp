@@ -115,6 +115,15 @@ constexpr double kBifurcationCurveFactor = 4;                // a curve point ov
 constexpr double kBifurcationFreeMotionSeconds = 20;         // FreeMotionOptions{}.duration_s
 constexpr double kBifurcationBytesPerCycle = 4e3;            // segment starts, multipliers, amplitudes
 constexpr double kBifurcationEquilibriumColumns = 11, kBifurcationCycleColumns = 15, kBifurcationCurveColumns = 10;
+// The coexistence margin (outputs of the bifurcation cost class, bifurcation.hpp): two
+// equilibrium branches in the damping degrees from 0.5 to 0 (33 points each at their 0.02 step),
+// and, where a Hopf point is subcritical, its cycle branch. Which Hopf points are is not known
+// before the work: the estimate prices one cycle branch, as measured on the descending regime at
+// creepage ratio 5, mu_s 0.29585, zeta_y 0.0119 (2026-12-17: 246 cycles of 1348 RK4 steps, the
+// automatic steps per period, to the fold and back to 0; 8.4 s measured beside other work, 9.0 s
+// modelled). Supercritical or no Hopf points take 5 ms: the estimate is then an upper bound.
+constexpr double kCoexistenceEquilibria = 2 * 33;
+constexpr double kCoexistenceCycles = 246, kCoexistenceStepsPerPeriod = 1348;
 constexpr double kSmallAnalysisBytes = 4e6;
 
 // A case result's size: per output (name and value), the resolved case's JSON (the reference
@@ -139,7 +148,10 @@ bool needsLoads(CaseOutput o) {
     case CaseOutput::kStationaryCreepage:
     case CaseOutput::kEfficiency:
     case CaseOutput::kStaticFriction:
-    case CaseOutput::kSpeed: return false;
+    case CaseOutput::kSpeed:
+    case CaseOutput::kCoexistenceMargin:
+    case CaseOutput::kCoexistenceMarginCoupling:
+    case CaseOutput::kCoexistenceMarginGuidance: return false;
     default: return true;
   }
 }
@@ -331,6 +343,15 @@ WorkEstimate estimateEvaluation(const AnalysisCase& c, const std::vector<CaseOut
     WorkEstimate run = timeDomainRun(c, case_field, /*spectra=*/false);  // an output is an RMS
     run.peak_bytes += e.peak_bytes;  // the loads stay while the drive integrates
     e = then(e, run);
+  }
+  if (std::any_of(outputs.begin(), outputs.end(), [](CaseOutput o) { return info(o).cost == OutputCost::kBifurcation; })) {
+    // A cycle point: Newton iterates of one period with its variational equations and the
+    // parameter column's two flows (as the bifurcation analysis's).
+    const double cycle = kBifurcationNewtonIterates * kCoexistenceStepsPerPeriod * kBifurcationSecondsPerVariationalStep *
+                         (1.0 + 2.0 / 3.0);
+    e = then(e, {kCoexistenceEquilibria * kBifurcationSecondsPerEquilibrium + kCoexistenceCycles * cycle,
+                 kCoexistenceCycles * kBifurcationBytesPerCycle, 0.0,
+                 "the coexistence_margin outputs (a continuation in both damping degrees per case)"});
   }
   // The resolved case travels with the values (not dumped here: a batch estimates 10 000 cases).
   e.result_bytes = kOutputResultBytes * static_cast<double>(outputs.size()) + kCaseJsonBytes +

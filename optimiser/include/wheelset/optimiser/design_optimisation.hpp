@@ -130,7 +130,8 @@ struct VariableReport {
   bool flat = false;
 };
 
-/// Every named output of one scenario at the optimum and at the reference design; an output
+/// Every named output of one scenario at the optimum and at the reference design (the
+/// coexistence margins only when the problem's objective or a constraint is one); an output
 /// the model cannot give there (e.g. no oscillatory rebound mode) is absent from `values` and
 /// carries its reason in `errors`.
 struct ScenarioOutputs {

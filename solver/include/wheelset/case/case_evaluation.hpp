@@ -39,8 +39,13 @@ enum class CaseOutput {
   // amplitudes, and the lowest speed where 6 f1 crosses the first torsion mode with the
   // coupling-torque amplitude there.
   kHarmonicTractionPeak, kHarmonicCouplingPeak, kTorsionCrossingSpeed, kTorsionCrossingCoupling,
+  // The coexistence margin (bifurcation.hpp, coexistenceMargin): per damping degree of the drive,
+  // the case's degree minus the degree above which every disturbance decays (the Hopf point, or
+  // the fold of the cycles born at a subcritical one); the design's the smaller of the two, then
+  // the coupling's and the guidance's.
+  kCoexistenceMargin, kCoexistenceMarginCoupling, kCoexistenceMarginGuidance,
 };
-inline constexpr int kCaseOutputCount = 29;
+inline constexpr int kCaseOutputCount = 32;
 
 /// What computing an output takes, cheapest first: the evaluator does exactly this work for it
 /// (and shares it between the outputs that need the same), so the class is also what a study or
@@ -52,6 +57,7 @@ enum class OutputCost {
   kLinearForcedResponse,    // + the vertical loads, then the drive's linearised forced response
   kCampbellDiagram,         // the controlled regime, eigenvalues and harmonic responses along the speed range
   kTimeIntegration,         // + the vertical loads, then the drive's nonlinear time integration (RK4)
+  kBifurcation,             // the regime continued in each damping degree, a subcritical Hopf point's cycles
 };
 struct OutputCostInfo {
   OutputCost cost;
@@ -60,6 +66,8 @@ struct OutputCostInfo {
   /// Wall time of one case evaluated for an output of this class alone, measured on the
   /// reference machine (2 cores, one thread; the adhesion-limit reference case, elastic pads,
   /// default resolution and 30 s record): a rough figure to plan a study with, not a bound.
+  /// The bifurcation class's is a case whose Hopf point is subcritical (its cycles continued
+  /// through their fold; the adhesion limit has no Hopf point and takes about 0.01 s).
   double typical_seconds;
 };
 const std::vector<OutputCostInfo>& outputCosts();
