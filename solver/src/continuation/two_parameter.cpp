@@ -187,16 +187,22 @@ TwoParameterCurve continueCycleFoldCurve(const DynamicalSystem& s, const Cycle& 
 
   struct Reference {
     Vector point, direction;
-    Vector b, c;  // bordering vectors (left and right singular vectors of A at the start)
+    // Bordering vectors: the left and right singular vectors of A at the start, then the last
+    // accepted point's w and v (g's zeros do not depend on them while the bordered matrix is
+    // regular; fixed ones become nearly orthogonal to A's null vectors as the curve moves on,
+    // and the bordered system singular).
+    Vector b, c;
+    Vector last_v, last_w;  // of the last evaluation
   };
   auto ref = std::make_shared<Reference>();
   auto params = [nm](const Vector& u) { return Parameters{u[nm + 1], u[nm + 2]}; };
   // The shooting residual and its Jacobian in all nm + 3 unknowns at U.
-  auto full = [&s, l, nm, n, params, ref](const Vector& u, Matrix* j) {
+  auto full = [&s, l, nm, n, params, ref](const Vector& u, Matrix* j, bool parameter_columns = true) {
     const Parameters p = params(u);
     Matrix jr;
     const Vector r = detail::shootingResidual(s, l, u.head(nm + 2), p, ref->point, ref->direction, j ? &jr : nullptr);
-    if (j) {
+    if (j && !parameter_columns) *j = jr.leftCols(nm + 1);
+    if (j && parameter_columns) {
       j->resize(nm + 1, nm + 3);
       j->leftCols(nm + 2) = jr;
       j->col(nm + 2).setZero();
@@ -235,41 +241,60 @@ TwoParameterCurve continueCycleFoldCurve(const DynamicalSystem& s, const Cycle& 
   CurveRun run;
   run.i1 = nm + 1;
   run.i2 = nm + 2;
-  run.problem_at = [full, bordered, weights, ref, nm, size](const Vector&) {
+  run.problem_at = [&s, full, bordered, weights, ref, nm, size](const Vector&) {
     ArcProblem p;
     p.weights = weights;
-    p.residual = [full, bordered, weights, ref, nm, size](const Vector& u, Matrix* j) {
+    p.residual = [&s, full, bordered, weights, ref, nm, size](const Vector& u, Matrix* j) {
       Matrix jf;
       const Vector r = full(u, &jf);
       Vector v, w;
       const double g = bordered(jf.leftCols(nm + 1), ref->b, ref->c, &v, &w);
+      ref->last_v = v;
+      ref->last_w = w;
       Vector out(nm + 2);
       out.head(nm + 1) = r;
       out[nm + 1] = g;
       if (j) {
         j->resize(nm + 2, size);
         j->topRows(nm + 1) = jf;
-        // d/dU (w' A(U) v): A(U) v by central differences of the residual along v (scaled step).
+        // d/dU (w' A(U) v). In the states and the period: A(U) v by central differences of the
+        // residual along v (scaled step), whose Jacobian there is exact (variational). In the
+        // parameters: w' (A(p + h) - A(p - h)) v / 2h with A exact at both, rather than the
+        // difference along v of the residual's own parameter columns, which are differences
+        // themselves (their round-off over the small step along v made Newton's method linear).
         constexpr double kScaledStep = 1e-5;
         Vector dir = Vector::Zero(size);
         dir.head(nm + 1) = v;
         const double eps = kScaledStep / std::max(dir.cwiseProduct(weights).norm(), 1e-300);
-        // The two evaluations are independent: one on a second thread (the caller's
-        // cancellation token with it), the machine's two cores busy.
-        Matrix jp, jm;
+        std::vector<Vector> at = {u + eps * dir, u - eps * dir};
+        double hp[2];
+        for (int which = 0; which < 2; ++which) {
+          hp[which] = s.parameterStep(which, Parameters{u[nm + 1], u[nm + 2]});
+          Vector up = u, down = u;
+          up[nm + 1 + which] += hp[which];
+          down[nm + 1 + which] -= hp[which];
+          at.push_back(up);
+          at.push_back(down);
+        }
+        // Six independent Jacobians: half on a second thread (the caller's cancellation token
+        // with it), the machine's two cores busy.
+        std::vector<Matrix> ja(at.size());
         const CancellationToken* token = currentCancellation();
-        auto plus = std::async(std::launch::async, [&] {
+        auto second = std::async(std::launch::async, [&] {
           const CancellationScope scope(token);
-          (void)full(u + eps * dir, &jp);
+          for (std::size_t k = 1; k < at.size(); k += 2) (void)full(at[k], &ja[k], false);
         });
         try {
-          (void)full(u - eps * dir, &jm);
+          for (std::size_t k = 0; k < at.size(); k += 2) (void)full(at[k], &ja[k], false);
         } catch (...) {
-          plus.wait();
+          second.wait();
           throw;
         }
-        plus.get();
-        j->row(nm + 1) = -((jp - jm).transpose() * w).transpose() / (2 * eps);
+        second.get();
+        j->row(nm + 1).setZero();
+        j->block(nm + 1, 0, 1, nm + 1) = -((ja[0] - ja[1]).transpose() * w).transpose() / (2 * eps);
+        for (int which = 0; which < 2; ++which)
+          (*j)(nm + 1, nm + 1 + which) = -w.dot((ja[2 + 2 * which] - ja[3 + 2 * which]) * v) / (2 * hp[which]);
       }
       return out;
     };
@@ -296,7 +321,18 @@ TwoParameterCurve continueCycleFoldCurve(const DynamicalSystem& s, const Cycle& 
     c.output_amplitudes = 0.5 * (hi - lo);
     return c;
   };
-  run.accepted = set_reference;
+  const Vector b0 = ref->b, c0 = ref->c;
+  run.accepted = [set_reference, ref, u0, b0, c0](const Vector& u) {
+    set_reference(u);
+    if (u == u0) {  // the second half of the curve starts again from the start's vectors
+      ref->b = b0;
+      ref->c = c0;
+    } else if (ref->last_v.size() && ref->last_v.allFinite() && ref->last_w.allFinite() && ref->last_v.norm() > 0 &&
+        ref->last_w.norm() > 0) {
+      ref->c = ref->last_v.normalized();
+      ref->b = ref->last_w.normalized();
+    }
+  };
   return runBothWays(run, o, u0, "fold-of-cycles curve");
 }
 
