@@ -188,7 +188,11 @@ DampingBoundary dampingBoundary(const AnalysisCase& c, const std::string& parame
   b.hopf_frequency_hz = hopf->hopf_frequency_rad_s / (2 * std::numbers::pi);
   double boundary = b.hopf_degree;
   if (hopf->first_lyapunov > 0) {
-    const CycleBranch cycles = continueCyclesFromHopf(sys, *hopf, bounded(ContinuationOptions{}, 0.0, kHighestDegree));
+    // Only the cycles above the Hopf point matter (the unstable ones and the fold); the stable
+    // ones below it, back towards no damping, would cost as much again.
+    constexpr double kBelowHopf = 0.01;  // damping degree: room for the branch's first steps
+    const CycleBranch cycles = continueCyclesFromHopf(
+        sys, *hopf, bounded(ContinuationOptions{}, std::max(0.0, b.hopf_degree - kBelowHopf), kHighestDegree));
     for (std::size_t k : cycles.special)
       if (cycles.cycles[k].event == CycleEvent::kFold) b.fold_degree = std::max(b.fold_degree, cycles.cycles[k].parameters.primary);
     boundary = std::max(boundary, b.fold_degree);
@@ -204,7 +208,14 @@ CoexistenceMargin coexistenceMargin(const AnalysisCase& c) {
   CoexistenceMargin out;
   out.coupling = dampingBoundary(c, "coupling_damping_degree", m.drive().coupling_damping_degree);
   out.guidance = dampingBoundary(c, "guidance_damping_degree", m.drive().guidance_damping_degree);
-  out.margin = std::min(out.coupling.margin, out.guidance.margin);
+  // A degree without a Hopf point says nothing about the boundary when the regime is unstable
+  // for another reason (the other degree too small): its -1 would make the margin jump, so the
+  // margin is the other's then; -1 only when neither has a Hopf point and the regime is unstable.
+  const bool coupling_has = out.coupling.hopf_degree >= 0, guidance_has = out.guidance.hopf_degree >= 0;
+  if (coupling_has != guidance_has && (out.coupling.margin == -1.0 || out.guidance.margin == -1.0))
+    out.margin = coupling_has ? out.coupling.margin : out.guidance.margin;
+  else
+    out.margin = std::min(out.coupling.margin, out.guidance.margin);
   return out;
 }
 

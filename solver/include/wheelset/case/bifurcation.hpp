@@ -72,7 +72,9 @@ struct DampingBoundary {
                                // point and a stable regime; -1 without one and unstable
 };
 struct CoexistenceMargin {
-  double margin = 0;  // min of the two boundaries' margins, 1
+  /// min of the two boundaries' margins, 1; when only one degree has a Hopf point and the other's
+  /// margin is -1 (unstable at every degree of it, for want of the first), the first's.
+  double margin = 0;
   DampingBoundary coupling, guidance;
 };
 CoexistenceMargin coexistenceMargin(const AnalysisCase& c);
