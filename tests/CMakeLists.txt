@@ -190,7 +190,14 @@ if(WHEELSET_AUTO07P_INCLUDE_DIR AND WHEELSET_GFORTRAN AND EXISTS ${WHEELSET_AUTO
            COMMAND /usr/bin/python3 ${auto_support}/run_auto_drive.py --auto-exe $<TARGET_FILE:wheelset_auto_drive>
                    --info-exe $<TARGET_FILE:wheelset_auto_drive_info> --auto-dir ${WHEELSET_AUTO07P_DIR}
                    --out ${CMAKE_CURRENT_BINARY_DIR}/auto07p/drive_cycles.csv --mesh-check --max-mesh-difference 1e-5)
-  set_tests_properties(auto07p.drive_cycles PROPERTIES LABELS "auto07p" TIMEOUT 600)
+  set_tests_properties(auto07p.drive_cycles PROPERTIES LABELS "auto07p" TIMEOUT 600 FIXTURES_SETUP auto07p_drive_cycles)
+  # Our zeta_a cycle branch against AUTO's CSV: the Hopf point, period and traction amplitude at its user points.
+  add_executable(wheelset_compare_drive_cycles ${auto_support}/compare_drive_cycles.cpp)
+  target_link_libraries(wheelset_compare_drive_cycles PRIVATE wheelset_solver)
+  add_test(NAME auto07p.compare_drive_cycles
+           COMMAND $<TARGET_FILE:wheelset_compare_drive_cycles> ${CMAKE_CURRENT_BINARY_DIR}/auto07p/drive_cycles.csv)
+  set_tests_properties(auto07p.compare_drive_cycles PROPERTIES LABELS "auto07p" TIMEOUT 300
+                       FIXTURES_REQUIRED auto07p_drive_cycles)
   # The undamped drive at mu_s 0.25 (kappa 2): its two coexisting stable cycles at zero damping,
   # the torsion cycle from its Hopf point in zeta_t and the rebound cycle from its one in zeta_y.
   foreach(parameter zeta_t zeta_y)
