@@ -198,6 +198,20 @@ if(WHEELSET_AUTO07P_INCLUDE_DIR AND WHEELSET_GFORTRAN AND EXISTS ${WHEELSET_AUTO
            COMMAND $<TARGET_FILE:wheelset_compare_drive_cycles> ${CMAKE_CURRENT_BINARY_DIR}/auto07p/drive_cycles.csv)
   set_tests_properties(auto07p.compare_drive_cycles PROPERTIES LABELS "auto07p" TIMEOUT 300
                        FIXTURES_REQUIRED auto07p_drive_cycles)
+  # The subcritical guidance Hopf point at kappa 5: AUTO's cycles from it in zeta_y (PAR(2)) up to
+  # their fold (STOP LP1), then our fold of cycles against AUTO's (zeta_y, period, traction amplitude).
+  add_test(NAME auto07p.cycle_fold
+           COMMAND /usr/bin/python3 ${auto_support}/run_auto_drive.py --auto-exe $<TARGET_FILE:wheelset_auto_drive>
+                   --info-exe $<TARGET_FILE:wheelset_auto_drive_info> --auto-dir ${WHEELSET_AUTO07P_DIR}
+                   --kappa 5 --parameter zeta_y --start 0.05 --stop LP1 --epss 1e-10
+                   --out ${CMAKE_CURRENT_BINARY_DIR}/auto07p/cycle_fold.csv --mesh-check --max-mesh-difference 1e-5)
+  set_tests_properties(auto07p.cycle_fold PROPERTIES LABELS "auto07p" TIMEOUT 600 FIXTURES_SETUP auto07p_cycle_fold)
+  add_executable(wheelset_compare_cycle_fold ${auto_support}/compare_cycle_fold.cpp)
+  target_link_libraries(wheelset_compare_cycle_fold PRIVATE wheelset_solver)
+  add_test(NAME auto07p.compare_cycle_fold
+           COMMAND $<TARGET_FILE:wheelset_compare_cycle_fold> ${CMAKE_CURRENT_BINARY_DIR}/auto07p/cycle_fold.csv)
+  set_tests_properties(auto07p.compare_cycle_fold PROPERTIES LABELS "auto07p" TIMEOUT 300
+                       FIXTURES_REQUIRED auto07p_cycle_fold)
   # The undamped drive at mu_s 0.25 (kappa 2): its two coexisting stable cycles at zero damping,
   # the torsion cycle from its Hopf point in zeta_t and the rebound cycle from its one in zeta_y.
   foreach(parameter zeta_t zeta_y)

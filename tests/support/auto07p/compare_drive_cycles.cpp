@@ -10,12 +10,10 @@
 
 #include <cmath>
 #include <cstdio>
-#include <fstream>
-#include <map>
-#include <sstream>
 #include <string>
 #include <vector>
 
+#include "auto_csv.hpp"
 #include "wheelset/case/bifurcation.hpp"
 #include "wheelset/continuation/cycle_continuation.hpp"
 #include "wheelset/drive/stationary_regime.hpp"
@@ -37,29 +35,14 @@ struct AutoRow {
 };
 
 std::vector<AutoRow> readAuto(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw std::runtime_error("cannot read " + path);
-  std::string line;
-  std::getline(in, line);
-  std::vector<std::string> names;
-  {
-    std::stringstream ss(line);
-    for (std::string f; std::getline(ss, f, ',');) names.push_back(f);
-  }
-  std::map<std::string, std::size_t> col;
-  for (std::size_t k = 0; k < names.size(); ++k) col[names[k]] = k;
   std::vector<AutoRow> rows;
-  while (std::getline(in, line)) {
-    std::vector<std::string> f;
-    std::stringstream ss(line);
-    for (std::string x; std::getline(ss, x, ',');) f.push_back(x);
-    while (f.size() < names.size()) f.emplace_back();
+  for (const auto& f : readAutoCsv(path)) {
     AutoRow r;
-    r.zeta = std::stod(f[col.at("zeta_a")]);
-    r.period_s = std::stod(f[col.at("period_s")]);
-    r.traction_n = std::stod(f[col.at("traction_amplitude_n")]);
-    r.stable = f[col.at("stable")];
-    r.type = f[col.at("auto_type")];
+    r.zeta = std::stod(f.at("zeta_a"));
+    r.period_s = std::stod(f.at("period_s"));
+    r.traction_n = std::stod(f.at("traction_amplitude_n"));
+    r.stable = f.at("stable");
+    r.type = f.at("auto_type");
     rows.push_back(r);
   }
   return rows;

@@ -12,6 +12,8 @@ solutions in fort.8, diagnostics in fort.9):
   2. the periodic orbits from the first HB (IPS=2): period, amplitudes, stability (Floquet
      multipliers, fort.9) and AUTO's special points (LP: fold of cycles, PD, TR) along the branch,
      with user points (UZ) at the multiples of 0.0005 below the Hopf point, for comparisons.
+     --stop (AUTO's STOP, e.g. LP1) ends it at a special point. --mesh-check repeats it with NTST/2
+     and compares the user points and the special points (their parameter too).
 The Hopf point's criticality follows from AUTO's branch: the cycles on the side where the critical
 pair is unstable (fewer stable eigenvalues of the equilibrium) mean supercritical (l1 < 0).
 
@@ -23,7 +25,8 @@ is named after --parameter) and a JSON summary beside it (the Hopf point, the sp
 the run time).
 
 Usage: run_auto_drive.py --auto-exe EXE --info-exe EXE --out CSV [--case reference|undamped]
-       [--parameter zeta_a|zeta_y|zeta_t] [--start Z] [--mu MU] [--kappa K] [--ntst N] [--mesh-check [--max-mesh-difference D]] [--keep DIR]
+       [--parameter zeta_a|zeta_y|zeta_t] [--start Z] [--mu MU] [--kappa K] [--ntst N]
+       [--mesh-check [--max-mesh-difference D]] [--epss E] [--stop LABEL...] [--keep DIR]
 Exit status 0 when the branch is found and plausible (the checks printed), 1 otherwise.
 """
 
@@ -227,9 +230,11 @@ def write_csv(path, rows, parameter="zeta_a"):
 
 
 def cycle_branch(exe, workdir, info, env, ntst, hopf_label, eq_solutions, par_index=1, ds=0.0005, dsmax=0.01,
-                 nmx=1500, npr=5, uzr=None, uzstop=None):
+                 nmx=1500, npr=5, uzr=None, uzstop=None, stop=None, epss=1e-8):
+    extra = {"STOP": list(stop)} if stop else {}
     consts = constants(IPS=2, IRS=hopf_label, ICP=[par_index, 11, 12, 13], NTST=ntst, NMX=nmx, NPR=npr, DS=ds,
-                       DSMAX=dsmax, UZR=uzr or {}, UZSTOP=uzstop if uzstop is not None else {par_index: [0.0, 0.5]})
+                       DSMAX=dsmax, UZR=uzr or {}, UZSTOP=uzstop if uzstop is not None else {par_index: [0.0, 0.5]},
+                       EPSS=epss, **extra)
     out, elapsed = run_auto(exe, workdir, consts, restart=eq_solutions, env=env)
     branch = read_branch(os.path.join(workdir, "fort.7"))
     sols = read_solutions(os.path.join(workdir, "fort.8"))
@@ -255,6 +260,10 @@ def main():
     ap.add_argument("--mesh-check", action="store_true", help="also run with NTST/2 and report the differences")
     ap.add_argument("--max-mesh-difference", type=float, default=None,
                     help="with --mesh-check: fail when a relative difference exceeds this")
+    ap.add_argument("--epss", type=float, default=1e-8,
+                    help="AUTO's EPSS: the tolerance of its special points (HB, LP) on both runs")
+    ap.add_argument("--stop", nargs="+", default=None, metavar="LABEL",
+                    help="AUTO's STOP for the cycles, e.g. LP1: end the branch at its first fold of cycles")
     ap.add_argument("--keep", default=None, help="work in this directory and keep AUTO's files")
     a = ap.parse_args()
 
@@ -273,12 +282,12 @@ def main():
     os.makedirs(workdir, exist_ok=True)
     os.makedirs(os.path.dirname(os.path.abspath(a.out)), exist_ok=True)
     summary = {"case": a.case, "parameter": name, "start": start, "auto_dir": a.auto_dir, "ntst": a.ntst, "ncol": 4,
-               "epsl": 1e-10, "epsu": 1e-10, "epss": 1e-8, "info": info}
+               "epsl": 1e-10, "epsu": 1e-10, "epss": a.epss, "info": info}
     summary_path = os.path.splitext(a.out)[0] + ".json"
     try:
         # 1. Equilibria in the parameter: down from a positive start, up from 0.
         _, t_eq = run_auto(a.auto_exe, workdir, constants(ICP=[pi], NTST=a.ntst, DS=-0.001 if start > 0 else 0.001,
-                                                          UZSTOP={pi: [0.0, 0.5]}), env=env)
+                                                          EPSS=a.epss, UZSTOP={pi: [0.0, 0.5]}), env=env)
         eq_sols = read_solutions(os.path.join(workdir, "fort.8"))
         eq_branch = read_branch(os.path.join(workdir, "fort.7"))
         stable_counts = read_stable_counts(os.path.join(workdir, "fort.9"))
@@ -317,7 +326,8 @@ def main():
         hopf_value = h["par"][pi - 1]
         uzr = {pi: user_points(hopf_value)}
         rows, branch, _, t_cyc = cycle_branch(a.auto_exe, workdir, info, env, a.ntst, h["lab"],
-                                              os.path.join(workdir, "eq.8"), par_index=pi, uzr=uzr)
+                                              os.path.join(workdir, "eq.8"), par_index=pi, uzr=uzr, stop=a.stop,
+                                              epss=a.epss)
         for ext in ("7", "8", "9"):
             shutil.copy(os.path.join(workdir, "fort." + ext), os.path.join(workdir, "cyc." + ext))
         hb_row = {"p": hopf_value, "period_s": h["par"][10], "traction_amplitude_n": 0.0,
@@ -342,7 +352,8 @@ def main():
         mesh_ok = True
         if a.mesh_check:
             coarse, _, _, t_c = cycle_branch(a.auto_exe, workdir, info, env, a.ntst // 2, h["lab"],
-                                             os.path.join(workdir, "eq.8"), par_index=pi, uzr=uzr)
+                                             os.path.join(workdir, "eq.8"), par_index=pi, uzr=uzr, stop=a.stop,
+                                             epss=a.epss)
             fine_uz = {round(r["p"], 9): r for r in rows if r["auto_type"] == "UZ"}
             diffs = []
             for r in coarse:
@@ -352,9 +363,23 @@ def main():
                 diffs.append({name: r["p"], "period_rel": abs(r["period_s"] / f["period_s"] - 1),
                               "traction_rel": abs(r["traction_amplitude_n"] / f["traction_amplitude_n"] - 1),
                               "rebound_rel": abs(r["rebound_amplitude_m"] / f["rebound_amplitude_m"] - 1)})
+            # The special points (LP, PD, TR, BP) in their order along the branch: the parameter too.
+            fine_special = [r for r in rows if r["label"] in ("LP", "PD", "TR", "BP")]
+            coarse_special = [r for r in coarse if r["label"] in ("LP", "PD", "TR", "BP")]
+            for f, r in zip(fine_special, coarse_special):
+                if f["label"] != r["label"]:
+                    break
+                diffs.append({name: r["p"], "label": r["label"], "parameter_rel": abs(r["p"] / f["p"] - 1),
+                              "period_rel": abs(r["period_s"] / f["period_s"] - 1),
+                              "traction_rel": abs(r["traction_amplitude_n"] / f["traction_amplitude_n"] - 1),
+                              "rebound_rel": abs(r["rebound_amplitude_m"] / f["rebound_amplitude_m"] - 1)})
+                print("mesh check %s: NTST %d against %d, relative differences %s %.3g, period %.3g, traction %.3g" %
+                      (r["label"], a.ntst // 2, a.ntst, name, diffs[-1]["parameter_rel"], diffs[-1]["period_rel"],
+                       diffs[-1]["traction_rel"]))
             summary["mesh_check"] = {"ntst_coarse": a.ntst // 2, "seconds": t_c, "points": diffs}
-            worst = max((max(d["period_rel"], d["traction_rel"], d["rebound_rel"]) for d in diffs), default=None)
-            print("mesh check: NTST %d against %d, largest relative difference %s at %d user points" %
+            worst = max((max(d.get("parameter_rel", 0.0), d["period_rel"], d["traction_rel"], d["rebound_rel"])
+                         for d in diffs), default=None)
+            print("mesh check: NTST %d against %d, largest relative difference %s at %d user and special points" %
                   (a.ntst // 2, a.ntst, "%.3g" % worst if worst is not None else "n/a", len(diffs)))
             if a.max_mesh_difference is not None and (worst is None or worst > a.max_mesh_difference):
                 print("run_auto_drive: the mesh check exceeds %g" % a.max_mesh_difference)
