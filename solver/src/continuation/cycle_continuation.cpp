@@ -290,13 +290,10 @@ CycleBranch continueCyclesFromHopf(const DynamicalSystem& s, const EquilibriumPo
   h.parameters = hopf.parameters;
   h.period_s = period;
   h.segment_starts.assign(m, hopf.state);
-  for (const auto& lambda : hopf.eigenvalues) h.multipliers.push_back(std::exp(lambda * period));
-  std::sort(h.multipliers.begin(), h.multipliers.end(),
-            [](const std::complex<double>& a, const std::complex<double>& b) { return std::abs(a) > std::abs(b); });
-  h.trivial_index = 0;
-  for (int k = 1; k < n; ++k)
-    if (std::abs(h.multipliers[k] - 1.0) < std::abs(h.multipliers[h.trivial_index] - 1.0)) h.trivial_index = k;
-  h.unstable = hopf.unstable;
+  std::vector<std::complex<double>> multipliers;
+  for (const auto& lambda : hopf.eigenvalues) multipliers.push_back(std::exp(lambda * period));
+  detail::setMultipliers(h, std::move(multipliers));
+  h.unstable = hopf.unstable;  // the regime's count: its critical pair is on the circle exactly
   h.steps_per_period = l.steps_per_segment * m;
   h.event = CycleEvent::kHopf;
   h.state_amplitudes = Vector::Zero(n);

@@ -147,6 +147,19 @@ namespace {
 constexpr double kUnitCircle = 1e-7;
 }  // namespace
 
+void setMultipliers(Cycle& c, std::vector<Complex> multipliers) {
+  std::sort(multipliers.begin(), multipliers.end(),
+            [](const Complex& a, const Complex& b) { return std::abs(a) > std::abs(b); });
+  c.multipliers = std::move(multipliers);
+  const int n = static_cast<int>(c.multipliers.size());
+  c.trivial_index = 0;
+  for (int k = 1; k < n; ++k)
+    if (std::abs(c.multipliers[k] - 1.0) < std::abs(c.multipliers[c.trivial_index] - 1.0)) c.trivial_index = k;
+  c.unstable = 0;
+  for (int k = 0; k < n; ++k)
+    if (k != c.trivial_index && std::abs(c.multipliers[k]) > 1.0 + kUnitCircle) ++c.unstable;
+}
+
 Cycle makeCycle(const DynamicalSystem& s, const ShootingLayout& l, const Vector& u, const Parameters& base,
                 const std::vector<Matrix>& phis) {
   const int n = l.n, m = l.m;
@@ -159,14 +172,7 @@ Cycle makeCycle(const DynamicalSystem& s, const ShootingLayout& l, const Vector&
   for (int k = 0; k < m; ++k) mono = phis[static_cast<std::size_t>(k)] * mono;
   Eigen::EigenSolver<Matrix> es(mono, false);
   if (es.info() != Eigen::Success) throw ConvergenceError("Floquet multipliers (Eigen's QR iteration on the monodromy)");
-  c.multipliers.assign(es.eigenvalues().data(), es.eigenvalues().data() + n);
-  std::sort(c.multipliers.begin(), c.multipliers.end(),
-            [](const Complex& a, const Complex& b) { return std::abs(a) > std::abs(b); });
-  c.trivial_index = 0;
-  for (int k = 1; k < n; ++k)
-    if (std::abs(c.multipliers[k] - 1.0) < std::abs(c.multipliers[c.trivial_index] - 1.0)) c.trivial_index = k;
-  for (int k = 0; k < n; ++k)
-    if (k != c.trivial_index && std::abs(c.multipliers[k]) > 1.0 + kUnitCircle) ++c.unstable;
+  setMultipliers(c, std::vector<Complex>(es.eigenvalues().data(), es.eigenvalues().data() + n));
   // Amplitudes over the orbit, at every RK4 step.
   const OrbitSamples orbit = sampleOrbit(s, c);
   const int no = static_cast<int>(s.outputNames().size());

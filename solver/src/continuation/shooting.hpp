@@ -36,6 +36,10 @@ Vector shootingResidual(const DynamicalSystem& s, const ShootingLayout& l, const
                         const Vector& phase_point, const Vector& phase_direction, Matrix* jacobian,
                         std::vector<Matrix>* phis = nullptr);
 
+/// Sorts the multipliers (decreasing modulus), takes the one nearest 1 as the trivial one and
+/// counts the others outside the unit circle.
+void setMultipliers(Cycle& c, std::vector<std::complex<double>> multipliers);
+
 /// The cycle at U from its segments' Phi_k: multipliers, stability, amplitudes.
 Cycle makeCycle(const DynamicalSystem& s, const ShootingLayout& l, const Vector& u,
                 const Parameters& base, const std::vector<Matrix>& phis);
