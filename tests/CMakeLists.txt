@@ -104,6 +104,16 @@ add_test(NAME e2e.cli_jobs
                  $<TARGET_FILE:wheelset-server> $<TARGET_FILE:wheelset-job-worker> $<TARGET_FILE:wheelset-optimise-worker>
                  $<TARGET_FILE:wheelset-mpi-study> ${PROJECT_SOURCE_DIR} ${WHEELSET_PROTO_PYTHON_DIR})
 set_tests_properties(e2e.cli_jobs PROPERTIES LABELS "e2e;server" TIMEOUT 180)
+# No installed program links both Ipopt and SuiteSparse (Ceres), and each is on its side (ldd, nm);
+# no other executable of the build tree outside tests/ links both either.
+set(WHEELSET_INSTALLED_PROGRAM_ARGS)
+foreach(program wheelset wheelset-optimise wheelset-server wheelset-job-worker wheelset-optimise-worker wheelset-mpi-study)
+  list(APPEND WHEELSET_INSTALLED_PROGRAM_ARGS ${program}=$<TARGET_FILE:${program}>)
+endforeach()
+add_test(NAME e2e.executable_libraries
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/e2e/executable_libraries.py ${CMAKE_BINARY_DIR}
+                 ${WHEELSET_INSTALLED_PROGRAM_ARGS})
+set_tests_properties(e2e.executable_libraries PROPERTIES LABELS "e2e;licence" TIMEOUT 60)
 # The users'-CI one-liner (scripts/ci_smoke.sh): pass and fail on a traction-RMS limit.
 add_test(NAME e2e.ci_smoke COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/e2e/ci_smoke.py ${CMAKE_BINARY_DIR})
 set_tests_properties(e2e.ci_smoke PROPERTIES LABELS "e2e;server" TIMEOUT 240)

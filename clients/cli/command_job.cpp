@@ -4,13 +4,14 @@
 // print a finished job's result as its command does (the same printers, the same JSON, the same
 // files into --out-dir). Users see jobs in words (succeeded, optimisation), never enum names.
 #include <cstdio>
-#include <ctime>
 #include <iostream>
 #include <map>
 
 #include "analysis_command.hpp"
 #include "commands.hpp"
 #include "identification_output.hpp"
+#include "job_json.hpp"
+#include "job_start.hpp"
 #include "progress_line.hpp"
 #include "remote_client.hpp"
 #include "remote_design.hpp"
@@ -30,84 +31,12 @@ namespace wheelset::cli {
 
 namespace {
 
-constexpr double kMillisecondsPerSecond = 1000.0;
-
-double nowUnixMs() {
-  return static_cast<double>(std::chrono::duration_cast<std::chrono::milliseconds>(
-                                 std::chrono::system_clock::now().time_since_epoch())
-                                 .count());
-}
-
-// "2026-12-17 06:50:12 UTC"; "" for 0 (not yet).
-std::string utcTime(std::int64_t unix_ms) {
-  if (unix_ms <= 0) return "";
-  const std::time_t t = static_cast<std::time_t>(unix_ms / 1000);
-  std::tm tm{};
-  gmtime_r(&t, &tm);
-  char buf[32];
-  std::strftime(buf, sizeof buf, "%Y-%m-%d %H:%M:%S UTC", &tm);
-  return buf;
-}
-
-// Seconds between two instants in milliseconds (to `now` while the second is 0); -1 before the first.
-double seconds(std::int64_t from_ms, std::int64_t to_ms) {
-  if (from_ms <= 0) return -1;
-  return ((to_ms > 0 ? static_cast<double>(to_ms) : nowUnixMs()) - static_cast<double>(from_ms)) / kMillisecondsPerSecond;
-}
-
-// "0.35 s", "12.4 s", "3 min 05 s", "2 h 03 min".
-std::string humanDuration(double s) {
-  char buf[48];
-  if (s < 1) std::snprintf(buf, sizeof buf, "%.2f s", std::max(0.0, s));
-  else if (s < 60) std::snprintf(buf, sizeof buf, "%.1f s", s);
-  else if (s < 3600) std::snprintf(buf, sizeof buf, "%d min %02d s", static_cast<int>(s / 60), static_cast<int>(s) % 60);
-  else std::snprintf(buf, sizeof buf, "%d h %02d min", static_cast<int>(s / 3600), static_cast<int>(s / 60) % 60);
-  return buf;
-}
-
-// When it was created, how long it waited and ran (or has been waiting or running so far).
-std::string jobTimes(const v1::Job& j) {
-  std::string t = "created " + utcTime(j.created_unix_ms());
-  if (j.started_unix_ms() <= 0) {
-    if (j.finished_unix_ms() <= 0) t += ", waiting for " + humanDuration(seconds(j.created_unix_ms(), 0));
-    return t;
-  }
-  t += ", waited " + humanDuration(seconds(j.created_unix_ms(), j.started_unix_ms()));
-  t += j.finished_unix_ms() > 0 ? ", ran " : ", running for ";
-  return t + humanDuration(seconds(j.started_unix_ms(), j.finished_unix_ms()));
-}
-
-// A job as users read it: words for its kind and state, times in UTC and durations in seconds
-// (null when not yet), without its request and result.
-nlohmann::json jobJson(const v1::Job& j) {
-  const auto time = [](std::int64_t ms) { return ms > 0 ? nlohmann::json(utcTime(ms)) : nlohmann::json(nullptr); };
-  const auto span = [](double s) { return s >= 0 ? nlohmann::json(s) : nlohmann::json(nullptr); };
-  nlohmann::json o = {{"job_id", j.job_id()},
-                      {"kind", kindName(j.kind())},
-                      {"state", stateName(j.state())},
-                      {"error_message", j.error_message()},
-                      {"created", time(j.created_unix_ms())},
-                      {"started", time(j.started_unix_ms())},
-                      {"finished", time(j.finished_unix_ms())},
-                      {"created_unix_ms", j.created_unix_ms()},
-                      {"started_unix_ms", j.started_unix_ms()},
-                      {"finished_unix_ms", j.finished_unix_ms()},
-                      {"waited_s", span(seconds(j.created_unix_ms(), j.started_unix_ms() > 0 ? j.started_unix_ms()
-                                                                                                : j.finished_unix_ms()))},
-                      {"ran_s", span(seconds(j.started_unix_ms(), j.finished_unix_ms()))},
-                      {"last_sequence", j.last_sequence()},
-                      {"rerun_of", j.rerun_of()},
-                      {"model_version", j.model_version()},
-                      {"result_bytes", j.result_bytes()}};
-  if (j.request().has_analysis()) o["analysis"] = j.request().analysis().analysis();
-  return o;
-}
-
 void printJobLine(const v1::Job& j) {
   std::string kind = kindName(j.kind());
   if (j.request().has_analysis()) kind += " " + j.request().analysis().analysis();
-  std::printf("%s  %-22s %-11s %s%s%s\n", j.job_id().c_str(), kind.c_str(), stateName(j.state()).c_str(),
-              jobTimes(j).c_str(), j.rerun_of().empty() ? "" : (", rerun of " + j.rerun_of()).c_str(),
+  std::printf("%s  %-22s %-11s %s%s%s%s\n", j.job_id().c_str(), kind.c_str(), stateName(j.state()).c_str(),
+              jobTimes(j).c_str(), j.owner().empty() ? "" : (", owner " + j.owner()).c_str(),
+              j.rerun_of().empty() ? "" : (", rerun of " + j.rerun_of()).c_str(),
               j.error_message().empty() ? "" : ("  " + j.error_message()).c_str());
 }
 
@@ -152,7 +81,7 @@ void printForcedValues(const Args& a, const v1::ForcedResult& f) {
 void printOptimisation(const Args& a, const v1::Job& j, const std::vector<v1::JobEvent>& events) {
   if (j.result().optimisation().has_pareto()) {  // a Pareto front: as `wheelset pareto` prints it
     printPareto(a, server::toParetoSpec(j.request().optimisation()), proto::fromMessage(j.result().optimisation().pareto()),
-                std::max(0.0, seconds(j.started_unix_ms(), j.finished_unix_ms())));
+                std::max(0.0, jobSeconds(j.started_unix_ms(), j.finished_unix_ms())));
     return;
   }
   const optimiser::DesignProblem p = server::toDesignProblem(j.request().optimisation());
@@ -162,7 +91,7 @@ void printOptimisation(const Args& a, const v1::Job& j, const std::vector<v1::Jo
   const optimiser::DesignResult r = fromResult(j.result().optimisation(), std::move(history));
   if (a.flag("json")) {
     nlohmann::json out = optimiser::designJson(p, r);
-    out["wall_time_s"] = std::max(0.0, seconds(j.started_unix_ms(), j.finished_unix_ms()));
+    out["wall_time_s"] = std::max(0.0, jobSeconds(j.started_unix_ms(), j.finished_unix_ms()));
     out["threads"] = optimiser::resolveThreads(0);  // as `optimise --server` prints: this machine's
     std::cout << out.dump(2) << '\n';
   } else {
@@ -179,7 +108,7 @@ bool printResult(const Args& a, const v1::Job& j, const std::vector<v1::JobEvent
       return true;
     case v1::JobResult::kStudy:
       printStudy(a, server::toStudySpec(j.request().study()), fromResult(j.result().study()),
-                 std::max(0.0, seconds(j.started_unix_ms(), j.finished_unix_ms())));
+                 std::max(0.0, jobSeconds(j.started_unix_ms(), j.finished_unix_ms())));
       return true;
     case v1::JobResult::kForced: printForcedValues(a, j.result().forced()); return true;
     case v1::JobResult::kOptimisation: printOptimisation(a, j, events); return true;
@@ -203,31 +132,13 @@ std::string requireId(const std::vector<std::string>& argv, const char* verb) {
 
 // Jobs a command can start: the command (run with --server, detached).
 int start(const std::vector<std::string>& argv) {
-  static const std::map<std::string, int (*)(const std::vector<std::string>&)> kinds = {
+  static const std::map<std::string, CommandFunction> kinds = {
       {"optimise", runOptimise}, {"pareto", runPareto}, {"study", runStudy},     {"forced", runForced},   {"modes", runModes},       {"receptance", runReceptance},
       {"track", runTrack},       {"frf", runFrf},         {"spectra", runSpectra},   {"forces", runForces},
       {"creep", runCreep},       {"stationary", runStationary}, {"stability", runStability},
       {"hopf", runHopf},         {"identify", runIdentify}, {"calibrate", runCalibrate}, {"free-motion", runFreeMotion},
       {"campbell", runCampbell}, {"start-up", runStartUp}, {"bifurcation", runBifurcation}};
-  std::string list;
-  for (const auto& [k, f] : kinds) list += (list.empty() ? "" : ", ") + k;
-  if (argv.size() < 2) throw ValidationError("job start", "(missing)", "job start takes a kind: " + list);
-  const auto it = kinds.find(argv[1]);
-  if (it == kinds.end())
-    throw ValidationError("job start", "'" + argv[1] + "'",
-                          "a kind the server runs as a job: " + list);
-  std::vector<std::string> rest(argv.begin() + 2, argv.end());
-  bool json = false;
-  for (const auto& x : rest) json = json || x == "--json";
-  setDetachJobs(true);
-  try {
-    it->second(rest);
-  } catch (const JobDetached& d) {
-    if (json) std::cout << jobJson(d.job).dump(2) << '\n';
-    else std::printf("%s\n", d.job.job_id().c_str());
-    return 0;
-  }
-  throw RemoteError(1, "the command finished without starting a job");
+  return startJob(kinds, argv);
 }
 
 constexpr const char* kVerbs = "job takes start, watch, get, rerun, list, cancel or delete";
@@ -242,7 +153,7 @@ int runJob(const std::vector<std::string>& argv) {
     throw ValidationError("job", "'" + verb + "'", kVerbs);
   const std::string id = verb == "list" ? "" : requireId(argv, verb.c_str());
   const std::vector<std::string> rest(argv.begin() + (verb == "list" ? 1 : 2), argv.end());
-  const Args a(rest, {"server", "token", "state", "page-size", "out-dir"}, {"json"});
+  const Args a(rest, {"server", "token-file", "state", "page-size", "out-dir"}, {"json"});
   if (!a.has("server")) throw ValidationError("--server", "(missing)", "job commands need --server HOST:PORT");
   for (const char* o : {"state", "page-size"})
     if (verb != "list" && a.has(o))

@@ -47,22 +47,6 @@ optimiser::ParetoResult paretoOnServer(const Args& a, const optimiser::ParetoSpe
 
 }  // namespace
 
-void printPareto(const Args& a, const optimiser::ParetoSpec& spec, const optimiser::ParetoResult& r, double wall_time_s) {
-  const std::string path = outputFile(a, "pareto.csv");
-  {
-    std::ofstream f(path);
-    if (!f) throw ValidationError("--out-dir", "'" + a.text("out-dir", ".") + "'", "--out-dir is a writable directory");
-    writeCsv(f, optimiser::paretoTable(spec, r));
-  }
-  nlohmann::json j = optimiser::paretoJson(spec, r);
-  j["csv"] = path;
-  j["wall_time_s"] = wall_time_s;
-  const std::string json_path = outputFile(a, "pareto.json");
-  std::ofstream(json_path) << j.dump(2) << '\n';
-  if (a.flag("json")) std::cout << j.dump(2) << '\n';
-  else std::cout << optimiser::paretoText(spec, r) << "-> " << path << ", " << json_path << " (" << wall_time_s << " s)\n";
-}
-
 int runPareto(const std::vector<std::string>& argv) {
   std::set<std::string> opts = caseOptionNames();
   opts.insert({"variable", "objective", "versus", "points", "constraint", "threads", "max-iterations", "tolerance",

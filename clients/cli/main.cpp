@@ -25,6 +25,8 @@
 // outside the model's domain), 3 a server job failed or was cancelled, 4 the server is
 // unavailable (--server), 1 the model could not solve the case (a numerical failure) or an
 // internal error.
+// optimise and pareto (Ipopt) run in the helper program wheelset-optimise (design_forward.cpp):
+// no executable links both Ipopt and Ceres (README Licence); this one keeps Ceres.
 
 #include <iostream>
 #include <map>
@@ -32,15 +34,11 @@
 #include <vector>
 
 #include "wheelset/case/version.hpp"
-#include "wheelset/case/work_estimate.hpp"
 #include "wheelset/optimiser/library_versions.hpp"
 #include "library_versions.hpp"
+#include "command_runner.hpp"
 #include "commands.hpp"
 #include "command_help.hpp"
-#include "option_names.hpp"
-#include "remote_client.hpp"
-#include "wheelset/numerics/numerical_error.hpp"
-#include "wheelset/numerics/validation.hpp"
 #include "wheelset/numerics/allocator_tuning.hpp"
 
 namespace {
@@ -112,7 +110,7 @@ int main(int argc, char** argv) {
   };
   if (argc >= 2 && std::string(argv[1]) == "--version") {
     std::cout << wheelset::versionText("wheelset", {wheelset::proto::protobufLibrary(), wheelset::proto::grpcLibrary(),
-                                                    wheelset::optimiser::ceresLibrary(), wheelset::optimiser::ipoptLibrary()});
+                                                    wheelset::optimiser::ceresLibrary()});
     return 0;
   }
   if (argc < 2 || std::string(argv[1]) == "--help" || std::string(argv[1]) == "help") {
@@ -130,25 +128,5 @@ int main(int argc, char** argv) {
       std::cout << wheelset::cli::commandHelp(it->first);
       return 0;
     }
-  try {
-    return it->second(args);
-  } catch (const wheelset::cli::RemoteError& e) {
-    std::cerr << "error: " << e.what() << '\n';
-    return e.exitCode();
-  } catch (const wheelset::BudgetError& e) {
-    // Over this machine's resources: the request must change, like invalid input.
-    std::cerr << "error: " << e.what() << '\n';
-    return 2;
-  } catch (const wheelset::ValidationError& e) {
-    std::cerr << "error: " << wheelset::cli::withOptionName(e).what() << '\n';
-    return 2;
-  } catch (const wheelset::NumericalError& e) {
-    // Valid input, but the model could not solve the case (ConvergenceError too): the message
-    // says what failed and where.
-    std::cerr << "error: " << e.what() << '\n';
-    return 1;
-  } catch (const std::exception& e) {
-    std::cerr << "internal error: " << e.what() << '\n';
-    return 1;
-  }
+  return wheelset::cli::runCommand(it->second, args);
 }
