@@ -30,6 +30,9 @@ if(WHEELSET_FUZZ)
 endif()
 
 find_package(Eigen3 3.4 REQUIRED CONFIG)
+# Eigen under MPL-2.0 only: any of its LGPL parts (e.g. the AMD ordering) fails to compile, so
+# that the licence of what we distribute stays the one NOTICE states.
+add_compile_definitions(EIGEN_MPL2_ONLY)
 find_package(nlohmann_json 3 REQUIRED CONFIG)
 
 enable_testing()
@@ -39,5 +42,6 @@ add_subdirectory(optimiser)
 add_subdirectory(proto)
 add_subdirectory(server)
 add_subdirectory(clients)
+add_subdirectory(licensing)  # the third-party licence texts of the programs above
 add_subdirectory(tests)
 add_subdirectory(tests/fuzz)
