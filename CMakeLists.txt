@@ -43,5 +43,6 @@ add_subdirectory(proto)
 add_subdirectory(server)
 add_subdirectory(clients)
 add_subdirectory(licensing)  # the third-party licence texts of the programs above
+include(server/packaging/install.cmake)  # install rules and the .deb (CPack): after the programs
 add_subdirectory(tests)
 add_subdirectory(tests/fuzz)

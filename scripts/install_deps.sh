@@ -15,6 +15,7 @@ packages=(
   python3-grpcio python3-numpy python3-matplotlib python3-protobuf
   clang-14 libclang-rt-14-dev
   auto-07p gfortran
+  help2man lintian
 )
 
 missing=()

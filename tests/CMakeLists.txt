@@ -154,6 +154,30 @@ set_tests_properties(e2e.cli_campbell PROPERTIES LABELS "e2e;server" TIMEOUT 120
 add_test(NAME e2e.cli_start_up
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/e2e/cli_start_up.py $<TARGET_FILE:wheelset>
                  $<TARGET_FILE:wheelset-server> ${WHEELSET_PROTO_PYTHON_DIR})
+# Install and package (server/packaging): `cmake --install` into a temporary prefix and the installed
+# programs run from there (a server finding its workers in libexec/wheelset); the .deb built once
+# (fixture wheelset_deb) and checked (dpkg-deb --info/--contents, systemd-analyze, lintian); the .deb
+# installed with dpkg on this machine (root), its server run by hand, removed and purged. Exit 77:
+# skipped, naming the missing tool or why the machine is not one to install on.
+set(WHEELSET_PACKAGE_TEST_DIR ${CMAKE_BINARY_DIR}/package_test)
+add_test(NAME package.install_prefix
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/e2e/installed_prefix.py ${CMAKE_BINARY_DIR})
+add_test(NAME package.deb_build
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/e2e/installed_package.py build ${CMAKE_BINARY_DIR}
+                 ${WHEELSET_PACKAGE_TEST_DIR})
+add_test(NAME package.deb_fields
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/e2e/installed_package.py fields ${WHEELSET_PACKAGE_TEST_DIR})
+add_test(NAME package.dpkg_install
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/e2e/installed_package.py dpkg ${WHEELSET_PACKAGE_TEST_DIR})
+set_tests_properties(package.install_prefix package.deb_build package.deb_fields package.dpkg_install PROPERTIES
+                     LABELS "package" TIMEOUT 240 SKIP_RETURN_CODE 77)
+# Both run the install rules, which write the build's install_manifest.txt.
+set_tests_properties(package.install_prefix package.deb_build PROPERTIES RESOURCE_LOCK wheelset_install)
+set_tests_properties(package.deb_build PROPERTIES FIXTURES_SETUP wheelset_deb)
+set_tests_properties(package.deb_fields package.dpkg_install PROPERTIES FIXTURES_REQUIRED wheelset_deb)
+# dpkg changes the machine (/usr, /etc): alone.
+set_tests_properties(package.dpkg_install PROPERTIES RUN_SERIAL ON)
+
 set_tests_properties(e2e.cli_start_up PROPERTIES LABELS "e2e;server" TIMEOUT 120 ENVIRONMENT "MPLBACKEND=Agg")
 # `wheelset bifurcation`: the Hopf point and its cycles by continuation locally and as a server job
 # (byte-identical JSON, text and CSVs), hopf --method continuation, bad options, the plots.

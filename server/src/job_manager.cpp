@@ -33,11 +33,12 @@ std::string newJobId() {
 const char* stateName(v1::JobState s) { return v1::JobState_Name(s).c_str(); }
 
 // The workers' directory: the option (--worker-dir), else WHEELSET_WORKER_DIR (the tests, whose
-// executables are elsewhere in the build), else this executable's own directory.
+// executables are elsewhere in the build), else next to this executable or in the installed
+// libexec directory (defaultWorkerDir).
 std::string workerDir(const std::string& option) {
   if (!option.empty()) return option;
   if (const char* env = std::getenv("WHEELSET_WORKER_DIR"); env && *env) return env;
-  return ownExecutableDir();
+  return defaultWorkerDir();
 }
 
 }  // namespace

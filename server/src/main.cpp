@@ -42,7 +42,7 @@ const char* kUsage =
     "                    port, logged as {\"event\":\"listening\",\"port\":N})\n"
     "  --workers N       jobs run at once, each in a worker process (default 2)\n"
     "  --worker-dir DIR  where wheelset-job-worker and wheelset-optimise-worker are (default: this\n"
-    "                    program's directory)\n"
+    "                    program's directory, else the installed ../libexec/wheelset beside it)\n"
     "  --queue N         jobs waiting for a worker before RESOURCE_EXHAUSTED (default 16)\n"
     "  --threads N       OpenMP threads per job (default 0 = all cores; a BatchEvaluate runs on one)\n"
     "  --mpi-study CMD   run design-study jobs as CMD followed by the study's options, e.g.\n"

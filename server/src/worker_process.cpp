@@ -15,6 +15,11 @@
 
 #include "child_process.hpp"
 
+// The relative path bindir -> libexecdir (GNUInstallDirs), as clients/cli/helper_program.cpp.
+#ifndef WHEELSET_BIN_TO_LIBEXEC
+#error "WHEELSET_BIN_TO_LIBEXEC (the relative path bindir -> libexecdir) is set by server/packaging/install.cmake"
+#endif
+
 namespace wheelset::server {
 
 namespace {
@@ -76,6 +81,13 @@ std::string ownExecutableDir() {
   std::error_code ec;
   const auto exe = std::filesystem::read_symlink("/proc/self/exe", ec);
   return ec ? std::string(".") : exe.parent_path().string();
+}
+
+std::string defaultWorkerDir() {
+  const std::filesystem::path own = ownExecutableDir();
+  std::error_code ec;
+  if (std::filesystem::exists(own / "wheelset-job-worker", ec)) return own.string();  // the build tree
+  return (own / WHEELSET_BIN_TO_LIBEXEC / "wheelset").lexically_normal().string();
 }
 
 std::uint64_t workerMemoryLimit(double peak_bytes, int threads) {

@@ -34,9 +34,13 @@ struct WorkerOutcome {
 
 /// The worker executable for the request's kind (optimisations: wheelset-optimise-worker).
 std::string workerProgram(const std::string& worker_dir, const v1::JobRequest& request);
-/// The directory of this executable (/proc/self/exe), where the build and the install put the
-/// workers.
+/// The directory of this executable (/proc/self/exe).
 std::string ownExecutableDir();
+/// Where the workers are when nothing says otherwise: next to this executable (the build tree),
+/// else <this executable's directory>/WHEELSET_BIN_TO_LIBEXEC/wheelset, the installed libexecdir
+/// relative to bindir (GNUInstallDirs, server/packaging/install.cmake), so that an installed tree
+/// works from any prefix.
+std::string defaultWorkerDir();
 /// The worker's address-space limit for a job whose own peak is `peak_bytes`
 /// (estimateJob(request).peak_bytes) on `threads` threads (0 = all cores).
 std::uint64_t workerMemoryLimit(double peak_bytes, int threads);

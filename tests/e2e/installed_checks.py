@@ -1,0 +1,124 @@
+"""Checks of an installed wheelset, shared by installed_prefix.py (`cmake --install` into a
+temporary prefix) and installed_package.py (the .deb installed with dpkg): the programs' --version,
+a server started from the installed tree against a temporary store, the health probe, a quick call
+through the installed CLI (--server) and a small job through the installed Python client, which
+runs in the installed worker (libexec/wheelset: the server finds it from its own directory)."""
+import json
+import os
+import subprocess
+import sys
+
+import rpc_checks
+from rpc_checks import check, start_server, stop_server
+
+STARTUP_TIMEOUT_S = 15.0   # the installed server logs its port
+COMMAND_TIMEOUT_S = 60.0   # one CLI or Python client run, job included
+SHUTDOWN_TIMEOUT_S = 15.0  # SIGTERM to exit
+
+# The small job: a two-point design study, run in wheelset-job-worker.
+SMALL_JOB = """
+import sys, time, grpc
+from wheelset_client import _stubs
+from wheelset_client._stubs import pb, pb_grpc
+stub = pb_grpc.WheelsetServiceStub(grpc.insecure_channel(sys.argv[1]))
+job = stub.StartStudy(pb.StartStudyRequest(outputs=["traction_force_rms_n"], variables=[
+    pb.StudyVariable(name="guidance_stiffness_n_m", lower=1e7, upper=4e7, levels=2)]), timeout=20).job
+deadline = time.monotonic() + float(sys.argv[2])
+while time.monotonic() < deadline:
+    j = stub.GetJob(pb.GetJobRequest(job_id=job.job_id), timeout=20).job
+    if j.state in (pb.JOB_STATE_SUCCEEDED, pb.JOB_STATE_FAILED, pb.JOB_STATE_CANCELLED, pb.JOB_STATE_INTERRUPTED):
+        break
+    time.sleep(0.1)
+print(pb.JobState.Name(j.state), j.error_message, _stubs.STUBS_DIR)
+"""
+
+
+def python_env(site_dir):
+    """The environment of /usr/bin/python3 with only the installed client: no stubs from the build."""
+    env = {k: v for k, v in os.environ.items() if k not in ("WHEELSET_PROTO_PYTHON", "PYTHONPATH")}
+    if site_dir:
+        env["PYTHONPATH"] = site_dir
+    return env
+
+
+def check_versions(bin_dir):
+    """`wheelset --version` and `wheelset-server --version`: '<program> <version>' first, the same
+    version and revision lines. Returns the version."""
+    lines = {}
+    for program in ("wheelset", "wheelset-server", "wheelset-mpi-study"):
+        p = subprocess.run([os.path.join(bin_dir, program), "--version"], capture_output=True, text=True,
+                           timeout=COMMAND_TIMEOUT_S)
+        out = p.stdout.splitlines()
+        ok = p.returncode == 0 and len(out) >= 2 and out[0].startswith(program + " ")
+        check(ok, f"installed {program} --version: '{program} <version>' ({p.returncode}: {out[:2]} {p.stderr[-200:]})")
+        lines[program] = out[:2] if ok else ["", ""]
+    versions = {prog: first.split(" ", 1)[-1] for prog, (first, _) in lines.items()}
+    check(versions["wheelset"] == versions["wheelset-server"] and lines["wheelset"][1] == lines["wheelset-server"][1],
+          f"wheelset and wheelset-server: the same version and revision ({lines['wheelset']} / {lines['wheelset-server']})")
+    return versions["wheelset"]
+
+
+def check_python_import(site_dir, expected_stubs_prefix):
+    """The installed client imports with /usr/bin/python3 from / (not from the checkout), with the
+    stubs installed beside it."""
+    p = subprocess.run(["/usr/bin/python3", "-c", "import wheelset_client, wheelset_client._stubs as s; "
+                        "from wheelset_client import Client; print(wheelset_client.__file__); print(s.STUBS_DIR)"],
+                       capture_output=True, text=True, cwd="/", env=python_env(site_dir), timeout=COMMAND_TIMEOUT_S)
+    out = p.stdout.splitlines()
+    check(p.returncode == 0 and len(out) == 2 and all(line.startswith(expected_stubs_prefix) for line in out),
+          f"import wheelset_client from {expected_stubs_prefix}: package and stubs there ({p.returncode}: {out} "
+          f"{p.stderr[-300:]})")
+
+
+def start_installed_server(server, work, extra=()):
+    """The installed server on a free loopback port with a store in `work`; (process, address, log).
+    WHEELSET_WORKER_DIR is removed so that it must find its installed workers itself."""
+    os.environ.pop("WHEELSET_WORKER_DIR", None)
+    log = os.path.join(work, "server.log")
+    proc, port = start_server([server, *extra, "--listen", "127.0.0.1:0", "--store", os.path.join(work, "jobs.sqlite")],
+                              log, STARTUP_TIMEOUT_S)
+    return proc, f"127.0.0.1:{port}", log
+
+
+def check_health(probe, address, site_dir):
+    p = subprocess.run([probe, address], capture_output=True, text=True, env=python_env(site_dir),
+                       timeout=COMMAND_TIMEOUT_S)
+    check(p.returncode == 0 and "SERVING" in p.stdout,
+          f"wheelset-health-probe {address}: SERVING ({p.returncode}: {p.stdout.strip()} {p.stderr.strip()[-300:]})")
+
+
+def check_quick_call(cli, address, work, log):
+    """One quick evaluation through the installed CLI's --server route, answered by the server."""
+    out_dir = os.path.join(work, "receptance")
+    p = subprocess.run([cli, "receptance", "--model", "bending", "--points", "50", "--json", "--out-dir", out_dir,
+                        "--server", address], capture_output=True, text=True, timeout=COMMAND_TIMEOUT_S)
+    with open(log) as f:
+        rpcs = [json.loads(line) for line in f if line.startswith("{") and '"event":"rpc"' in line]
+    answered = [r["rpc"] for r in rpcs if r.get("code") == "OK" and "Health" not in r.get("rpc", "")]
+    check(p.returncode == 0 and answered,
+          f"installed wheelset receptance --server: exit 0, answered by the server ({p.returncode}: {answered} "
+          f"{p.stderr.strip()[-300:]})")
+
+
+def check_small_job(address, site_dir, worker_dir):
+    """A two-point study through the installed Python client: SUCCEEDED, so its worker ran."""
+    p = subprocess.run(["/usr/bin/python3", "-c", SMALL_JOB, address, str(COMMAND_TIMEOUT_S)], capture_output=True,
+                       text=True, cwd="/", env=python_env(site_dir), timeout=COMMAND_TIMEOUT_S + 10)
+    check(p.returncode == 0 and p.stdout.startswith("JOB_STATE_SUCCEEDED"),
+          f"a small job (study) through the installed client runs in the workers of {worker_dir}: SUCCEEDED "
+          f"({p.returncode}: {p.stdout.strip()} {p.stderr.strip()[-300:]})")
+
+
+def check_running_server(bin_dir, probe, site_dir, worker_dir, work, extra=()):
+    """The installed server started by hand: health, a quick call, a small job, SIGTERM."""
+    proc, address, log = start_installed_server(os.path.join(bin_dir, "wheelset-server"), work, extra)
+    try:
+        check_health(probe, address, site_dir)
+        check_quick_call(os.path.join(bin_dir, "wheelset"), address, work, log)
+        check_small_job(address, site_dir, worker_dir)
+    finally:
+        stop_server(proc, SHUTDOWN_TIMEOUT_S)
+    check(proc.returncode == 0, f"the installed server exits 0 on SIGTERM ({proc.returncode})")
+    if rpc_checks.failures:
+        with open(log) as f:
+            sys.stderr.write("the server's log (end):\n" + f.read()[-3000:])
