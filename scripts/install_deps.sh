@@ -9,7 +9,7 @@ packages=(
   coinor-libipopt-dev libceres-dev libgflags-dev libgoogle-glog-dev
   libsuitesparse-dev libmetis-dev
   libgrpc++-dev libprotobuf-dev protobuf-compiler protobuf-compiler-grpc grpc-proto
-  libsqlite3-dev
+  libsqlite3-dev libssl-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   openmpi-bin libopenmpi-dev
   python3-grpcio python3-numpy python3-matplotlib python3-protobuf

@@ -2,6 +2,7 @@
 find_package(Threads REQUIRED)
 find_package(gRPC CONFIG REQUIRED)  # gRPC::grpc++_reflection (imported targets are per directory)
 find_package(SQLite3 REQUIRED)
+find_package(OpenSSL REQUIRED)  # libcrypto: SHA-256 of the users' tokens (users.hpp)
 
 # The job bodies and the workers' side of the frames: no store, no gRPC (the job workers link
 # this; object files are taken from a static library only when referenced, so the Ceres side,
@@ -25,9 +26,9 @@ add_library(wheelset_server_core
   src/job_store.cpp src/executor.cpp src/job_manager.cpp src/job_request.cpp src/job_cache.cpp src/store_evaluation_cache.cpp
   src/worker_process.cpp src/service.cpp src/analysis_service.cpp src/compute_slots.cpp src/budget.cpp
   src/sqlite_statement.cpp src/store_schema.cpp src/store_cache.cpp src/store_maintenance.cpp src/store_lock.cpp
-  src/result_reader.cpp src/result_chunks.cpp src/log.cpp)
+  src/result_reader.cpp src/result_chunks.cpp src/log.cpp src/users.cpp src/authorisation.cpp)
 target_include_directories(wheelset_server_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(wheelset_server_core PUBLIC wheelset_job_runner SQLite::SQLite3)
+target_link_libraries(wheelset_server_core PUBLIC wheelset_job_runner SQLite::SQLite3 OpenSSL::Crypto)
 target_compile_definitions(wheelset_server_core PRIVATE WHEELSET_SERVER_VERSION="wheelset-server ${PROJECT_VERSION}")
 
 # The job workers (worker_session.hpp), one per running job, found next to wheelset-server.
@@ -42,7 +43,7 @@ foreach(worker wheelset-job-worker wheelset-optimise-worker)
   target_link_options(${worker} PRIVATE -Wl,--as-needed)
 endforeach()
 
-add_executable(wheelset-server src/main.cpp)
+add_executable(wheelset-server src/main.cpp src/users_command.cpp)
 target_link_libraries(wheelset-server PRIVATE wheelset_server_core gRPC::grpc++_reflection)
 # The server starts the workers: build them with it.
 add_dependencies(wheelset-server wheelset-job-worker wheelset-optimise-worker)

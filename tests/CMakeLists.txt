@@ -92,6 +92,12 @@ add_test(NAME e2e.server_workers
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/e2e/server_workers.py $<TARGET_FILE:wheelset-server>
                  ${WHEELSET_PROTO_PYTHON_DIR})
 set_tests_properties(e2e.server_workers PROPERTIES LABELS "e2e;server" TIMEOUT 180)
+# Users and roles over a real socket: each role against each RPC, job owners, cancelling others'
+# jobs, revoked and missing tokens, `wheelset-server users`, the CLI's --token-file.
+add_test(NAME e2e.roles
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/e2e/roles.py $<TARGET_FILE:wheelset-server>
+                 $<TARGET_FILE:wheelset> ${WHEELSET_PROTO_PYTHON_DIR})
+set_tests_properties(e2e.roles PROPERTIES LABELS "e2e;server" TIMEOUT 90)
 # The program's --server route against its local run: the same JSON and CSV.
 add_test(NAME e2e.cli_remote
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/e2e/cli_remote.py $<TARGET_FILE:wheelset>

@@ -23,7 +23,7 @@ namespace {
 
 const char* kCalibrateUsage =
     "usage: wheelset calibrate [--out-dir DIR] [--stage 1|all] [--motor-torque-reading R] [--threads N]\n"
-    "                          [--json] [--server HOST:PORT [--token T]] [--help]\n"
+    "                          [--json] [--server HOST:PORT [--token-file FILE]] [--help]\n"
     "Fits the estimates of the reference set to the thesis's published figures (MODEL.md 6):\n"
     "  stage 1a  axle.bending_diameter to the bending frequencies 80.3 / 213.1 Hz\n"
     "  stage 1b  pad stiffnesses (elastic, rigid), ballast stiffness and sleeper mass to the\n"

@@ -147,7 +147,7 @@ std::string compareUsage() {
          "server options:\n"
          "  --server HOST:PORT     evaluate on wheelset-server (BatchEvaluate, within its call budget): the\n"
          "                         same text, JSON and CSV as the local run (default: run here)\n"
-         "  --token T              the server's shared token (default $WHEELSET_SERVER_TOKEN)\n"
+         "  --token-file FILE      a file whose first line is your token (default $WHEELSET_TOKEN_FILE)\n"
          "exit codes:\n"
          "  0  success (n/a outputs are part of the result)\n"
          "  1  internal error\n"

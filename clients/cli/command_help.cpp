@@ -66,7 +66,7 @@ const char* kServerOptions =
     "server options:\n"
     "  --server HOST:PORT     run on wheelset-server (as a job where the work is long): the same JSON and\n"
     "                         files as the local run (default: run here)\n"
-    "  --token T              the server's shared token (default $WHEELSET_SERVER_TOKEN)\n";
+    "  --token-file FILE      a file whose first line is your token (default $WHEELSET_TOKEN_FILE)\n";
 
 const char* kExitCodesHead =
     "exit codes:\n"
@@ -117,7 +117,7 @@ std::string jobHelp() {
              "and the analysis commands, with that command's options (one job per command: give --pads for forced).\n"
              "options:\n"
              "  --server HOST:PORT     the server (required)\n"
-             "  --token T              the server's shared token (default $WHEELSET_SERVER_TOKEN)\n"
+             "  --token-file FILE      a file whose first line is your token (default $WHEELSET_TOKEN_FILE)\n"
              "  --state queued|running|succeeded|failed|cancelled|interrupted   list: only jobs in this state\n"
              "                         (default: every state)\n"
              "  --page-size N          list: jobs fetched per request, 1..500 (default 100)\n"

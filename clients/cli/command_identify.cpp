@@ -22,7 +22,7 @@ const char* kIdentifyUsage =
     "usage: wheelset identify --measurement KIND=FILE [--measurement ...] --free KEY[=LO:HI] [--free ...]\n"
     "                         [--loss none|huber|cauchy] [--loss-scale S] [--threads N] [--max-iterations N]\n"
     "                         [--sigma-rel S] [--fd-step H] [--out FILE.csv] [--residuals FILE.csv] [--json]\n"
-    "                         [--server HOST:PORT [--token T]]\n"
+    "                         [--server HOST:PORT [--token-file FILE]]\n"
     "                         [case options: --case FILE --params FILE --set KEY=VALUE,... --pads --damping\n"
     "                          --wear --crown-position --modes --roughness-offset ...]\n"
     "Fits the free parameters (parameter-file keys or numeric case fields; positive ones in log space,\n"

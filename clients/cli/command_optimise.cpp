@@ -48,7 +48,7 @@ optimiser::DesignResult optimiseOnServer(const Args& a, const optimiser::DesignP
 int runOptimise(const std::vector<std::string>& argv) {
   std::set<std::string> opts = caseOptionNames();
   opts.insert({"variable", "objective", "scenario", "aggregate", "constraint", "starts", "seed-starts", "threads",
-               "max-iterations", "tolerance", "pads", "out", "server", "token"});
+               "max-iterations", "tolerance", "pads", "out", "server", "token-file"});
   std::set<std::string> flags = caseFlagNames();
   flags.insert("no-time-check");
   const Args a(argv, opts, flags, {"variable", "scenario", "constraint"});

@@ -3,9 +3,11 @@
 #include <grpcpp/grpcpp.h>
 
 #include <cctype>
+#include <cerrno>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <thread>
 
 #include "report_message.hpp"
@@ -78,7 +80,22 @@ bool detach_jobs = false;
 void setDetachJobs(bool detach) { detach_jobs = detach; }
 bool detachJobs() { return detach_jobs; }
 
-std::set<std::string> remoteOptionNames() { return {"server", "token"}; }
+std::set<std::string> remoteOptionNames() { return {"server", "token-file"}; }
+
+std::string readTokenFile(const std::string& path) {
+  std::FILE* f = std::fopen(path.c_str(), "r");
+  if (!f)
+    throw RemoteError(kExitInvalidInput, "--token-file '" + path + "' cannot be read: " + std::strerror(errno));
+  std::string line;
+  for (int c; (c = std::fgetc(f)) != EOF && c != '\n';) line.push_back(static_cast<char>(c));
+  std::fclose(f);
+  const auto first = line.find_first_not_of(" \t\r");
+  const auto last = line.find_last_not_of(" \t\r");
+  line = first == std::string::npos ? "" : line.substr(first, last - first + 1);
+  if (line.empty())
+    throw RemoteError(kExitInvalidInput, "--token-file '" + path + "' is empty: its first line is the token");
+  return line;
+}
 
 void throwRemote(const grpc::Status& s, const std::string& what) {
   const std::string msg = what + ": " + s.error_message() + " (" + std::to_string(s.error_code()) + ")";
@@ -92,6 +109,7 @@ void throwRemote(const grpc::Status& s, const std::string& what) {
     case grpc::StatusCode::OUT_OF_RANGE:  // a case outside the model's domain: invalid input, as locally
     case grpc::StatusCode::NOT_FOUND:
     case grpc::StatusCode::UNAUTHENTICATED:
+    case grpc::StatusCode::PERMISSION_DENIED:  // another token or role is needed: the user's to change
       throw RemoteError(kExitInvalidInput, s.error_message());
     case grpc::StatusCode::RESOURCE_EXHAUSTED:
       // Over the server's work budget: the request must change, like invalid input.
@@ -125,8 +143,9 @@ RemoteClient::RemoteClient(const std::string& address, const std::string& token)
       token_(token) {}
 
 RemoteClient RemoteClient::fromArgs(const Args& a) {
-  const char* env = std::getenv("WHEELSET_SERVER_TOKEN");
-  return RemoteClient(a.text("server", ""), a.text("token", env ? env : ""));
+  const char* env = std::getenv("WHEELSET_TOKEN_FILE");
+  const std::string token_file = a.text("token-file", env ? env : "");
+  return RemoteClient(a.text("server", ""), token_file.empty() ? "" : readTokenFile(token_file));
 }
 
 void RemoteClient::prepare(grpc::ClientContext& ctx, double deadline_s) const {

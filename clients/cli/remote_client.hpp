@@ -37,14 +37,17 @@ struct JobDetached {
   v1::Job job;
 };
 
-/// --server and --token (default $WHEELSET_SERVER_TOKEN): options every command accepts.
+/// --server and --token-file (default $WHEELSET_TOKEN_FILE): options every command accepts.
 std::set<std::string> remoteOptionNames();
+/// A token file's first line, trimmed; RemoteError(2) naming the file when it cannot be read or
+/// that line is empty. (Tokens never go on the command line, where `ps` shows them.)
+std::string readTokenFile(const std::string& path);
 
 class RemoteClient {
  public:
   /// address HOST:PORT; token "" for none.
   RemoteClient(const std::string& address, const std::string& token);
-  /// From --server / --token.
+  /// From --server / --token-file.
   static RemoteClient fromArgs(const Args& a);
 
   /// One analysis of one case: a unary call, or (isLongAnalysis) a job watched to the end.

@@ -223,7 +223,8 @@ def main(argv=None):
     where.add_argument("--from-dir", metavar="DIR",
                        help="draw the main job's files in DIR (scripts/main.sh's out/): "
                             + ", ".join(main_job_plots.FIGURES) + "; PLOT names a subset")
-    p.add_argument("--token", help="the server's shared token (or WHEELSET_SERVER_TOKEN)")
+    p.add_argument("--token-file", metavar="FILE",
+                   help="a file whose first line is your token (default $WHEELSET_TOKEN_FILE)")
     p.add_argument("--out-dir", default=".", metavar="DIR", help="where the PNGs go (default .)")
     p.add_argument("--pads", choices=("rigid", "elastic"), default="rigid", help="pad preset of the one-case plots")
     p.add_argument("--case", default="{}", metavar="JSON",
@@ -262,7 +263,6 @@ def main(argv=None):
     except json.JSONDecodeError as e:
         p.error(f"--case: {e}")
     os.makedirs(a.out_dir, exist_ok=True)
-    token = a.token or os.environ.get("WHEELSET_SERVER_TOKEN")
 
     def run(client):
         failed = 0
@@ -276,9 +276,13 @@ def main(argv=None):
         return 1 if failed else 0
 
     if a.local:
-        with local_server(token=token) as srv:
+        with local_server() as srv:  # its own store has no users: open
             return run(srv.client)
-    with Client(a.server, token=token) as client:
+    try:
+        client = Client(a.server, token_file=a.token_file)
+    except (OSError, ValueError) as e:
+        p.error(f"--token-file: {e}")
+    with client:
         return run(client)
 
 

@@ -80,7 +80,7 @@ std::vector<std::string> JobManager::recover() {
   return interrupted;
 }
 
-v1::Job JobManager::start(const v1::JobRequest& request, const std::string& rerun_of) {
+v1::Job JobManager::start(const v1::JobRequest& request, const std::string& owner, const std::string& rerun_of) {
   if (stopping_) throw RpcError(grpc::StatusCode::UNAVAILABLE, "the server is shutting down");
   validateJobRequest(request);
   checkJobBudget(request, options_.limits);  // estimated before any work: RESOURCE_EXHAUSTED over it
@@ -92,6 +92,7 @@ v1::Job JobManager::start(const v1::JobRequest& request, const std::string& reru
   job.set_created_unix_ms(nowUnixMs());
   job.set_rerun_of(rerun_of);
   job.set_model_version(modelVersion());
+  job.set_owner(owner);
   const std::string id = job.job_id();
   // The place in the queue first, the store after, so that a refused job never appears in the
   // store. A worker may take the task at once: it waits for the insert, and does nothing when
@@ -151,12 +152,12 @@ v1::Job JobManager::cancel(const std::string& job_id) {
   return get(job_id);
 }
 
-v1::Job JobManager::rerun(const std::string& job_id) {
+v1::Job JobManager::rerun(const std::string& job_id, const std::string& owner) {
   v1::Job j = get(job_id);
   if (!isTerminal(j.state()))
     throw RpcError(grpc::StatusCode::FAILED_PRECONDITION,
                    "job " + job_id + " is " + v1::JobState_Name(j.state()) + "; only a finished job can be re-run");
-  return start(j.request(), job_id);
+  return start(j.request(), owner, job_id);
 }
 
 std::vector<v1::JobEvent> JobManager::waitEvents(const std::string& job_id, std::int64_t after,

@@ -49,15 +49,16 @@ class JobManager {
 
   /// Validates (ValidationError naming the field), stores and queues a job; RpcError
   /// RESOURCE_EXHAUSTED when the queue is full (the job is then not kept), UNAVAILABLE when
-  /// shutting down.
-  v1::Job start(const v1::JobRequest& request, const std::string& rerun_of = "");
+  /// shutting down. `owner`: the user starting it ("" on an open server), kept as Job.owner.
+  v1::Job start(const v1::JobRequest& request, const std::string& owner, const std::string& rerun_of = "");
   /// NOT_FOUND for an unknown id.
   v1::Job get(const std::string& job_id, bool with_payload = true);
   /// NOT_FOUND, FAILED_PRECONDITION for a finished job. Waits up to kCancelWait for a running
   /// job to stop, and returns the job as it then is.
   v1::Job cancel(const std::string& job_id);
-  /// A new job from a finished job's request; FAILED_PRECONDITION if it is queued or running.
-  v1::Job rerun(const std::string& job_id);
+  /// A new job from a finished job's request, owned by `owner` (who re-runs it); FAILED_PRECONDITION if it
+  /// is queued or running.
+  v1::Job rerun(const std::string& job_id, const std::string& owner);
   /// Deletes a finished job with its events (JobStore::remove: NOT_FOUND, FAILED_PRECONDITION).
   JobStore::Deleted remove(const std::string& job_id);
   /// The store's retention and size bounds (JobStore::applyRetention), logged; run at start-up

@@ -36,8 +36,8 @@ using sqlite::Transaction;
 constexpr const char* kJobColumns =
     "job_id, kind, state, CASE WHEN :with_request THEN request END, "
     "CASE WHEN length(result) <= :max_result THEN result END, error_message, created_unix_ms, started_unix_ms, "
-    "finished_unix_ms, last_sequence, rerun_of, model_version, ordinal, length(request), length(result)";
-constexpr int kOrdinalColumn = 12, kRequestBytesColumn = 13, kResultBytesColumn = 14;
+    "finished_unix_ms, last_sequence, rerun_of, model_version, ordinal, length(request), length(result), owner";
+constexpr int kOrdinalColumn = 12, kRequestBytesColumn = 13, kResultBytesColumn = 14, kOwnerColumn = 15;
 
 // A result larger than this makes its transition checkpoint the WAL at once (TRUNCATE), rather
 // than leaving a WAL of its size until the next automatic checkpoint.
@@ -64,6 +64,7 @@ v1::Job JobStore::readJob(void* stmt, bool with_request, bool with_result) {
   j.set_last_sequence(s.integer(9));
   j.set_rerun_of(s.text(10));
   j.set_model_version(s.text(11));
+  j.set_owner(s.text(kOwnerColumn));
   if (!s.isNull(kResultBytesColumn)) j.set_result_bytes(s.integer(kResultBytesColumn));
   return j;
 }
@@ -141,11 +142,11 @@ v1::Job JobStore::insert(v1::Job job) {
 v1::Job JobStore::insertLocked(v1::Job job) {
   Transaction t(db_);
   Stmt(db_,
-       "INSERT INTO jobs(job_id, kind, state, request, created_unix_ms, rerun_of, model_version) "
-       "VALUES(?, ?, ?, ?, ?, ?, ?)")
+       "INSERT INTO jobs(job_id, kind, state, request, created_unix_ms, rerun_of, model_version, owner) "
+       "VALUES(?, ?, ?, ?, ?, ?, ?, ?)")
       .bind(1, job.job_id()).bind(2, static_cast<std::int64_t>(job.kind())).bind(3, static_cast<std::int64_t>(job.state()))
       .blob(4, job.request().SerializeAsString()).bind(5, job.created_unix_ms()).bind(6, job.rerun_of())
-      .bind(7, job.model_version()).step();
+      .bind(7, job.model_version()).bind(8, job.owner()).step();
   v1::JobEvent e;
   e.set_state(job.state());
   e.set_message(job.rerun_of().empty() ? "accepted" : "accepted (re-run of " + job.rerun_of() + ")");

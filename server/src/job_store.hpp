@@ -5,12 +5,13 @@
 // (result_reader.hpp). One process per store: the store is locked (store_lock.hpp) before
 // SQLite opens it.
 //
-// Schema (version 2; store_schema.cpp creates it, or migrates a version-1 store keeping its rows):
+// Schema (version 3; store_schema.cpp creates it, or migrates a version-1 or -2 store keeping its rows):
 //   jobs(ordinal INTEGER PRIMARY KEY AUTOINCREMENT, job_id TEXT UNIQUE, kind INTEGER, state INTEGER,
 //        request BLOB  -- serialised wheelset.v1.JobRequest
 //        result BLOB   -- serialised wheelset.v1.JobResult, NULL until there is one
 //        error_message TEXT, created_unix_ms, started_unix_ms, finished_unix_ms INTEGER,
-//        last_sequence INTEGER, rerun_of TEXT, model_version TEXT)
+//        last_sequence INTEGER, rerun_of TEXT, model_version TEXT,
+//        owner TEXT -- version 3: the user who started it ('' for older jobs and an open server))
 //   job_events(job_id TEXT, sequence INTEGER, event BLOB -- serialised wheelset.v1.JobEvent;
 //              PRIMARY KEY (job_id, sequence))
 //   evaluations(cache_key TEXT PRIMARY KEY -- FNV-1a 64 of the three columns below, hex
@@ -18,6 +19,8 @@
 //               output_values TEXT -- "name=value" lines, 17 digits, created_unix_ms INTEGER,
 //               last_used_unix_ms INTEGER -- version 2: set on every store and hit, strictly
 //               increasing; the least recently used entries are evicted beyond the bound)
+//   users(name TEXT PRIMARY KEY, role TEXT, token_sha256 TEXT UNIQUE, created_unix_ms,
+//         revoked_unix_ms INTEGER -- 0 = active) -- version 3; users.hpp reads and writes it
 //   meta(key TEXT PRIMARY KEY, value TEXT)  -- schema_version
 // A state change and the event announcing it are written in one transaction. New stores use
 // incremental auto-vacuum, so that deleting jobs gives the space back to the file system.
@@ -73,7 +76,7 @@ struct StoreOptions {
 
 class JobStore {
  public:
-  static constexpr int kSchemaVersion = 2;
+  static constexpr int kSchemaVersion = 3;
   /// Room a new job needs in the store and on its disk: its request, its events and a modest
   /// result. A larger result that does not fit fails the job's final write (the job is then
   /// FAILED without it); below this, new jobs are refused (UNAVAILABLE).
@@ -83,7 +86,7 @@ class JobStore {
   static constexpr std::int64_t kSizeEvictionGraceMs = 10LL * 60 * 1000;
 
   /// Locks the store (StoreLockedError when another process has it), opens or creates it and
-  /// migrates a version-1 store.
+  /// migrates a version-1 or version-2 store.
   explicit JobStore(const std::string& path, StoreOptions options = {});
   ~JobStore();
   JobStore(const JobStore&) = delete;
@@ -170,6 +173,7 @@ class JobStore {
  private:
   void openSchema();  // store_schema.cpp
   void migrateFrom1();
+  void migrateFrom2();
   v1::Job readJob(void* stmt, bool with_request, bool with_result);
   std::int64_t appendEventLocked(const std::string& job_id, v1::JobEvent& event);
   Deleted removeLocked(const std::string& job_id);

@@ -15,6 +15,8 @@
 #include "job_store.hpp"
 #include "log.hpp"
 #include "service.hpp"
+#include "users.hpp"
+#include "users_command.hpp"
 #include "library_versions.hpp"
 #include "translate.hpp"
 #include "wheelset/case/version.hpp"
@@ -35,7 +37,7 @@ constexpr auto kCancelledCallsUnwind = std::chrono::milliseconds(500);
 constexpr const char* kServiceName = "wheelset.v1.WheelsetService";
 
 const char* kUsage =
-    "usage: wheelset-server --store FILE [--listen HOST:PORT] [--workers N] [--queue N] [--token T]\n"
+    "usage: wheelset-server --store FILE [--listen HOST:PORT] [--workers N] [--queue N]\n"
     "\n"
     "  --store FILE      SQLite job store (created if absent; WAL mode); required\n"
     "  --listen ADDR     listen address (default 127.0.0.1:50051, loopback; port 0 picks a free\n"
@@ -66,8 +68,6 @@ const char* kUsage =
     "                    (default 100000, about a kilobyte each)\n"
     "  --store-max-pages N  test hook: SQLite's max_page_count (4 KiB pages) for the store, so that a\n"
     "                    test can fill it as a full disk would (default: SQLite's limit)\n"
-    "  --token T         require metadata 'authorization: Bearer T' on every call (also from the\n"
-    "                    environment variable WHEELSET_SERVER_TOKEN)\n"
     "  --help            this text\n"
     "  --version         the version, git revision, model version and libraries of this program\n"
     "\n"
@@ -113,9 +113,10 @@ bool isLoopback(const std::string& address) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // `wheelset-server users ...`: the store's users, beside a running server (users_command.cpp).
+  if (argc >= 2 && std::string(argv[1]) == "users") return usersCommand(argc - 1, argv + 1);
   wheelset::tuneAllocatorForLargeResults();  // large results reuse their pages (allocator_tuning.hpp)
-  std::string listen = "127.0.0.1:50051", store_path, token;
-  if (const char* t = std::getenv("WHEELSET_SERVER_TOKEN")) token = t;
+  std::string listen = "127.0.0.1:50051", store_path;
   JobManagerOptions job_options;
   StoreOptions store_options;
   int threads = 0;
@@ -145,8 +146,6 @@ int main(int argc, char** argv) {
       if (!value(&listen) || listen.empty()) return usageError("--listen needs HOST:PORT");
     } else if (a == "--store") {
       if (!value(&store_path) || store_path.empty()) return usageError("--store needs a file");
-    } else if (a == "--token") {
-      if (!value(&token) || token.empty()) return usageError("--token needs a non-empty value");
     } else if (a == "--workers") {
       if (!value(&v) || !parseInt(v, 1, 64, &job_options.workers)) return usageError("--workers is 1..64, got '" + v + "'");
     } else if (a == "--queue") {
@@ -220,7 +219,7 @@ int main(int argc, char** argv) {
   job_options.limits = limits;
   JobManager jobs(*store, job_options);
   const auto interrupted = jobs.recover();
-  WheelsetService service(*store, jobs, ServiceOptions{token, quick_slots, max_watchers, limits});
+  WheelsetService service(*store, jobs, ServiceOptions{quick_slots, max_watchers, limits});
 
   grpc::EnableDefaultHealthCheckService(true);
   grpc::reflection::InitProtoReflectionServerBuilderPlugin();
@@ -239,9 +238,10 @@ int main(int argc, char** argv) {
   health->SetServingStatus(kServiceName, true);
   logLine({{"event", "listening"}, {"address", listen}, {"port", port}, {"store", store_path},
            {"model_version", modelVersion()}, {"workers", job_options.workers}, {"queue", job_options.queue_capacity}, {"quick_slots", quick_slots}, {"mpi_study", job_options.mpi_study_command},
-           {"token", !token.empty()}, {"interrupted_at_start", interrupted}});
-  if (!isLoopback(listen) && token.empty())
-    logLine({{"event", "warning"}, {"message", "listening beyond loopback without --token"}});
+           {"users", !service.open()}, {"interrupted_at_start", interrupted}});
+  if (service.open())
+    logLine({{"event", "warning"},
+             {"message", "the store has no users: every call is an admin (add one with 'wheelset-server users add')"}});
 
   std::thread signal_thread([&] {
     int sig = 0;

@@ -65,15 +65,6 @@ CancellationToken callToken(grpc::ServerContext* ctx, const CancellationToken& s
   return t;
 }
 
-// Compares a presented token with the expected one in time independent of where they differ
-// (a byte-by-byte early exit would let a client find the token one byte at a time).
-bool sameSecret(std::string_view presented, std::string_view expected) {
-  unsigned char diff = presented.size() == expected.size() ? 0 : 1;
-  for (std::size_t i = 0; i < expected.size(); ++i)
-    diff |= static_cast<unsigned char>(expected[i] ^ (i < presented.size() ? presented[i] : 0));
-  return diff == 0;
-}
-
 }  // namespace
 
 namespace {
@@ -109,7 +100,8 @@ int resolveSlots(int n) { return n > 0 ? n : std::max(1, static_cast<int>(std::t
 }  // namespace
 
 WheelsetService::WheelsetService(JobStore& store, JobManager& jobs, ServiceOptions options)
-    : store_(store), jobs_(jobs), options_(std::move(options)), slots_(resolveSlots(options_.quick_slots)) {}
+    : store_(store), jobs_(jobs), options_(std::move(options)), users_(store.path()),
+      slots_(resolveSlots(options_.quick_slots)) {}
 
 bool WheelsetService::waitIdle(std::chrono::steady_clock::time_point deadline) const {
   constexpr auto kIdlePoll = std::chrono::milliseconds(10);
@@ -138,14 +130,11 @@ grpc::Status WheelsetService::handle(grpc::ServerContext* ctx, const char* rpc, 
   grpc::Status status;
   const CancellationToken cancellation = callToken(ctx, shutdown_token_);
   const CancellationScope scope(&cancellation);
+  std::optional<Caller> caller;
   try {
-    if (!options_.token.empty()) {
-      const auto& md = ctx->client_metadata();
-      auto it = md.find("authorization");
-      const std::string expected = "Bearer " + options_.token;
-      if (it == md.end() || !sameSecret(std::string_view(it->second.data(), it->second.size()), expected))
-        throw RpcError(grpc::StatusCode::UNAUTHENTICATED, "metadata 'authorization: Bearer <token>' is required");
-    }
+    caller = authenticate(users_, credentialsOf(*ctx));
+    authorise(*caller, rpc);
+    const CallerScope as(&*caller);
     body(detail);
   } catch (const CancelledError& e) {
     // Stopped inside the computation: by the deadline, the client's leaving or the shutdown.
@@ -162,6 +151,7 @@ grpc::Status WheelsetService::handle(grpc::ServerContext* ctx, const char* rpc, 
   nlohmann::json line = {{"event", "rpc"}, {"rpc", rpc}, {"peer", ctx->peer()}, {"code", codeName(status.error_code())},
                          {"duration_ms", std::round(ms * 1000) / 1000}};
   if (!status.ok()) line["message"] = status.error_message();
+  if (caller) line["user"] = caller->name;
   if (detail.is_object())
     for (auto& [k, v] : detail.items()) line[k] = v;
   logLine(std::move(line));
@@ -251,7 +241,7 @@ grpc::Status WheelsetService::startJob(grpc::ServerContext* ctx, const char* rpc
                                        v1::StartJobResponse* res) {
   return handle(ctx, rpc, {}, [&](nlohmann::json& detail) {
     if (draining_) throw RpcError(grpc::StatusCode::UNAVAILABLE, "the server is shutting down");
-    *res->mutable_job() = jobs_.start(r);
+    *res->mutable_job() = jobs_.start(r, currentCaller().name);
     detail["job_id"] = res->job().job_id();
   });
 }
@@ -294,6 +284,7 @@ grpc::Status WheelsetService::ListJobs(grpc::ServerContext* ctx, const v1::ListJ
 
 grpc::Status WheelsetService::CancelJob(grpc::ServerContext* ctx, const v1::CancelJobRequest* req, v1::CancelJobResponse* res) {
   return handle(ctx, "CancelJob", {{"job_id", req->job_id()}}, [&](nlohmann::json& detail) {
+    authoriseCancel(currentCaller(), req->job_id(), jobs_.get(req->job_id(), false).owner());  // NOT_FOUND first
     *res->mutable_job() = jobs_.cancel(req->job_id());
     detail["state"] = v1::JobState_Name(res->job().state());
   });
@@ -302,7 +293,7 @@ grpc::Status WheelsetService::CancelJob(grpc::ServerContext* ctx, const v1::Canc
 grpc::Status WheelsetService::RerunJob(grpc::ServerContext* ctx, const v1::RerunJobRequest* req, v1::StartJobResponse* res) {
   return handle(ctx, "RerunJob", {{"rerun_of", req->job_id()}}, [&](nlohmann::json& detail) {
     if (draining_) throw RpcError(grpc::StatusCode::UNAVAILABLE, "the server is shutting down");
-    *res->mutable_job() = jobs_.rerun(req->job_id());
+    *res->mutable_job() = jobs_.rerun(req->job_id(), currentCaller().name);
     detail["job_id"] = res->job().job_id();
   });
 }
@@ -349,7 +340,7 @@ grpc::Status WheelsetService::WatchJob(grpc::ServerContext* ctx, const v1::Watch
 
 namespace wheelset::server {
 
-// For the RPCs defined in other files (analysis_service.cpp): the same authentication, status
+// For the RPCs defined in other files (analysis_service.cpp): the same authentication and authorisation, status
 // mapping and log line as every RPC here.
 grpc::Status WheelsetService::handleCall(grpc::ServerContext* ctx, const char* rpc, nlohmann::json detail,
                                          const std::function<void(nlohmann::json&)>& body) {

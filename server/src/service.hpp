@@ -10,6 +10,7 @@
 #include <functional>
 #include <string>
 
+#include "authorisation.hpp"
 #include "budget.hpp"
 #include "compute_slots.hpp"
 #include "job_manager.hpp"
@@ -21,7 +22,6 @@
 namespace wheelset::server {
 
 struct ServiceOptions {
-  std::string token;  // "" = no authentication; else metadata "authorization: Bearer <token>"
   int quick_slots = 0;       // quick calls computing at once (compute_slots.hpp), 0 = the cores
   // WatchJob streams at once (each holds a server thread while it streams); RESOURCE_EXHAUSTED
   // beyond. 64 leaves gRPC's thread pool room for the quick calls on a small machine.
@@ -34,7 +34,12 @@ void checkCallDeadline(grpc::ServerContext* ctx, const char* when);
 
 class WheelsetService final : public v1::WheelsetService::Service {
  public:
+  /// Callers are authenticated against the users of `store` (authorisation.hpp), read through a
+  /// connection of the service's own.
   WheelsetService(JobStore& store, JobManager& jobs, ServiceOptions options);
+
+  /// No user in the store: every call is admin "" (authorisation.hpp).
+  bool open() { return users_.empty(); }
 
   /// Shutting down: new jobs are refused and watchers are told to reconnect (UNAVAILABLE).
   void beginShutdown() { draining_ = true; }
@@ -106,6 +111,7 @@ class WheelsetService final : public v1::WheelsetService::Service {
   JobStore& store_;
   JobManager& jobs_;
   ServiceOptions options_;
+  UserTable users_;
   ComputeSlots slots_;
   std::atomic<bool> draining_{false};
   std::atomic<int> in_flight_{0};  // calls inside handle()

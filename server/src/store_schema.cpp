@@ -1,5 +1,5 @@
 // The job store's file: opened after its lock, set up (WAL, limits) and given the schema of
-// version 2, or migrated to it from version 1 keeping every row (job_store.hpp has the schema).
+// version 3, or migrated to it from version 1 or 2 keeping every row (job_store.hpp has the schema).
 #include <sqlite3.h>
 
 #include "job_store.hpp"
@@ -19,13 +19,18 @@ constexpr int kBusyTimeoutMs = 5000;  // another connection (a result stream) or
 // of the largest transaction ever written (a 144 MB result left a 146 MB WAL).
 constexpr const char* kJournalSizeLimit = "PRAGMA journal_size_limit = 67108864";  // 64 MiB
 
-constexpr const char* kSchemaV2 =
+// The users table of version 3 (users.hpp).
+constexpr const char* kUsersTable =
+    "CREATE TABLE IF NOT EXISTS users(name TEXT PRIMARY KEY, role TEXT NOT NULL, token_sha256 TEXT NOT NULL UNIQUE,"
+    " created_unix_ms INTEGER NOT NULL, revoked_unix_ms INTEGER NOT NULL DEFAULT 0);";
+
+constexpr const char* kSchemaV3 =
     "CREATE TABLE IF NOT EXISTS jobs("
     " ordinal INTEGER PRIMARY KEY AUTOINCREMENT, job_id TEXT NOT NULL UNIQUE, kind INTEGER NOT NULL,"
     " state INTEGER NOT NULL, request BLOB NOT NULL, result BLOB, error_message TEXT NOT NULL DEFAULT '',"
     " created_unix_ms INTEGER NOT NULL, started_unix_ms INTEGER NOT NULL DEFAULT 0,"
     " finished_unix_ms INTEGER NOT NULL DEFAULT 0, last_sequence INTEGER NOT NULL DEFAULT 0,"
-    " rerun_of TEXT NOT NULL DEFAULT '', model_version TEXT NOT NULL);"
+    " rerun_of TEXT NOT NULL DEFAULT '', model_version TEXT NOT NULL, owner TEXT NOT NULL DEFAULT '');"
     "CREATE INDEX IF NOT EXISTS jobs_by_state ON jobs(state, ordinal);"
     "CREATE TABLE IF NOT EXISTS job_events(job_id TEXT NOT NULL REFERENCES jobs(job_id) ON DELETE CASCADE,"
     " sequence INTEGER NOT NULL, event BLOB NOT NULL, PRIMARY KEY(job_id, sequence)) WITHOUT ROWID;"
@@ -33,6 +38,10 @@ constexpr const char* kSchemaV2 =
     " case_json TEXT NOT NULL, outputs TEXT NOT NULL, output_values TEXT NOT NULL, created_unix_ms INTEGER NOT NULL,"
     " last_used_unix_ms INTEGER NOT NULL DEFAULT 0);"
     "CREATE INDEX IF NOT EXISTS evaluations_by_use ON evaluations(last_used_unix_ms);";
+
+void setVersion(sqlite3* db, int version) {
+  Stmt(db, "UPDATE meta SET value = ? WHERE key = 'schema_version'").bind(1, std::to_string(version)).step();
+}
 
 }  // namespace
 
@@ -78,14 +87,18 @@ void JobStore::openSchema() {
   }
   if (version.empty()) {  // a new store
     Transaction t(db_);
-    exec(db_, kSchemaV2);
+    exec(db_, kSchemaV3);
+    exec(db_, kUsersTable);
     Stmt(db_, "INSERT INTO meta(key, value) VALUES('schema_version', ?)").bind(1, std::to_string(kSchemaVersion)).step();
     t.commit();
   } else if (version == "1") {
     migrateFrom1();
+    migrateFrom2();
+  } else if (version == "2") {
+    migrateFrom2();
   } else if (version != std::to_string(kSchemaVersion)) {
     throw std::runtime_error("job store: '" + path_ + "' has schema version " + version + ", this server reads " +
-                             std::to_string(kSchemaVersion) + " (and migrates 1)");
+                             std::to_string(kSchemaVersion) + " (and migrates 1 and 2)");
   }
   cache_count_ = sqlite::integerOf(db_, "SELECT count(*) FROM evaluations");
   use_clock_ = sqlite::integerOf(db_, "SELECT coalesce(max(last_used_unix_ms), 0) FROM evaluations");
@@ -107,10 +120,21 @@ void JobStore::migrateFrom1() {
        "ALTER TABLE evaluations ADD COLUMN last_used_unix_ms INTEGER NOT NULL DEFAULT 0;"
        "UPDATE evaluations SET last_used_unix_ms = created_unix_ms;"
        "CREATE INDEX IF NOT EXISTS evaluations_by_use ON evaluations(last_used_unix_ms);");
-  exec(db_, kSchemaV2);  // anything else of version 2 not there yet (nothing today)
-  Stmt(db_, "UPDATE meta SET value = ? WHERE key = 'schema_version'").bind(1, std::to_string(kSchemaVersion)).step();
+  setVersion(db_, 2);
   t.commit();
-  logLine({{"event", "store_migrated"}, {"store", path_}, {"from_version", 1}, {"to_version", kSchemaVersion}});
+  logLine({{"event", "store_migrated"}, {"store", path_}, {"from_version", 1}, {"to_version", 2}});
+}
+
+// Version 2 -> 3: jobs gain their owner ('' for the jobs already there: they were started before
+// there were users), and the users table appears (empty: the server stays open until a user is
+// added). One transaction.
+void JobStore::migrateFrom2() {
+  Transaction t(db_);
+  exec(db_, "ALTER TABLE jobs ADD COLUMN owner TEXT NOT NULL DEFAULT '';");
+  exec(db_, kUsersTable);
+  setVersion(db_, 3);
+  t.commit();
+  logLine({{"event", "store_migrated"}, {"store", path_}, {"from_version", 2}, {"to_version", 3}});
 }
 
 }  // namespace wheelset::server

@@ -13,7 +13,8 @@ codes (INVALID_ARGUMENT naming the field, NOT_FOUND, FAILED_PRECONDITION, RESOUR
 DEADLINE_EXCEEDED); then the server killed with SIGKILL mid-job and restarted on the same
 store: no accepted job is lost, the running one is INTERRUPTED, the queued one runs, and the
 interrupted one is re-run (then cancelled while running); SIGTERM stops it cleanly; --help and
-a bad option; a server started with --token refuses a call without it (UNAUTHENTICATED).
+a bad option; the removed --token refused; a server whose store has a user refuses a call
+without its token or with a wrong one (UNAUTHENTICATED).
 """
 import os
 import signal
@@ -247,21 +248,28 @@ def main():
     srv.proc.send_signal(signal.SIGTERM)
     rc = srv.proc.wait(timeout=SHUTDOWN_TIMEOUT_S)
     check(rc == 0, f"SIGTERM: exit status 0 ({rc})")
-    # Command line: --help, a bad option; a shared token.
+    # Command line: --help, a bad option; a user's token.
     h = subprocess.run([SERVER, "--help"], capture_output=True, text=True, timeout=SHUTDOWN_TIMEOUT_S)
     check(h.returncode == 0 and "--store FILE" in h.stdout, "--help: usage, exit 0")
     h = subprocess.run([SERVER, "--store", store, "--workers", "0"], capture_output=True, text=True,
                        timeout=SHUTDOWN_TIMEOUT_S)
     check(h.returncode == 2 and "--workers" in h.stderr, "--workers 0: exit 2 naming the option")
-    token = "smoke-test-token"
-    tsrv = Server(os.path.join(work, "token.db"), log, extra=("--token", token))
-    expect_code(grpc.StatusCode.UNAUTHENTICATED, "--token: a call without the token",
+    h = subprocess.run([SERVER, "--store", store, "--token", "t"], capture_output=True, text=True,
+                       timeout=SHUTDOWN_TIMEOUT_S)
+    check(h.returncode == 2 and "--token" in h.stderr, "--token (removed: tokens are users'): exit 2")
+    token_store, token_file = os.path.join(work, "token.db"), os.path.join(work, "smoke.token")
+    add = subprocess.run([SERVER, "users", "add", "smoke", "--role", "viewer", "--store", token_store,
+                          "--token-out", token_file], capture_output=True, text=True, timeout=SHUTDOWN_TIMEOUT_S)
+    check(add.returncode == 0, f"users add: exit 0 ({add.stderr.strip()})")
+    token = open(token_file).read().strip()
+    tsrv = Server(token_store, log)
+    expect_code(grpc.StatusCode.UNAUTHENTICATED, "a user's server: a call without a token",
                 lambda: tsrv.stub.GetModelInfo(pb.GetModelInfoRequest(), timeout=RPC_TIMEOUT_S))
     ok = tsrv.stub.GetModelInfo(pb.GetModelInfoRequest(), timeout=RPC_TIMEOUT_S,
                                 metadata=(("authorization", "Bearer " + token),))
-    check(ok.model_version == info.model_version, "--token: a call with 'authorization: Bearer <token>'")
+    check(ok.model_version == info.model_version, "a call with 'authorization: Bearer <token>'")
     for wrong in (token[:-1], token + "x", token[:-1] + "X"):  # a prefix, an extension, one byte off
-        expect_code(grpc.StatusCode.UNAUTHENTICATED, f"--token: the wrong token {wrong!r}",
+        expect_code(grpc.StatusCode.UNAUTHENTICATED, f"the wrong token {wrong!r}",
                     lambda: tsrv.stub.GetModelInfo(pb.GetModelInfoRequest(), timeout=RPC_TIMEOUT_S,
                                                    metadata=(("authorization", "Bearer " + wrong),)))
     # The channel stays open and idle: SIGTERM must not wait out the 5 s grace for it.

@@ -1,9 +1,11 @@
 #pragma once
 // Jobs and results for the store tests (test_job_store.cpp, test_result_chunks.cpp,
-// test_store_bounds.cpp): a queued forced-response job, a result of an exact serialised size,
-// a job finished with one, and the status code an RpcError carries.
+// test_store_bounds.cpp, test_users.cpp): a queued forced-response job, a result of an exact
+// serialised size, a job finished with one, the status code an RpcError carries, and a store as
+// an older server wrote it.
 
 #include <gtest/gtest.h>
+#include <sqlite3.h>
 
 #include <functional>
 #include <string>
@@ -62,6 +64,39 @@ inline grpc::StatusCode codeOf(const std::function<void()>& f) {
     return e.code();
   }
   return grpc::StatusCode::OK;
+}
+
+/// A store of schema `version` 1 or 2 as those servers wrote it (version 2: the cache's
+/// last_used_unix_ms), holding one SUCCEEDED job 'job-old' with queuedJob's request.
+inline void writeOldStore(const std::string& path, int version) {
+  sqlite3* db = nullptr;
+  ASSERT_EQ(sqlite3_open(path.c_str(), &db), SQLITE_OK);
+  const std::string schema =
+      std::string("PRAGMA journal_mode=WAL;"
+                  "CREATE TABLE meta(key TEXT PRIMARY KEY, value TEXT NOT NULL);"
+                  "CREATE TABLE jobs(ordinal INTEGER PRIMARY KEY AUTOINCREMENT, job_id TEXT NOT NULL UNIQUE,"
+                  " kind INTEGER NOT NULL, state INTEGER NOT NULL, request BLOB NOT NULL, result BLOB,"
+                  " error_message TEXT NOT NULL DEFAULT '', created_unix_ms INTEGER NOT NULL,"
+                  " started_unix_ms INTEGER NOT NULL DEFAULT 0, finished_unix_ms INTEGER NOT NULL DEFAULT 0,"
+                  " last_sequence INTEGER NOT NULL DEFAULT 0, rerun_of TEXT NOT NULL DEFAULT '',"
+                  " model_version TEXT NOT NULL);"
+                  "CREATE INDEX jobs_by_state ON jobs(state, ordinal);"
+                  "CREATE TABLE job_events(job_id TEXT NOT NULL REFERENCES jobs(job_id) ON DELETE CASCADE,"
+                  " sequence INTEGER NOT NULL, event BLOB NOT NULL, PRIMARY KEY(job_id, sequence)) WITHOUT ROWID;"
+                  "CREATE TABLE evaluations(cache_key TEXT PRIMARY KEY, model_version TEXT NOT NULL,"
+                  " case_json TEXT NOT NULL, outputs TEXT NOT NULL, output_values TEXT NOT NULL,"
+                  " created_unix_ms INTEGER NOT NULL") +
+      (version >= 2 ? ", last_used_unix_ms INTEGER NOT NULL DEFAULT 0);" : ");") +
+      "INSERT INTO meta VALUES('schema_version', '" + std::to_string(version) + "');";
+  ASSERT_EQ(sqlite3_exec(db, schema.c_str(), nullptr, nullptr, nullptr), SQLITE_OK) << sqlite3_errmsg(db);
+  const std::string request = queuedJob("x").request().SerializeAsString();
+  sqlite3_stmt* s = nullptr;
+  sqlite3_prepare_v2(db, "INSERT INTO jobs(job_id, kind, state, request, created_unix_ms, model_version) "
+                         "VALUES('job-old', 3, 3, ?, 1000, 'm')", -1, &s, nullptr);
+  sqlite3_bind_blob(s, 1, request.data(), static_cast<int>(request.size()), SQLITE_TRANSIENT);
+  ASSERT_EQ(sqlite3_step(s), SQLITE_DONE);
+  sqlite3_finalize(s);
+  sqlite3_close(db);
 }
 
 }  // namespace wheelset::test

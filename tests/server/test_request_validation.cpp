@@ -380,7 +380,7 @@ TEST_F(JobManagerTest, AFullQueueIsResourceExhaustedAndTheRefusedJobIsNotKept) {
   // (the worker may or may not have taken the first yet).
   int refused = 0, accepted = 0;
   for (int i = 0; i < 3; ++i) {
-    const auto s = statusOf([&] { jobs.start(forced()); });
+    const auto s = statusOf([&] { jobs.start(forced(), ""); });
     if (s.ok()) ++accepted;
     else {
       EXPECT_EQ(s.error_code(), grpc::StatusCode::RESOURCE_EXHAUSTED) << s.error_message();
@@ -404,14 +404,14 @@ TEST_F(JobManagerTest, ACancelledQueuedJobFreesItsPlaceInTheQueue) {
   v->set_lower(1e7);
   v->set_upper(4e7);
   v->set_levels(20000);
-  const v1::Job running = jobs.start(long_study);
+  const v1::Job running = jobs.start(long_study, "");
   for (int polls = 0; polls < 1000 && jobs.get(running.job_id(), false).state() != v1::JOB_STATE_RUNNING; ++polls)
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   ASSERT_EQ(jobs.get(running.job_id(), false).state(), v1::JOB_STATE_RUNNING);
-  const v1::Job queued = jobs.start(forced());  // the one waiting place
-  EXPECT_EQ(statusOf([&] { jobs.start(forced()); }).error_code(), grpc::StatusCode::RESOURCE_EXHAUSTED);
+  const v1::Job queued = jobs.start(forced(), "");  // the one waiting place
+  EXPECT_EQ(statusOf([&] { jobs.start(forced(), ""); }).error_code(), grpc::StatusCode::RESOURCE_EXHAUSTED);
   EXPECT_EQ(jobs.cancel(queued.job_id()).state(), v1::JOB_STATE_CANCELLED);
-  const auto again = statusOf([&] { jobs.start(forced()); });
+  const auto again = statusOf([&] { jobs.start(forced(), ""); });
   EXPECT_TRUE(again.ok()) << again.error_message();
   EXPECT_EQ(jobs.cancel(running.job_id()).state(), v1::JOB_STATE_CANCELLED);
 }
@@ -423,8 +423,8 @@ TEST_F(JobManagerTest, JobsRunCancelAndRerunWithTheRightCodes) {
   EXPECT_EQ(statusOf([&] { jobs.cancel("job-none"); }).error_code(), grpc::StatusCode::NOT_FOUND);
   v1::JobRequest bad = forced();
   bad.mutable_forced()->mutable_case_()->set_time_step_s(1e-3);
-  expectInvalid(statusOf([&] { jobs.start(bad); }), "case.time_step_s", "0.001");
-  const v1::Job j = jobs.start(forced());
+  expectInvalid(statusOf([&] { jobs.start(bad, ""); }), "case.time_step_s", "0.001");
+  const v1::Job j = jobs.start(forced(), "");
   // Watch it to the end.
   std::int64_t after = 0;
   bool finished = false;
@@ -438,7 +438,7 @@ TEST_F(JobManagerTest, JobsRunCancelAndRerunWithTheRightCodes) {
   ASSERT_EQ(done.state(), v1::JOB_STATE_SUCCEEDED) << done.error_message();
   EXPECT_GT(done.result().forced().values().at("traction_force_rms_time_n"), 0.0);
   EXPECT_EQ(statusOf([&] { jobs.cancel(j.job_id()); }).error_code(), grpc::StatusCode::FAILED_PRECONDITION);
-  const v1::Job again = jobs.rerun(j.job_id());
+  const v1::Job again = jobs.rerun(j.job_id(), "");
   EXPECT_EQ(again.rerun_of(), j.job_id());
   EXPECT_NE(again.job_id(), j.job_id());
 }
@@ -458,7 +458,7 @@ TEST_F(JobManagerTest, AnIdentificationJobReportsItsFitAndACancelledCalibrationS
   };
   v1::JobRequest identify;
   *identify.mutable_analysis() = identifyRequest(kFrequencyFile);
-  const v1::Job fit = jobs.start(identify);
+  const v1::Job fit = jobs.start(identify, "");
   int fit_events = 0;
   ASSERT_TRUE(wait(fit.job_id(), [&](const v1::JobEvent& e) { fit_events += e.message() == "least squares"; }));
   const v1::Job fitted = jobs.get(fit.job_id());
@@ -473,7 +473,7 @@ TEST_F(JobManagerTest, AnIdentificationJobReportsItsFitAndACancelledCalibrationS
   // (the Ceres iteration callback), and the job is CANCELLED with that partial report.
   v1::JobRequest calibrate;
   calibrate.mutable_analysis()->set_analysis("calibrate");
-  const v1::Job cal = jobs.start(calibrate);
+  const v1::Job cal = jobs.start(calibrate, "");
   bool cancelled = false;
   ASSERT_TRUE(wait(cal.job_id(), [&](const v1::JobEvent& e) {
     if (!cancelled && e.message().rfind("stage ", 0) == 0) {

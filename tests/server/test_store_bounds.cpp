@@ -120,31 +120,10 @@ TEST_F(StoreBoundsTest, TheCacheEvictsTheLeastRecentlyUsedBeyondItsBound) {
 }
 
 TEST_F(StoreBoundsTest, AVersionOneStoreIsMigratedKeepingItsJobsAndCacheEntries) {
-  {  // a store as the version-1 server wrote it
+  wheelset::test::writeOldStore(path_, 1);
+  {  // with two cache entries
     sqlite3* db = nullptr;
     ASSERT_EQ(sqlite3_open(path_.c_str(), &db), SQLITE_OK);
-    const char* v1_schema =
-        "PRAGMA journal_mode=WAL;"
-        "CREATE TABLE meta(key TEXT PRIMARY KEY, value TEXT NOT NULL);"
-        "CREATE TABLE jobs(ordinal INTEGER PRIMARY KEY AUTOINCREMENT, job_id TEXT NOT NULL UNIQUE, kind INTEGER NOT NULL,"
-        " state INTEGER NOT NULL, request BLOB NOT NULL, result BLOB, error_message TEXT NOT NULL DEFAULT '',"
-        " created_unix_ms INTEGER NOT NULL, started_unix_ms INTEGER NOT NULL DEFAULT 0,"
-        " finished_unix_ms INTEGER NOT NULL DEFAULT 0, last_sequence INTEGER NOT NULL DEFAULT 0,"
-        " rerun_of TEXT NOT NULL DEFAULT '', model_version TEXT NOT NULL);"
-        "CREATE INDEX jobs_by_state ON jobs(state, ordinal);"
-        "CREATE TABLE job_events(job_id TEXT NOT NULL REFERENCES jobs(job_id) ON DELETE CASCADE,"
-        " sequence INTEGER NOT NULL, event BLOB NOT NULL, PRIMARY KEY(job_id, sequence)) WITHOUT ROWID;"
-        "CREATE TABLE evaluations(cache_key TEXT PRIMARY KEY, model_version TEXT NOT NULL,"
-        " case_json TEXT NOT NULL, outputs TEXT NOT NULL, output_values TEXT NOT NULL, created_unix_ms INTEGER NOT NULL);"
-        "INSERT INTO meta VALUES('schema_version', '1');";
-    ASSERT_EQ(sqlite3_exec(db, v1_schema, nullptr, nullptr, nullptr), SQLITE_OK) << sqlite3_errmsg(db);
-    const std::string request = queuedJob("x").request().SerializeAsString();
-    sqlite3_stmt* s = nullptr;
-    sqlite3_prepare_v2(db, "INSERT INTO jobs(job_id, kind, state, request, created_unix_ms, model_version) "
-                           "VALUES('job-old', 3, 3, ?, 1000, 'm')", -1, &s, nullptr);
-    sqlite3_bind_blob(s, 1, request.data(), static_cast<int>(request.size()), SQLITE_TRANSIENT);
-    ASSERT_EQ(sqlite3_step(s), SQLITE_DONE);
-    sqlite3_finalize(s);
     for (const auto& [c, created] : {std::pair<std::string, int>{"older", 1000}, {"newer", 2000}}) {
       const std::string sql = "INSERT INTO evaluations VALUES('" + ws::JobStore::cacheKey("m", c, "x") + "', 'm', '" +
                               c + "', 'x', 'x=2.5\n', " + std::to_string(created) + ")";
@@ -159,19 +138,20 @@ TEST_F(StoreBoundsTest, AVersionOneStoreIsMigratedKeepingItsJobsAndCacheEntries)
     const auto job = store.get("job-old");
     ASSERT_TRUE(job.has_value());
     EXPECT_EQ(job->state(), v1::JOB_STATE_SUCCEEDED);
+    EXPECT_EQ(job->owner(), "");  // through version 2 to 3
     EXPECT_EQ(job->request().forced().outputs(0), "traction_force_rms_time_n");
     EXPECT_EQ(store.cacheEntries(), 1);
     EXPECT_EQ(store.cachedValues("m", "newer", "x")->at("x"), 2.5);
     EXPECT_FALSE(store.cachedValues("m", "older", "x").has_value());
   }
-  ws::JobStore again(path_, o);  // version 2 now: opened as it is
+  ws::JobStore again(path_, o);  // the current version now: opened as it is
   EXPECT_TRUE(again.get("job-old").has_value());
   sqlite3* db = nullptr;
   ASSERT_EQ(sqlite3_open(path_.c_str(), &db), SQLITE_OK);
   sqlite3_stmt* s = nullptr;
   sqlite3_prepare_v2(db, "SELECT value FROM meta WHERE key = 'schema_version'", -1, &s, nullptr);
   ASSERT_EQ(sqlite3_step(s), SQLITE_ROW);
-  EXPECT_STREQ(reinterpret_cast<const char*>(sqlite3_column_text(s, 0)), "2");
+  EXPECT_EQ(std::string(reinterpret_cast<const char*>(sqlite3_column_text(s, 0))), std::to_string(ws::JobStore::kSchemaVersion));
   sqlite3_finalize(s);
   sqlite3_close(db);
 }
@@ -280,7 +260,7 @@ TEST_F(StoreBoundsTest, AJobWhoseResultDoesNotFitTheStoreIsRecordedFailedWithThe
   a->mutable_request()->mutable_case_()->set_pads(v1::PADS_ELASTIC);
   (*a->mutable_request()->mutable_options())["method"] = "time";
   (*a->mutable_request()->mutable_options())["history"] = "32";
-  const v1::Job started = jobs.start(request);
+  const v1::Job started = jobs.start(request, "");
   std::int64_t after = 0;
   bool finished = false;
   for (int polls = 0; !finished && polls < 600; ++polls)

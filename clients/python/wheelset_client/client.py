@@ -1,4 +1,5 @@
 """Client: the wheelset.v1 service as calls returning plain Python data."""
+import os
 import time
 
 import grpc
@@ -39,12 +40,27 @@ def _options(options):
     return {k.replace("_", "-"): m.option_text(v) for k, v in options.items() if v is not None}
 
 
-class Client:
-    """A connection to wheelset-server at `address` ("host:port"); `token` when the server was
-    started with --token; `timeout` the deadline of each unary call in seconds."""
+def read_token_file(path):
+    """A token file's first line, stripped (`wheelset-server users add --token-out` writes one);
+    ValueError naming the file when it is empty, OSError when it cannot be read."""
+    with open(path, encoding="utf-8") as f:
+        token = f.readline().strip()
+    if not token:
+        raise ValueError(f"token_file {path!r} is empty: its first line is the token")
+    return token
 
-    def __init__(self, address, token=None, timeout=120.0):
+
+class Client:
+    """A connection to wheelset-server at `address` ("host:port"). The user's token: from
+    `token_file` (default $WHEELSET_TOKEN_FILE; its first line), or `token` itself (for programs;
+    never put a token on a command line); none on a server without users. `timeout`: the
+    deadline of each unary call in seconds."""
+
+    def __init__(self, address, token_file=None, token=None, timeout=120.0):
         self.address, self.timeout = address, timeout
+        token_file = token_file or (None if token else os.environ.get("WHEELSET_TOKEN_FILE"))
+        if token_file:
+            token = read_token_file(token_file)
         self._metadata = (("authorization", "Bearer " + token),) if token else ()
         # A report may be up to the server's 16 MiB message limit (the default here is 4 MiB).
         self._channel = grpc.insecure_channel(address, options=[("grpc.max_receive_message_length", MAX_MESSAGE_BYTES)])

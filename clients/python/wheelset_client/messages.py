@@ -154,6 +154,7 @@ def job(msg, pb):
             "created_unix_ms": msg.created_unix_ms, "started_unix_ms": msg.started_unix_ms,
             "finished_unix_ms": msg.finished_unix_ms, "last_sequence": msg.last_sequence,
             "rerun_of": msg.rerun_of, "model_version": msg.model_version, "result_bytes": msg.result_bytes,
+            "owner": msg.owner,
             "request": json_format.MessageToDict(msg.request, preserving_proto_field_name=True),
             "result": job_result(msg)}
 

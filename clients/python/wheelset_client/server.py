@@ -24,6 +24,7 @@ class LocalServer:
     process: subprocess.Popen
     log_path: str
     client: Client
+    token_file: str = None  # local_server(role=...): the user's token file
 
 
 def _port_from_log(path):
@@ -35,16 +36,23 @@ def _port_from_log(path):
 
 
 @contextlib.contextmanager
-def local_server(binary=None, workers=2, threads=0, token=None, keep_dir=False):
+def local_server(binary=None, workers=2, threads=0, role=None, keep_dir=False):
     """Starts `binary` ($WHEELSET_SERVER, default <repo>/build/server/wheelset-server) on
     127.0.0.1:<free port> with a store in a temporary directory; yields a LocalServer whose
     `client` is connected; on exit stops it with SIGTERM and removes the directory (unless
-    keep_dir, or the server did not exit cleanly: then its log is kept there)."""
+    keep_dir, or the server did not exit cleanly: then its log is kept there). `role` (viewer,
+    submitter, admin): the store gets one user "local" of that role, whose token file the client
+    uses (LocalServer.token_file); without it the store has no users and the server is open."""
     binary = str(binary or os.environ.get("WHEELSET_SERVER") or DEFAULT_SERVER)
     work = tempfile.mkdtemp(prefix="wheelset_local_")
     log = os.path.join(work, "server.log")
     args = [binary, "--listen", "127.0.0.1:0", "--store", os.path.join(work, "jobs.db"),
-            "--workers", str(workers), "--threads", str(threads)] + (["--token", token] if token else [])
+            "--workers", str(workers), "--threads", str(threads)]
+    token_file = None
+    if role:
+        token_file = os.path.join(work, "token")
+        subprocess.run([binary, "users", "add", "local", "--role", role, "--store", os.path.join(work, "jobs.db"),
+                        "--token-out", token_file], check=True, stdout=subprocess.DEVNULL)
     with open(log, "wb") as err:
         proc = subprocess.Popen(args, stdout=subprocess.DEVNULL, stderr=err)
     client = None
@@ -55,9 +63,9 @@ def local_server(binary=None, workers=2, threads=0, token=None, keep_dir=False):
             port = _port_from_log(log)
         if port is None:
             raise RuntimeError(f"{binary} did not start; its log ({log}):\n{open(log).read()[-2000:]}")
-        client = Client(f"127.0.0.1:{port}", token=token)
+        client = Client(f"127.0.0.1:{port}", token_file=token_file)
         client.wait_ready(STARTUP_TIMEOUT_S)
-        yield LocalServer(client.address, port, proc, log, client)
+        yield LocalServer(client.address, port, proc, log, client, token_file)
     finally:
         if client:
             client.close()
