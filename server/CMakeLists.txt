@@ -28,6 +28,8 @@ add_library(wheelset_server_core
   src/sqlite_statement.cpp src/store_schema.cpp src/store_cache.cpp src/store_maintenance.cpp src/store_lock.cpp
   src/result_reader.cpp src/result_chunks.cpp src/log.cpp src/users.cpp src/authorisation.cpp)
 target_include_directories(wheelset_server_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
+# The server's flags from a file (--config) and its TLS credentials (--tls-cert ...).
+target_sources(wheelset_server_core PRIVATE src/server_config.cpp src/tls_credentials.cpp)
 target_link_libraries(wheelset_server_core PUBLIC wheelset_job_runner SQLite::SQLite3 OpenSSL::Crypto)
 target_compile_definitions(wheelset_server_core PRIVATE WHEELSET_SERVER_VERSION="wheelset-server ${PROJECT_VERSION}")
 

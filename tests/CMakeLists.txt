@@ -103,6 +103,16 @@ add_test(NAME e2e.cli_remote
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/e2e/cli_remote.py $<TARGET_FILE:wheelset>
                  $<TARGET_FILE:wheelset-server>)
 set_tests_properties(e2e.cli_remote PROPERTIES LABELS "e2e;server" TIMEOUT 300)
+# TLS with certificates made by openssl in the test: server-only TLS (CLI and Python), mutual TLS
+# from a --config file, wrong CA, expired and misnamed certificates, plaintext refused; the start-up
+# refusals (beyond loopback without TLS, bad files, a bad config line); the certificate reloaded.
+add_test(NAME e2e.tls_server
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/e2e/tls_server.py $<TARGET_FILE:wheelset-server>
+                 $<TARGET_FILE:wheelset> ${WHEELSET_PROTO_PYTHON_DIR})
+add_test(NAME e2e.tls_reload
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/e2e/tls_reload.py $<TARGET_FILE:wheelset-server>
+                 ${WHEELSET_PROTO_PYTHON_DIR})
+set_tests_properties(e2e.tls_server e2e.tls_reload PROPERTIES LABELS "e2e;server;tls" TIMEOUT 90)
 # --version of every program, `wheelset outputs`, and jobs printed as their commands print them
 # (job get/watch/rerun/list) against a server on loopback.
 add_test(NAME e2e.cli_jobs

@@ -16,6 +16,8 @@ target_link_libraries(wheelset_cli_common PUBLIC wheelset_evaluation nlohmann_js
 add_library(wheelset_cli_remote STATIC remote_client.cpp)
 target_include_directories(wheelset_cli_remote PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(wheelset_cli_remote PUBLIC wheelset_proto_convert)
+# TLS towards the server (--tls-ca, --tls-cert/--tls-key, --tls-server-name).
+target_sources(wheelset_cli_remote PRIVATE remote_tls.cpp)
 
 # What both `wheelset` and `wheelset-optimise` run: the exit codes of a command, `job start`, the
 # job's JSON, the design problem as a server request, the Pareto front's output.

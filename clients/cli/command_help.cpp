@@ -66,6 +66,10 @@ const char* kServerOptions =
     "server options:\n"
     "  --server HOST:PORT     run on wheelset-server (as a job where the work is long): the same JSON and\n"
     "                         files as the local run (default: run here)\n"
+    "  --tls-ca FILE          connect over TLS, trusting the CA certificates (PEM) of FILE\n"
+    "  --tls-cert FILE --tls-key FILE  this client's certificate and key (PEM), for a server that\n"
+    "                         requires one (mutual TLS: the certificate's common name is your user)\n"
+    "  --tls-server-name NAME the name the server's certificate must carry (default the HOST)\n"
     "  --token-file FILE      a file whose first line is your token (default $WHEELSET_TOKEN_FILE)\n";
 
 const char* kExitCodesHead =
@@ -117,6 +121,10 @@ std::string jobHelp() {
              "and the analysis commands, with that command's options (one job per command: give --pads for forced).\n"
              "options:\n"
              "  --server HOST:PORT     the server (required)\n"
+             "  --tls-ca FILE          connect over TLS, trusting the CA certificates (PEM) of FILE\n"
+             "  --tls-cert FILE --tls-key FILE  this client's certificate and key (PEM), for a server that\n"
+             "                         requires one (mutual TLS: the certificate's common name is your user)\n"
+             "  --tls-server-name NAME the name the server's certificate must carry (default the HOST)\n"
              "  --token-file FILE      a file whose first line is your token (default $WHEELSET_TOKEN_FILE)\n"
              "  --state queued|running|succeeded|failed|cancelled|interrupted   list: only jobs in this state\n"
              "                         (default: every state)\n"

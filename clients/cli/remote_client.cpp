@@ -10,6 +10,7 @@
 #include <cstring>
 #include <thread>
 
+#include "remote_tls.hpp"
 #include "report_message.hpp"
 #include "result_assembly.hpp"
 #include "wheelset/case/work_estimate.hpp"
@@ -80,7 +81,11 @@ bool detach_jobs = false;
 void setDetachJobs(bool detach) { detach_jobs = detach; }
 bool detachJobs() { return detach_jobs; }
 
-std::set<std::string> remoteOptionNames() { return {"server", "token-file"}; }
+std::set<std::string> remoteOptionNames() {
+  std::set<std::string> names = {"server", "token-file"};
+  for (const auto& o : tlsOptionNames()) names.insert(o);
+  return names;
+}
 
 std::string readTokenFile(const std::string& path) {
   std::FILE* f = std::fopen(path.c_str(), "r");
@@ -129,23 +134,32 @@ void throwRemote(const grpc::Status& s, const std::string& what) {
 
 namespace {
 
-std::shared_ptr<grpc::Channel> channel(const std::string& address) {
+std::shared_ptr<grpc::Channel> channel(const std::string& address, const ClientTls& tls) {
   grpc::ChannelArguments args;
   args.SetMaxReceiveMessageSize(kMaxReceiveMessageBytes);
-  return grpc::CreateCustomChannel(address, grpc::InsecureChannelCredentials(), args);
+  const auto credentials = channelCredentials(tls, &args);
+  return grpc::CreateCustomChannel(address, credentials, args);
 }
 
 }  // namespace
 
-RemoteClient::RemoteClient(const std::string& address, const std::string& token)
-    : channel_(channel(address)),
+RemoteClient::RemoteClient(const std::string& address, const std::string& token, const ClientTls& tls)
+    : channel_(channel(address, tls)),
       stub_(v1::WheelsetService::NewStub(channel_)),
-      token_(token) {}
+      token_(token),
+      tls_(tls.enabled) {}
+
+void RemoteClient::fail(const grpc::Status& s, const std::string& what) const {
+  // A refused handshake reaches the client as UNAVAILABLE: the message says what TLS needs.
+  if (s.error_code() == grpc::StatusCode::UNAVAILABLE)
+    throwRemote(grpc::Status(s.error_code(), s.error_message() + tlsHint(tls_, s.error_message())), what);
+  throwRemote(s, what);
+}
 
 RemoteClient RemoteClient::fromArgs(const Args& a) {
   const char* env = std::getenv("WHEELSET_TOKEN_FILE");
   const std::string token_file = a.text("token-file", env ? env : "");
-  return RemoteClient(a.text("server", ""), token_file.empty() ? "" : readTokenFile(token_file));
+  return RemoteClient(a.text("server", ""), token_file.empty() ? "" : readTokenFile(token_file), clientTlsFromArgs(a));
 }
 
 void RemoteClient::prepare(grpc::ClientContext& ctx, double deadline_s) const {
@@ -181,7 +195,7 @@ AnalysisReport RemoteClient::analyse(AnalysisKind kind, const AnalysisCase& c, c
     case AnalysisKind::kStartUp: throw RemoteError(1, "start-up is a job");  // isLongAnalysis: not reached
     case AnalysisKind::kBifurcation: throw RemoteError(1, "bifurcation is a job");  // isLongAnalysis: not reached
   }
-  if (!s.ok()) throwRemote(s, rpcName(kind));
+  if (!s.ok()) fail(s, rpcName(kind));
   return proto::fromMessage(reply);
 }
 
@@ -211,7 +225,7 @@ v1::BatchEvaluateResponse RemoteClient::batchEvaluate(const std::vector<Analysis
   prepare(ctx, kQuickCallDeadline_s);
   v1::BatchEvaluateResponse reply;
   const grpc::Status s = stub_->BatchEvaluate(&ctx, request, &reply);
-  if (!s.ok()) throwRemote(s, "BatchEvaluate");
+  if (!s.ok()) fail(s, "BatchEvaluate");
   if (reply.results_size() != static_cast<int>(cases.size()))
     throw RemoteError(1, "BatchEvaluate: " + std::to_string(reply.results_size()) + " results for " +
                              std::to_string(cases.size()) + " cases");
@@ -236,7 +250,7 @@ v1::Job RemoteClient::startJobNow(const v1::JobRequest& request) {
     case v1::JobRequest::kAnalysis: s = stub_->StartAnalysis(&ctx, request.analysis(), &reply); break;
     default: throw RemoteError(kExitInvalidInput, "a job request names its kind");
   }
-  if (!s.ok()) throwRemote(s, "starting the job");
+  if (!s.ok()) fail(s, "starting the job");
   return reply.job();
 }
 
@@ -249,7 +263,7 @@ Reply RemoteClient::jobCall(grpc::Status (v1::WheelsetService::Stub::*rpc)(grpc:
   req.set_job_id(id);
   Reply reply;
   const grpc::Status s = (stub_.get()->*rpc)(&ctx, req, &reply);
-  if (!s.ok()) throwRemote(s, std::string(name) + " " + id);
+  if (!s.ok()) fail(s, std::string(name) + " " + id);
   return reply;
 }
 
@@ -275,7 +289,7 @@ v1::JobResult RemoteClient::getJobResult(const std::string& id) {
     throw RemoteError(1, "GetJobResult " + id + ": " + e.what());
   }
   const grpc::Status s = reader->Finish();
-  if (!s.ok()) throwRemote(s, "GetJobResult " + id);
+  if (!s.ok()) fail(s, "GetJobResult " + id);
   try {
     return assembler.result();
   } catch (const std::exception& e) {
@@ -304,7 +318,7 @@ v1::ListJobsResponse RemoteClient::listJobs(v1::JobState state, int page_size, c
   req.set_page_token(page_token);  // summaries (with_payload unset): a page stays small
   v1::ListJobsResponse reply;
   const grpc::Status s = stub_->ListJobs(&ctx, req, &reply);
-  if (!s.ok()) throwRemote(s, "ListJobs");
+  if (!s.ok()) fail(s, "ListJobs");
   return reply;
 }
 
@@ -327,7 +341,7 @@ v1::Job RemoteClient::watch(const std::string& id, const std::function<void(cons
     if (s.ok()) break;
     const bool transient = s.error_code() == grpc::StatusCode::UNAVAILABLE ||
                            s.error_code() == grpc::StatusCode::DEADLINE_EXCEEDED;
-    if (!transient || attempt >= kWatchReconnects) throwRemote(s, "WatchJob " + id);
+    if (!transient || attempt >= kWatchReconnects) fail(s, "WatchJob " + id);
     std::this_thread::sleep_for(kReconnectPause);  // resume after `after` on the next stream
   }
   v1::Job job = getJob(id);

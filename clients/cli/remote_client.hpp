@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "args.hpp"
+#include "remote_tls.hpp"
 #include "wheelset/case/analyses.hpp"
 #include "wheelset/case/case_evaluation.hpp"
 #include "wheelset/v1/wheelset.grpc.pb.h"
@@ -45,9 +46,9 @@ std::string readTokenFile(const std::string& path);
 
 class RemoteClient {
  public:
-  /// address HOST:PORT; token "" for none.
-  RemoteClient(const std::string& address, const std::string& token);
-  /// From --server / --token-file.
+  /// address HOST:PORT; token "" for none; `tls` TLS towards the server (default plaintext).
+  RemoteClient(const std::string& address, const std::string& token, const ClientTls& tls = {});
+  /// From --server / --token-file / --tls-ca, --tls-cert, --tls-key, --tls-server-name.
   static RemoteClient fromArgs(const Args& a);
 
   /// One analysis of one case: a unary call, or (isLongAnalysis) a job watched to the end.
@@ -86,6 +87,8 @@ class RemoteClient {
  private:
   v1::Job startJobNow(const v1::JobRequest& request);
   void prepare(grpc::ClientContext& ctx, double deadline_s) const;
+  /// throwRemote with, for UNAVAILABLE, what to check about TLS.
+  [[noreturn]] void fail(const grpc::Status& s, const std::string& what) const;
   /// A unary job-control call by job id (GetJob, CancelJob, DeleteJob) with its deadline and
   /// the exit-code mapping of a failure.
   template <typename Request, typename Reply>
@@ -94,6 +97,7 @@ class RemoteClient {
   std::shared_ptr<grpc::Channel> channel_;
   std::unique_ptr<v1::WheelsetService::Stub> stub_;
   std::string token_;
+  bool tls_ = false;
 };
 
 /// The exit code and message of a failed call (INVALID_ARGUMENT -> 2, UNAVAILABLE/DEADLINE -> 4,

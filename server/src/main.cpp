@@ -10,13 +10,16 @@
 #include <memory>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include "job_manager.hpp"
 #include "job_store.hpp"
 #include "log.hpp"
+#include "server_config.hpp"
 #include "service.hpp"
 #include "users.hpp"
 #include "users_command.hpp"
+#include "tls_credentials.hpp"
 #include "library_versions.hpp"
 #include "translate.hpp"
 #include "wheelset/case/version.hpp"
@@ -38,10 +41,23 @@ constexpr const char* kServiceName = "wheelset.v1.WheelsetService";
 
 const char* kUsage =
     "usage: wheelset-server --store FILE [--listen HOST:PORT] [--workers N] [--queue N]\n"
+    "                       [--tls-cert FILE --tls-key FILE [--tls-client-ca FILE]] [--insecure]\n"
+    "       wheelset-server --config FILE [any option, overriding the file's]\n"
     "\n"
+    "  --config FILE     read options from FILE: lines `name = value` or a bare `name` (a flag), name\n"
+    "                    a long option below without \"--\"; '#' starts a comment. Options on the\n"
+    "                    command line override the file's (installed: /etc/wheelset/server.conf)\n"
     "  --store FILE      SQLite job store (created if absent; WAL mode); required\n"
     "  --listen ADDR     listen address (default 127.0.0.1:50051, loopback; port 0 picks a free\n"
-    "                    port, logged as {\"event\":\"listening\",\"port\":N})\n"
+    "                    port, logged as {\"event\":\"listening\",\"port\":N}). An address beyond\n"
+    "                    loopback (e.g. 0.0.0.0:50051) needs TLS, or --insecure\n"
+    "  --tls-cert FILE   serve TLS with this PEM certificate chain (the server's first) ...\n"
+    "  --tls-key FILE    ... and its PEM private key. Both files are re-read every 5 s while the\n"
+    "                    server runs: a renewed certificate is served without a restart\n"
+    "  --tls-client-ca FILE  mutual TLS: clients must present a certificate signed by a CA of this\n"
+    "                    PEM bundle (re-read as well); its subject common name names the user\n"
+    "  --insecure        allow plaintext on an address beyond loopback (calls and tokens travel\n"
+    "                    unencrypted: only on a network you trust)\n"
     "  --workers N       jobs run at once, each in a worker process (default 2)\n"
     "  --worker-dir DIR  where wheelset-job-worker and wheelset-optimise-worker are (default: this\n"
     "                    program's directory, else the installed ../libexec/wheelset beside it)\n"
@@ -76,9 +92,22 @@ const char* kUsage =
     "Logs one JSON line per RPC and per job transition on stderr. SIGTERM or SIGINT: health\n"
     "NOT_SERVING, running jobs interrupted (re-runnable), in-flight calls drained, exit 0.\n";
 
+// The long options and whether each takes a value, for --config's lines (server_config.hpp); the
+// parser in main() gives each its meaning. --help, --version and --config stay on the command line.
+const std::vector<OptionSpec> kOptions = {
+    {"store"}, {"listen"}, {"workers"}, {"worker-dir"}, {"queue"}, {"threads"}, {"mpi-study"}, {"quick-slots"},
+    {"max-watchers"}, {"max-call-seconds"}, {"max-job-seconds"}, {"max-request-memory-mb"}, {"max-job-result-mb"},
+    {"retain-days"}, {"max-store-mb"}, {"cache-entries"}, {"store-max-pages"}, {"tls-cert"}, {"tls-key"},
+    {"tls-client-ca"}, {"insecure", false}};
+
 int usageError(const std::string& message) {
   std::cerr << "wheelset-server: " << message << "\n\n" << kUsage;
   return 2;
+}
+
+/// An error about an argument: one from a --config file is named by its FILE:LINE.
+int usageErrorAt(const std::string& origin, const std::string& message) {
+  return usageError(origin.empty() ? message : origin + ": " + message);
 }
 
 bool parseInt(const std::string& text, int lo, int hi, int* out) {
@@ -126,11 +155,21 @@ int main(int argc, char** argv) {
   constexpr double kMiB = 1 << 20;
   double call_seconds = defaults.call.max_cpu_seconds, job_seconds = defaults.job.max_cpu_seconds;
   double request_memory_mb = defaults.job.max_memory_bytes / kMiB, job_result_mb = defaults.job.max_result_bytes / kMiB;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
+  TlsFiles tls;
+  bool insecure = false;
+  std::vector<Argument> args;
+  try {
+    args = expandConfig(std::vector<std::string>(argv + 1, argv + argc), kOptions);
+  } catch (const ConfigError& e) {
+    return usageError(e.what());
+  }
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    const std::string a = args[i].text;
+    // Within this loop an error names the argument's FILE:LINE when it came from --config.
+    const auto usageError = [&](const std::string& message) { return usageErrorAt(args[i].origin, message); };
     auto value = [&](std::string* out) {
-      if (i + 1 >= argc) return false;
-      *out = argv[++i];
+      if (i + 1 >= args.size()) return false;
+      *out = args[++i].text;
       return true;
     };
     std::string v;
@@ -189,11 +228,23 @@ int main(int argc, char** argv) {
       store_options.max_pages = n;
     } else if (a == "--threads") {
       if (!value(&v) || !parseInt(v, 0, 1024, &threads)) return usageError("--threads is 0..1024, got '" + v + "'");
+    } else if (a == "--tls-cert") {
+      if (!value(&tls.cert) || tls.cert.empty()) return usageError("--tls-cert needs a PEM certificate file");
+    } else if (a == "--tls-key") {
+      if (!value(&tls.key) || tls.key.empty()) return usageError("--tls-key needs a PEM private-key file");
+    } else if (a == "--tls-client-ca") {
+      if (!value(&tls.client_ca) || tls.client_ca.empty()) return usageError("--tls-client-ca needs a PEM CA file");
+    } else if (a == "--insecure") {
+      insecure = true;
     } else {
       return usageError("unknown option '" + a + "'");
     }
   }
   if (store_path.empty()) return usageError("--store FILE is required");
+  if (const std::string e = checkTlsFiles(tls); !e.empty()) return usageError(e);
+  if (!isLoopback(listen) && !tls.enabled() && !insecure)
+    return usageError("--listen " + listen + " is beyond loopback: serving there needs TLS (--tls-cert and --tls-key), "
+                      "or --insecure to allow plaintext");
   job_options.threads_per_job = threads;
 
   // Signals are taken by one thread (sigwait); every other thread inherits the blocked mask.
@@ -225,7 +276,7 @@ int main(int argc, char** argv) {
   grpc::reflection::InitProtoReflectionServerBuilderPlugin();
   grpc::ServerBuilder builder;
   int port = 0;
-  builder.AddListeningPort(listen, grpc::InsecureServerCredentials(), &port);
+  builder.AddListeningPort(listen, tls.enabled() ? tlsServerCredentials(tls) : grpc::InsecureServerCredentials(), &port);
   builder.SetMaxReceiveMessageSize(kMaxReceiveMessageBytes);
   builder.RegisterService(&service);
   std::unique_ptr<grpc::Server> server = builder.BuildAndStart();
@@ -238,7 +289,14 @@ int main(int argc, char** argv) {
   health->SetServingStatus(kServiceName, true);
   logLine({{"event", "listening"}, {"address", listen}, {"port", port}, {"store", store_path},
            {"model_version", modelVersion()}, {"workers", job_options.workers}, {"queue", job_options.queue_capacity}, {"quick_slots", quick_slots}, {"mpi_study", job_options.mpi_study_command},
-           {"users", !service.open()}, {"interrupted_at_start", interrupted}});
+           {"users", !service.open()}, {"tls", tls.enabled()}, {"mtls", tls.mutual()},
+           {"interrupted_at_start", interrupted}});
+  if (tls.enabled())
+    logLine({{"event", "tls"}, {"cert", tls.cert}, {"key", tls.key}, {"client_ca", tls.client_ca},
+             {"client_certificates", tls.mutual() ? "required and verified" : "not requested"},
+             {"reload_seconds", kCertificateRefreshSeconds}});
+  if (!isLoopback(listen) && !tls.enabled())
+    logLine({{"event", "warning"}, {"message", "plaintext beyond loopback (--insecure): calls travel unencrypted"}});
   if (service.open())
     logLine({{"event", "warning"},
              {"message", "the store has no users: every call is an admin (add one with 'wheelset-server users add')"}});

@@ -50,20 +50,54 @@ def read_token_file(path):
     return token
 
 
+def _read_pem(name, path):
+    if path is None:
+        return None
+    with open(path, "rb") as f:
+        data = f.read()
+    if b"-----BEGIN " not in data:
+        raise ValueError(f"{name} {path!r} holds no PEM block")
+    return data
+
+
+def _tls_credentials(tls_ca, tls_cert, tls_key, tls_server_name):
+    """grpc.ssl_channel_credentials from the PEM files, or None for plaintext (none given)."""
+    if (tls_cert is None) != (tls_key is None):
+        raise ValueError("tls_cert and tls_key go together (a client certificate and its private key)")
+    if tls_ca is None and tls_cert is None:
+        if tls_server_name:
+            raise ValueError("tls_server_name needs TLS: give tls_ca (or a client certificate)")
+        return None
+    return grpc.ssl_channel_credentials(root_certificates=_read_pem("tls_ca", tls_ca),
+                                        private_key=_read_pem("tls_key", tls_key),
+                                        certificate_chain=_read_pem("tls_cert", tls_cert))
+
+
 class Client:
     """A connection to wheelset-server at `address` ("host:port"). The user's token: from
     `token_file` (default $WHEELSET_TOKEN_FILE; its first line), or `token` itself (for programs;
     never put a token on a command line); none on a server without users. `timeout`: the
-    deadline of each unary call in seconds."""
+    deadline of each unary call in seconds. TLS: `tls_ca` (a PEM file of the CA the server's
+    certificate chains to) or a client certificate (`tls_cert` and `tls_key`, PEM files, for a
+    server that requires one: mutual TLS) switch to TLS; `tls_server_name` the name the server's
+    certificate must carry when it is not the host of `address`."""
 
-    def __init__(self, address, token_file=None, token=None, timeout=120.0):
+    def __init__(self, address, token_file=None, tls_ca=None, tls_cert=None, tls_key=None, tls_server_name=None,
+                 token=None, timeout=120.0):
         self.address, self.timeout = address, timeout
         token_file = token_file or (None if token else os.environ.get("WHEELSET_TOKEN_FILE"))
         if token_file:
             token = read_token_file(token_file)
         self._metadata = (("authorization", "Bearer " + token),) if token else ()
         # A report may be up to the server's 16 MiB message limit (the default here is 4 MiB).
-        self._channel = grpc.insecure_channel(address, options=[("grpc.max_receive_message_length", MAX_MESSAGE_BYTES)])
+        options = [("grpc.max_receive_message_length", MAX_MESSAGE_BYTES)]
+        credentials = _tls_credentials(tls_ca, tls_cert, tls_key, tls_server_name)
+        if credentials:
+            if tls_server_name:
+                options.append(("grpc.ssl_target_name_override", tls_server_name))
+            self._channel = grpc.secure_channel(address, credentials, options=options)
+        else:
+            self._channel = grpc.insecure_channel(address, options=options)
         self._stub = pb_grpc.WheelsetServiceStub(self._channel)
 
     def close(self):
