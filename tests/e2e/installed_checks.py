@@ -15,22 +15,31 @@ STARTUP_TIMEOUT_S = 15.0   # the installed server logs its port
 COMMAND_TIMEOUT_S = 60.0   # one CLI or Python client run, job included
 SHUTDOWN_TIMEOUT_S = 15.0  # SIGTERM to exit
 
-# The small job: a two-point design study, run in wheelset-job-worker.
+# The small job: a two-point design study, run in wheelset-job-worker, through the installed
+# client (argv: address, seconds to wait, the Client's connection keywords as JSON).
 SMALL_JOB = """
-import sys, time, grpc
-from wheelset_client import _stubs
-from wheelset_client._stubs import pb, pb_grpc
-stub = pb_grpc.WheelsetServiceStub(grpc.insecure_channel(sys.argv[1]))
-job = stub.StartStudy(pb.StartStudyRequest(outputs=["traction_force_rms_n"], variables=[
-    pb.StudyVariable(name="guidance_stiffness_n_m", lower=1e7, upper=4e7, levels=2)]), timeout=20).job
-deadline = time.monotonic() + float(sys.argv[2])
-while time.monotonic() < deadline:
-    j = stub.GetJob(pb.GetJobRequest(job_id=job.job_id), timeout=20).job
-    if j.state in (pb.JOB_STATE_SUCCEEDED, pb.JOB_STATE_FAILED, pb.JOB_STATE_CANCELLED, pb.JOB_STATE_INTERRUPTED):
-        break
-    time.sleep(0.1)
+import json, sys, time
+from wheelset_client import Client, _stubs
+from wheelset_client._stubs import pb
+with Client(sys.argv[1], timeout=20, **json.loads(sys.argv[3])) as c:
+    job = c._call("StartStudy", pb.StartStudyRequest(outputs=["traction_force_rms_n"], variables=[
+        pb.StudyVariable(name="guidance_stiffness_n_m", lower=1e7, upper=4e7, levels=2)])).job
+    deadline = time.monotonic() + float(sys.argv[2])
+    while time.monotonic() < deadline:
+        j = c._call("GetJob", pb.GetJobRequest(job_id=job.job_id)).job
+        if j.state in (pb.JOB_STATE_SUCCEEDED, pb.JOB_STATE_FAILED, pb.JOB_STATE_CANCELLED, pb.JOB_STATE_INTERRUPTED):
+            break
+        time.sleep(0.1)
 print(pb.JobState.Name(j.state), j.error_message, _stubs.STUBS_DIR)
 """
+
+# How the checks' clients connect: the Python Client's keywords (token_file, tls_ca, tls_cert,
+# tls_key, tls_server_name) and the same as the CLI's and the probe's flags (--token-file ...).
+PLAINTEXT = {}
+
+
+def connection_flags(connection):
+    return [a for k, v in connection.items() for a in ("--" + k.replace("_", "-"), v)]
 
 
 def python_env(site_dir):
@@ -80,18 +89,18 @@ def start_installed_server(server, work, extra=()):
     return proc, f"127.0.0.1:{port}", log
 
 
-def check_health(probe, address, site_dir):
-    p = subprocess.run([probe, address], capture_output=True, text=True, env=python_env(site_dir),
+def check_health(probe, address, site_dir, connection=PLAINTEXT):
+    p = subprocess.run([probe, address, *connection_flags(connection)], capture_output=True, text=True, env=python_env(site_dir),
                        timeout=COMMAND_TIMEOUT_S)
     check(p.returncode == 0 and "SERVING" in p.stdout,
           f"wheelset-health-probe {address}: SERVING ({p.returncode}: {p.stdout.strip()} {p.stderr.strip()[-300:]})")
 
 
-def check_quick_call(cli, address, work, log):
+def check_quick_call(cli, address, work, log, connection=PLAINTEXT):
     """One quick evaluation through the installed CLI's --server route, answered by the server."""
     out_dir = os.path.join(work, "receptance")
     p = subprocess.run([cli, "receptance", "--model", "bending", "--points", "50", "--json", "--out-dir", out_dir,
-                        "--server", address], capture_output=True, text=True, timeout=COMMAND_TIMEOUT_S)
+                        "--server", address, *connection_flags(connection)], capture_output=True, text=True, timeout=COMMAND_TIMEOUT_S)
     with open(log) as f:
         rpcs = [json.loads(line) for line in f if line.startswith("{") and '"event":"rpc"' in line]
     answered = [r["rpc"] for r in rpcs if r.get("code") == "OK" and "Health" not in r.get("rpc", "")]
@@ -100,22 +109,25 @@ def check_quick_call(cli, address, work, log):
           f"{p.stderr.strip()[-300:]})")
 
 
-def check_small_job(address, site_dir, worker_dir):
+def check_small_job(address, site_dir, worker_dir, connection=PLAINTEXT):
     """A two-point study through the installed Python client: SUCCEEDED, so its worker ran."""
-    p = subprocess.run(["/usr/bin/python3", "-c", SMALL_JOB, address, str(COMMAND_TIMEOUT_S)], capture_output=True,
+    p = subprocess.run(["/usr/bin/python3", "-c", SMALL_JOB, address, str(COMMAND_TIMEOUT_S), json.dumps(connection)],
+                       capture_output=True,
                        text=True, cwd="/", env=python_env(site_dir), timeout=COMMAND_TIMEOUT_S + 10)
     check(p.returncode == 0 and p.stdout.startswith("JOB_STATE_SUCCEEDED"),
           f"a small job (study) through the installed client runs in the workers of {worker_dir}: SUCCEEDED "
           f"({p.returncode}: {p.stdout.strip()} {p.stderr.strip()[-300:]})")
 
 
-def check_running_server(bin_dir, probe, site_dir, worker_dir, work, extra=()):
-    """The installed server started by hand: health, a quick call, a small job, SIGTERM."""
+def check_running_server(bin_dir, probe, site_dir, worker_dir, work, extra=(), connection=PLAINTEXT):
+    """The installed server started by hand (its options `extra`, e.g. TLS): health, a quick call,
+    a small job as the clients connect with `connection` (e.g. a submitter's token over TLS),
+    SIGTERM."""
     proc, address, log = start_installed_server(os.path.join(bin_dir, "wheelset-server"), work, extra)
     try:
-        check_health(probe, address, site_dir)
-        check_quick_call(os.path.join(bin_dir, "wheelset"), address, work, log)
-        check_small_job(address, site_dir, worker_dir)
+        check_health(probe, address, site_dir, connection)
+        check_quick_call(os.path.join(bin_dir, "wheelset"), address, work, log, connection)
+        check_small_job(address, site_dir, worker_dir, connection)
     finally:
         stop_server(proc, SHUTDOWN_TIMEOUT_S)
     check(proc.returncode == 0, f"the installed server exits 0 on SIGTERM ({proc.returncode})")

@@ -60,7 +60,7 @@ def check_worker_lookup(prefix, work):
     os.makedirs(server_work)
     proc, address, _ = start_installed_server(os.path.join(prefix, "bin/wheelset-server"), server_work)
     try:
-        p = subprocess.run(["/usr/bin/python3", "-c", SMALL_JOB, address, str(COMMAND_TIMEOUT_S)], capture_output=True,
+        p = subprocess.run(["/usr/bin/python3", "-c", SMALL_JOB, address, str(COMMAND_TIMEOUT_S), "{}"], capture_output=True,
                            text=True, cwd="/", env=python_env(os.path.join(prefix, "lib/python3/dist-packages")),
                            timeout=COMMAND_TIMEOUT_S + 10)
     finally:
