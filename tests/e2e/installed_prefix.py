@@ -14,6 +14,7 @@ worker (there is none next to bin/wheelset-server: it is found in libexec/wheels
 """
 import gzip
 import os
+import re
 import subprocess
 import sys
 import tempfile
@@ -28,6 +29,9 @@ BUILD = os.path.abspath(sys.argv[1])
 INSTALL_TIMEOUT_S = 60.0  # cmake --install copies ~100 MB
 TOTAL_BUDGET_S = 45.0     # the install, the checks and the server's job
 
+# Options of `wheelset-server --help` that the conffile does not list: the command line's own, and
+# a test hook (it says so in a comment).
+NOT_IN_CONFFILE = {"help", "version", "config", "store-max-pages"}
 # Relative to the prefix: what the install must put there.
 EXPECTED = [
     "bin/wheelset", "bin/wheelset-server", "bin/wheelset-mpi-study",
@@ -49,6 +53,17 @@ EXPECTED = [
 EXECUTABLE = ["bin/wheelset", "bin/wheelset-server", "bin/wheelset-mpi-study", "libexec/wheelset/wheelset-job-worker",
               "libexec/wheelset/wheelset-optimise-worker", "libexec/wheelset/wheelset-health-probe",
               "share/wheelset/python/wheelset_plots.py"]
+
+
+def check_conffile_lists_every_option(server, conffile):
+    """The installed server.conf names every option `wheelset-server --help` lists (set, or
+    commented with its default), so that a new flag reaches the conffile too."""
+    p = subprocess.run([server, "--help"], capture_output=True, text=True, timeout=COMMAND_TIMEOUT_S)
+    options = set(re.findall(r"^  --([a-z][a-z-]*)", p.stdout, re.M)) - NOT_IN_CONFFILE
+    with open(conffile) as f:
+        named = set(re.findall(r"^#? ?([a-z][a-z-]*)(?: = |$)", f.read(), re.M))
+    check(p.returncode == 0 and options and not options - named,
+          f"server.conf names every server option (missing: {sorted(options - named)})")
 
 
 def check_worker_lookup(prefix, work):
@@ -104,6 +119,8 @@ def main():
 
     bin_dir = os.path.join(prefix, "bin")
     site = os.path.join(prefix, "lib/python3/dist-packages")
+    check_conffile_lists_every_option(os.path.join(bin_dir, "wheelset-server"),
+                                      os.path.join(prefix, "etc/wheelset/server.conf"))
     check_versions(bin_dir)
     check_python_import(site, site)
     server_work = os.path.join(work, "server")
