@@ -79,6 +79,22 @@ def check_python_import(site_dir, expected_stubs_prefix):
           f"{p.stderr[-300:]})")
 
 
+def check_local_server(site_dir, bin_dir):
+    """The installed client's local_server() starts the installed server (bin_dir's), not the
+    build tree's."""
+    code = ("from wheelset_client import local_server\n"
+            "with local_server() as s:\n"
+            "    s.client.model_info()\n"
+            "from wheelset_client.server import DEFAULT_SERVER; print(DEFAULT_SERVER)")
+    env = {k: v for k, v in python_env(site_dir).items() if k != "WHEELSET_SERVER"}
+    p = subprocess.run(["/usr/bin/python3", "-c", code], capture_output=True, text=True, cwd="/", env=env,
+                       timeout=COMMAND_TIMEOUT_S)
+    expected = os.path.join(bin_dir, "wheelset-server")
+    check(p.returncode == 0 and p.stdout.strip() == expected,
+          f"the installed client's local_server() runs {expected} ({p.returncode}: {p.stdout.strip()} "
+          f"{p.stderr.strip()[-300:]})")
+
+
 def start_installed_server(server, work, extra=()):
     """The installed server on a free loopback port with a store in `work`; (process, address, log).
     WHEELSET_WORKER_DIR is removed so that it must find its installed workers itself."""

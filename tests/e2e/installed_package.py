@@ -200,6 +200,7 @@ def installed(work):
     check(v.returncode == 0 and not v.stderr.strip(), f"systemd-analyze verify {UNIT} ({v.stderr.strip()[-500:]})")
     installed_checks.check_versions("/usr/bin")
     installed_checks.check_python_import(None, "/usr/lib/python3/dist-packages/wheelset_client")
+    installed_checks.check_local_server(None, "/usr/bin")
     installed_checks.check_running_server("/usr/bin", "/usr/libexec/wheelset/wheelset-health-probe", None,
                                           "/usr/libexec/wheelset", work, extra=["--config", CONFFILE])
 

@@ -21,8 +21,9 @@ import tempfile
 import time
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from installed_checks import (COMMAND_TIMEOUT_S, SHUTDOWN_TIMEOUT_S, SMALL_JOB, check_python_import,  # noqa: E402
-                              check_running_server, check_versions, python_env, start_installed_server)
+from installed_checks import (COMMAND_TIMEOUT_S, SHUTDOWN_TIMEOUT_S, SMALL_JOB, check_local_server,  # noqa: E402
+                              check_python_import, check_running_server, check_versions, python_env,
+                              start_installed_server)
 from rpc_checks import check, finish, stop_server  # noqa: E402
 
 BUILD = os.path.abspath(sys.argv[1])
@@ -123,6 +124,7 @@ def main():
                                       os.path.join(prefix, "etc/wheelset/server.conf"))
     check_versions(bin_dir)
     check_python_import(site, site)
+    check_local_server(site, bin_dir)
     server_work = os.path.join(work, "server")
     os.makedirs(server_work)
     check_running_server(bin_dir, os.path.join(prefix, "libexec/wheelset/wheelset-health-probe"), site,

@@ -8,11 +8,15 @@ import subprocess
 import tempfile
 import time
 from dataclasses import dataclass
+from pathlib import Path
 
-from ._stubs import REPO
+from ._stubs import INSTALLED_STUBS_DIR, REPO
 from .client import Client
 
-DEFAULT_SERVER = REPO / "build" / "server" / "wheelset-server"
+# The build tree's server; installed (`cmake --install`, the .deb), the one in the prefix's bin/:
+# <prefix>/lib/python3/dist-packages/wheelset_client/server.py -> <prefix>/bin/wheelset-server.
+DEFAULT_SERVER = (Path(__file__).resolve().parents[4] / "bin" / "wheelset-server" if INSTALLED_STUBS_DIR.is_dir()
+                  else REPO / "build" / "server" / "wheelset-server")
 STARTUP_TIMEOUT_S = 15.0   # the server logs its port (a loaded machine included)
 SHUTDOWN_TIMEOUT_S = 15.0  # SIGTERM drains in-flight calls for 5 s, then exits
 
@@ -37,7 +41,8 @@ def _port_from_log(path):
 
 @contextlib.contextmanager
 def local_server(binary=None, workers=2, threads=0, role=None, keep_dir=False):
-    """Starts `binary` ($WHEELSET_SERVER, default <repo>/build/server/wheelset-server) on
+    """Starts `binary` ($WHEELSET_SERVER, default <repo>/build/server/wheelset-server, or
+    <prefix>/bin/wheelset-server when the client is installed) on
     127.0.0.1:<free port> with a store in a temporary directory; yields a LocalServer whose
     `client` is connected; on exit stops it with SIGTERM and removes the directory (unless
     keep_dir, or the server did not exit cleanly: then its log is kept there). `role` (viewer,
