@@ -97,7 +97,7 @@ refused_at_start([*store, "--tls-cert", server_cert], "--tls-cert needs --tls-ke
 refused_at_start([*store, "--tls-client-ca", ca.cert], "--tls-client-ca needs --tls-cert", "a client CA without TLS")
 refused_at_start([*store, "--listen", "0.0.0.0:0"], "--listen 0.0.0.0:0", "plaintext beyond loopback")
 p = subprocess.run([SERVER, *store, "--listen", "0.0.0.0:0"], capture_output=True, text=True, timeout=STARTUP_TIMEOUT_S)
-check("--insecure" in p.stderr and "TLS" in p.stderr, f"the refusal names the rule: TLS or --insecure ({p.stderr[:200]})")
+check("--insecure" in p.stderr and "TLS" in p.stderr, f"the refusal names the rule: TLS or --insecure ({p.stderr.splitlines()[0] if p.stderr else None})")
 # From a config file (a bare flag), its listen address overridden by the command line's.
 insecure_config = os.path.join(work, "insecure.conf")
 with open(insecure_config, "w") as f:
@@ -147,6 +147,17 @@ for text, line, says in [("store = x\n\nstroe = y\n", 3, "unknown name 'stroe'")
     with open(config, "w") as f:
         f.write(text)
     refused_at_start(["--config", config], f"{config}:{line}: {says}", f"config line {line}: {says}")
+
+# Every option --help lists is accepted in a config file (the file's table of names and the parser
+# agree): each with the value 1 (valid for all) or bare, then --help, which ends the parse.
+helped = re.findall(r"^ +--([a-z-]+)( [A-Z]+)?", subprocess.run([SERVER, "--help"], capture_output=True, text=True).stdout,
+                    re.M)
+with open(config, "w") as f:
+    f.writelines(f"{name} = 1\n" if meta else f"{name}\n" for name, meta in dict(helped).items()
+                 if name not in ("help", "version", "config"))
+p = subprocess.run([SERVER, "--config", config, "--help"], capture_output=True, text=True, timeout=STARTUP_TIMEOUT_S)
+check(len(helped) > 20 and p.returncode == 0, f"all {len(helped)} options of --help from a config file ({p.returncode}: "
+      f"{p.stderr.splitlines()[0] if p.stderr else ''})")
 
 # Mutual TLS, started with a config file only; its store has the user alice (a submitter), whom her
 # certificate's common name names.
