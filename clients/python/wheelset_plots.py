@@ -225,6 +225,10 @@ def main(argv=None):
                             + ", ".join(main_job_plots.FIGURES) + "; PLOT names a subset")
     p.add_argument("--token-file", metavar="FILE",
                    help="a file whose first line is your token (default $WHEELSET_TOKEN_FILE)")
+    p.add_argument("--tls-ca", metavar="FILE", help="connect over TLS, trusting the CA certificates (PEM) of FILE")
+    p.add_argument("--tls-cert", metavar="FILE", help="this client's certificate (PEM), for mutual TLS; with --tls-key")
+    p.add_argument("--tls-key", metavar="FILE", help="its private key (PEM)")
+    p.add_argument("--tls-server-name", metavar="NAME", help="the name the server's certificate must carry")
     p.add_argument("--out-dir", default=".", metavar="DIR", help="where the PNGs go (default .)")
     p.add_argument("--pads", choices=("rigid", "elastic"), default="rigid", help="pad preset of the one-case plots")
     p.add_argument("--case", default="{}", metavar="JSON",
@@ -279,9 +283,10 @@ def main(argv=None):
         with local_server() as srv:  # its own store has no users: open
             return run(srv.client)
     try:
-        client = Client(a.server, token_file=a.token_file)
+        client = Client(a.server, token_file=a.token_file, tls_ca=a.tls_ca, tls_cert=a.tls_cert, tls_key=a.tls_key,
+                        tls_server_name=a.tls_server_name)
     except (OSError, ValueError) as e:
-        p.error(f"--token-file: {e}")
+        p.error(f"--token-file or --tls-*: {e}")
     with client:
         return run(client)
 

@@ -3,7 +3,8 @@
 
 usage: tls_server.py WHEELSET_SERVER WHEELSET PROTO_PYTHON_DIR
 
-Server-only TLS: the CLI (--tls-ca) and the Python client (tls_ca=) connect and compute; a
+Server-only TLS: the CLI (--tls-ca), the Python client (tls_ca=) and wheelset_plots.py connect
+and compute; a
 plaintext client, a client trusting another CA, a wrong --tls-server-name and a server with an
 expired certificate are refused, the CLI's message naming TLS (exit 4). Mutual TLS (started from
 a --config file, which the command line overrides): no client certificate, or one from another CA, refused; alice's accepted.
@@ -118,6 +119,11 @@ check_cli_ok(address, ["--tls-ca", ca.cert], "CLI over TLS (--tls-ca)")
 check_cli_ok(f"localhost:{port}", ["--tls-ca", ca.cert], "CLI over TLS by the name localhost")
 check_cli_ok(address, ["--tls-ca", ca.cert, "--tls-server-name", "localhost"], "CLI with --tls-server-name localhost")
 check(python_call(address, tls_ca=ca.cert) == "", "Python client over TLS (tls_ca=)")
+plots = subprocess.run([sys.executable, os.path.join(HERE, "..", "..", "clients", "python", "wheelset_plots.py"),
+                        "--server", f"localhost:{port}", "--tls-ca", ca.cert, "--quick", "--out-dir", work, "creep"],
+                       capture_output=True, text=True, timeout=COMMAND_TIMEOUT_S, env={**os.environ, "MPLBACKEND": "Agg"})
+check(plots.returncode == 0 and os.path.exists(os.path.join(work, "creep_curve.png")),
+      f"wheelset_plots.py --tls-ca draws from the TLS server ({plots.returncode}: {plots.stderr.strip()[-300:]})")
 p = cli(address)
 check(p.returncode == 4 and "--tls-ca" in p.stderr, f"a plaintext CLI is refused, pointed to --tls-ca ({p.returncode}: "
       f"{p.stderr.strip()[-300:]})")
