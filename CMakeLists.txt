@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.25)
-project(wheelset_track LANGUAGES CXX VERSION 0.1.0)
+project(wheelset_track LANGUAGES CXX VERSION 0.2.0)
 
 # Release by default: the solvers are numerical kernels and the benchmarks mean nothing in Debug.
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)

@@ -32,6 +32,8 @@ target_include_directories(wheelset_server_core PUBLIC ${CMAKE_CURRENT_SOURCE_DI
 target_sources(wheelset_server_core PRIVATE src/server_config.cpp src/tls_credentials.cpp)
 target_link_libraries(wheelset_server_core PUBLIC wheelset_job_runner SQLite::SQLite3 OpenSSL::Crypto)
 target_compile_definitions(wheelset_server_core PRIVATE WHEELSET_SERVER_VERSION="wheelset-server ${PROJECT_VERSION}")
+# The libraries the server reports (--version, GetModelInfo), in one place.
+target_sources(wheelset_server_core PRIVATE src/server_libraries.cpp)
 
 # The job workers (worker_session.hpp), one per running job, found next to wheelset-server.
 # Ipopt and Ceres apart (Debian's Ceres links GPL-2+ SuiteSparse, Debian's Ipopt is CPL/EPL):

@@ -130,6 +130,17 @@ add_test(NAME e2e.executable_libraries
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/e2e/executable_libraries.py ${CMAKE_BINARY_DIR}
                  ${WHEELSET_INSTALLED_PROGRAM_ARGS})
 set_tests_properties(e2e.executable_libraries PROPERTIES LABELS "e2e;licence" TIMEOUT 60)
+# `wheelset --version` and `wheelset-server --version`: the same version, git revision and model.
+add_test(NAME e2e.version_match
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/e2e/version_match.py $<TARGET_FILE:wheelset>
+                 $<TARGET_FILE:wheelset-server> $<TARGET_FILE:wheelset-optimise>)
+set_tests_properties(e2e.version_match PROPERTIES LABELS "e2e;version" TIMEOUT 60)
+# The model hash follows the sources (a small tree, one byte changed) and the build's is the one
+# `wheelset --version` names.
+add_test(NAME e2e.model_hash
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/e2e/model_hash.py ${CMAKE_COMMAND}
+                 ${PROJECT_SOURCE_DIR}/solver/model_hash.cmake ${CMAKE_BINARY_DIR}/solver/model_hash.cpp $<TARGET_FILE:wheelset>)
+set_tests_properties(e2e.model_hash PROPERTIES LABELS "e2e;version" TIMEOUT 60)
 # The users'-CI one-liner (scripts/ci_smoke.sh): pass and fail on a traction-RMS limit.
 add_test(NAME e2e.ci_smoke COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/e2e/ci_smoke.py ${CMAKE_BINARY_DIR})
 set_tests_properties(e2e.ci_smoke PROPERTIES LABELS "e2e;server" TIMEOUT 240)

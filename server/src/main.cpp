@@ -16,6 +16,7 @@
 #include "job_store.hpp"
 #include "log.hpp"
 #include "server_config.hpp"
+#include "server_libraries.hpp"
 #include "service.hpp"
 #include "users.hpp"
 #include "users_command.hpp"
@@ -177,9 +178,7 @@ int main(int argc, char** argv) {
       std::cout << kUsage;
       return 0;
     } else if (a == "--version") {
-      std::cout << wheelset::versionText("wheelset-server", {wheelset::proto::protobufLibrary(), wheelset::proto::grpcLibrary(),
-                                                             {"SQLite", sqlite3_libversion()},
-                                                             wheelset::optimiser::ceresLibrary()});
+      std::cout << wheelset::versionText("wheelset-server", wheelset::server::serverLibraries());  // as GetModelInfo
       return 0;
     } else if (a == "--listen") {
       if (!value(&listen) || listen.empty()) return usageError("--listen needs HOST:PORT");

@@ -12,6 +12,7 @@
 #include "result_chunks.hpp"
 #include "result_reader.hpp"
 #include "rpc_error.hpp"
+#include "server_libraries.hpp"
 #include "translate.hpp"
 #include "wheelset/case/version.hpp"
 #include "wheelset/numerics/numerical_error.hpp"
@@ -228,6 +229,10 @@ grpc::Status WheelsetService::GetModelInfo(grpc::ServerContext* ctx, const v1::G
     res->set_default_case_json(AnalysisCase{}.toJson().dump());
     res->set_server_version(WHEELSET_SERVER_VERSION);
     res->set_git_revision(gitRevision());
+    res->set_project_version(projectVersion());
+    // What `wheelset-server --version` lists: the solver's libraries and the server's own.
+    for (const auto& l : solverLibraries()) (*res->mutable_library_versions())[l.name] = l.version;
+    for (const auto& l : serverLibraries()) (*res->mutable_library_versions())[l.name] = l.version;
     auto* l = res->mutable_limits();
     l->set_max_call_cpu_seconds(options_.limits.call.max_cpu_seconds);
     l->set_max_job_cpu_seconds(options_.limits.job.max_cpu_seconds);

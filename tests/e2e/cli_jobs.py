@@ -5,9 +5,11 @@ printed as their commands print them.
 usage: cli_jobs.py WHEELSET WHEELSET_SERVER WHEELSET_JOB_WORKER WHEELSET_OPTIMISE_WORKER WHEELSET_MPI_STUDY
                    SOURCE_DIR PROTO_PYTHON_DIR
 
-- `--version` of every program alone exits 0 and names the project version (CMakeLists.txt), the
-  git revision, the model version and exactly the libraries the binary links (readelf NEEDED for
-  the shared ones, the symbol table for Ceres, which Debian ships static);
+- `--version` of every program (and of wheelset-optimise, the helper next to `wheelset`) alone exits
+  0 and names the project version (CMakeLists.txt), the git revision, the model version with its
+  source hash and exactly the libraries the binary links (readelf NEEDED for the shared ones, the
+  symbol table for Ceres, which Debian ships static); GetModelInfo's project version and libraries
+  are the server's --version ones;
 - `wheelset outputs [--json]`: every output GetModelInfo lists, with its unit and cost class;
 - over a real server on loopback: `job watch` / `job get` of a study print the JSON and write the
   study.csv that `wheelset study` prints and writes locally, of an analysis the text its command
@@ -64,8 +66,9 @@ def linked_libraries(binary):
 def check_versions():
     version = project_version()
     programs = {"wheelset": CLI, "wheelset-server": SERVER, "wheelset-job-worker": JOB_WORKER,
-                "wheelset-optimise-worker": OPTIMISE_WORKER, "wheelset-mpi-study": MPI_STUDY}
-    revisions = {}
+                "wheelset-optimise-worker": OPTIMISE_WORKER, "wheelset-mpi-study": MPI_STUDY,
+                "wheelset-optimise": os.path.join(os.path.dirname(CLI), "wheelset-optimise")}  # wheelset's helper
+    revisions, libraries = {}, {}
     for name, binary in programs.items():
         r = run(binary, "--version")
         lines = r.stdout.splitlines()
@@ -79,14 +82,16 @@ def check_versions():
               (revision == "unknown" or re.fullmatch(r"[\w.\-]+", revision) is not None),
               f"{name} --version: a git revision ({lines[1]})")
         revisions[name] = revision
-        check(lines[2] == f"model: wheelset-solver {version}", f"{name} --version: the model version ({lines[2]})")
+        check(re.fullmatch(rf"model: wheelset-solver {re.escape(version)}\+[0-9a-f]{{12}}", lines[2]) is not None,
+              f"{name} --version: the model version and its hash ({lines[2]})")
+        libraries[name] = dict(lib.rsplit(" ", 1) for lib in lines[3].removeprefix("libraries: ").split(", "))
         listed = {re.sub(r" [0-9][0-9.]*$", "", lib) for lib in lines[3].removeprefix("libraries: ").split(", ")}
         expected = linked_libraries(binary)
         check(listed == expected, f"{name} --version: exactly the libraries it links ({sorted(listed)}, "
                                   f"linked {sorted(expected)})")
     # (Binaries relinked after different configures of one build tree may name different
     # revisions: each names the one it was built from.)
-    return version, revisions.get("wheelset-server")
+    return version, revisions.get("wheelset-server"), libraries.get("wheelset-server")
 
 
 def check_outputs(stub):
@@ -227,7 +232,7 @@ def check_jobs(tmp, address):
 
 def main():
     started = time.monotonic()
-    version, revision = check_versions()
+    version, revision, server_libraries = check_versions()
     tmp = tempfile.mkdtemp(prefix="wheelset_cli_jobs_")
     proc, port = start_server([SERVER, "--listen", "127.0.0.1:0", "--store", os.path.join(tmp, "jobs.db")],
                               os.path.join(tmp, "server.log"), STARTUP_TIMEOUT_S)
@@ -238,6 +243,9 @@ def main():
             info = check_outputs(stub)
             check(info.server_version == f"wheelset-server {version}" and info.git_revision == revision,
                   f"GetModelInfo: server version and git revision ({info.server_version}, {info.git_revision})")
+            check(info.project_version == version and dict(info.library_versions) == server_libraries,
+                  f"GetModelInfo: project version and libraries as `wheelset-server --version` "
+                  f"({info.project_version}, {dict(info.library_versions)}, --version {server_libraries})")
         check_jobs(tmp, address)
     finally:
         proc.send_signal(signal.SIGTERM)

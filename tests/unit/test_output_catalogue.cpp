@@ -10,6 +10,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <limits>
+#include <regex>
 #include <sstream>
 
 #include "wheelset/case/analyses.hpp"
@@ -97,7 +98,10 @@ TEST(Version, TextNamesProgramProjectGitModelAndLibraries) {
   EXPECT_EQ(t.rfind("wheelset-test " + projectVersion() + "\n", 0), 0u) << t;
   EXPECT_FALSE(gitRevision().empty());
   EXPECT_NE(t.find("git revision: " + gitRevision() + "\n"), std::string::npos) << t;
-  EXPECT_EQ(modelVersion(), "wheelset-solver " + projectVersion());
+  // The model hash (solver/model_hash.cmake): 12 lower-case hex digits after the project version.
+  EXPECT_TRUE(std::regex_match(modelVersion(), std::regex("wheelset-solver " + std::regex_replace(
+                                                   projectVersion(), std::regex("\\."), "\\.") + "\\+[0-9a-f]{12}")))
+      << modelVersion();
   EXPECT_NE(t.find("model: " + modelVersion() + "\n"), std::string::npos) << t;
   // Eigen 3.4 and nlohmann-json 3 (ENGINEERING.md's stack), then the program's own, in order.
   EXPECT_NE(t.find("libraries: Eigen 3.4."), std::string::npos) << t;

@@ -122,6 +122,7 @@ class Client:
     def model_info(self):
         r = self._call("GetModelInfo", pb.GetModelInfoRequest())
         return {"model_version": r.model_version, "server_version": r.server_version, "git_revision": r.git_revision,
+                "project_version": r.project_version, "library_versions": dict(r.library_versions),
                 "outputs": {o.name: {"unit": o.unit, "meaning": o.meaning, "cost": o.cost} for o in r.outputs},
                 "numeric_case_fields": list(r.numeric_case_fields), "default_case_json": r.default_case_json}
 

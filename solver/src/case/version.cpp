@@ -7,6 +7,17 @@
 
 namespace wheelset {
 
+namespace detail {
+// SHA-256 (hex) of the model's sources and data, generated at build time (solver/model_hash.cmake).
+const char* modelSourceHash();
+}  // namespace detail
+
+namespace {
+// Hex digits of the model hash in modelVersion(): 48 bits, so that two models agree by chance
+// with probability 2^-48 per pair, while the version stays short enough to read.
+constexpr std::size_t kModelHashDigits = 12;
+}  // namespace
+
 const std::string& projectVersion() {
   static const std::string v = WHEELSET_PROJECT_VERSION;
   return v;
@@ -18,7 +29,8 @@ const std::string& gitRevision() {
 }
 
 const std::string& modelVersion() {
-  static const std::string v = "wheelset-solver " + projectVersion();
+  static const std::string v =
+      "wheelset-solver " + projectVersion() + "+" + std::string(detail::modelSourceHash()).substr(0, kModelHashDigits);
   return v;
 }
 

@@ -10,13 +10,15 @@
 
 namespace wheelset {
 
-/// The project's version, e.g. "0.1.0".
+/// The project's version, e.g. "0.2.0".
 const std::string& projectVersion();
-/// `git describe --always --dirty` of the source when the build was configured; "unknown" when
+/// `git describe --always --dirty` of the source when the program was built; "unknown" when
 /// the source had no .git (a tarball) or git failed.
 const std::string& gitRevision();
-/// The model's version, "wheelset-solver <project version>": bump the project version when the
-/// physics changes, so that cached evaluations of the old model are not reused.
+/// The model's version, "wheelset-solver <project version>+<first 12 hex digits of the model hash>":
+/// the hash is SHA-256 over every file of the solver's sources and embedded data at build time
+/// (solver/model_hash.cmake), so that any change to the model changes it and cached evaluations
+/// of the old model are never reused.
 const std::string& modelVersion();
 
 /// A library a program links and the version it was built against.
