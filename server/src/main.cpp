@@ -265,6 +265,10 @@ int main(int argc, char** argv) {
            {"retain_days", static_cast<double>(store_options.retain_ms) / StoreOptions::kDayMs},
            {"max_store_mb", store_options.max_store_bytes / StoreOptions::kMiB},
            {"max_cache_entries", store_options.cache_entries}, {"max_pages", store_options.max_pages}});
+  // A store without users is an open server (every caller an admin): on loopback only, unless told.
+  if (!isLoopback(listen) && !insecure && UserTable(store_path).empty())
+    return usageError("--listen " + listen + " is beyond loopback and the store has no users, so every caller would " +
+                      "be an admin: add one with 'wheelset-server users add', or give --insecure");
   const ServerLimits limits = ServerLimits::fromFlags(call_seconds, job_seconds, request_memory_mb, job_result_mb);
   job_options.limits = limits;
   JobManager jobs(*store, job_options);

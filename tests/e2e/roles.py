@@ -7,9 +7,10 @@ usage: roles.py WHEELSET_SERVER WHEELSET PYTHON_STUBS_DIR
 submitters and an admin: each role against EVERY RPC of wheelset.v1.WheelsetService (from the
 proto's descriptor, so a new RPC is covered): an allowed call succeeds or fails for another
 reason (NOT_FOUND, INVALID_ARGUMENT: cheap requests), a forbidden one is PERMISSION_DENIED naming
-the user, the role and the call. Jobs record their owner (Start*, RerunJob; GetJob, ListJobs); a
-submitter cannot cancel another submitter's job, but its own, and the admin anyone's; no token or
-a wrong one is UNAUTHENTICATED; a user revoked while the server runs is refused from its next
+the user, the role and the call. A store without users beyond loopback is refused (unless
+--insecure), one with users serves there over TLS. Jobs record their owner (Start*, RerunJob;
+GetJob, ListJobs); a submitter cannot cancel another submitter's job, but its own, and the admin
+anyone's; no token or a wrong one is UNAUTHENTICATED; a user revoked while the server runs is refused from its next
 call, and one added is accepted. The CLI with --token-file (and without, and with a missing file),
 and the Python client with token_file=.
 """
@@ -27,6 +28,7 @@ from wheelset.v1 import wheelset_pb2 as pb  # noqa: E402
 from wheelset.v1 import wheelset_pb2_grpc as pb_grpc  # noqa: E402
 
 from rpc_checks import check, expect_code, finish, start_server, stop_server  # noqa: E402
+from tls_certs import CA  # noqa: E402
 
 STARTUP_TIMEOUT_S = 10.0   # the server logs its port
 RPC_TIMEOUT_S = 20.0       # a quick call (every request here is cheap or refused before any work)
@@ -112,6 +114,19 @@ def main():
     a = users("add", "printed", "--role", "viewer", "--store", store)
     check(a.returncode == 0 and a.stdout.strip().startswith("wst_") and len(a.stdout.strip()) == 68,
           "users add without --token-out prints the token on stdout")
+
+    # Beyond loopback (with TLS): a store without users (an open server: every caller an admin) is
+    # refused unless --insecure; the store with users serves.
+    ca = CA(work, "ca")
+    cert, key = ca.issue("server", "localhost")
+    tls = ["--listen", "0.0.0.0:0", "--tls-cert", cert, "--tls-key", key]
+    p = subprocess.run([SERVER, "--store", os.path.join(work, "open.db"), *tls], capture_output=True, text=True,
+                       timeout=COMMAND_TIMEOUT_S)
+    check(p.returncode == 2 and "no users" in p.stderr and "--insecure" in p.stderr,
+          f"an open store beyond loopback: refused, exit 2 naming the rule ({p.returncode}: {p.stderr.splitlines()[:1]})")
+    tproc, _ = start_server([SERVER, "--store", store, *tls], log, STARTUP_TIMEOUT_S)
+    stop_server(tproc, SHUTDOWN_TIMEOUT_S)
+    check(tproc.returncode == 0, "the store with users beyond loopback over TLS: serves")
 
     proc, port = start_server([SERVER, "--listen", "127.0.0.1:0", "--store", store, "--workers", "1", "--queue", "4"],
                               log, STARTUP_TIMEOUT_S)
