@@ -231,7 +231,7 @@ def main():
     # The Python client: token_file=, $WHEELSET_TOKEN_FILE, an empty file.
     os.environ["WHEELSET_PROTO_PYTHON"] = STUBS
     sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "clients", "python"))
-    from wheelset_client import Client, ServerError  # noqa: E402
+    from wheelset_client import Client, ServerError, local_server  # noqa: E402
     os.environ.pop("WHEELSET_TOKEN_FILE", None)
     with Client(address, token_file=vera) as pc:
         owners = {j["job_id"]: j["owner"] for j in pc.list_jobs()}
@@ -253,6 +253,16 @@ def main():
         check(False, "Python Client(token_file=<empty file>) refused")
     except ValueError as e:
         check(empty in str(e), f"Python Client(token_file=<empty file>): ValueError naming it ({e})")
+
+    # local_server(role=...): a store with one user, its client through that user's token file.
+    with local_server(binary=SERVER, workers=1, role="viewer") as srv:
+        check(srv.client.list_jobs() == [] and os.path.exists(srv.token_file),
+              "local_server(role='viewer'): its client lists jobs with the user's token file")
+        try:
+            srv.client.start_job("forced", case={"line_spacing_hz": 0.5})
+            check(False, "local_server(role='viewer'): start_job refused")
+        except ServerError as e:
+            check(e.code == "PERMISSION_DENIED", f"local_server(role='viewer'): start_job PERMISSION_DENIED ({e.code})")
 
     with open(log) as f:
         rpc_users = [ln for ln in f if '"event":"rpc"' in ln and '"user":"ada"' in ln]
