@@ -14,7 +14,9 @@
 // (mayCancel); admin alone deletes.
 //
 // Every call is looked up afresh, so a user added or revoked with `wheelset-server users` counts
-// from the next call; a WatchJob or GetJobResult stream that is already open runs to its end.
+// from the next call; a WatchJob stream looks its caller up again at every poll (250 ms) and ends
+// UNAUTHENTICATED once revoked; a GetJobResult stream already open runs to its end (bounded by
+// the result's size).
 
 #include <grpcpp/server_context.h>
 

@@ -325,6 +325,8 @@ grpc::Status WheelsetService::WatchJob(grpc::ServerContext* ctx, const v1::Watch
     int sent = 0;
     for (;;) {
       if (ctx->IsCancelled()) throw RpcError(grpc::StatusCode::CANCELLED, "the watcher went away");
+      // Looked up again at every poll: a watcher whose user is revoked stops within kWatchPoll.
+      (void)authenticate(users_, credentialsOf(*ctx));
       if (draining_ || jobs_.stopping())
         throw RpcError(grpc::StatusCode::UNAVAILABLE,
                        "the server is shutting down; reconnect and resume after sequence " + std::to_string(after));

@@ -35,6 +35,9 @@ RPC_TIMEOUT_S = 20.0       # a quick call (every request here is cheap or refuse
 COMMAND_TIMEOUT_S = 30.0   # a users or CLI command
 SHUTDOWN_TIMEOUT_S = 15.0  # SIGTERM to exit
 TOTAL_BUDGET_S = 40.0      # the brief's bound for this test
+# A revoked watcher's stream ends at the server's next poll (250 ms, WheelsetService::kWatchPoll),
+# plus the users command's own start-up and a loaded machine's scheduling.
+REVOKED_WATCH_END_S = 2.0
 MISSING_JOB = "job-0000000000000000"
 ROLE_ORDER = ["viewer", "submitter", "admin"]
 # Requests that are refused before any work (or find nothing), so that every role can try each.
@@ -199,8 +202,20 @@ def main():
     check("revoked" in details, f"... saying so ({details})")
     late = os.path.join(work, "late.token")
     users("add", "late", "--role", "viewer", "--store", store, "--token-out", late)
-    stub.GetModelInfo(info, timeout=RPC_TIMEOUT_S, metadata=(("authorization", "Bearer " + open(late).read().strip()),))
+    late_md = (("authorization", "Bearer " + open(late).read().strip()),)
+    stub.GetModelInfo(info, timeout=RPC_TIMEOUT_S, metadata=late_md)
     check(True, "a user added while the server runs: accepted at once")
+    # A watcher revoked while it watches: its stream ends UNAUTHENTICATED within a poll or two.
+    watched = stub.StartForced(long_forced, timeout=RPC_TIMEOUT_S, metadata=auth["sam"]).job
+    stream = stub.WatchJob(pb.WatchJobRequest(job_id=watched.job_id), timeout=RPC_TIMEOUT_S, metadata=late_md)
+    next(stream)  # the stream is open
+    t_revoke = time.monotonic()
+    users("revoke", "late", "--store", store)
+    code, details = code_of(lambda: [e for e in stream])
+    ended_s = time.monotonic() - t_revoke
+    check(code == grpc.StatusCode.UNAUTHENTICATED and ended_s < REVOKED_WATCH_END_S,
+          f"a watcher revoked mid-stream: UNAUTHENTICATED in {ended_s:.2f} s ({code.name}: {details[:80]})")
+    stub.CancelJob(pb.CancelJobRequest(job_id=watched.job_id), timeout=RPC_TIMEOUT_S, metadata=auth["sam"])
 
     # The CLI: --token-file, $WHEELSET_TOKEN_FILE, none, a missing file.
     env = {k: v for k, v in os.environ.items() if k != "WHEELSET_TOKEN_FILE"}
