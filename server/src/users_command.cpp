@@ -44,8 +44,8 @@ const char* kUsersUsage =
     "    --role ROLE     viewer, submitter or admin\n"
     "    --token-out FILE  write the token to FILE (created with mode 0600) instead of stdout\n"
     "  list              name, role, created and revoked times (UTC); never a token or its hash\n"
-    "  revoke NAME       the token stops working from the server's next call (a stream already open\n"
-    "                    runs to its end)\n"
+    "  revoke NAME       the token stops working from the server's next call; a WatchJob stream ends\n"
+    "                    within 250 ms (a GetJobResult stream already open runs to its end)\n"
     "  --store FILE      the server's job store (`add` creates it when absent). A running server may\n"
     "                    hold it: these commands do not need the server's lock\n"
     "  --help            this text\n";
