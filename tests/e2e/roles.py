@@ -11,8 +11,8 @@ the user, the role and the call. A store without users beyond loopback is refuse
 --insecure), one with users serves there over TLS; under mutual TLS the certificate's common name
 is the user (with another user's token: UNAUTHENTICATED). Jobs record their owner (Start*, RerunJob;
 GetJob, ListJobs); a submitter cannot cancel another submitter's job, but its own, and the admin
-anyone's; no token or a wrong one is UNAUTHENTICATED; a user revoked while the server runs is refused from its next
-call, and one added is accepted. The CLI with --token-file (and without, and with a missing file),
+anyone's; no token or a wrong one is UNAUTHENTICATED; a user revoked while the server runs is
+refused from its next call (a watcher within a poll), and one added is accepted. The CLI with --token-file (and without, and with a missing file),
 and the Python client with token_file=.
 """
 import os
@@ -139,24 +139,24 @@ def main():
     with open(ca.cert, "rb") as f:
         root = f.read()
 
-    def mtls_code(cn, token, call="GetModelInfo"):
+    def mtls_code(cn, token, rpc):
         c_cert, c_key = ca.issue("client-" + cn, cn, client=True)
         creds = grpc.ssl_channel_credentials(root_certificates=root, private_key=open(c_key, "rb").read(),
                                              certificate_chain=open(c_cert, "rb").read())
         with grpc.secure_channel(f"127.0.0.1:{mport}", creds) as ch:
             s = pb_grpc.WheelsetServiceStub(ch)
             md = (("authorization", "Bearer " + tokens[token]),) if token else ()
-            request = pb.GetModelInfoRequest() if call == "GetModelInfo" else CHEAP_REQUESTS[call]
-            return code_of(lambda: getattr(s, call)(request, timeout=RPC_TIMEOUT_S, metadata=md))
+            request = pb.GetModelInfoRequest() if rpc == "GetModelInfo" else CHEAP_REQUESTS[rpc]
+            return code_of(lambda: getattr(s, rpc)(request, timeout=RPC_TIMEOUT_S, metadata=md))
 
-    for cn, token, call, want, what in [
+    for cn, token, rpc, want, what in [
             ("sam", None, "GetModelInfo", grpc.StatusCode.OK, "sam's certificate alone"),
             ("sam", "sam", "GetModelInfo", grpc.StatusCode.OK, "sam's certificate and sam's token"),
             ("sam", "ada", "GetModelInfo", grpc.StatusCode.UNAUTHENTICATED, "sam's certificate with ada's token"),
             ("nobody", None, "GetModelInfo", grpc.StatusCode.UNAUTHENTICATED, "a certificate naming no user"),
             ("nobody", "vera", "GetModelInfo", grpc.StatusCode.OK, "a certificate naming no user, vera's token"),
             ("vera", None, "StartForced", grpc.StatusCode.PERMISSION_DENIED, "vera's certificate (a viewer) starting a job")]:
-        code, details = mtls_code(cn, token, call)
+        code, details = mtls_code(cn, token, rpc)
         check(code == want, f"mTLS: {what}: {want.name} ({code.name}: {details[:100]})")
     stop_server(mproc, SHUTDOWN_TIMEOUT_S)
 
