@@ -42,7 +42,7 @@ add_subdirectory(optimiser)
 add_subdirectory(proto)
 add_subdirectory(server)
 add_subdirectory(clients)
-add_subdirectory(licensing)  # the third-party licence texts of the programs above
+add_subdirectory(server/packaging/licensing)  # the third-party licence texts of the programs above
 include(server/packaging/install.cmake)  # install rules and the .deb (CPack): after the programs
 add_subdirectory(tests)
 add_subdirectory(tests/fuzz)

@@ -223,7 +223,8 @@ int runHopfContinuation(const Args& a, const AnalysisCase& c, const std::string&
 
 int runHopf(const std::vector<std::string>& argv) {
   auto opts = driveOptionNames();
-  opts.insert({"parameter", "degrees", "duration", "perturbation", "threads", "server", "token-file", "method", "points"});
+  opts.insert({"parameter", "degrees", "duration", "perturbation", "threads", "method", "points"});
+  for (const auto& o : remoteOptionNames()) opts.insert(o);
   const Args a(argv, opts, driveFlagNames());
   const std::string method = a.text("method", "sweep");
   if (method != "sweep" && method != "continuation")

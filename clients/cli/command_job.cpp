@@ -153,7 +153,9 @@ int runJob(const std::vector<std::string>& argv) {
     throw ValidationError("job", "'" + verb + "'", kVerbs);
   const std::string id = verb == "list" ? "" : requireId(argv, verb.c_str());
   const std::vector<std::string> rest(argv.begin() + (verb == "list" ? 1 : 2), argv.end());
-  const Args a(rest, {"server", "token-file", "state", "page-size", "out-dir"}, {"json"});
+  std::set<std::string> names = remoteOptionNames();
+  names.insert({"state", "page-size", "out-dir"});
+  const Args a(rest, names, {"json"});
   if (!a.has("server")) throw ValidationError("--server", "(missing)", "job commands need --server HOST:PORT");
   for (const char* o : {"state", "page-size"})
     if (verb != "list" && a.has(o))

@@ -48,7 +48,8 @@ optimiser::DesignResult optimiseOnServer(const Args& a, const optimiser::DesignP
 int runOptimise(const std::vector<std::string>& argv) {
   std::set<std::string> opts = caseOptionNames();
   opts.insert({"variable", "objective", "scenario", "aggregate", "constraint", "starts", "seed-starts", "threads",
-               "max-iterations", "tolerance", "pads", "out", "server", "token-file"});
+               "max-iterations", "tolerance", "pads", "out"});
+  for (const auto& o : remoteOptionNames()) opts.insert(o);
   std::set<std::string> flags = caseFlagNames();
   flags.insert("no-time-check");
   const Args a(argv, opts, flags, {"variable", "scenario", "constraint"});

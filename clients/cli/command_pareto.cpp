@@ -50,7 +50,8 @@ optimiser::ParetoResult paretoOnServer(const Args& a, const optimiser::ParetoSpe
 int runPareto(const std::vector<std::string>& argv) {
   std::set<std::string> opts = caseOptionNames();
   opts.insert({"variable", "objective", "versus", "points", "constraint", "threads", "max-iterations", "tolerance",
-               "out-dir", "server", "token-file"});
+               "out-dir"});
+  for (const auto& o : remoteOptionNames()) opts.insert(o);
   const Args a(argv, opts, caseFlagNames(), {"variable", "constraint"});
   const AnalysisCase base = caseFromArgs(a, OperatingPointKind::kAdhesionLimit);
   optimiser::ParetoSpec spec;

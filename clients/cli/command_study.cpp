@@ -46,7 +46,7 @@ void printStudy(const Args& a, const optimiser::StudySpec& s, const optimiser::S
 
 int runStudy(const std::vector<std::string>& argv) {
   std::set<std::string> options = studyOptionNames();
-  options.insert({"server", "token-file"});
+  for (const auto& o : remoteOptionNames()) options.insert(o);
   const Args a(argv, options, studyFlagNames(), {"variable"});
   const optimiser::StudySpec s = studySpecFromArgs(a);
   ProgressLine line("study");

@@ -7,7 +7,8 @@ usage: installed_package.py build BUILD_DIR OUT_DIR   CPack's .deb of BUILD_DIR 
        installed_package.py fields OUT_DIR            dpkg-deb --info / --contents, the unit
                                                       (systemd-analyze verify and security), lintian
        installed_package.py dpkg OUT_DIR              as root: dpkg -i, the installed server started
-                                                      by hand, dpkg -r and purge
+                                                      by hand, then shared with TLS and users (issue
+                                                      19's acceptance), dpkg -r and purge
 
 Exit 77 (ctest's SKIP_RETURN_CODE) with the reason when a tool is missing or the machine is not one
 to install on (not root, a wheelset package already installed). The steps are functions so that
@@ -24,7 +25,8 @@ import time
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import installed_checks  # noqa: E402
-from rpc_checks import check, failures  # noqa: E402
+import tls_certs  # noqa: E402
+from rpc_checks import check, failures, start_server, stop_server  # noqa: E402
 
 SKIP = 77
 PACKAGE = "wheelset"
@@ -34,6 +36,8 @@ CPACK_TIMEOUT_S = 180.0   # strip and compress ~100 MB of programs
 DPKG_TIMEOUT_S = 120.0    # dpkg -i / -r / -P, a wait for the dpkg lock included
 TOOL_TIMEOUT_S = 120.0    # dpkg-deb, systemd-analyze, lintian
 DPKG_LOCK_RETRY_S = 2.0   # another apt or dpkg run holds the lock: try again after this
+SMOKE_TIMEOUT_S = 120.0   # the CI one-liner: one linearised forced response through the server
+REPO = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 # The unit's `systemd-analyze security` exposure (0 = fully sandboxed, 10 = not at all): 1.4 when
 # written (README, Install and package); a change that loosens the sandbox beyond this fails.
 MAX_EXPOSURE = 1.5
@@ -205,6 +209,64 @@ def installed(work):
                                           "/usr/libexec/wheelset", work, extra=["--config", CONFFILE])
 
 
+def shared_server(work):
+    """Issue 19's acceptance on the installed package: the installed server shared beyond loopback
+    (0.0.0.0) with a TLS certificate and users in its store; the CI one-liner
+    (scripts/ci_smoke.sh --server) passes with a submitter's token over TLS; a viewer's token cannot
+    start a job; a plain-text connection is refused."""
+    ca = tls_certs.CA(work, "acceptance-ca")
+    cert, key = ca.issue("server", "localhost")
+    store = os.path.join(work, "shared.sqlite")
+    tokens = {}
+    for user, role in (("sam", "submitter"), ("vera", "viewer")):
+        tokens[role] = os.path.join(work, role + ".token")
+        p = run(["/usr/bin/wheelset-server", "users", "add", user, "--role", role, "--store", store,
+                 "--token-out", tokens[role]])
+        check(p.returncode == 0 and "wst_" not in p.stdout,
+              f"users add {user} --role {role} --token-out: exit 0, no token printed ({p.returncode}: {p.stderr[-300:]})")
+    log = os.path.join(work, "shared.log")
+    os.environ.pop("WHEELSET_WORKER_DIR", None)  # the installed workers, found by the server itself
+    proc, port = start_server(["/usr/bin/wheelset-server", "--config", CONFFILE, "--listen", "0.0.0.0:0",
+                               "--store", store, "--tls-cert", cert, "--tls-key", key], log,
+                              installed_checks.STARTUP_TIMEOUT_S)
+    address = f"127.0.0.1:{port}"
+    try:
+        # The CI one-liner with the installed `wheelset` (no build tree: WHEELSET_BUILD_DIR is empty).
+        env = dict(os.environ, WHEELSET_BUILD_DIR=os.path.join(work, "no-build"))
+        p = run([os.path.join(REPO, "scripts", "ci_smoke.sh"), "--server", address, "--tls-ca", ca.cert,
+                 "--token-file", tokens["submitter"], "--out-dir", os.path.join(work, "smoke")],
+                timeout=SMOKE_TIMEOUT_S, env=env, cwd=work)
+        check(p.returncode == 0 and ": pass" in p.stdout,
+              f"ci_smoke.sh --server over TLS with a submitter's token: pass ({p.returncode}: {p.stdout.strip()} "
+              f"{p.stderr.strip()[-300:]})")
+        tls = ["--server", address, "--tls-ca", ca.cert]
+        study = ["job", "start", "study", "--variable", "guidance_stiffness_n_m=1e7:4e7:2", *tls]
+        p = run(["/usr/bin/wheelset", *study, "--token-file", tokens["viewer"]], timeout=SMOKE_TIMEOUT_S)
+        check(p.returncode == 2 and "'vera' (role viewer) may not call StartStudy" in p.stderr,
+              f"a viewer's token cannot start a job: exit 2, naming the user, role and call ({p.returncode}: "
+              f"{p.stderr.strip()[-300:]})")
+        p = run(["/usr/bin/wheelset", *study, "--token-file", tokens["submitter"]], timeout=SMOKE_TIMEOUT_S)
+        job_id = p.stdout.strip()
+        check(p.returncode == 0 and job_id != "", f"the submitter starts a study job ({p.returncode}: {job_id} "
+              f"{p.stderr.strip()[-300:]})")
+        p = run(["/usr/bin/wheelset", "job", "list", *tls, "--token-file", tokens["viewer"]], timeout=SMOKE_TIMEOUT_S)
+        check(p.returncode == 0 and job_id in p.stdout and "owner sam" in p.stdout,
+              f"the viewer lists the jobs: the study, owned by sam ({p.returncode}: {p.stdout.strip()[-300:]})")
+        p = run(["/usr/bin/wheelset", "job", "cancel", job_id, *tls, "--token-file", tokens["viewer"]],
+                timeout=SMOKE_TIMEOUT_S)
+        check(p.returncode == 2 and "may not call CancelJob" in p.stderr,
+              f"nor cancel it ({p.returncode}: {p.stderr.strip()[-300:]})")
+        p = run(["/usr/bin/wheelset", "receptance", "--model", "bending", "--points", "20", "--server", address,
+                 "--token-file", tokens["submitter"]], timeout=SMOKE_TIMEOUT_S)
+        check(p.returncode == 4, f"a plain-text connection is refused: exit 4 ({p.returncode}: {p.stderr.strip()[-300:]})")
+    finally:
+        stop_server(proc, installed_checks.SHUTDOWN_TIMEOUT_S)
+    check(proc.returncode == 0, f"the shared server exits 0 on SIGTERM ({proc.returncode})")
+    if failures:
+        with open(log) as f:
+            sys.stderr.write("the shared server's log (end):\n" + f.read()[-3000:])
+
+
 def install_and_remove(out_dir):
     need("dpkg", "dpkg-query", "systemd-analyze")
     if os.geteuid() != 0:
@@ -219,6 +281,7 @@ def install_and_remove(out_dir):
         check(p.returncode == 0, f"dpkg -i {os.path.basename(deb)} ({p.stderr.strip()[-800:]})")
         if p.returncode == 0:
             installed(work)
+            shared_server(work)
     finally:
         r = dpkg("-r", PACKAGE)
         check(r.returncode == 0 and "warning" not in r.stderr,

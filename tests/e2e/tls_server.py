@@ -128,6 +128,14 @@ p = cli(address)
 check(p.returncode == 4 and "--tls-ca" in p.stderr, f"a plaintext CLI is refused, pointed to --tls-ca ({p.returncode}: "
       f"{p.stderr.strip()[-300:]})")
 check(python_call(address) == "UNAVAILABLE", "a plaintext Python client is refused")
+# Every command with a --server route takes the TLS options (each declared its remote options once).
+for command in (["params"], ["forced", "--pads", "elastic"], ["hopf"], ["bifurcation"], ["optimise"], ["pareto"],
+                ["study", "--variable", "guidance_stiffness_n_m=1e7:4e7:2"], ["identify"], ["calibrate"], ["compare"],
+                ["campbell"], ["start-up"], ["motor"], ["job", "list"], ["job", "get", "x"], ["job", "start", "study"]):
+    p = subprocess.run([CLI, *command, "--server", "127.0.0.1:1", "--tls-ca", ca.cert, "--tls-server-name", "localhost"],
+                       capture_output=True, text=True, timeout=COMMAND_TIMEOUT_S)
+    check("option = '--tls" not in p.stderr, f"wheelset {' '.join(command)} takes --tls-ca and --tls-server-name "
+          f"({p.returncode}: {p.stderr.strip()[-200:]})")
 check_cli_refused(address, ["--tls-ca", other.cert], "a CLI trusting another CA")
 check(python_call(address, tls_ca=other.cert) == "UNAVAILABLE", "a Python client trusting another CA is refused")
 check_cli_refused(address, ["--tls-ca", ca.cert, "--tls-server-name", "elsewhere.example"],
