@@ -38,7 +38,7 @@ TOOL_TIMEOUT_S = 120.0    # dpkg-deb, systemd-analyze, lintian
 DPKG_LOCK_RETRY_S = 2.0   # another apt or dpkg run holds the lock: try again after this
 SMOKE_TIMEOUT_S = 120.0   # the CI one-liner: one linearised forced response through the server
 REPO = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
-# The unit's `systemd-analyze security` exposure (0 = fully sandboxed, 10 = not at all): 1.4 when
+# The unit's `systemd-analyze security` exposure (0 = fully sandboxed, 10 = not at all): 1.2 when
 # written (README, Install and package); a change that loosens the sandbox beyond this fails.
 MAX_EXPOSURE = 1.5
 # What the package must hold (dpkg-deb --contents), beside the unit and the conffile.
