@@ -39,7 +39,9 @@ foreach(program wheelset wheelset-server wheelset-mpi-study ${WHEELSET_HELPER_PR
   target_link_options(${program} PRIVATE -Wl,-z,relro -Wl,-z,now)
 endforeach()
 # The health probe of the container's HEALTHCHECK and the package test (Python, installed client).
-install(PROGRAMS ${WHEELSET_PACKAGING_DIR}/wheelset-health-probe DESTINATION ${CMAKE_INSTALL_LIBEXECDIR}/wheelset)
+# Configured with the project's version (its --version).
+configure_file(${WHEELSET_PACKAGING_DIR}/wheelset-health-probe ${PROJECT_BINARY_DIR}/packaging/wheelset-health-probe @ONLY)
+install(PROGRAMS ${PROJECT_BINARY_DIR}/packaging/wheelset-health-probe DESTINATION ${CMAKE_INSTALL_LIBEXECDIR}/wheelset)
 
 # The Python client, its generated stubs inside it (wheelset_client/_stubs.py looks there first),
 # so that the package adds no top-level `wheelset` or `grpc_health` module to dist-packages.

@@ -112,6 +112,13 @@ def check_health(probe, address, site_dir, connection=PLAINTEXT):
           f"wheelset-health-probe {address}: SERVING ({p.returncode}: {p.stdout.strip()} {p.stderr.strip()[-300:]})")
 
 
+def check_probe_version(probe, version):
+    """The installed probe's --version: the project's version, written in by the install."""
+    p = subprocess.run([probe, "--version"], capture_output=True, text=True, timeout=COMMAND_TIMEOUT_S)
+    check(p.returncode == 0 and p.stdout.strip() == f"wheelset-health-probe {version}",
+          f"wheelset-health-probe --version: 'wheelset-health-probe {version}' ({p.returncode}: {p.stdout.strip()})")
+
+
 def check_quick_call(cli, address, work, log, connection=PLAINTEXT):
     """One quick evaluation through the installed CLI's --server route, answered by the server."""
     out_dir = os.path.join(work, "receptance")
@@ -139,6 +146,7 @@ def check_running_server(bin_dir, probe, site_dir, worker_dir, work, extra=(), c
     """The installed server started by hand (its options `extra`, e.g. TLS): health, a quick call,
     a small job as the clients connect with `connection` (e.g. a submitter's token over TLS),
     SIGTERM."""
+    check_probe_version(probe, check_versions(bin_dir))
     proc, address, log = start_installed_server(os.path.join(bin_dir, "wheelset-server"), work, extra)
     try:
         check_health(probe, address, site_dir, connection)
