@@ -66,7 +66,8 @@ add_executable(wheelset
   command_identify.cpp
   identification_output.cpp
   command_calibrate.cpp
-  command_outputs.cpp)
+  command_outputs.cpp
+  command_server_info.cpp)
 # wheelset_request_translate: a job's stored request as the library's problem, to print the job's
 # result as its command does (job get|watch).
 target_link_libraries(wheelset PRIVATE wheelset_cli_frontend wheelset_optimiser wheelset_request_translate)

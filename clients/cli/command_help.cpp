@@ -505,6 +505,7 @@ std::string commandHelp(const std::string& command) {
                 "wheelset bifurcation --parameter coupling_damping_degree --from 0.1 --to 0 --creepage-ratio 2 --out-dir out")},
   };
   if (command == "outputs") return outputsUsage();
+  if (command == "server-info") return serverInfoUsage();
   const auto it = kHelp.find(command);
   if (it == kHelp.end()) return "no help for " + command + "\n";
   return it->second;

@@ -32,6 +32,8 @@ std::string identifyUsage();                              // `identify --help` t
 int runJob(const std::vector<std::string>& args);         // server jobs: start, watch, get, rerun, list, cancel
 int runOutputs(const std::vector<std::string>& args);     // every named output: unit, meaning, cost
 std::string outputsUsage();                               // `outputs --help` text
+int runServerInfo(const std::vector<std::string>& args);  // a server's versions and budgets beside this client's
+std::string serverInfoUsage();                            // `server-info --help` text
 int runCalibrate(const std::vector<std::string>& args);   // reference set fitted to the published figures
 std::string calibrateUsage();                             // `calibrate --help` text
 int runCompare(const std::vector<std::string>& args);     // every output of several cases side by side

@@ -72,6 +72,7 @@ const char* kUsage =
     "  job         jobs on a server: start KIND [options] | watch ID | get ID | rerun ID | list | cancel ID | delete ID\n"
     "              (--server HOST:PORT)\n"
     "  outputs     every named output with its unit, meaning and what it costs to compute\n"
+    "  server-info a server's version, model, libraries and work budgets beside this client's (--server)\n"
     "common options: --params FILE (default: embedded reference set), --wear new|half-worn|worn,\n"
     "                --crown-position M (from the end next to wheel 1), --json\n"
     "wheelset --version: the version, git revision, model version and libraries of this program\n";
@@ -107,6 +108,7 @@ int main(int argc, char** argv) {
       {"job", wheelset::cli::runJob},
       {"compare", wheelset::cli::runCompare},
       {"outputs", wheelset::cli::runOutputs},
+      {"server-info", wheelset::cli::runServerInfo},
   };
   if (argc >= 2 && std::string(argv[1]) == "--version") {
     std::cout << wheelset::versionText("wheelset", {wheelset::proto::protobufLibrary(), wheelset::proto::grpcLibrary(),

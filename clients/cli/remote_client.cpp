@@ -87,13 +87,27 @@ std::set<std::string> remoteOptionNames() {
   return names;
 }
 
+// A token is "wst_" + 64 hex digits; a first line longer than this is not one (and /dev/zero
+// or a binary file must not be read forever).
+constexpr std::size_t kMaxTokenLineBytes = 4096;
+
 std::string readTokenFile(const std::string& path) {
   std::FILE* f = std::fopen(path.c_str(), "r");
   if (!f)
     throw RemoteError(kExitInvalidInput, "--token-file '" + path + "' cannot be read: " + std::strerror(errno));
   std::string line;
-  for (int c; (c = std::fgetc(f)) != EOF && c != '\n';) line.push_back(static_cast<char>(c));
+  for (int c; (c = std::fgetc(f)) != EOF && c != '\n' && line.size() <= kMaxTokenLineBytes;)
+    line.push_back(static_cast<char>(c));
   std::fclose(f);
+  if (line.size() > kMaxTokenLineBytes)
+    throw RemoteError(kExitInvalidInput, "--token-file '" + path + "': its first line is longer than " +
+                                             std::to_string(kMaxTokenLineBytes) + " bytes, so it is no token");
+  // Metadata must be printable ASCII (gRPC aborts the process on anything else).
+  for (const char c : line)
+    if ((c < 0x20 || c > 0x7e) && c != '\t' && c != '\r')
+      throw RemoteError(kExitInvalidInput, "--token-file '" + path +
+                                               "': its first line holds a byte that is not printable ASCII; a token "
+                                               "is 'wst_' and 64 hex digits");
   const auto first = line.find_first_not_of(" \t\r");
   const auto last = line.find_last_not_of(" \t\r");
   line = first == std::string::npos ? "" : line.substr(first, last - first + 1);
@@ -307,6 +321,15 @@ v1::Job RemoteClient::cancelJob(const std::string& id) {
 
 v1::Job RemoteClient::rerunJob(const std::string& id) {
   return jobCall(&v1::WheelsetService::Stub::RerunJob, "RerunJob", id).job();
+}
+
+v1::GetModelInfoResponse RemoteClient::modelInfo() {
+  grpc::ClientContext ctx;
+  prepare(ctx, kControlCallDeadline_s);
+  v1::GetModelInfoResponse reply;
+  const grpc::Status s = stub_->GetModelInfo(&ctx, v1::GetModelInfoRequest(), &reply);
+  if (!s.ok()) fail(s, "GetModelInfo");
+  return reply;
 }
 
 v1::ListJobsResponse RemoteClient::listJobs(v1::JobState state, int page_size, const std::string& page_token) {

@@ -78,6 +78,8 @@ class RemoteClient {
   /// A new job with a finished job's stored request (RerunJob).
   v1::Job rerunJob(const std::string& id);
   v1::ListJobsResponse listJobs(v1::JobState state, int page_size, const std::string& page_token);
+  /// The server's versions, libraries, work limits and outputs (GetModelInfo).
+  v1::GetModelInfoResponse modelInfo();
   /// Streams the events after `after` to `on_event` until the job is final (reconnecting after a
   /// dropped stream), then returns the job. Throws RemoteError(3) when it failed or was cancelled
   /// and `fail_on_unsuccessful`.

@@ -2,6 +2,7 @@
 #include <grpcpp/ext/proto_server_reflection_plugin.h>
 #include <grpcpp/grpcpp.h>
 #include <grpcpp/health_check_service_interface.h>
+#include <arpa/inet.h>
 #include <sqlite3.h>
 
 #include <csignal>
@@ -42,7 +43,7 @@ constexpr const char* kServiceName = "wheelset.v1.WheelsetService";
 
 const char* kUsage =
     "usage: wheelset-server --store FILE [--listen HOST:PORT] [--workers N] [--queue N]\n"
-    "                       [--tls-cert FILE --tls-key FILE [--tls-client-ca FILE]] [--insecure]\n"
+    "                       [--tls-cert FILE --tls-key FILE [--tls-client-ca FILE]] [--insecure] [--open]\n"
     "       wheelset-server --config FILE [any option, overriding the file's]\n"
     "\n"
     "  --config FILE     read options from FILE: lines `name = value` or a bare `name` (a flag), name\n"
@@ -59,6 +60,8 @@ const char* kUsage =
     "                    PEM bundle (re-read as well); its subject common name names the user\n"
     "  --insecure        allow plaintext on an address beyond loopback (calls and tokens travel\n"
     "                    unencrypted: only on a network you trust)\n"
+    "  --open            allow a store without users on an address beyond loopback (every caller\n"
+    "                    is then an admin: add users with 'wheelset-server users add' instead)\n"
     "  --workers N       jobs run at once, each in a worker process (default 2)\n"
     "  --worker-dir DIR  where wheelset-job-worker and wheelset-optimise-worker are (default: this\n"
     "                    program's directory, else the installed ../libexec/wheelset beside it)\n"
@@ -99,7 +102,7 @@ const std::vector<OptionSpec> kOptions = {
     {"store"}, {"listen"}, {"workers"}, {"worker-dir"}, {"queue"}, {"threads"}, {"mpi-study"}, {"quick-slots"},
     {"max-watchers"}, {"max-call-seconds"}, {"max-job-seconds"}, {"max-request-memory-mb"}, {"max-job-result-mb"},
     {"retain-days"}, {"max-store-mb"}, {"cache-entries"}, {"store-max-pages"}, {"tls-cert"}, {"tls-key"},
-    {"tls-client-ca"}, {"insecure", false}};
+    {"tls-client-ca"}, {"insecure", false}, {"open", false}};
 
 int usageError(const std::string& message) {
   std::cerr << "wheelset-server: " << message << "\n\n" << kUsage;
@@ -135,9 +138,16 @@ bool parseNumber(const std::string& text, double lo, double hi, double* out) {
   }
 }
 
+// Loopback: a literal 127.x.y.z (not a host name that merely starts with "127."), localhost,
+// [::1], or a Unix socket; anything else, a name gRPC would resolve included, is beyond loopback.
 bool isLoopback(const std::string& address) {
-  return address.rfind("127.", 0) == 0 || address.rfind("localhost:", 0) == 0 || address.rfind("[::1]:", 0) == 0 ||
-         address.rfind("unix:", 0) == 0;
+  if (address.rfind("unix:", 0) == 0) return true;
+  const auto colon = address.rfind(':');
+  if (colon == std::string::npos) return false;
+  const std::string host = address.substr(0, colon);
+  if (host == "localhost" || host == "[::1]") return true;
+  in_addr v4{};
+  return inet_pton(AF_INET, host.c_str(), &v4) == 1 && (ntohl(v4.s_addr) >> 24) == 127;
 }
 
 }  // namespace
@@ -157,7 +167,8 @@ int main(int argc, char** argv) {
   double call_seconds = defaults.call.max_cpu_seconds, job_seconds = defaults.job.max_cpu_seconds;
   double request_memory_mb = defaults.job.max_memory_bytes / kMiB, job_result_mb = defaults.job.max_result_bytes / kMiB;
   TlsFiles tls;
-  bool insecure = false;
+  bool insecure = false;  // plaintext beyond loopback allowed
+  bool open = false;      // a store without users (every caller an admin) beyond loopback allowed
   std::vector<Argument> args;
   try {
     args = expandConfig(std::vector<std::string>(argv + 1, argv + argc), kOptions);
@@ -235,6 +246,8 @@ int main(int argc, char** argv) {
       if (!value(&tls.client_ca) || tls.client_ca.empty()) return usageError("--tls-client-ca needs a PEM CA file");
     } else if (a == "--insecure") {
       insecure = true;
+    } else if (a == "--open") {
+      open = true;
     } else {
       return usageError("unknown option '" + a + "'");
     }
@@ -266,9 +279,9 @@ int main(int argc, char** argv) {
            {"max_store_mb", store_options.max_store_bytes / StoreOptions::kMiB},
            {"max_cache_entries", store_options.cache_entries}, {"max_pages", store_options.max_pages}});
   // A store without users is an open server (every caller an admin): on loopback only, unless told.
-  if (!isLoopback(listen) && !insecure && UserTable(store_path).empty())
+  if (!isLoopback(listen) && !open && UserTable(store_path).empty())
     return usageError("--listen " + listen + " is beyond loopback and the store has no users, so every caller would " +
-                      "be an admin: add one with 'wheelset-server users add', or give --insecure");
+                      "be an admin: add one with 'wheelset-server users add', or give --open");
   const ServerLimits limits = ServerLimits::fromFlags(call_seconds, job_seconds, request_memory_mb, job_result_mb);
   job_options.limits = limits;
   JobManager jobs(*store, job_options);

@@ -86,15 +86,14 @@ std::unique_ptr<UserTable> openUsers(const std::string& path, bool create) {
   return std::make_unique<UserTable>(path);
 }
 
-// The file for --token-out, opened before the user exists so that a bad path adds no user.
+// The file for --token-out, opened before the user exists so that a bad path adds no user. A new
+// file only (O_EXCL): an existing one may be another user's, or open elsewhere, and would then
+// hand them the token whatever its mode is made.
 int openTokenFile(const std::string& path) {
-  const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC | O_NOFOLLOW, 0600);
-  if (fd < 0) throw std::runtime_error("--token-out '" + path + "': " + std::strerror(errno));
-  if (::fchmod(fd, 0600) != 0) {  // an existing file keeps its mode through O_CREAT
-    const int err = errno;
-    ::close(fd);
-    throw std::runtime_error("--token-out '" + path + "': cannot make it mode 0600: " + std::strerror(err));
-  }
+  const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC | O_NOFOLLOW, 0600);
+  if (fd < 0)
+    throw std::runtime_error("--token-out '" + path + "': " + std::strerror(errno) +
+                             (errno == EEXIST ? " (the token goes to a new file only: remove it or name another)" : ""));
   return fd;
 }
 

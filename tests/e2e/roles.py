@@ -8,7 +8,7 @@ submitters and an admin: each role against EVERY RPC of wheelset.v1.WheelsetServ
 proto's descriptor, so a new RPC is covered): an allowed call succeeds or fails for another
 reason (NOT_FOUND, INVALID_ARGUMENT: cheap requests), a forbidden one is PERMISSION_DENIED naming
 the user, the role and the call. A store without users beyond loopback is refused (unless
---insecure), one with users serves there over TLS; under mutual TLS the certificate's common name
+--open), one with users serves there over TLS; under mutual TLS the certificate's common name
 is the user (with another user's token: UNAUTHENTICATED). Jobs record their owner (Start*, RerunJob;
 GetJob, ListJobs); a submitter cannot cancel another submitter's job, but its own, and the admin
 anyone's; no token or a wrong one is UNAUTHENTICATED; a user revoked while the server runs is
@@ -103,6 +103,9 @@ def main():
         tokens[name] = open(path).read().strip()
     check(all(len(t) == 68 and t.startswith("wst_") for t in tokens.values()), "tokens are wst_ + 64 hex digits")
     # The command's own errors.
+    a = users("add", "eve", "--role", "admin", "--store", store, "--token-out", os.path.join(work, "vera.token"))
+    check(a.returncode != 0 and "new file only" in a.stderr and "eve" not in users("list", "--store", store).stdout,
+          f"--token-out of an existing file: refused, no user added ({a.returncode}: {a.stderr.strip()[:200]})")
     a = users("add", "sam", "--role", "admin", "--store", store)
     check(a.returncode == 1 and "'sam' exists already" in a.stderr, f"users add of an active name: exit 1 ({a.stderr.strip()})")
     a = users("add", "bad name", "--role", "viewer", "--store", store)
@@ -120,13 +123,13 @@ def main():
           "users add without --token-out prints the token on stdout")
 
     # Beyond loopback (with TLS): a store without users (an open server: every caller an admin) is
-    # refused unless --insecure; the store with users serves.
+    # refused unless --open; the store with users serves.
     ca = CA(work, "ca")
     cert, key = ca.issue("server", "localhost")
     tls = ["--listen", "0.0.0.0:0", "--tls-cert", cert, "--tls-key", key]
     p = subprocess.run([SERVER, "--store", os.path.join(work, "open.db"), *tls], capture_output=True, text=True,
                        timeout=COMMAND_TIMEOUT_S)
-    check(p.returncode == 2 and "no users" in p.stderr and "--insecure" in p.stderr,
+    check(p.returncode == 2 and "no users" in p.stderr and "--open" in p.stderr,
           f"an open store beyond loopback: refused, exit 2 naming the rule ({p.returncode}: {p.stderr.splitlines()[:1]})")
     tproc, _ = start_server([SERVER, "--store", store, *tls], log, STARTUP_TIMEOUT_S)
     stop_server(tproc, SHUTDOWN_TIMEOUT_S)
@@ -268,6 +271,17 @@ def main():
     c = subprocess.run([CLI, "job", "list", "--server", address, "--token-file", missing], capture_output=True,
                        text=True, timeout=COMMAND_TIMEOUT_S, env=env)
     check(c.returncode == 2 and missing in c.stderr, f"--token-file of a missing file: exit 2 naming it ({c.stderr.strip()})")
+    binary = os.path.join(work, "binary.token")
+    with open(binary, "wb") as f:
+        f.write(b"\xef\xbb\xbfwst_\x00\n")
+    c = subprocess.run([CLI, "job", "list", "--server", address, "--token-file", binary], capture_output=True,
+                       text=True, timeout=COMMAND_TIMEOUT_S, env=env)
+    check(c.returncode == 2 and "not printable ASCII" in c.stderr,
+          f"--token-file with a byte-order mark and a NUL: exit 2 naming the rule ({c.returncode}: {c.stderr.strip()[:200]})")
+    c = subprocess.run([CLI, "job", "list", "--server", address, "--token-file", "/dev/zero"], capture_output=True,
+                       text=True, timeout=COMMAND_TIMEOUT_S, env=env)
+    check(c.returncode == 2 and "longer than" in c.stderr,
+          f"--token-file /dev/zero: exit 2, not read forever ({c.returncode}: {c.stderr.strip()[:200]})")
     c = subprocess.run([CLI, "job", "list", "--server", address, "--token", tokens["vera"]], capture_output=True,
                        text=True, timeout=COMMAND_TIMEOUT_S, env=env)
     check(c.returncode == 2, f"--token on the command line (removed): exit 2 ({c.stderr.strip()[:120]})")

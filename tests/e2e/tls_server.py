@@ -97,12 +97,14 @@ refused_at_start([*store, "--tls-cert", server_cert, "--tls-key", server_cert], 
 refused_at_start([*store, "--tls-cert", server_cert], "--tls-cert needs --tls-key", "a certificate without its key")
 refused_at_start([*store, "--tls-client-ca", ca.cert], "--tls-client-ca needs --tls-cert", "a client CA without TLS")
 refused_at_start([*store, "--listen", "0.0.0.0:0"], "--listen 0.0.0.0:0", "plaintext beyond loopback")
+refused_at_start([*store, "--listen", "127.0.0.1.nip.io:0"], "--listen 127.0.0.1.nip.io:0",
+                 "plaintext on a host name that only starts like a loopback address")
 p = subprocess.run([SERVER, *store, "--listen", "0.0.0.0:0"], capture_output=True, text=True, timeout=STARTUP_TIMEOUT_S)
 check("--insecure" in p.stderr and "TLS" in p.stderr, f"the refusal names the rule: TLS or --insecure ({p.stderr.splitlines()[0] if p.stderr else None})")
 # From a config file (a bare flag), its listen address overridden by the command line's.
 insecure_config = os.path.join(work, "insecure.conf")
 with open(insecure_config, "w") as f:
-    f.write(f"store = {store[1]}\nlisten = 127.0.0.1:0\ninsecure   # a trusted network\n")
+    f.write(f"store = {store[1]}\nlisten = 127.0.0.1:0\ninsecure   # a trusted network\nopen  # and no users yet\n")
 proc, port = start_server([SERVER, "--config", insecure_config, "--listen", "0.0.0.0:0"], log, STARTUP_TIMEOUT_S)
 check(last_event(log, "listening").get("address") == "0.0.0.0:0", "the command line overrides the config file's listen")
 check(python_call(f"127.0.0.1:{port}") == "", "with --insecure, plaintext beyond loopback is served")

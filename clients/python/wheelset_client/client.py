@@ -40,13 +40,20 @@ def _options(options):
     return {k.replace("_", "-"): m.option_text(v) for k, v in options.items() if v is not None}
 
 
+# A token is "wst_" + 64 hex digits; a longer first line is not one (nor read forever).
+MAX_TOKEN_LINE_CHARS = 4096
+
+
 def read_token_file(path):
     """A token file's first line, stripped (`wheelset-server users add --token-out` writes one);
     ValueError naming the file when it is empty, OSError when it cannot be read."""
-    with open(path, encoding="utf-8") as f:
-        token = f.readline().strip()
+    with open(path, encoding="utf-8", errors="replace") as f:
+        token = f.readline(MAX_TOKEN_LINE_CHARS + 1).strip()
     if not token:
         raise ValueError(f"token_file {path!r} is empty: its first line is the token")
+    if len(token) > MAX_TOKEN_LINE_CHARS or not all(" " <= ch <= "~" for ch in token):
+        raise ValueError(f"token_file {path!r}: its first line is no token (a token is 'wst_' and 64 hex digits, "
+                         f"printable ASCII, at most {MAX_TOKEN_LINE_CHARS} characters)")
     return token
 
 
