@@ -16,9 +16,8 @@
 #include <vector>
 
 #include "auto_csv.hpp"
-#include "wheelset/case/bifurcation.hpp"
+#include "auto_drive_case.hpp"
 #include "wheelset/continuation/cycle_continuation.hpp"
-#include "wheelset/drive/stationary_regime.hpp"
 
 namespace {
 
@@ -51,17 +50,6 @@ std::vector<AutoRow> readAuto(const std::string& path) {
   return rows;
 }
 
-bool report(const char* what, double ours, double theirs, double bound, const char* fmt) {
-  const double rel = ours / theirs - 1;
-  const bool ok = std::abs(rel) <= bound;
-  std::printf("%-24s ours ", what);
-  std::printf(fmt, ours);
-  std::printf("  AUTO ");
-  std::printf(fmt, theirs);
-  std::printf("  relative %+.2e (bound %g)%s\n", rel, bound, ok ? "" : "  FAIL");
-  return ok;
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -80,17 +68,8 @@ int main(int argc, char** argv) {
     std::printf("FAIL: AUTO's CSV has no %s row\n", auto_hopf ? "LP" : "HB");
     return 1;
   }
-  AnalysisCase c;
-  c.operating_point = OperatingPointKind::kCreepageRatio;
-  c.creepage_ratio = 5.0;
-  c.static_friction = staticFrictionForNominalAdhesionLimit(RailCondition::kDry);
-  BifurcationRequest r;
-  r.parameter = "guidance_damping_degree";
-  r.from = 0.05;
-  r.to = 0.0;
-  r.max_cycle_branches = 1;
-  r.cycles.max_points = 150;
-  r.cycles.max_step = 0.5;
+  const AnalysisCase c = dryDescendingCase(5.0);
+  BifurcationRequest r = oneCycleBranch("guidance_damping_degree", 0.05, 0.0, 150, 0.5);
   if (argc == 3) r.shooting.steps_per_period = std::atoi(argv[2]);
   const BifurcationDiagram d = bifurcationDiagram(c, r);
   if (d.cycle_branches.empty()) {
@@ -109,10 +88,10 @@ int main(int argc, char** argv) {
   }
   std::printf("our RK4 steps per period %d\n", fold->steps_per_period);
   int failures = 0;
-  failures += !report("Hopf zeta_y", hopf.parameters.primary, auto_hopf->zeta, kHopfAgainstAuto, "%.12g");
-  failures += !report("fold zeta_y", fold->parameters.primary, auto_fold->zeta, kAgainstAuto, "%.12g");
-  failures += !report("fold period (s)", fold->period_s, auto_fold->period_s, kAgainstAuto, "%.12g");
-  failures += !report("fold traction ampl. (N)", fold->output_amplitudes[DriveSystem::kTractionForce],
+  failures += !reportAgainstAuto("Hopf zeta_y", hopf.parameters.primary, auto_hopf->zeta, kHopfAgainstAuto, "%.12g");
+  failures += !reportAgainstAuto("fold zeta_y", fold->parameters.primary, auto_fold->zeta, kAgainstAuto, "%.12g");
+  failures += !reportAgainstAuto("fold period (s)", fold->period_s, auto_fold->period_s, kAgainstAuto, "%.12g");
+  failures += !reportAgainstAuto("fold traction ampl. (N)", fold->output_amplitudes[DriveSystem::kTractionForce],
                       auto_fold->traction_n, kAgainstAuto, "%.10g");
   if (!(hopf.first_lyapunov > 0)) {
     std::printf("FAIL: the Hopf point is not subcritical\n");

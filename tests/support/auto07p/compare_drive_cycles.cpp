@@ -14,9 +14,8 @@
 #include <vector>
 
 #include "auto_csv.hpp"
-#include "wheelset/case/bifurcation.hpp"
+#include "auto_drive_case.hpp"
 #include "wheelset/continuation/cycle_continuation.hpp"
-#include "wheelset/drive/stationary_regime.hpp"
 
 namespace {
 
@@ -56,17 +55,8 @@ int main(int argc, char** argv) {
     return 2;
   }
   const std::vector<AutoRow> autos = readAuto(argv[1]);
-  AnalysisCase c;
-  c.operating_point = OperatingPointKind::kCreepageRatio;
-  c.creepage_ratio = 2.0;
-  c.static_friction = staticFrictionForNominalAdhesionLimit(RailCondition::kDry);
-  BifurcationRequest r;
-  r.parameter = "coupling_damping_degree";
-  r.from = 0.1;
-  r.to = 0.0;
-  r.max_cycle_branches = 1;
-  r.cycles.max_points = 200;
-  r.cycles.max_step = 0.02;
+  const AnalysisCase c = dryDescendingCase(2.0);
+  const BifurcationRequest r = oneCycleBranch("coupling_damping_degree", 0.1, 0.0, 200, 0.02);
   const BifurcationDiagram d = bifurcationDiagram(c, r);
   if (d.cycle_branches.empty()) {
     std::printf("FAIL: no cycle branch\n");
@@ -78,10 +68,7 @@ int main(int argc, char** argv) {
   int failures = 0;
   for (const AutoRow& a : autos) {
     if (a.type != "HB") continue;
-    const double rel = std::abs(hopf.parameters.primary / a.zeta - 1);
-    std::printf("Hopf point: ours %.12g, AUTO %.12g, relative %.2e%s\n", hopf.parameters.primary, a.zeta, rel,
-                rel <= kHopfAgainstAuto ? "" : "  FAIL");
-    failures += rel > kHopfAgainstAuto;
+    failures += !reportAgainstAuto("Hopf point zeta_a", hopf.parameters.primary, a.zeta, kHopfAgainstAuto, "%.12g");
   }
   std::printf("%12s %16s %16s %9s %14s %14s %9s %6s %s\n", "zeta_a", "period ours", "period AUTO", "rel", "traction ours",
               "traction AUTO", "rel", "stable", "how");
