@@ -46,10 +46,7 @@ DriveModel withDegree(const DriveModel& m, const std::string& name, double value
   return m.withDrive(d);
 }
 
-OperatingPointResult caseOperatingPoint(const AnalysisCase& c) {
-  const ParameterTable t = parameterTable(c);
-  return resolveOperatingPoint(c, caseDriveBase(c, t, caseWheelset(c, t)));
-}
+OperatingPointResult caseOperatingPoint(const AnalysisCase& c) { return wheelset::caseOperatingPoint(c, parameterTable(c)); }
 
 AnalysisCase caseAt(AnalysisCase c, const std::string& parameter, const std::string& second, const Parameters& p) {
   c.set(parameter, p.primary);

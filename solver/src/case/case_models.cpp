@@ -255,4 +255,8 @@ CaseModels assembleCase(const AnalysisCase& c) {
   return CaseModels{std::move(t), w, op.static_friction, op.speed_m_s, op.model, op.regime, std::move(loads)};
 }
 
+OperatingPointResult caseOperatingPoint(const AnalysisCase& c, const ParameterTable& t) {
+  return resolveOperatingPoint(c, caseDriveBase(c, t, caseWheelset(c, t)));
+}
+
 }  // namespace wheelset

@@ -15,10 +15,6 @@ namespace wheelset::analyses {
 
 namespace {
 
-OperatingPointResult operatingPoint(const AnalysisCase& c, const ParameterTable& t) {
-  return resolveOperatingPoint(c, caseDriveBase(c, t, caseWheelset(c, t)));
-}
-
 // Amplitude columns of the drive outputs against frequency.
 ReportTable driveSpectrumTable(const std::string& name, const std::string& method) {
   ReportTable t{name, "", {method}, {{"frequency_hz", {}, {}}}};
@@ -30,7 +26,7 @@ ReportTable driveSpectrumTable(const std::string& name, const std::string& metho
 }  // namespace
 
 AnalysisReport creep(const AnalysisCase& c, const AnalysisOptions&) {
-  const OperatingPointResult op = operatingPoint(c, parameterTable(c));
+  const OperatingPointResult op = caseOperatingPoint(c, parameterTable(c));
   const DriveModel& m = op.model;
   const std::string condition(toString(c.rail_condition));
   ReportTable table{"creep_curve_" + condition, "/csv",
@@ -61,7 +57,7 @@ AnalysisReport creep(const AnalysisCase& c, const AnalysisOptions&) {
 
 AnalysisReport stationary(const AnalysisCase& c, const AnalysisOptions&) {
   const ParameterTable t = parameterTable(c);
-  const OperatingPointResult op = operatingPoint(c, t);
+  const OperatingPointResult op = caseOperatingPoint(c, t);
   const DriveModel& m = op.model;
   AnalysisReport r;
   nlohmann::json& j = r.summary;
@@ -94,7 +90,7 @@ AnalysisReport stationary(const AnalysisCase& c, const AnalysisOptions&) {
 }
 
 AnalysisReport stability(const AnalysisCase& c, const AnalysisOptions&) {
-  const OperatingPointResult op = operatingPoint(c, parameterTable(c));
+  const OperatingPointResult op = caseOperatingPoint(c, parameterTable(c));
   const DriveModel& m = op.model;
   AnalysisReport r;
   r.summary = {{"case", c.toJson()}, {"model", m.description()}};
@@ -212,7 +208,7 @@ AnalysisReport freeMotion(const AnalysisCase& c, const AnalysisOptions& o) {
   const double min_duration_s = 1200 / fm.output_rate_hz;
   require(fm.duration_s >= min_duration_s, o.field("duration"), fm.duration_s,
           o.field("duration") + " >= " + formatValue(min_duration_s) + " s (the limit-cycle windows)");
-  const OperatingPointResult op = operatingPoint(c, parameterTable(c));
+  const OperatingPointResult op = caseOperatingPoint(c, parameterTable(c));
   const FreeMotionResult f = wheelset::freeMotion(op.model, op.regime, fm);
   ReportTable table{"free_motion", "/csv", {f.integrator},
                     {{"time_s", f.time_s, {}}, {"rebound_m", f.rebound_m, {}}, {"wheel_twist_rad", f.twist_rad, {}},

@@ -46,6 +46,8 @@ struct OperatingPointResult {
   StationaryRegime regime;
 };
 OperatingPointResult resolveOperatingPoint(const AnalysisCase& c, const DriveModel& base);
+/// The operating point of the case's own drive (caseDriveBase of its wheelset), from its table.
+OperatingPointResult caseOperatingPoint(const AnalysisCase& c, const ParameterTable& t);
 
 /// The vertical wheelset-bogie-track model of the case (pads, track damping, damping on/off).
 VerticalInteraction caseVertical(const AnalysisCase& c, const ParameterTable& t, const WheelsetParameters& w);
