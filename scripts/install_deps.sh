@@ -16,6 +16,7 @@ packages=(
   clang-14 libclang-rt-14-dev
   auto-07p gfortran
   help2man lintian
+  libcpp-httplib-dev nodejs chromium fonts-liberation fonts-dejavu-core
 )
 
 missing=()
@@ -25,14 +26,23 @@ for p in "${packages[@]}"; do
   fi
 done
 
-if [ ${#missing[@]} -eq 0 ]; then
+# npm: part of the nodejs package where that comes from NodeSource (which provides and conflicts
+# with Debian's npm), Debian's own npm package otherwise (Debian's nodejs 18 ships without it).
+if [ ${#missing[@]} -eq 0 ] && command -v npm >/dev/null 2>&1; then
   echo "install_deps: all ${#packages[@]} packages already installed"
   exit 0
 fi
 
-echo "install_deps: installing ${missing[*]}"
 sudo_cmd=()
 if [ "$(id -u)" -ne 0 ]; then sudo_cmd=(sudo); fi
 export DEBIAN_FRONTEND=noninteractive
-"${sudo_cmd[@]}" apt-get -o DPkg::Lock::Timeout=300 update -q
-"${sudo_cmd[@]}" apt-get -o DPkg::Lock::Timeout=300 install -y -q --no-install-recommends "${missing[@]}"
+if [ ${#missing[@]} -gt 0 ]; then
+  echo "install_deps: installing ${missing[*]}"
+  "${sudo_cmd[@]}" apt-get -o DPkg::Lock::Timeout=300 update -q
+  "${sudo_cmd[@]}" apt-get -o DPkg::Lock::Timeout=300 install -y -q --no-install-recommends "${missing[@]}"
+fi
+
+if ! command -v npm >/dev/null 2>&1; then
+  echo "install_deps: installing npm"
+  "${sudo_cmd[@]}" apt-get -o DPkg::Lock::Timeout=300 install -y -q --no-install-recommends npm
+fi
