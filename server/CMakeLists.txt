@@ -34,6 +34,21 @@ target_link_libraries(wheelset_server_core PUBLIC wheelset_job_runner SQLite::SQ
 target_compile_definitions(wheelset_server_core PRIVATE WHEELSET_SERVER_VERSION="wheelset-server ${PROJECT_VERSION}")
 # The libraries the server reports (--version, GetModelInfo), in one place.
 target_sources(wheelset_server_core PRIVATE src/server_libraries.cpp)
+# A refused call's field as trailing metadata (service.cpp sets it, the HTTP gateway reads it).
+target_sources(wheelset_server_core PRIVATE src/invalid_field.cpp)
+
+# The dashboard and its JSON API (--http): cpp-httplib (Debian's compiled library, OpenSSL on)
+# in front of the service's in-process channel (src/http_gateway.hpp).
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
+target_sources(wheelset_server_core PRIVATE
+  src/http_gateway.cpp src/http_job_routes.cpp src/http_router.cpp src/http_request.cpp src/http_rpc.cpp
+  src/http_status.cpp src/http_events.cpp src/http_job_result.cpp src/http_static.cpp src/http_guard.cpp)
+target_link_libraries(wheelset_server_core PUBLIC PkgConfig::HTTPLIB)
+# The dashboard's files when --dashboard-dir is not given and nothing is installed beside the
+# program: the build tree's assembled site (clients/dashboard).
+set_property(SOURCE src/http_static.cpp APPEND PROPERTY COMPILE_DEFINITIONS
+             WHEELSET_BUILD_DASHBOARD_DIR="${CMAKE_BINARY_DIR}/clients/dashboard/site")
 
 # The job workers (worker_session.hpp), one per running job, found next to wheelset-server.
 # Ipopt and Ceres apart (Debian's Ceres links GPL-2+ SuiteSparse, Debian's Ipopt is CPL/EPL):

@@ -77,18 +77,6 @@ v1::StartStudyRequest toRequest(const optimiser::StudySpec& s) {
   return r;
 }
 
-optimiser::StudyResult fromResult(const v1::StudyResult& r) {
-  optimiser::StudyResult out;
-  out.failed = r.failed();
-  for (const auto& row : r.rows()) {
-    optimiser::StudyRow s;
-    s.inputs.assign(row.inputs().begin(), row.inputs().end());
-    s.outcome.ok = row.result().ok();
-    s.outcome.error = row.result().error();
-    for (const auto& [k, v] : row.result().values()) s.outcome.values[k] = v;
-    out.rows.push_back(std::move(s));
-  }
-  return out;
-}
+optimiser::StudyResult fromResult(const v1::StudyResult& r) { return proto::fromMessage(r); }
 
 }  // namespace wheelset::cli

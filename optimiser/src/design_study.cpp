@@ -161,6 +161,10 @@ StudyResult studyResult(const std::vector<std::vector<double>>& points, std::vec
 void writeStudyCsv(const std::string& path, const StudySpec& s, const StudyResult& r) {
   std::ofstream f(path);
   if (!f) throw ValidationError("study.csv", "'" + path + "'", "the study CSV is writable");
+  writeStudyCsv(f, s, r);
+}
+
+void writeStudyCsv(std::ostream& f, const StudySpec& s, const StudyResult& r) {
   f << "# design study: " << toString(s.design) << ", " << r.rows.size() << " cases, " << r.failed << " failed\n";
   f << "# base case: " << s.base.toJson().dump() << '\n';
   for (const auto& v : s.variables) f << v.name << ',';

@@ -182,4 +182,18 @@ optimiser::ParetoResult fromMessage(const v1::ParetoFront& m) {
   return r;
 }
 
+optimiser::StudyResult fromMessage(const v1::StudyResult& m) {
+  optimiser::StudyResult out;
+  out.failed = m.failed();
+  for (const auto& row : m.rows()) {
+    optimiser::StudyRow s;
+    s.inputs.assign(row.inputs().begin(), row.inputs().end());
+    s.outcome.ok = row.result().ok();
+    s.outcome.error = row.result().error();
+    for (const auto& [k, v] : row.result().values()) s.outcome.values[k] = v;
+    out.rows.push_back(std::move(s));
+  }
+  return out;
+}
+
 }  // namespace wheelset::proto

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "wheelset/optimiser/design_optimisation.hpp"
+#include "wheelset/optimiser/design_study.hpp"
 #include "wheelset/optimiser/pareto.hpp"
 #include "wheelset/v1/wheelset.pb.h"
 
@@ -17,5 +18,9 @@ optimiser::DesignResult fromMessage(const v1::OptimisationResult& m, std::vector
 
 void toMessage(const optimiser::ParetoResult& r, v1::ParetoFront* out);
 optimiser::ParetoResult fromMessage(const v1::ParetoFront& m);
+
+/// A design study's rows back as the library's result (the CLI's `study --server` and `job get`,
+/// the HTTP gateway's study.csv: the same rows, so the same CSV).
+optimiser::StudyResult fromMessage(const v1::StudyResult& m);
 
 }  // namespace wheelset::proto

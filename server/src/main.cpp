@@ -7,12 +7,15 @@
 
 #include <csignal>
 #include <cstdlib>
+#include <filesystem>
 #include <iostream>
 #include <memory>
 #include <string>
 #include <thread>
 #include <vector>
 
+#include "http_gateway.hpp"
+#include "http_static.hpp"
 #include "job_manager.hpp"
 #include "job_store.hpp"
 #include "log.hpp"
@@ -44,6 +47,7 @@ constexpr const char* kServiceName = "wheelset.v1.WheelsetService";
 const char* kUsage =
     "usage: wheelset-server --store FILE [--listen HOST:PORT] [--workers N] [--queue N]\n"
     "                       [--tls-cert FILE --tls-key FILE [--tls-client-ca FILE]] [--insecure] [--open]\n"
+    "                       [--http HOST:PORT [--dashboard-dir DIR] [--max-http-clients N]]\n"
     "       wheelset-server --config FILE [any option, overriding the file's]\n"
     "\n"
     "  --config FILE     read options from FILE: lines `name = value` or a bare `name` (a flag), name\n"
@@ -62,6 +66,18 @@ const char* kUsage =
     "                    unencrypted: only on a network you trust)\n"
     "  --open            allow a store without users on an address beyond loopback (every caller\n"
     "                    is then an admin: add users with 'wheelset-server users add' instead)\n"
+    "  --http ADDR       also serve the web dashboard and its JSON API (/api/...) on HOST:PORT (off\n"
+    "                    unless given; port 0 picks a free port, logged as\n"
+    "                    {\"event\":\"http_listening\",\"port\":N}). The same rules as --listen: beyond\n"
+    "                    loopback it needs TLS or --insecure, and users or --open. With --tls-cert and\n"
+    "                    --tls-key it serves HTTPS with them (even on loopback; with --tls-client-ca\n"
+    "                    browsers must present a client certificate too, and still send a token).\n"
+    "                    Calls go through the service: the same users, roles, budgets and log lines\n"
+    "  --dashboard-dir DIR  the dashboard's files (default: the installed ../share/wheelset/dashboard\n"
+    "                    beside this program, else the build tree's clients/dashboard/site); when\n"
+    "                    missing, / answers 503 and the API still works\n"
+    "  --max-http-clients N  HTTP connections served at once, 1..1024 (default 32); each open event\n"
+    "                    stream holds one, and WatchJob's --max-watchers bounds the streams too\n"
     "  --workers N       jobs run at once, each in a worker process (default 2)\n"
     "  --worker-dir DIR  where wheelset-job-worker and wheelset-optimise-worker are (default: this\n"
     "                    program's directory, else the installed ../libexec/wheelset beside it)\n"
@@ -93,8 +109,9 @@ const char* kUsage =
     "\n"
     "One server per store: FILE.lock is locked (flock) for the server's life; a second server on the\n"
     "store exits 1 naming the holder's pid.\n"
-    "Logs one JSON line per RPC and per job transition on stderr. SIGTERM or SIGINT: health\n"
-    "NOT_SERVING, running jobs interrupted (re-runnable), in-flight calls drained, exit 0.\n";
+    "Logs one JSON line per RPC, per HTTP request and per job transition on stderr. SIGTERM or\n"
+    "SIGINT: health NOT_SERVING (gRPC and /api/health), the dashboard's event streams end, running\n"
+    "jobs interrupted (re-runnable), in-flight calls drained, exit 0.\n";
 
 // The long options and whether each takes a value, for --config's lines (server_config.hpp); the
 // parser in main() gives each its meaning. --help, --version and --config stay on the command line.
@@ -102,7 +119,7 @@ const std::vector<OptionSpec> kOptions = {
     {"store"}, {"listen"}, {"workers"}, {"worker-dir"}, {"queue"}, {"threads"}, {"mpi-study"}, {"quick-slots"},
     {"max-watchers"}, {"max-call-seconds"}, {"max-job-seconds"}, {"max-request-memory-mb"}, {"max-job-result-mb"},
     {"retain-days"}, {"max-store-mb"}, {"cache-entries"}, {"store-max-pages"}, {"tls-cert"}, {"tls-key"},
-    {"tls-client-ca"}, {"insecure", false}, {"open", false}};
+    {"tls-client-ca"}, {"insecure", false}, {"open", false}, {"http"}, {"dashboard-dir"}, {"max-http-clients"}};
 
 int usageError(const std::string& message) {
   std::cerr << "wheelset-server: " << message << "\n\n" << kUsage;
@@ -150,6 +167,23 @@ bool isLoopback(const std::string& address) {
   return inet_pton(AF_INET, host.c_str(), &v4) == 1 && (ntohl(v4.s_addr) >> 24) == 127;
 }
 
+// --http HOST:PORT: host non-empty (an IPv6 literal in brackets, taken without them), port 0..65535.
+bool parseHttpAddress(const std::string& address, HttpOptions* out) {
+  const auto colon = address.rfind(':');
+  if (colon == std::string::npos || colon == 0) return false;
+  std::string host = address.substr(0, colon);
+  if (host.front() == '[') {
+    if (host.size() < 3 || host.back() != ']') return false;
+    host = host.substr(1, host.size() - 2);
+  } else if (host.find(':') != std::string::npos) {
+    return false;  // an IPv6 literal needs its brackets
+  }
+  constexpr int kMaxPort = 65535;
+  if (!parseInt(address.substr(colon + 1), 0, kMaxPort, &out->port)) return false;
+  out->host = host;
+  return true;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -169,6 +203,9 @@ int main(int argc, char** argv) {
   TlsFiles tls;
   bool insecure = false;  // plaintext beyond loopback allowed
   bool open = false;      // a store without users (every caller an admin) beyond loopback allowed
+  std::string http;       // --http HOST:PORT, "" = no dashboard
+  HttpOptions http_options;
+  bool dashboard_dir_given = false, http_clients_given = false;
   std::vector<Argument> args;
   try {
     args = expandConfig(std::vector<std::string>(argv + 1, argv + argc), kOptions);
@@ -244,6 +281,17 @@ int main(int argc, char** argv) {
       if (!value(&tls.key) || tls.key.empty()) return usageError("--tls-key needs a PEM private-key file");
     } else if (a == "--tls-client-ca") {
       if (!value(&tls.client_ca) || tls.client_ca.empty()) return usageError("--tls-client-ca needs a PEM CA file");
+    } else if (a == "--http") {
+      if (!value(&http) || !parseHttpAddress(http, &http_options))
+        return usageError("--http needs HOST:PORT (port 0..65535; an IPv6 address in brackets), got '" + http + "'");
+    } else if (a == "--dashboard-dir") {
+      if (!value(&http_options.dashboard_dir) || http_options.dashboard_dir.empty())
+        return usageError("--dashboard-dir needs a directory");
+      dashboard_dir_given = true;
+    } else if (a == "--max-http-clients") {
+      if (!value(&v) || !parseInt(v, 1, kMaxHttpClients, &http_options.max_clients))
+        return usageError(std::string("--max-http-clients is 1..") + std::to_string(kMaxHttpClients) + ", got '" + v + "'");
+      http_clients_given = true;
     } else if (a == "--insecure") {
       insecure = true;
     } else if (a == "--open") {
@@ -256,6 +304,12 @@ int main(int argc, char** argv) {
   if (const std::string e = checkTlsFiles(tls); !e.empty()) return usageError(e);
   if (!isLoopback(listen) && !tls.enabled() && !insecure)
     return usageError("--listen " + listen + " is beyond loopback: serving there needs TLS (--tls-cert and --tls-key), "
+                      "or --insecure to allow plaintext");
+  if (http.empty() && (dashboard_dir_given || http_clients_given))
+    return usageError(std::string(dashboard_dir_given ? "--dashboard-dir" : "--max-http-clients") +
+                      " applies to the dashboard: give --http HOST:PORT as well");
+  if (!http.empty() && !isLoopback(http) && !tls.enabled() && !insecure)
+    return usageError("--http " + http + " is beyond loopback: serving there needs TLS (--tls-cert and --tls-key), "
                       "or --insecure to allow plaintext");
   job_options.threads_per_job = threads;
 
@@ -281,6 +335,9 @@ int main(int argc, char** argv) {
   // A store without users is an open server (every caller an admin): on loopback only, unless told.
   if (!isLoopback(listen) && !open && UserTable(store_path).empty())
     return usageError("--listen " + listen + " is beyond loopback and the store has no users, so every caller would " +
+                      "be an admin: add one with 'wheelset-server users add', or give --open");
+  if (!http.empty() && !isLoopback(http) && !open && UserTable(store_path).empty())
+    return usageError("--http " + http + " is beyond loopback and the store has no users, so every caller would " +
                       "be an admin: add one with 'wheelset-server users add', or give --open");
   const ServerLimits limits = ServerLimits::fromFlags(call_seconds, job_seconds, request_memory_mb, job_result_mb);
   job_options.limits = limits;
@@ -317,12 +374,45 @@ int main(int argc, char** argv) {
     logLine({{"event", "warning"},
              {"message", "the store has no users: every call is an admin (add one with 'wheelset-server users add')"}});
 
+  // The dashboard and its JSON API, in front of the service's in-process channel.
+  std::unique_ptr<HttpGateway> gateway;
+  if (!http.empty()) {
+    http_options.loopback = isLoopback(http);
+    http_options.tls = tls;
+    http_options.call_budget = std::chrono::duration<double>(call_seconds);
+    if (!dashboard_dir_given) http_options.dashboard_dir = defaultDashboardDir();
+    gateway = std::make_unique<HttpGateway>(http_options, server->InProcessChannel(HttpGateway::inProcessArguments()));
+    int http_port = 0;
+    try {
+      http_port = gateway->bind();
+    } catch (const std::exception& e) {
+      logLine({{"event", "error"}, {"message", e.what()}});
+      server->Shutdown(std::chrono::system_clock::now());
+      return 1;
+    }
+    std::error_code ec;
+    logLine({{"event", "http_listening"}, {"address", http}, {"port", http_port}, {"tls", tls.enabled()},
+             {"dashboard_dir", http_options.dashboard_dir},
+             {"dashboard_present", std::filesystem::is_directory(http_options.dashboard_dir, ec)},
+             {"max_http_clients", http_options.max_clients}});
+    if (!http_options.loopback && !tls.enabled())
+      logLine({{"event", "warning"}, {"message", "the dashboard is plaintext beyond loopback (--insecure): tokens travel unencrypted"}});
+    gateway->start();
+  }
+
   std::thread signal_thread([&] {
     int sig = 0;
     sigwait(&signals, &sig);
     logLine({{"event", "shutdown"}, {"signal", sig == SIGTERM ? "SIGTERM" : "SIGINT"}});
     health->SetServingStatus(false);
     health->SetServingStatus(kServiceName, false);
+    // The dashboard: health NOT_SERVING, no new connections; its event streams end (their
+    // watchers answer UNAVAILABLE) and its calls in flight drain with the others below.
+    std::thread http_stop;
+    if (gateway) {
+      gateway->beginShutdown();
+      http_stop = std::thread([&] { gateway->stop(); });
+    }
     service.beginShutdown();
     jobs.shutdown();  // running jobs interrupted (they stop at their next iteration), workers joined
     // In-flight calls get the grace period to finish (watchers end at their next poll); then the
@@ -332,6 +422,7 @@ int main(int argc, char** argv) {
       service.cancelInFlight();  // they stop inside their computation and answer UNAVAILABLE
       service.waitIdle(std::chrono::steady_clock::now() + kCancelledCallsUnwind);
     }
+    if (http_stop.joinable()) http_stop.join();
     logLine({{"event", "drained"}, {"calls_in_flight_cancelled", !idle}});
     server->Shutdown(std::chrono::system_clock::now());
   });

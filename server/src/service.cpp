@@ -8,6 +8,7 @@
 #include <thread>
 
 #include "evaluation.hpp"
+#include "invalid_field.hpp"
 #include "log.hpp"
 #include "result_chunks.hpp"
 #include "result_reader.hpp"
@@ -21,9 +22,7 @@
 
 namespace wheelset::server {
 
-namespace {
-
-const char* codeName(grpc::StatusCode c) {
+const char* statusCodeName(grpc::StatusCode c) {
   switch (c) {
     case grpc::StatusCode::OK: return "OK";
     case grpc::StatusCode::CANCELLED: return "CANCELLED";
@@ -45,6 +44,8 @@ const char* codeName(grpc::StatusCode c) {
     default: return "?";
   }
 }
+
+namespace {
 
 // DEADLINE_EXCEEDED when the call's deadline has passed or the client has gone.
 void checkDeadline(grpc::ServerContext* ctx, const char* when) {
@@ -147,9 +148,12 @@ grpc::Status WheelsetService::handle(grpc::ServerContext* ctx, const char* rpc, 
                           e.what());
   } catch (...) {
     status = statusOfCurrentException();
+    // The field to change, for a client that shows the error next to it (the HTTP gateway).
+    if (const std::string field = invalidFieldOfCurrentException(); !field.empty())
+      ctx->AddTrailingMetadata(kInvalidFieldMetadata, encodeMetadataText(field));
   }
   const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-  nlohmann::json line = {{"event", "rpc"}, {"rpc", rpc}, {"peer", ctx->peer()}, {"code", codeName(status.error_code())},
+  nlohmann::json line = {{"event", "rpc"}, {"rpc", rpc}, {"peer", ctx->peer()}, {"code", statusCodeName(status.error_code())},
                          {"duration_ms", std::round(ms * 1000) / 1000}};
   if (!status.ok()) line["message"] = status.error_message();
   if (caller) line["user"] = caller->name;
@@ -217,6 +221,8 @@ grpc::Status WheelsetService::BatchEvaluate(grpc::ServerContext* ctx, const v1::
 grpc::Status WheelsetService::GetModelInfo(grpc::ServerContext* ctx, const v1::GetModelInfoRequest*,
                                            v1::GetModelInfoResponse* res) {
   return handle(ctx, "GetModelInfo", {}, [&](nlohmann::json&) {
+    res->set_caller_name(currentCaller().name);
+    res->set_caller_role(roleName(currentCaller().role));
     res->set_model_version(modelVersion());
     for (const auto& o : caseOutputs()) {
       auto* i = res->add_outputs();

@@ -119,6 +119,9 @@ class WheelsetService final : public v1::WheelsetService::Service {
   std::atomic<int> watchers_{0};      // WatchJob streams open
 };
 
+/// The name of a status code, as grpc::StatusCode spells it ("INVALID_ARGUMENT").
+const char* statusCodeName(grpc::StatusCode c);
+
 /// A status message is carried in a header: gRPC clients refuse headers over 8 KiB (the call
 /// then fails RESOURCE_EXHAUSTED instead of with its error), so every message is cut to half that.
 inline constexpr std::size_t kMaxStatusMessageChars = 4096;

@@ -4,6 +4,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <iosfwd>
 #include <string>
 #include <vector>
 
@@ -80,5 +81,7 @@ StudyResult runStudy(const StudySpec& s, const BatchProgress& progress = {});
 /// CSV: one row per case, every input then every output (empty when the case failed) and the
 /// error; '#' header lines carry the base case as JSON.
 void writeStudyCsv(const std::string& path, const StudySpec& s, const StudyResult& r);
+/// The same CSV to a stream (the HTTP gateway's study.csv: byte for byte the file's).
+void writeStudyCsv(std::ostream& out, const StudySpec& s, const StudyResult& r);
 
 }  // namespace wheelset::optimiser

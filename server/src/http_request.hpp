@@ -1,0 +1,27 @@
+#pragma once
+// Per-request helpers of the HTTP gateway: a request's headers and query values, and its log
+// line (log.hpp): {"event":"http","method","path" (no query),"status","duration_ms","bytes"}.
+
+#include <httplib.h>
+
+#include <cstdint>
+#include <optional>
+#include <string>
+
+namespace wheelset::server {
+
+std::optional<std::string> requestHeader(const httplib::Request& req, const char* name);
+std::optional<std::string> requestParam(const httplib::Request& req, const char* name);
+
+/// A JSON answer (never cached: every answer is the service's state now).
+void sendJson(httplib::Response& res, int status, const std::string& json);
+
+/// The request being served on this thread starts now (httplib serves a connection's requests
+/// one after another on one thread).
+void startRequestClock();
+/// A streamed answer wrote `bytes` more (the log line's "bytes").
+void noteStreamedBytes(std::int64_t bytes);
+/// The log line of the request just answered.
+void logRequest(const httplib::Request& req, const httplib::Response& res);
+
+}  // namespace wheelset::server

@@ -1,0 +1,24 @@
+#pragma once
+// The dashboard's static files (http_gateway.hpp): only files under the dashboard directory, no
+// ".." segment, no symbolic link leading out of it; content types by extension.
+
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <string_view>
+
+namespace wheelset::server {
+
+/// The file `url_path` (already percent-decoded, "/" = "/index.html") names under `root`, or
+/// std::nullopt: a ".." or empty-name segment, a NUL or backslash, a path that leaves `root`
+/// once its symbolic links are resolved, or no regular file there.
+std::optional<std::filesystem::path> staticFile(const std::filesystem::path& root, std::string_view url_path);
+
+/// The Content-Type of a file by its extension (application/octet-stream when unknown).
+std::string contentTypeOf(const std::filesystem::path& file);
+
+/// Where the dashboard is when --dashboard-dir is not given: the installed
+/// <exe>/../share/wheelset/dashboard when it exists, else the build tree's site directory.
+std::string defaultDashboardDir();
+
+}  // namespace wheelset::server
