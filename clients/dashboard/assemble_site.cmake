@@ -1,0 +1,46 @@
+# cmake -DSRC_DIR=... -DNODE_MODULES=... -DSITE_DIR=... -P assemble_site.cmake
+# Lays out the dashboard's static site anew: src/ as it is, the vendored library builds in
+# vendor/ and each vendored package's licence in vendor/LICENSES/<package>.txt.
+foreach(var SRC_DIR NODE_MODULES SITE_DIR)
+  if(NOT DEFINED ${var})
+    message(FATAL_ERROR "assemble_site.cmake: ${var} is not set")
+  endif()
+endforeach()
+
+# Anew, so that a file removed from src/ leaves the site too.
+file(REMOVE_RECURSE ${SITE_DIR})
+file(COPY ${SRC_DIR}/ DESTINATION ${SITE_DIR})
+
+# The builds the page loads as classic scripts (globals uPlot and echarts) and uPlot's styles.
+set(vendored
+  uplot/dist/uPlot.iife.min.js
+  uplot/dist/uPlot.min.css
+  echarts/dist/echarts.min.js)
+foreach(f IN LISTS vendored)
+  if(NOT EXISTS ${NODE_MODULES}/${f})
+    message(FATAL_ERROR "assemble_site.cmake: ${NODE_MODULES}/${f} is missing (did npm ci run?)")
+  endif()
+  file(COPY ${NODE_MODULES}/${f} DESTINATION ${SITE_DIR}/vendor)
+endforeach()
+
+# Licences: echarts.min.js bundles zrender and tslib, so theirs go along; ECharts' NOTICE and the
+# d3 licence of its bundled code are part of its licence text.
+set(licence_packages uplot echarts zrender tslib)
+set(licence_files_uplot uplot/LICENSE)
+set(licence_files_echarts echarts/LICENSE echarts/NOTICE echarts/licenses/LICENSE-d3)
+set(licence_files_zrender zrender/LICENSE)
+set(licence_files_tslib tslib/LICENSE.txt)
+foreach(package IN LISTS licence_packages)
+  set(text "")
+  foreach(f IN LISTS licence_files_${package})
+    if(NOT EXISTS ${NODE_MODULES}/${f})
+      message(FATAL_ERROR "assemble_site.cmake: ${NODE_MODULES}/${f} is missing")
+    endif()
+    file(READ ${NODE_MODULES}/${f} part)
+    if(NOT text STREQUAL "")
+      string(APPEND text "\n\n---- ${f} ----\n\n")
+    endif()
+    string(APPEND text "${part}")
+  endforeach()
+  file(WRITE ${SITE_DIR}/vendor/LICENSES/${package}.txt "${text}")
+endforeach()
