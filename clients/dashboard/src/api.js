@@ -26,9 +26,16 @@ export function getToken() {
   return sessionStorage.getItem(kTokenKey) || '';
 }
 
+let awaitingToken = false;  // a 401 came back: polls wait for a (new) token
+
 export function setToken(token) {
   if (token) sessionStorage.setItem(kTokenKey, token);
   else sessionStorage.removeItem(kTokenKey);
+  awaitingToken = false;
+}
+
+export function isAwaitingToken() {
+  return awaitingToken;
 }
 
 export function authHeaders() {
@@ -65,7 +72,10 @@ export function errorFromResponse(res, text) {
     const message = (text || '').trim().slice(0, 500) || res.statusText || 'request failed';
     err = new ApiError({code: `HTTP_${res.status}`, http_status: res.status, message});
   }
-  if (res.status === 401) for (const fn of unauthenticatedListeners) fn(err);
+  if (res.status === 401) {
+    awaitingToken = true;
+    for (const fn of unauthenticatedListeners) fn(err);
+  }
   return err;
 }
 

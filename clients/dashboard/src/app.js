@@ -49,8 +49,8 @@ async function showWhoAmI() {
     who.textContent = info.caller_name ? `${info.caller_name} · ${role}` : `open server · ${role}`;
     who.dataset.role = role;
   } catch (e) {
-    version.textContent = 'server unreachable';
-    who.textContent = '';
+    version.textContent = e.status === 401 ? 'wheelset-server' : 'server unreachable';
+    who.textContent = e.status === 401 ? 'token needed' : '';
     showError(e, 'model info');
   }
 }
@@ -67,6 +67,7 @@ function installTokenBox() {
     setToken(input.value.trim());
     input.value = '';
     box.hidden = true;
+    clearErrors();  // the 401s the token answers
     showWhoAmI().then(route);
   });
 }

@@ -64,6 +64,11 @@ export function fmtTime(ms) {
   return `${d.getFullYear()}-${p(d.getMonth() + 1)}-${p(d.getDate())} ${p(d.getHours())}:${p(d.getMinutes())}:${p(d.getSeconds())}`;
 }
 
+// The time of day, local: 19:23:36
+export function fmtClock(ms) {
+  return ms ? fmtTime(ms).slice(11) : '';
+}
+
 export function fmtDuration(ms) {
   if (!(ms >= 0)) return '—';
   const s = ms / 1000;

@@ -15,19 +15,27 @@ function widthOf(el) {
   return Math.max(kMinWidth_px, Math.floor(el.clientWidth || el.parentElement?.clientWidth || 800));
 }
 
-// A uPlot line chart in `el`: series [{label, colour?, points?, dash?}], data [[x...], [y...]...].
-// Non-finite values are gaps. Returns {setData(data), destroy()}; resizes with its container.
+// A uPlot line chart in `el`: series [{label, colour?, points?, dash?, scale?}], data
+// [[x...], [y...]...]. Series of another unit go on their own scale: yAxes [{scale, label, log}]
+// (default one axis 'y' labelled yLabel), the first on the left, the second on the right, and so
+// on. Non-finite values are gaps. Returns {setData(data), destroy()}; resizes with its container.
 const ticks = (_u, splits) => splits.map((v) => (v === null ? '' : fmtNumber(v)));
 const kIntegerSteps = [1, 2, 5, 10, 20, 50, 100, 200, 500, 1000, 2000, 5000, 10000, 20000, 50000, 100000];
 
-export function linePlot(el, {xLabel, yLabel, series, data, height = kPlotHeight_px, logX = false, logY = false, points = false, integerX = false}) {
+export function linePlot(el, {xLabel, yLabel, yAxes, series, data, height = kPlotHeight_px, logX = false, logY = false, points = false, integerX = false}) {
+  const axesY = yAxes || [{scale: 'y', label: yLabel, log: logY}];
+  const scales = {x: {time: false, distr: logX ? 3 : 1, log: 10}};
+  for (const a of axesY) scales[a.scale] = {distr: a.log ? 3 : 1, log: 10};
   const opts = {
     width: widthOf(el),
     height,
-    scales: {x: {time: false, distr: logX ? 3 : 1}, y: {distr: logY ? 3 : 1}},
+    scales,
     axes: [
       {label: xLabel, stroke: '#334', grid: {stroke: '#e6e9ef'}, size: 44, values: ticks, ...(integerX ? {incrs: kIntegerSteps} : {})},
-      {label: yLabel, stroke: '#334', grid: {stroke: '#e6e9ef'}, size: 78, values: ticks},
+      ...axesY.map((a, i) => ({
+        scale: a.scale, label: a.label, side: i % 2 ? 1 : 3, stroke: axesY.length > 1 ? colour(a.firstSeries ?? i) : '#334',
+        grid: {show: i === 0, stroke: '#e6e9ef'}, size: 78, values: ticks,
+      })),
     ],
     legend: {show: true, live: true},
     cursor: {drag: {x: true, y: false}},
@@ -35,6 +43,7 @@ export function linePlot(el, {xLabel, yLabel, series, data, height = kPlotHeight
       {label: xLabel},
       ...series.map((s, i) => ({
         label: s.label,
+        scale: s.scale || axesY[0].scale,
         stroke: s.colour || colour(i),
         width: 1.6,
         dash: s.dash,
@@ -66,9 +75,30 @@ export function decimate(columns, maxPoints) {
   return {columns: columns.map((c) => idx.map((i) => c[i])), stride};
 }
 
-// An ECharts instance in `el` that follows its container's size. Returns {chart, dispose()}.
-export function echart(el, height = kPlotHeight_px + 60) {
+// ECharts as a classic script (global echarts), loaded once when a page first needs it, so that
+// the pages without its plots do not wait for its 1.1 MB.
+let echartsLoaded = null;
+export function ensureEcharts() {
+  if (window.echarts) return Promise.resolve(window.echarts);
+  if (!echartsLoaded) {
+    echartsLoaded = new Promise((resolve, reject) => {
+      const script = h('script', {src: 'vendor/echarts.min.js'});
+      script.addEventListener('load', () => resolve(window.echarts));
+      script.addEventListener('error', () => {
+        echartsLoaded = null;
+        script.remove();
+        reject(new Error('could not load vendor/echarts.min.js from the server'));
+      });
+      document.head.append(script);
+    });
+  }
+  return echartsLoaded;
+}
+
+// An ECharts instance in `el` that follows its container's size: resolves to {chart, dispose()}.
+export async function echart(el, height = kPlotHeight_px + 60) {
   el.style.height = `${height}px`;
+  await ensureEcharts();
   const chart = echarts.init(el, null, {renderer: 'canvas'});
   const ro = new ResizeObserver(() => chart.resize());
   ro.observe(el);
@@ -101,7 +131,7 @@ export function parallelOption({axes, rows}) {
   for (const r of rows) if (Number.isFinite(r[last])) { lo = Math.min(lo, r[last]); hi = Math.max(hi, r[last]); }
   return {
     animation: false,
-    parallel: {left: 70, right: 150, top: 60, bottom: 30, parallelAxisDefault: {
+    parallel: {left: 110, right: 150, top: 60, bottom: 30, parallelAxisDefault: {
       nameLocation: 'end', nameGap: 16, nameTextStyle: {fontSize: 11, color: '#334'}, scale: true,
       axisLabel: {formatter: (v) => fmtNumber(v), fontSize: 10}}},
     parallelAxis: axes.map((a, i) => ({dim: i, name: a.name})),

@@ -5,7 +5,7 @@ import {authHeaders, errorFromResponse, parseJson} from './api.js';
 
 const kRetryFirst_ms = 500;     // first reconnect soon: a dropped stream is usually a restart
 const kRetryMax_ms = 10000;     // then back off to this
-const kMaxSilentRetries = 5;    // busy (429) / unavailable (503) answers retried before showing one
+const kMaxSilentRetries = 5;    // busy (429) / unavailable (503) answers in a row retried before showing one
 
 // Calls onFrame({id, event, data}) per dispatched frame; resolves when the stream ends.
 export async function readFrames(body, onFrame) {
@@ -63,21 +63,24 @@ export function watchJob(jobId, {after = 0, signal, onEvent, onEnd, onError} = {
       if ((res.status === 429 || res.status === 503) && ++busyRetries <= kMaxSilentRetries) return 'retry';
       throw err;
     }
-    busyRetries = 0;
     let outcome = 'retry';
     await readFrames(res.body, ({id, event, data}) => {
       if (outcome !== 'retry') return;
       if (event === 'job') {
         const ev = parseJson(data);
-        if (id !== null && /^\d+$/.test(id)) last = Number(id);
-        else if (ev.sequence) last = ev.sequence;
+        const sequence = id !== null && /^\d+$/.test(id) ? Number(id) : ev.sequence || 0;
+        if (sequence && sequence <= last) return;  // already had it (a resumed stream repeating one)
+        if (sequence) last = sequence;
         delay = kRetryFirst_ms;
+        busyRetries = 0;
         onEvent?.(ev);
       } else if (event === 'end') {
         outcome = 'end';
       } else if (event === 'error') {
         const body = parseJson(data || '{}');
         const e = body.error || {};
+        // UNAVAILABLE: the server is going away ("reconnect"): resume after the last event.
+        if (e.code === 'UNAVAILABLE' && ++busyRetries <= kMaxSilentRetries) return;
         outcome = 'error';
         onError?.(Object.assign(new Error(e.message || 'event stream error'),
                                 {code: e.code || 'UNKNOWN', status: e.http_status || 0, field: e.field || ''}));

@@ -146,5 +146,6 @@ function walk(out, prefix, value, depth = kMaxDepth) {
     for (const [k, v] of Object.entries(value)) if (!(k === 'name' && /\]$/.test(prefix))) walk(out, `${prefix}.${k}`, v, depth - 1);
     return;
   }
+  if (value === '') return;  // an unset string field (protobuf prints it empty)
   out.set(prefix, value);
 }

@@ -5,7 +5,7 @@ import {api} from '../api.js';
 import {actionButtons} from '../actions.js';
 import {fill, h, jsonBlock} from '../dom.js';
 import {showError} from '../errors.js';
-import {fmtBytes, fmtDuration, fmtNumber, fmtTime, isFinal, kindName, stateName} from '../format.js';
+import {fmtBytes, fmtClock, fmtDuration, fmtNumber, fmtTime, isFinal, kindName, stateName} from '../format.js';
 import {progressBar, progressOf} from '../progress.js';
 import {watchJob} from '../sse.js';
 import {optimisationHistory, renderOptimisationResult} from '../results/optimisation.js';
@@ -127,12 +127,15 @@ export async function renderJobPage(root, jobId, signal) {
     }
     const li = h('li', {class: `event state-${state}`, testid: 'job-event', data: {sequence: ev.sequence}},
       h('span', {class: 'ev-seq mono'}, `#${ev.sequence}`),
-      h('span', {class: 'ev-time'}, ev.unix_ms ? new Date(ev.unix_ms).toLocaleTimeString() : ''),
+      h('span', {class: 'ev-time'}, fmtClock(ev.unix_ms)),
       h('span', {class: `badge small state-${state}`}, state),
       h('span', {class: 'ev-text'}, [ev.message, bits.join(' · ')].filter(Boolean).join(' — ')));
     eventsList.insertBefore(li, eventsList.firstChild);
     while (eventsList.children.length > kMaxEvents) eventsList.removeChild(eventsList.lastChild);
-    eventsNote.textContent = eventCount > kMaxEvents ? `(newest ${kMaxEvents} of ${eventCount} shown)` : `(${eventCount})`;
+    // The sequence numbers count every event of the job, the ones before this page's too.
+    const all = Math.max(eventCount, ev.sequence || 0);
+    const shown = eventsList.children.length;
+    eventsNote.textContent = shown < all ? `(newest ${shown} of ${all})` : `(${all})`;
   }
 
   const after = kind === 'optimisation' ? 0 : Math.max(0, (job.last_sequence || 0) - kMaxEvents);

@@ -4,7 +4,7 @@
 // selection to compare.
 // Live without refresh: ListJobs is polled every 2 s (new jobs, state changes) and each running
 // or queued job on the page (up to kMaxLiveStreams) streams its events for its progress.
-import {api} from '../api.js';
+import {api, isAwaitingToken} from '../api.js';
 import {actionButtons} from '../actions.js';
 import {fill, h} from '../dom.js';
 import {showError} from '../errors.js';
@@ -236,7 +236,7 @@ export function renderJobsPage(root, signal) {
   }
 
   load();
-  const timer = setInterval(() => { if (!document.hidden) load({quiet: true}); }, kPoll_ms);
+  const timer = setInterval(() => { if (!document.hidden && !isAwaitingToken()) load({quiet: true}); }, kPoll_ms);
   signal.addEventListener('abort', () => {
     clearInterval(timer);
     for (const w of st.streams.values()) w.close();

@@ -9,6 +9,7 @@ import {decimate, linePlot} from '../plots.js';
 
 const kMaxPlotPoints = 5000;  // decimated client-side beyond this (a time history has 100 000+)
 const kMaxTextRows = 200;     // text-column rows listed (the CSV has them all)
+const kMaxYAxes = 3;          // y axes of different units in one chart (more would squeeze the plot)
 
 export function renderAnalysisResult(el, report, {signal}) {
   const parts = [
@@ -42,25 +43,34 @@ function reportTable(container, table) {
     const x = numeric[0];
     const ys = numeric.slice(1);
     const {columns, stride} = decimate([x.values, ...ys.map((c) => c.values)], kMaxPlotPoints);
-    const units = [...new Set(ys.map((c) => unitOf(c.name)))];
-    const yLabel = units.length === 1 && units[0] ? `value (${units[0]})` : units.filter(Boolean).length ? `value (${units.filter(Boolean).join(', ')})` : 'value';
+    // One y scale per unit (amplitude in m/N and phase in rad do not share an axis).
+    // Beyond kMaxYAxes units the series share one axis (its label lists the units).
+    const distinct = [...new Set(ys.map((c) => unitOf(c.name)))];
+    const units = distinct.length <= kMaxYAxes ? distinct : [distinct.filter(Boolean).join(', ')];
+    const scaleOf = (c) => (units.length === 1 ? 'y0' : `y${units.indexOf(unitOf(c.name))}`);
     const n = x.values.length;
     card.append(h('p', {class: 'plot-note'}, `${ys.length} series against ${x.name}; ` +
       (stride > 1 ? `plot shows ${columns[0].length} of ${n} points (decimated)` : `${n} points`)));
     const body = h('div', {class: 'plot-body', testid: 'report-plot', data: {table: table.name}});
     const positive = (c) => c.every((v) => !Number.isFinite(v) || v > 0);
+    // A log axis where every value on it is positive (a phase is not: its axis stays linear).
+    const logScales = new Set(units.map((u, i) => `y${i}`).filter((k) => ys.every((c, j) => scaleOf(c) !== k || positive(columns[j + 1]))));
     const logX = h('input', {type: 'checkbox', disabled: !positive(columns[0])});
-    const logY = h('input', {type: 'checkbox', disabled: !columns.slice(1).every(positive)});
+    const logY = h('input', {type: 'checkbox', disabled: logScales.size === 0});
     card.querySelector('h3').append(h('span', {class: 'spacer'}),
       h('label', {class: 'inline', title: 'logarithmic x axis (positive x only)'}, logX, ' log x'),
-      h('label', {class: 'inline', title: 'logarithmic y axis (positive values only)'}, logY, ' log y'));
+      h('label', {class: 'inline', title: 'logarithmic y axes where their values are positive'}, logY, ' log y'));
     card.append(body);
     const draw = () => {
       chart?.destroy();
       chart = linePlot(body, {
-        xLabel: labelOf(x.name), yLabel,
-        series: ys.map((c) => ({label: labelOf(c.name)})),
-        data: columns, logX: logX.checked, logY: logY.checked,
+        xLabel: labelOf(x.name),
+        yAxes: units.map((u, i) => ({
+          scale: `y${i}`, label: u ? `value (${u})` : 'value', log: logY.checked && logScales.has(`y${i}`),
+          firstSeries: ys.findIndex((c) => scaleOf(c) === `y${i}`),
+        })),
+        series: ys.map((c) => ({label: labelOf(c.name), scale: scaleOf(c)})),
+        data: columns, logX: logX.checked,
       });
     };
     logX.addEventListener('change', draw);

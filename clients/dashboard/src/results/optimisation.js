@@ -2,6 +2,7 @@
 // the result: status, the optimum table (variables and constraints, active ones highlighted),
 // every scenario's outputs at the optimum against the reference, and the Pareto front if any.
 import {fill, h} from '../dom.js';
+import {showError} from '../errors.js';
 import {fmtNumber, fmtValue, unitOf, withUnit} from '../format.js';
 import {echart, linePlot, plotBox, scatterOption} from '../plots.js';
 
@@ -16,7 +17,7 @@ export function optimisationHistory(container, job) {
   const objective = objectiveName(job);
   const unit = unitOf(objective);
   const {box, body, noteEl} = plotBox('history-plot', 'Optimisation history',
-    `${objective} at each iterate and the best feasible value so far, against the event sequence number.`);
+    `${objective} at each iterate and the best feasible value so far, against the event sequence number. Waiting for the first iterate…`);
   container.append(box);
   const xs = [];
   const ys = [];
@@ -89,7 +90,7 @@ function optimumTable(r) {
   const conRows = (r.constraints || []).map((c) => {
     const bound = [c.lower !== undefined ? `≥ ${fmtNumber(c.lower)}` : '', c.upper !== undefined ? `≤ ${fmtNumber(c.upper)}` : ''].filter(Boolean).join(', ');
     return h('tr', {class: c.active ? 'active' : '', testid: 'constraint-row'},
-      h('th', {scope: 'row'}, c.name || c.output, c.scenario ? h('span', {class: 'muted'}, ` @ ${c.scenario}`) : null),
+      h('th', {scope: 'row'}, c.name || c.output, c.scenario && !(c.name || '').includes(c.scenario) ? h('span', {class: 'muted'}, ` @ ${c.scenario}`) : null),
       h('td', {class: 'num'}, fmtValue(c.output, c.reference_value)),
       h('td', {class: 'num strong'}, fmtValue(c.output, c.value)),
       h('td', {}, `${bound} ${unitOf(c.output)}`.trim()),
@@ -136,10 +137,12 @@ function paretoPlot(el, front, ctx) {
   el.append(box);
   const pts = front.points.filter((p) => !p.dominated).map((p) => [p.versus, p.objective]).sort((a, b) => a[0] - b[0]);
   const dominated = front.points.filter((p) => p.dominated).map((p) => [p.versus, p.objective]);
-  const {chart, dispose} = echart(body);
-  chart.setOption(scatterOption({xLabel, yLabel, points: pts, name: 'front', extra: [
-    {name: 'front line', type: 'line', data: pts, symbol: 'none', lineStyle: {width: 1}},
-    {name: 'dominated', type: 'scatter', data: dominated, itemStyle: {color: '#9aa3ad'}},
-  ]}));
-  ctx.signal.addEventListener('abort', dispose, {once: true});
+  echart(body).then(({chart, dispose}) => {
+    if (ctx.signal.aborted) { dispose(); return; }
+    chart.setOption(scatterOption({xLabel, yLabel, points: pts, name: 'front', extra: [
+      {name: 'front line', type: 'line', data: pts, symbol: 'none', lineStyle: {width: 1}},
+      {name: 'dominated', type: 'scatter', data: dominated, itemStyle: {color: '#9aa3ad'}},
+    ]}));
+    ctx.signal.addEventListener('abort', dispose, {once: true});
+  }, (e) => showError(e, 'Pareto plot'));
 }

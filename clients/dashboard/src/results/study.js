@@ -30,9 +30,14 @@ export function renderStudyResult(el, job, {signal}) {
   let sample = null;
   let query = {failed: 'include', filter: []};
   let sampleCtrl = null;
-  const scatterChart = echart(scatter.body);
-  const parallelChart = echart(parallel.body);
-  signal.addEventListener('abort', () => { scatterChart.dispose(); parallelChart.dispose(); }, {once: true});
+  let scatterChart = null;
+  let parallelChart = null;
+  const chartsReady = Promise.all([echart(scatter.body), echart(parallel.body)]).then(([s, p]) => {
+    scatterChart = s;
+    parallelChart = p;
+    if (signal.aborted) { s.dispose(); p.dispose(); }
+  });
+  signal.addEventListener('abort', () => { scatterChart?.dispose(); parallelChart?.dispose(); }, {once: true});
 
   const table = new StudyTable(tableBox, jobId, {
     signal,
@@ -46,6 +51,7 @@ export function renderStudyResult(el, job, {signal}) {
       if (firstIn) xSel.value = firstIn.name;
       if (firstOut) ySel.value = firstOut.name;
       else if (numeric[1]) ySel.value = numeric[1].name;
+      drawScatter();  // the sample may have come before the columns
     },
     onQuery: (q) => { query = q; loadSample(); },
   });
@@ -60,9 +66,11 @@ export function renderStudyResult(el, job, {signal}) {
     signal.addEventListener('abort', () => ctrl.abort(), {once: true});
     try {
       sample = await api.sample(jobId, {...query, sort: undefined, order: undefined, max_rows: kSampleRows}, {signal: ctrl.signal});
+      await chartsReady;
+      if (ctrl.signal.aborted) return;
       const s = sample.rows.length;
       const m = sample.matched_rows;
-      sampleNote.textContent = s < m ? `plot shows ${s} of ${m} rows (sampled: about every ${Math.round(sample.stride)}th row)` : `plot shows ${s} of ${m} rows`;
+      sampleNote.textContent = s < m ? `plot shows ${s} of ${m} rows (sampled evenly: about 1 in ${Math.round(sample.stride)})` : `plot shows ${s} of ${m} rows`;
       drawScatter();
       drawParallel();
     } catch (e) {
@@ -71,7 +79,7 @@ export function renderStudyResult(el, job, {signal}) {
   }
 
   function drawScatter() {
-    if (!sample || !xSel.value) return;
+    if (!sample || !xSel.value || !scatterChart) return;
     const cols = sample.columns.map((c) => c.name);
     const xi = cols.indexOf(xSel.value);
     const yi = cols.indexOf(ySel.value);
@@ -85,6 +93,7 @@ export function renderStudyResult(el, job, {signal}) {
   }
 
   function drawParallel() {
+    if (!parallelChart) return;
     const idx = sample.columns.map((c, i) => [c, i]).filter(([c]) => c.role !== 'error');
     const axes = idx.map(([c]) => ({name: withUnit(c.name, c.unit)}));
     const rows = sample.rows.filter((r) => idx.every(([, i]) => Number.isFinite(r[i]))).map((r) => idx.map(([, i]) => r[i]));
