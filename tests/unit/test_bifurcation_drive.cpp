@@ -12,6 +12,10 @@
 //               AUTO-07p's (an independent code: tests/support/auto07p, its torus points);
 //   subcritical kappa 5: l1 > 0, the fold of cycles above the Hopf point, the unstable and the
 //               stable cycles on either side of it, and the coexistence margin's sign;
+//   fold curve  the fold-of-cycles system in (zeta_y, kappa): its Jacobian against central
+//               differences of its residual, column by column, its tangent carried across a
+//               move of its references; the curve from kappa 5 to 4.2 through the folds of the
+//               one-parameter branches;
 //   equilibria  the continued regime in the static friction against resolveOperatingPoint;
 //   cancelling  a cancelled token stops a cycle continuation.
 // Expected values are measured here by other routes or come from AUTO-07p, never the library's
@@ -19,6 +23,7 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/SVD>
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -31,6 +36,7 @@
 #include "wheelset/case/case_models.hpp"
 #include "wheelset/continuation/cycle_continuation.hpp"
 #include "wheelset/continuation/drive_system.hpp"
+#include "wheelset/continuation/two_parameter.hpp"
 #include "wheelset/drive/drive_free_motion.hpp"
 #include "wheelset/drive/stationary_regime.hpp"
 #include "wheelset/numerics/cancellation.hpp"
@@ -46,6 +52,7 @@ using continuation::CycleEvent;
 using continuation::DriveSystem;
 using continuation::EquilibriumEvent;
 using continuation::EquilibriumPoint;
+using continuation::Matrix;
 using continuation::Parameters;
 using continuation::Vector;
 
@@ -511,14 +518,123 @@ TEST(BifurcationDrive, CancelledTokenStopsCycleContinuation) {
 
 // ---------------------------------------------------------------------------------------------
 // The fold-of-cycles curve in (zeta_y, kappa) through the fold at kappa 5.
-//
-// DISABLED: a library bug. The one-parameter branches have a fold of cycles at every kappa of
-// 4.2 .. 6 (zeta_y 0.013568 at 4.2, 0.012708 at 4.6, 0.010882 at 5.6, 0.010262 at 6.0, amplitudes
-// 116 .. 445 kN, far from a Bautin point), but continueCycleFoldCurve from the fold at kappa 5
-// stops on both sides with "step too small (the corrector failed)", at kappa 4.655 (zeta_y
-// 0.012595) and 5.450 (0.011133), 81 points, 21 s (max_step 0.5; measured on 5a11442 with the
-// working tree's uncommitted two_parameter.cpp). Enable once the curve reaches both bounds.
-TEST(BifurcationDrive, DISABLED_FoldCurveFollowsTheOneParameterFolds) {
+
+// The fold of the guidance cycles at kappa 5 on a system over (zeta_y, kappa): the equilibria
+// from zeta_y 0.05 down to the Hopf point, its cycles up to their fold.
+struct SubcriticalFold {
+  DriveSystem sys{caseDriveFamily(subcriticalCase(), "guidance_damping_degree", "creepage_ratio"),
+                  "guidance_damping_degree", "creepage_ratio"};
+  Cycle fold;
+  SubcriticalFold() {
+    const Parameters p0{0.05, 5.0};
+    AnalysisCase at = subcriticalCase();
+    at.set("guidance_damping_degree", p0.primary);
+    const OperatingPointResult op = operatingPoint(at);
+    continuation::ContinuationOptions eq;
+    eq.parameter_min = 0.0;
+    eq.parameter_max = 0.05;
+    eq.direction = -1;
+    const continuation::EquilibriumBranch e = continuation::continueEquilibria(sys, continuation::toVector(op.regime.state), p0, eq);
+    for (std::size_t k : e.special) {
+      if (e.points[k].event != EquilibriumEvent::kHopf) continue;
+      continuation::ContinuationOptions o = eq;
+      o.max_points = 60;
+      o.max_step = 0.5;
+      const CycleBranch b = continuation::continueCyclesFromHopf(sys, e.points[k], o);
+      for (std::size_t i : b.special)
+        if (b.cycles[i].event == CycleEvent::kFold) fold = b.cycles[i];
+      break;
+    }
+  }
+};
+
+// The unit null vector (weighted norm) of a Jacobian J of the weighted unknowns, oriented like `like`.
+Vector nullVector(const Matrix& j, const Vector& weights, const Vector& like) {
+  Eigen::JacobiSVD<Matrix> svd(j * weights.cwiseInverse().asDiagonal(), Eigen::ComputeFullV);
+  Vector t = svd.matrixV().col(j.cols() - 1).cwiseQuotient(weights);
+  return t.cwiseProduct(weights).dot(like.cwiseProduct(weights)) < 0 ? Vector(-t) : t;
+}
+
+// The weighted cosine of two directions.
+double weightedCosine(const Vector& a, const Vector& b, const Vector& w) {
+  return a.cwiseProduct(w).dot(b.cwiseProduct(w)) / (a.cwiseProduct(w).norm() * b.cwiseProduct(w).norm());
+}
+
+// The fold system's Jacobian (the shooting rows exact from the variational equations, their
+// parameter columns and the fold condition's row from differences of exact Jacobians) against
+// central differences of its residual, column by column: at the fold, at a predictor off the
+// curve (the references of the fold), and there again after its references moved to it (the
+// phase condition's reference and the bordering vectors) — a missing derivative (of the
+// bordering vectors, of a moving phase condition, in the second parameter) is an O(1) error of
+// a column and of the curve's tangent. The tangent carried across the move agrees with the
+// moved system's null vector: with Poincaré's phase condition on x_0 the two differed by O(1)
+// (cosine 0.56 at kappa 4.655) and the curve stopped there.
+TEST(BifurcationDrive, FoldSystemJacobianMatchesDifferences) {
+  static const SubcriticalFold start;
+  ASSERT_EQ(start.fold.event, CycleEvent::kFold);
+  continuation::CycleFoldSystem f(start.sys, start.fold);
+  const Vector w = f.weights();
+  const Vector u0 = f.start();
+  Matrix j0;
+  const Vector r0 = f.residual(u0, &j0);
+  EXPECT_LT(r0.norm(), 1e-9) << "the located fold solves the system";
+  Vector guess = Vector::Zero(f.size());
+  guess[f.secondaryIndex()] = -1;
+  const Vector t0 = nullVector(j0, w, guess);
+  // A step as the curve takes them (max_step 0.5 scaled units).
+  constexpr double kStep = 0.5;
+  const Vector u1 = u0 + kStep * t0;
+  // Central differences of scaled step 1e-4 (1e-4 of a 1 % slip): truncation ~1e-8 of a column;
+  // the g row's own differences (scaled step 1e-5 along v, parameter steps 1e-6) and the bordered
+  // solves' round-off leave ~3e-6 on its smallest entries (measured). A missing or wrong
+  // derivative is an O(1) relative error of its column.
+  constexpr double kScaledStep = 1e-4;
+  constexpr double kShootingColumns = 1e-6;  // relative, per column of the shooting rows
+  constexpr double kFoldRow = 1e-4;          // relative, the fold condition's row (weighted norm)
+  auto check = [&](const Vector& u, const std::string& where) {
+    Matrix j;
+    (void)f.residual(u, &j);
+    const int rows = static_cast<int>(j.rows()), last = rows - 1;
+    Matrix d(rows, f.size());
+    for (int k = 0; k < f.size(); ++k) {
+      const double h = kScaledStep / w[k];
+      Vector up = u, down = u;
+      up[k] += h;
+      down[k] -= h;
+      d.col(k) = (f.residual(up) - f.residual(down)) / (2 * h);
+    }
+    double worst = 0;
+    for (int k = 0; k < f.size(); ++k) {
+      const double e = (j.col(k).head(last) - d.col(k).head(last)).norm() / d.col(k).head(last).norm();
+      worst = std::max(worst, e);
+      EXPECT_LT(e, kShootingColumns) << where << ": shooting rows, column " << k;
+    }
+    const Vector gj = j.row(last).transpose().cwiseQuotient(w), gd = d.row(last).transpose().cwiseQuotient(w);
+    const double eg = (gj - gd).norm() / gd.norm();
+    EXPECT_LT(eg, kFoldRow) << where << ": the fold condition's row";
+    for (int k : {f.periodIndex(), f.primaryIndex(), f.secondaryIndex()})
+      EXPECT_NEAR(j(last, k), d(last, k), kFoldRow * gd.norm() * w[k]) << where << ": the fold condition in unknown " << k;
+    std::printf("  %s: shooting columns within %.2e, the fold row within %.2e (relative)\n", where.c_str(), worst, eg);
+    return j;
+  };
+  (void)check(u0, "at the fold (kappa 5)");
+  (void)check(u1, "at a predictor 0.5 along the tangent");
+  f.accept(u1);
+  const Matrix j1 = check(u1, "there with the references moved to it");
+  const Vector carried = f.phaseTangent(u1, t0);
+  const double cosine = weightedCosine(carried, nullVector(j1, w, t0), w);
+  std::printf("  tangent carried across the move: cosine %.8f with the moved system's null vector\n", cosine);
+  // Off the curve by the step's curvature: the tangents differ by O(step x curvature) there.
+  constexpr double kSameTangent = 0.999;
+  EXPECT_GT(cosine, kSameTangent);
+}
+
+// The curve from the fold at kappa 5 down to kappa 4.2 (the range the one-parameter branches
+// fold over: zeta_y 0.013568 at 4.2, 0.012708 at 4.6; amplitudes 116 .. 445 kN, far from the
+// Bautin point at 4.04) reaches the bound and passes through the one-parameter fold at 4.6.
+// Was disabled: with Poincaré's phase condition on x_0 it stopped at kappa 4.655 (tangent wrong
+// by O(1) after each move of the phase plane, see FoldSystemJacobianMatchesDifferences).
+TEST(BifurcationDrive, FoldCurveFollowsTheOneParameterFolds) {
   auto foldAt = [](double kappa) {
     const BifurcationRequest r = cycleRequest("guidance_damping_degree", 0.05, 0.0, 80);
     AnalysisCase c = subcriticalCase();
@@ -539,20 +655,27 @@ TEST(BifurcationDrive, DISABLED_FoldCurveFollowsTheOneParameterFolds) {
   EXPECT_EQ(curve.end, BranchEnd::kParameterBound);
   double lowest = 5.0;
   for (const auto& p : curve.points) lowest = std::min(lowest, p.parameters.secondary);
+  std::printf("fold curve: %zu points, kappa %.6g .. %.6g (zeta_y %.8g .. %.8g), end %s\n", curve.points.size(),
+              curve.points.front().parameters.secondary, curve.points.back().parameters.secondary,
+              curve.points.front().parameters.primary, curve.points.back().parameters.primary,
+              continuation::toString(curve.end));
   constexpr double kReachesBound = 1e-3;  // the last point lands within 1e-4 of the range inside
   EXPECT_LT(lowest, 4.2 + kReachesBound);
-  // At kappa 4.6 the curve (linear between its neighbouring points) passes through the fold of
-  // the one-parameter branch there.
-  const double expected = foldAt(4.6);
+  // Near kappa 4.6 the curve passes through the fold of the one-parameter branch: at the curve's
+  // point nearest 4.6, the branch in zeta_y at that kappa folds at the curve's zeta_y.
+  const continuation::CurvePoint* near = &curve.points.front();
+  for (const auto& p : curve.points)
+    if (std::abs(p.parameters.secondary - 4.6) < std::abs(near->parameters.secondary - 4.6)) near = &p;
+  EXPECT_NEAR(near->parameters.secondary, 4.6, 0.1);
+  const double expected = foldAt(near->parameters.secondary);
   ASSERT_GT(expected, 0);
-  for (std::size_t k = 1; k < curve.points.size(); ++k) {
-    const auto& a = curve.points[k - 1].parameters;
-    const auto& b = curve.points[k].parameters;
-    if ((a.secondary - 4.6) * (b.secondary - 4.6) > 0) continue;
-    const double z = a.primary + (b.primary - a.primary) * (4.6 - a.secondary) / (b.secondary - a.secondary);
-    constexpr double kSameFold = 1e-4;  // the curve's points are spaced ~0.01 in kappa: interpolation
-    EXPECT_NEAR(z, expected, kSameFold * expected);
-  }
+  // The same discrete fold up to the two discretisations (each branch chooses its RK4 steps at
+  // its start: ~1e-9) and the fold's location on the branch (locate_tolerance 1e-10); 1e-6 of
+  // zeta_y is a thousandth of the curve's change over one of its steps.
+  constexpr double kSameFold = 1e-6;
+  EXPECT_NEAR(near->parameters.primary, expected, kSameFold * expected);
+  std::printf("  at kappa %.6g: the curve %.10g, the one-parameter fold %.10g (%.2e)\n", near->parameters.secondary,
+              near->parameters.primary, expected, near->parameters.primary / expected - 1);
 }
 
 }  // namespace

@@ -136,8 +136,10 @@ Vector shootingResidual(const DynamicalSystem& s, const ShootingLayout& l, const
         flowParameterDerivative(s, xk, p, 0, period / m, l.steps_per_segment);
     if (phis) (*phis)[static_cast<std::size_t>(k)] = std::move(phi);
   }
-  r[n * m] = phase_direction.dot(u.head(n) - phase_point);
-  if (jacobian) jacobian->block(n * m, 0, 1, n) = phase_direction.transpose();
+  // Poincaré's condition on x_0 (phase vectors of size n), or one on all the segment starts (size n m).
+  const int np = static_cast<int>(phase_direction.size());
+  r[n * m] = phase_direction.dot(u.head(np) - phase_point);
+  if (jacobian) jacobian->block(n * m, 0, 1, np) = phase_direction.transpose();
   return r;
 }
 

@@ -30,8 +30,10 @@ struct ShootingLayout {
 ShootingLayout layoutOf(const DynamicalSystem& s, const ShootingOptions& so, const Vector& x, const Parameters& p,
                         double period, int fixed_steps = 0);
 
-/// Residual [phi(x_k, T/m) - x_{k+1} (k < m), f(x̂)·(x_0 - x̂)] and, when `jacobian` is given,
-/// its derivative in U ((m n + 1) x (m n + 2)), the segments' Phi_k in `phis`.
+/// Residual [phi(x_k, T/m) - x_{k+1} (k < m), d·(x_0 - x̂)] and, when `jacobian` is given,
+/// its derivative in U ((m n + 1) x (m n + 2)), the segments' Phi_k in `phis`. The phase
+/// condition's x̂ (`phase_point`) and d (`phase_direction`, e.g. f(x̂)) are of size n (on x_0:
+/// Poincaré's) or n m (on all the segment starts [x_0 .. x_{m-1}]).
 Vector shootingResidual(const DynamicalSystem& s, const ShootingLayout& l, const Vector& u, const Parameters& base,
                         const Vector& phase_point, const Vector& phase_direction, Matrix* jacobian,
                         std::vector<Matrix>* phis = nullptr);

@@ -27,6 +27,8 @@ struct CurveRun {
   std::function<ArcProblem(const Vector& reference)> problem_at;
   std::function<CurvePoint(const Vector& u)> point_of;
   std::function<void(const Vector& u)> accepted;  // updates the problems' references
+  /// The tangent t at u for the problem with the moved references (none: t itself).
+  std::function<Vector(const Vector& u, const Vector& t)> retangent;
   int i1 = 0, i2 = 0;
 };
 
@@ -46,7 +48,15 @@ TwoParameterCurve runOneWay(const CurveRun& run, const TwoParameterOptions& o, V
   const double range = o.secondary_max - o.secondary_min;
   while (static_cast<int>(curve.points.size()) < c.max_points) {
     checkCancelled(what);
-    const std::optional<ArcPoint> next = detail::correctArc(problem, u, t, ds, c.newton_tolerance, c.max_newton_iterations);
+    // A predictor beyond a bound is shortened to land just inside it.
+    bool last = false;
+    double step = detail::stepToBound(u[run.i2], t[run.i2], ds, o.secondary_min, o.secondary_max, c.min_step, last);
+    step = detail::stepToBound(u[run.i1], t[run.i1], step, c.parameter_min, c.parameter_max, c.min_step, last);
+    if (last && step <= c.min_step) {  // at the bound already (a start on it)
+      curve.end = BranchEnd::kParameterBound;
+      break;
+    }
+    std::optional<ArcPoint> next = detail::correctArc(problem, u, t, step, c.newton_tolerance, c.max_newton_iterations);
     if (!next) {
       ds *= 0.5;
       if (ds < c.min_step) {
@@ -55,14 +65,32 @@ TwoParameterCurve runOneWay(const CurveRun& run, const TwoParameterOptions& o, V
       }
       continue;
     }
-    const double p1 = next->u[run.i1], p2 = next->u[run.i2];
-    if (p1 < c.parameter_min || p1 > c.parameter_max || p2 < o.secondary_min || p2 > o.secondary_max) {
-      curve.end = BranchEnd::kParameterBound;
-      break;
+    auto outside = [&](const ArcPoint& a) {
+      const double p1 = a.u[run.i1], p2 = a.u[run.i2];
+      return p1 < c.parameter_min || p1 > c.parameter_max || p2 < o.secondary_min || p2 > o.secondary_max;
+    };
+    if (outside(*next)) {
+      // The corrector carried the point across a bound the predictor stayed inside: the step
+      // scaled to the bound in the second parameter (the one the curve is continued in).
+      const double b = next->u[run.i2] < o.secondary_min ? o.secondary_min : o.secondary_max;
+      const double moved = next->u[run.i2] - u[run.i2];
+      if (moved != 0 && (b - u[run.i2]) / moved > 0 && (b - u[run.i2]) / moved < 1) {
+        next = detail::correctArc(problem, u, t, step * (b - u[run.i2]) / moved, c.newton_tolerance,
+                                  c.max_newton_iterations);
+        last = true;
+      } else {
+        next.reset();
+      }
+      if (!next || outside(*next)) {
+        curve.end = BranchEnd::kParameterBound;
+        break;
+      }
     }
+    const double p1 = next->u[run.i1], p2 = next->u[run.i2];
     u = next->u;
     t = next->tangent;
     run.accepted(u);
+    if (run.retangent) t = run.retangent(u, t);
     problem = run.problem_at(u);
     curve.points.push_back(run.point_of(u));
     ds = detail::nextStep(ds, next->iterations, c.max_step);
@@ -70,6 +98,16 @@ TwoParameterCurve runOneWay(const CurveRun& run, const TwoParameterOptions& o, V
       return std::string(what) + ": (" + formatValue(p1) + ", " + formatValue(p2) + "), " +
              std::to_string(curve.points.size()) + " points";
     });
+    // The corrector moves the point off the predictor's (the curve bends over a long step): the
+    // curve ends once a point lies on a bound (within kAtBound of its range), else it steps again.
+    constexpr double kAtBound = 1e-3;
+    const double range1 = c.parameter_max - c.parameter_min;
+    const bool on_bound = std::min(p2 - o.secondary_min, o.secondary_max - p2) <= kAtBound * range ||
+                          std::min(p1 - c.parameter_min, c.parameter_max - p1) <= kAtBound * range1;
+    if (last && on_bound) {
+      curve.end = BranchEnd::kParameterBound;
+      break;
+    }
   }
   return curve;
 }
@@ -158,181 +196,230 @@ TwoParameterCurve continueHopfCurve(const DynamicalSystem& s, const EquilibriumP
   return runBothWays(run, o, u0, "Hopf curve");
 }
 
-TwoParameterCurve continueCycleFoldCurve(const DynamicalSystem& s, const Cycle& fold, const TwoParameterOptions& o,
-                                         const ShootingOptions& so) {
-  validateTwo(o);
+CycleFoldSystem::CycleFoldSystem(const DynamicalSystem& s, const Cycle& fold, const ShootingOptions& so,
+                                 double parameter_weight)
+    : s_(s) {
   require(fold.event == CycleEvent::kFold && !fold.segment_starts.empty(), "two_parameter.start", fold.parameters.primary,
           "the start is a located fold of cycles");
   const detail::ShootingLayout l =
       detail::layoutOf(s, so, fold.segment_starts.front(), fold.parameters, fold.period_s, fold.steps_per_period);
-  const int n = l.n, m = l.m, nm = n * m;
+  n_ = l.n;
+  m_ = l.m;
+  steps_per_segment_ = l.steps_per_segment;
+  const int n = n_, m = m_, nm = n * m;
   require(static_cast<int>(fold.segment_starts.size()) == m, "two_parameter.start", fold.parameters.primary,
           "the start cycle has the shooting options' segments");
-  // Unknowns [x_0 .. x_{m-1}, T, p1, p2]; equations: the shooting residual with its phase
-  // condition, and g = 0, g from the bordered system [A b; c' 0][v; g] = [0; 1] with A the
-  // residual's Jacobian in (x, T): singular at a fold of cycles. Its gradient is -w' dA v
-  // ([w; h] the transposed system's solution), i.e. the gradient of w' A(U) v, which central
-  // differences of the full Jacobian along v give: two more variational integrations.
-  const int size = nm + 3;
-  Vector u0(size);
-  for (int k = 0; k < m; ++k) u0.segment(k * n, n) = fold.segment_starts[static_cast<std::size_t>(k)];
-  u0[nm] = fold.period_s;
-  u0[nm + 1] = fold.parameters.primary;
-  u0[nm + 2] = fold.parameters.secondary;
-  Vector weights(size);
+  start_.resize(size());
+  for (int k = 0; k < m; ++k) start_.segment(k * n, n) = fold.segment_starts[static_cast<std::size_t>(k)];
+  start_[nm] = fold.period_s;
+  start_[nm + 1] = fold.parameters.primary;
+  start_[nm + 2] = fold.parameters.secondary;
+  weights_.resize(size());
   const Vector inv_scale = s.stateScale(fold.parameters).cwiseInverse() / std::sqrt(static_cast<double>(m));
-  for (int k = 0; k < m; ++k) weights.segment(k * n, n) = inv_scale;
-  weights[nm] = 1.0 / fold.period_s;
-  weights[nm + 1] = weights[nm + 2] = o.curve.parameter_weight;
+  for (int k = 0; k < m; ++k) weights_.segment(k * n, n) = inv_scale;
+  weights_[nm] = 1.0 / fold.period_s;
+  weights_[nm + 1] = weights_[nm + 2] = parameter_weight;
+  setPhase(start_);
+  // Bordering vectors: the left and right singular vectors of A at the start, then the last
+  // accepted point's w and v (g's zeros do not depend on them while the bordered matrix is
+  // regular; fixed ones become nearly orthogonal to A's null vectors as the curve moves on,
+  // and the bordered system singular).
+  Matrix j;
+  (void)shooting(start_, &j, false);
+  Eigen::JacobiSVD<Matrix> svd(j, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  b0_ = b_ = svd.matrixU().col(nm);
+  c0_ = c_ = svd.matrixV().col(nm);
+}
 
-  struct Reference {
-    Vector point, direction;
-    // Bordering vectors: the left and right singular vectors of A at the start, then the last
-    // accepted point's w and v (g's zeros do not depend on them while the bordered matrix is
-    // regular; fixed ones become nearly orthogonal to A's null vectors as the curve moves on,
-    // and the bordered system singular).
-    Vector b, c;
-    Vector last_v, last_w;  // of the last evaluation
-  };
-  auto ref = std::make_shared<Reference>();
-  auto params = [nm](const Vector& u) { return Parameters{u[nm + 1], u[nm + 2]}; };
-  // The shooting residual and its Jacobian in all nm + 3 unknowns at U.
-  auto full = [&s, l, nm, n, params, ref](const Vector& u, Matrix* j, bool parameter_columns = true) {
-    const Parameters p = params(u);
-    Matrix jr;
-    const Vector r = detail::shootingResidual(s, l, u.head(nm + 2), p, ref->point, ref->direction, j ? &jr : nullptr);
-    if (j && !parameter_columns) *j = jr.leftCols(nm + 1);
-    if (j && parameter_columns) {
-      j->resize(nm + 1, nm + 3);
-      j->leftCols(nm + 2) = jr;
-      j->col(nm + 2).setZero();
-      for (int k = 0; k < l.m; ++k)
-        j->block(k * n, nm + 2, n, 1) =
-            detail::flowParameterDerivative(s, u.segment(k * n, n), p, 1, u[nm] / l.m, l.steps_per_segment);
-    }
-    return r;
-  };
-  auto bordered = [nm](const Matrix& a, const Vector& b, const Vector& c, Vector* v, Vector* w) {
-    Matrix mb(nm + 2, nm + 2);
-    mb.topLeftCorner(nm + 1, nm + 1) = a;
-    mb.block(0, nm + 1, nm + 1, 1) = b;
-    mb.block(nm + 1, 0, 1, nm + 1) = c.transpose();
-    mb(nm + 1, nm + 1) = 0;
-    Vector e = Vector::Zero(nm + 2);
-    e[nm + 1] = 1;
-    const Eigen::PartialPivLU<Matrix> lu(mb);
-    const Vector vg = lu.solve(e);
-    if (v) *v = vg.head(nm + 1);
-    if (w) *w = Eigen::PartialPivLU<Matrix>(mb.transpose()).solve(e).head(nm + 1);
-    return vg[nm + 1];
-  };
-  auto set_reference = [&s, n, params, ref](const Vector& u) {
-    ref->point = u.head(n);
-    ref->direction = s.rhs(ref->point, params(u));
-  };
-  set_reference(u0);
-  {
-    Matrix j;
-    (void)full(u0, &j);
-    Eigen::JacobiSVD<Matrix> svd(j.leftCols(nm + 1), Eigen::ComputeFullU | Eigen::ComputeFullV);
-    ref->b = svd.matrixU().col(nm);
-    ref->c = svd.matrixV().col(nm);
+Vector CycleFoldSystem::shooting(const Vector& u, Matrix* j, bool parameter_columns) const {
+  const detail::ShootingLayout l{n_, m_, steps_per_segment_};
+  const int n = n_, nm = n_ * m_;
+  const Parameters p{u[nm + 1], u[nm + 2]};
+  Matrix jr;
+  const Vector r = detail::shootingResidual(s_, l, u.head(nm + 2), p, phase_point_, phase_direction_, j ? &jr : nullptr);
+  if (j && !parameter_columns) *j = jr.leftCols(nm + 1);
+  if (j && parameter_columns) {
+    j->resize(nm + 1, nm + 3);
+    j->leftCols(nm + 2) = jr;
+    j->col(nm + 2).setZero();
+    for (int k = 0; k < m_; ++k)
+      j->block(k * n, nm + 2, n, 1) =
+          detail::flowParameterDerivative(s_, u.segment(k * n, n), p, 1, u[nm] / m_, steps_per_segment_);
   }
+  return r;
+}
+
+double CycleFoldSystem::bordered(const Matrix& a, Vector* v, Vector* w) const {
+  const int nm = n_ * m_;
+  Matrix mb(nm + 2, nm + 2);
+  mb.topLeftCorner(nm + 1, nm + 1) = a;
+  mb.block(0, nm + 1, nm + 1, 1) = b_;
+  mb.block(nm + 1, 0, 1, nm + 1) = c_.transpose();
+  mb(nm + 1, nm + 1) = 0;
+  Vector e = Vector::Zero(nm + 2);
+  e[nm + 1] = 1;
+  const Eigen::PartialPivLU<Matrix> lu(mb);
+  const Vector vg = lu.solve(e);
+  if (v) *v = vg.head(nm + 1);
+  if (w) *w = Eigen::PartialPivLU<Matrix>(mb.transpose()).solve(e).head(nm + 1);
+  return vg[nm + 1];
+}
+
+Vector CycleFoldSystem::residual(const Vector& u, Matrix* j) {
+  const int nm = n_ * m_;
+  Matrix jf;
+  const Vector r = shooting(u, &jf, true);
+  Vector v, w;
+  const double g = bordered(jf.leftCols(nm + 1), &v, &w);
+  last_v_ = v;
+  last_w_ = w;
+  Vector out(nm + 2);
+  out.head(nm + 1) = r;
+  out[nm + 1] = g;
+  if (!j) return out;
+  j->resize(nm + 2, size());
+  j->topRows(nm + 1) = jf;
+  // d/dU (w' A(U) v). In the states and the period: A(U) v by central differences of the
+  // residual along v (scaled step), whose Jacobian there is exact (variational). In the
+  // parameters: w' (A(p + h) - A(p - h)) v / 2h with A exact at both, rather than the
+  // difference along v of the residual's own parameter columns, which are differences
+  // themselves (their round-off over the small step along v made Newton's method linear).
+  constexpr double kScaledStep = 1e-5;
+  Vector dir = Vector::Zero(size());
+  dir.head(nm + 1) = v;
+  const double eps = kScaledStep / std::max(dir.cwiseProduct(weights_).norm(), 1e-300);
+  std::vector<Vector> at = {u + eps * dir, u - eps * dir};
+  double hp[2];
+  for (int which = 0; which < 2; ++which) {
+    hp[which] = s_.parameterStep(which, Parameters{u[nm + 1], u[nm + 2]});
+    Vector up = u, down = u;
+    up[nm + 1 + which] += hp[which];
+    down[nm + 1 + which] -= hp[which];
+    at.push_back(up);
+    at.push_back(down);
+  }
+  // Six independent Jacobians: half on a second thread (the caller's cancellation token
+  // with it), the machine's two cores busy.
+  std::vector<Matrix> ja(at.size());
+  const CancellationToken* token = currentCancellation();
+  auto second = std::async(std::launch::async, [&] {
+    const CancellationScope scope(token);
+    for (std::size_t k = 1; k < at.size(); k += 2) (void)shooting(at[k], &ja[k], false);
+  });
+  try {
+    for (std::size_t k = 0; k < at.size(); k += 2) (void)shooting(at[k], &ja[k], false);
+  } catch (...) {
+    second.wait();
+    throw;
+  }
+  second.get();
+  j->row(nm + 1).setZero();
+  j->block(nm + 1, 0, 1, nm + 1) = -((ja[0] - ja[1]).transpose() * w).transpose() / (2 * eps);
+  for (int which = 0; which < 2; ++which)
+    (*j)(nm + 1, nm + 1 + which) = -w.dot((ja[2 + 2 * which] - ja[3 + 2 * which]) * v) / (2 * hp[which]);
+  return out;
+}
+
+Vector CycleFoldSystem::shift(const Vector& u) const {
+  const int n = n_, nm = n_ * m_;
+  const Parameters p{u[nm + 1], u[nm + 2]};
+  Vector d = Vector::Zero(size());
+  for (int k = 0; k < m_; ++k) d.segment(k * n, n) = s_.rhs(u.segment(k * n, n), p);
+  return d;
+}
+
+void CycleFoldSystem::setPhase(const Vector& u) {
+  // Not Poincaré's condition f(x̂_0)·(x_0 - x̂_0) = 0 on x_0 alone (the cycle branches'): in the
+  // weighted norm the arclength measures, that plane fixes the phase so weakly on the drive's
+  // stick-slip cycles that the curve's tangent was ~90 % a slide of the segment starts along the
+  // orbit, whose sign and size depend on the plane: after each move of it the tangent was wrong
+  // by O(1) (the corrector refused every step), and re-oriented it flipped (the curve retraced
+  // itself). Here the change of all the segment starts is orthogonal, in the weighted norm, to
+  // the reference's phase shift [f(x̂_0) .. f(x̂_{m-1})]: the discrete form of AUTO's integral
+  // phase condition, the phase nearest the reference's, and a tangent free of any slide.
+  const int nm = n_ * m_;
+  phase_point_ = u.head(nm);
+  const Vector f = shift(u).head(nm);
+  phase_direction_ = f.cwiseProduct(weights_.head(nm)).cwiseProduct(weights_.head(nm));
+  // The row scaled like f(x_0), as the shooting rows' Poincaré condition (g's scale is the bordered system's).
+  phase_direction_ *= f.head(n_).norm() / phase_direction_.norm();
+}
+
+Vector CycleFoldSystem::phaseTangent(const Vector& u, const Vector& t) const {
+  const int np = static_cast<int>(phase_direction_.size());
+  const Vector d = shift(u);
+  const double along = phase_direction_.dot(d.head(np));
+  Vector out = t - (phase_direction_.dot(t.head(np)) / along) * d;
+  return out / out.cwiseProduct(weights_).norm();
+}
+
+void CycleFoldSystem::accept(const Vector& u) {
+  setPhase(u);
+  if (last_v_.size() && last_v_.allFinite() && last_w_.allFinite() && last_v_.norm() > 0 && last_w_.norm() > 0) {
+    c_ = last_v_.normalized();
+    b_ = last_w_.normalized();
+  }
+}
+
+void CycleFoldSystem::restart() {
+  setPhase(start_);
+  b_ = b0_;
+  c_ = c0_;
+}
+
+Cycle CycleFoldSystem::cycle(const Vector& u) const {
+  const int nm = n_ * m_;
+  Cycle c;
+  c.parameters = Parameters{u[nm + 1], u[nm + 2]};
+  c.period_s = u[nm];
+  c.steps_per_period = steps_per_segment_ * m_;
+  for (int k = 0; k < m_; ++k) c.segment_starts.push_back(u.segment(k * n_, n_));
+  return c;
+}
+
+CurvePoint CycleFoldSystem::point(const Vector& u) const {
+  const Cycle cyc = cycle(u);
+  CurvePoint c;
+  c.parameters = cyc.parameters;
+  c.period_s = cyc.period_s;
+  c.frequency_rad_s = 2 * std::numbers::pi / c.period_s;
+  c.state = u.head(n_);
+  const OrbitSamples orbit = sampleOrbit(s_, cyc);
+  Vector lo = s_.outputs(orbit.states.front(), c.parameters), hi = lo;
+  for (const auto& x : orbit.states) {
+    const Vector y = s_.outputs(x, c.parameters);
+    lo = lo.cwiseMin(y);
+    hi = hi.cwiseMax(y);
+  }
+  c.output_amplitudes = 0.5 * (hi - lo);
+  return c;
+}
+
+TwoParameterCurve continueCycleFoldCurve(const DynamicalSystem& s, const Cycle& fold, const TwoParameterOptions& o,
+                                         const ShootingOptions& so) {
+  validateTwo(o);
+  auto system = std::make_shared<CycleFoldSystem>(s, fold, so, o.curve.parameter_weight);
+  const Vector weights = system->weights();
   CurveRun run;
-  run.i1 = nm + 1;
-  run.i2 = nm + 2;
-  run.problem_at = [&s, full, bordered, weights, ref, nm, size](const Vector&) {
+  run.i1 = system->primaryIndex();
+  run.i2 = system->secondaryIndex();
+  run.problem_at = [system, weights](const Vector&) {
     ArcProblem p;
     p.weights = weights;
-    p.residual = [&s, full, bordered, weights, ref, nm, size](const Vector& u, Matrix* j) {
-      Matrix jf;
-      const Vector r = full(u, &jf);
-      Vector v, w;
-      const double g = bordered(jf.leftCols(nm + 1), ref->b, ref->c, &v, &w);
-      ref->last_v = v;
-      ref->last_w = w;
-      Vector out(nm + 2);
-      out.head(nm + 1) = r;
-      out[nm + 1] = g;
-      if (j) {
-        j->resize(nm + 2, size);
-        j->topRows(nm + 1) = jf;
-        // d/dU (w' A(U) v). In the states and the period: A(U) v by central differences of the
-        // residual along v (scaled step), whose Jacobian there is exact (variational). In the
-        // parameters: w' (A(p + h) - A(p - h)) v / 2h with A exact at both, rather than the
-        // difference along v of the residual's own parameter columns, which are differences
-        // themselves (their round-off over the small step along v made Newton's method linear).
-        constexpr double kScaledStep = 1e-5;
-        Vector dir = Vector::Zero(size);
-        dir.head(nm + 1) = v;
-        const double eps = kScaledStep / std::max(dir.cwiseProduct(weights).norm(), 1e-300);
-        std::vector<Vector> at = {u + eps * dir, u - eps * dir};
-        double hp[2];
-        for (int which = 0; which < 2; ++which) {
-          hp[which] = s.parameterStep(which, Parameters{u[nm + 1], u[nm + 2]});
-          Vector up = u, down = u;
-          up[nm + 1 + which] += hp[which];
-          down[nm + 1 + which] -= hp[which];
-          at.push_back(up);
-          at.push_back(down);
-        }
-        // Six independent Jacobians: half on a second thread (the caller's cancellation token
-        // with it), the machine's two cores busy.
-        std::vector<Matrix> ja(at.size());
-        const CancellationToken* token = currentCancellation();
-        auto second = std::async(std::launch::async, [&] {
-          const CancellationScope scope(token);
-          for (std::size_t k = 1; k < at.size(); k += 2) (void)full(at[k], &ja[k], false);
-        });
-        try {
-          for (std::size_t k = 0; k < at.size(); k += 2) (void)full(at[k], &ja[k], false);
-        } catch (...) {
-          second.wait();
-          throw;
-        }
-        second.get();
-        j->row(nm + 1).setZero();
-        j->block(nm + 1, 0, 1, nm + 1) = -((ja[0] - ja[1]).transpose() * w).transpose() / (2 * eps);
-        for (int which = 0; which < 2; ++which)
-          (*j)(nm + 1, nm + 1 + which) = -w.dot((ja[2 + 2 * which] - ja[3 + 2 * which]) * v) / (2 * hp[which]);
-      }
-      return out;
-    };
+    p.residual = [system](const Vector& u, Matrix* j) { return system->residual(u, j); };
     return p;
   };
-  run.point_of = [&s, l, nm, n, params](const Vector& u) {
-    CurvePoint c;
-    c.parameters = params(u);
-    c.period_s = u[nm];
-    c.frequency_rad_s = 2 * std::numbers::pi / c.period_s;
-    c.state = u.head(n);
-    Cycle cyc;
-    cyc.parameters = c.parameters;
-    cyc.period_s = c.period_s;
-    cyc.steps_per_period = l.steps_per_segment * l.m;
-    for (int k = 0; k < l.m; ++k) cyc.segment_starts.push_back(u.segment(k * n, n));
-    const OrbitSamples orbit = sampleOrbit(s, cyc);
-    Vector lo = s.outputs(orbit.states.front(), c.parameters), hi = lo;
-    for (const auto& x : orbit.states) {
-      const Vector y = s.outputs(x, c.parameters);
-      lo = lo.cwiseMin(y);
-      hi = hi.cwiseMax(y);
-    }
-    c.output_amplitudes = 0.5 * (hi - lo);
-    return c;
+  run.point_of = [system](const Vector& u) { return system->point(u); };
+  const Vector u0 = system->start();
+  run.accepted = [system, u0](const Vector& u) {
+    if (u == u0)
+      system->restart();  // the second half of the curve starts again from the start's references
+    else
+      system->accept(u);
   };
-  const Vector b0 = ref->b, c0 = ref->c;
-  run.accepted = [set_reference, ref, u0, b0, c0](const Vector& u) {
-    set_reference(u);
-    if (u == u0) {  // the second half of the curve starts again from the start's vectors
-      ref->b = b0;
-      ref->c = c0;
-    } else if (ref->last_v.size() && ref->last_v.allFinite() && ref->last_w.allFinite() && ref->last_v.norm() > 0 &&
-        ref->last_w.norm() > 0) {
-      ref->c = ref->last_v.normalized();
-      ref->b = ref->last_w.normalized();
-    }
-  };
+  // The corrector's tangent satisfies the phase condition of the references it was computed
+  // with; moved to the accepted point, the condition asks for a slightly different phase.
+  run.retangent = [system](const Vector& u, const Vector& t) { return system->phaseTangent(u, t); };
   return runBothWays(run, o, u0, "fold-of-cycles curve");
 }
 
