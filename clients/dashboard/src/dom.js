@@ -26,6 +26,19 @@ function append(el, children) {
   }
 }
 
+// A header cell that sorts: clickable, and focusable with Enter / Space (keyboard users).
+export function sortable(th, onSort) {
+  th.tabIndex = 0;
+  th.addEventListener('click', onSort);
+  th.addEventListener('keydown', (e) => {
+    if (e.key === 'Enter' || e.key === ' ') {
+      e.preventDefault();
+      onSort();
+    }
+  });
+  return th;
+}
+
 export function clear(el) {
   while (el.firstChild) el.removeChild(el.firstChild);
   return el;

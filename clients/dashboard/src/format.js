@@ -3,8 +3,7 @@
 
 // Longest suffix first: "_n_m" before "_m", "_m_s" before "_s".
 const kUnitSuffixes = [
-  ['_n_s_m', 'N·s/m'], ['_m_per_n', 'm/N'], ['_rad_s', 'rad/s'], ['_m_s2', 'm/s²'],
-  ['_per_s', '1/s'], ['_n_m', 'N/m'], ['_m_s', 'm/s'], ['_nm', 'N·m'], ['_kg_m2', 'kg·m²'],
+  ['_n_s_m', 'N·s/m'], ['_rad_s', 'rad/s'], ['_m_s2', 'm/s²'], ['_n_m', 'N/m'], ['_m_s', 'm/s'], ['_nm', 'N·m'], ['_kg_m2', 'kg·m²'],
   ['_hz', 'Hz'], ['_db', 'dB'], ['_kg', 'kg'], ['_rad', 'rad'], ['_deg', '°'], ['_pa', 'Pa'],
   ['_w', 'W'], ['_ms', 'ms'], ['_n', 'N'], ['_m', 'm'], ['_s', 's'],
 ];
@@ -21,13 +20,26 @@ export function prettyUnit(unit) {
   return unit.replace(/\*/g, '·').replace(/\^2/g, '²').replace(/\^3/g, '³').replace(/\^-1/g, '⁻¹');
 }
 
+function suffixUnit(lower) {
+  for (const [suffix, unit] of kUnitSuffixes) if (lower.endsWith(suffix)) return unit;
+  return '';
+}
+
 export function unitOf(name) {
   if (!name) return '';
   const base = String(name).split('.').pop();
   if (knownUnits.has(base)) return knownUnits.get(base);
   const lower = base.toLowerCase();
-  for (const [suffix, unit] of kUnitSuffixes) if (lower.endsWith(suffix)) return unit;
-  return '';
+  // "amplitude_m_per_n" → m/N, "wheel1_amplitude_rad_per_nm" → rad/(N·m), "margin_per_s" → 1/s
+  const per = lower.lastIndexOf('_per_');
+  if (per >= 0) {
+    const den = suffixUnit(`_${lower.slice(per + 5)}`);
+    if (den && lower.slice(per + 5).split('_').length <= 2) {
+      const num = suffixUnit(lower.slice(0, per)) || '1';
+      return `${num}/${den.includes('·') || den.includes('/') ? `(${den})` : den}`;
+    }
+  }
+  return suffixUnit(lower);
 }
 
 // "traction_force_rms_n" → "traction_force_rms_n (N)" for axis labels and headers.

@@ -47,6 +47,7 @@ export function linePlot(el, {xLabel, yLabel, yAxes, series, data, height = kPlo
         stroke: s.colour || colour(i),
         width: 1.6,
         dash: s.dash,
+        show: s.show ?? true,
         spanGaps: false,
         points: {show: s.points ?? points, size: 5},
       })),

@@ -3,7 +3,7 @@
 // side may be empty, one number alone means exactly it), failed rows included, excluded or only.
 // Never fetches more than a page; the latest query wins (older requests are aborted).
 import {api} from './api.js';
-import {fill, h} from './dom.js';
+import {fill, h, sortable} from './dom.js';
 import {showError} from './errors.js';
 import {fmtNumber, prettyUnit, unitOf} from './format.js';
 
@@ -94,7 +94,7 @@ export class StudyTable {
       const unit = c.unit ? prettyUnit(c.unit) : unitOf(c.name);
       const th = h('th', {scope: 'col', class: `sortable role-${c.role}`, data: {column: c.name}, title: `${c.role}: click to sort`},
                    c.name, unit ? h('span', {class: 'unit'}, ` ${unit}`) : null);
-      th.addEventListener('click', () => this.toggleSort(c.name));
+      sortable(th, () => this.toggleSort(c.name));
       return th;
     }));
     const filters = h('tr', {class: 'filters'}, h('th', {}), columns.map((c) => {

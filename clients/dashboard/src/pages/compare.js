@@ -68,7 +68,7 @@ async function loadJob(id, signal) {
 
 function show(key, v) {
   if (v === undefined) return h('span', {class: 'muted'}, '—');
-  return typeof v === 'number' ? fmtValue(key, v) : String(v);
+  return typeof v === 'number' ? fmtValue(key.split(' @ ')[0], v) : String(v);
 }
 
 // The job as field → value rows, in a stable order: job facts, request, result.
@@ -107,7 +107,11 @@ function flatten(job) {
     const objective = job.request?.optimisation?.objective || 'traction_force_rms_n';
     out.set(`optimum.objective: ${objective}`, o.optimum?.objective);
     out.set(`reference.objective: ${objective}`, o.reference?.objective);
-    for (const s of o.outputs || []) for (const [k, v] of Object.entries(s.optimum || {})) out.set(`optimum[${s.scenario}].${k}`, v);
+    // Every output at the optimum, by output then scenario (one output's rows side by side).
+    const rows = [];
+    for (const s of o.outputs || []) for (const [k, v] of Object.entries(s.optimum || {})) rows.push([`optimum.${k} @ ${s.scenario}`, v]);
+    rows.sort((a, b) => (a[0] < b[0] ? -1 : a[0] > b[0] ? 1 : 0));
+    for (const [k, v] of rows) out.set(k, v);
   }
   if (res.forced) for (const [k, v] of Object.entries(res.forced.values || {})) out.set(`values.${k}`, v);
   if (res.analysis) {

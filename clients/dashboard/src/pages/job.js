@@ -116,12 +116,12 @@ export async function renderJobPage(root, jobId, signal) {
     eventCount += 1;
     const state = stateName(ev.state);
     const bits = [];
-    if (ev.current_point && Object.keys(ev.current_point).length) {
-      bits.push(`start ${(ev.start || 0) + 1}, iteration ${ev.iteration}`, `objective ${fmtNumber(ev.objective)}`);
-      if (Number.isFinite(ev.best_objective)) bits.push(`best ${fmtNumber(ev.best_objective)}`);
-      if (ev.infeasibility) bits.push(`infeasibility ${fmtNumber(ev.infeasibility)}`);
-    } else if (ev.evaluations_total > 0) {
+    if (ev.evaluations_total > 0) {
       bits.push(`${ev.evaluations_done} / ${ev.evaluations_total}`);
+    } else if (ev.current_point && Object.keys(ev.current_point).length) {
+      bits.push(`start ${(ev.start || 0) + 1}, iteration ${ev.iteration}`, `objective ${fmtNumber(ev.objective)}`);
+      if (ev.best_point && Object.keys(ev.best_point).length && Number.isFinite(ev.best_objective)) bits.push(`best ${fmtNumber(ev.best_objective)}`);
+      if (ev.infeasibility) bits.push(`infeasibility ${fmtNumber(ev.infeasibility)}`);
     } else if (ev.evaluations_done > 0) {
       bits.push(`${ev.evaluations_done} evaluations`);
     }

@@ -6,7 +6,7 @@
 // or queued job on the page (up to kMaxLiveStreams) streams its events for its progress.
 import {api, isAwaitingToken} from '../api.js';
 import {actionButtons} from '../actions.js';
-import {fill, h} from '../dom.js';
+import {fill, h, sortable} from '../dom.js';
 import {showError} from '../errors.js';
 import {fmtTime, isFinal, kindName, stateName} from '../format.js';
 import {progressBar, progressOf} from '../progress.js';
@@ -61,7 +61,7 @@ export function renderJobsPage(root, signal) {
   const tbody = h('tbody');
   const headCells = kColumns.map((c) => {
     const th = h('th', {scope: 'col', class: c.sortable === false ? '' : 'sortable', data: {key: c.key}}, c.label);
-    if (c.sortable !== false) th.addEventListener('click', () => {
+    if (c.sortable !== false) sortable(th, () => {
       st.sort = st.sort.key === c.key ? {key: c.key, dir: -st.sort.dir} : {key: c.key, dir: 1};
       render();
     });

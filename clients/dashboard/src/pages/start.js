@@ -111,7 +111,10 @@ function markField(form, field, message) {
   if (!input) return false;
   input.classList.add('invalid');
   const note = h('span', {class: 'field-error', testid: 'field-error', role: 'alert'}, message);
-  input.insertAdjacentElement('afterend', note);
+  // Beside the input (in its label); a study variable's under its row (the row stays one line).
+  const row = input.closest('.variable-row');
+  if (row) row.append(note);
+  else input.insertAdjacentElement('afterend', note);
   const details = input.closest('details');
   if (details) details.open = true;
   input.focus();

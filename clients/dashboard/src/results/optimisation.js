@@ -16,8 +16,11 @@ function objectiveName(job) {
 export function optimisationHistory(container, job) {
   const objective = objectiveName(job);
   const unit = unitOf(objective);
-  const {box, body, noteEl} = plotBox('history-plot', 'Optimisation history',
-    `${objective} at each iterate and the best feasible value so far, against the event sequence number. Waiting for the first iterate…`);
+  // A Pareto front's events are its points (each one solve), not Ipopt iterates.
+  const pareto = Boolean(job.request?.optimisation?.pareto);
+  const {box, body, noteEl} = plotBox('history-plot', pareto ? 'Pareto front: points as they are solved' : 'Optimisation history',
+    pareto ? `${objective} at each point of the front, against the event sequence number. Waiting for the first point…`
+      : `${objective} at each iterate and the best feasible value so far, against the event sequence number. Waiting for the first iterate…`);
   container.append(box);
   const xs = [];
   const ys = [];
@@ -25,7 +28,7 @@ export function optimisationHistory(container, job) {
   const plot = linePlot(body, {
     xLabel: 'event sequence',
     yLabel: withUnit('objective', unit),
-    series: [{label: `objective (${unit || '-'})`, points: true}, {label: `best objective (${unit || '-'})`, dash: [6, 4]}],
+    series: [{label: `objective (${unit || '-'})`, points: true}, {label: `best objective (${unit || '-'})`, dash: [6, 4], show: !pareto}],
     data: [xs, ys, best],
     integerX: true,
   });
@@ -37,10 +40,13 @@ export function optimisationHistory(container, job) {
       if (!ev.current_point || !Object.keys(ev.current_point).length) return;
       xs.push(ev.sequence);
       ys.push(ev.objective);
-      best.push(Number.isFinite(ev.best_objective) ? ev.best_objective : null);
+      // No best yet (no feasible iterate: NaN, or a Pareto point: no best point) is a gap.
+      const hasBest = ev.best_point && Object.keys(ev.best_point).length && Number.isFinite(ev.best_objective);
+      best.push(hasBest ? ev.best_objective : null);
       body.dataset.points = String(xs.length);
-      noteEl.textContent = `${xs.length} iterates; latest: start ${(ev.start || 0) + 1}, iteration ${ev.iteration}, ` +
-        `objective ${fmtNumber(ev.objective, unit)}`;
+      noteEl.textContent = pareto
+        ? `${xs.length} of ${ev.evaluations_total || '?'} points; latest: ${objective} ${fmtNumber(ev.objective, unit)}`
+        : `${xs.length} iterates; latest: start ${(ev.start || 0) + 1}, iteration ${ev.iteration}, objective ${fmtNumber(ev.objective, unit)}`;
       if (!frame) frame = requestAnimationFrame(() => { frame = 0; plot.setData([xs, ys, best]); });
     },
   };
