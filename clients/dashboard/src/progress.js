@@ -31,6 +31,11 @@ export function progressOf(job, lastEvent) {
   return {fraction, text};
 }
 
+// Whether an event says how far the job is (the state changes and the final event do not).
+export function hasProgress(ev) {
+  return ev.evaluations_total > 0 || (ev.current_point && Object.keys(ev.current_point).length > 0);
+}
+
 // The bar: role=progressbar with aria-valuenow (0..100, absent while unknown).
 export function progressBar(testid = 'job-progress') {
   const fill = h('span', {class: 'progress-fill'});
@@ -40,9 +45,11 @@ export function progressBar(testid = 'job-progress') {
   el.update = ({fraction, text}, state = '') => {
     el.dataset.state = stateName(state);
     if (fraction === null || fraction === undefined) {
+      // Unknown: moving stripes while it runs, an empty bar once it has ended.
+      const running = !isFinal(state);
       el.removeAttribute('aria-valuenow');
-      el.classList.add('indeterminate');
-      fill.style.width = '100%';
+      el.classList.toggle('indeterminate', running);
+      fill.style.width = running ? '100%' : '0';
     } else {
       el.setAttribute('aria-valuenow', String(Math.round(100 * fraction)));
       el.classList.remove('indeterminate');

@@ -6,7 +6,7 @@ import {actionButtons} from '../actions.js';
 import {fill, h, jsonBlock} from '../dom.js';
 import {showError} from '../errors.js';
 import {fmtBytes, fmtClock, fmtDuration, fmtNumber, fmtTime, isFinal, kindName, stateName} from '../format.js';
-import {progressBar, progressOf} from '../progress.js';
+import {hasProgress, progressBar, progressOf} from '../progress.js';
 import {watchJob} from '../sse.js';
 import {optimisationHistory, renderOptimisationResult} from '../results/optimisation.js';
 import {renderStudyResult} from '../results/study.js';
@@ -142,7 +142,7 @@ export async function renderJobPage(root, jobId, signal) {
   watchJob(jobId, {
     after, signal,
     onEvent: (ev) => {
-      lastEvent = ev;
+      if (hasProgress(ev)) lastEvent = ev;
       addEvent(ev);
       history?.add(ev);
       // A finished job's replayed events do not move its state back.

@@ -9,7 +9,7 @@ import {actionButtons} from '../actions.js';
 import {fill, h, sortable} from '../dom.js';
 import {showError} from '../errors.js';
 import {fmtTime, isFinal, kindName, stateName} from '../format.js';
-import {progressBar, progressOf} from '../progress.js';
+import {hasProgress, progressBar, progressOf} from '../progress.js';
 import {watchJob} from '../sse.js';
 
 const kPageSize = 50;          // jobs per page (the spec's paging unit)
@@ -125,7 +125,7 @@ export function renderJobsPage(root, signal) {
       st.streams.set(job.job_id, watchJob(job.job_id, {
         after, signal,
         onEvent: (ev) => {
-          st.lastEvent.set(job.job_id, ev);
+          if (hasProgress(ev)) st.lastEvent.set(job.job_id, ev);
           const j = st.jobs.find((x) => x.job_id === job.job_id);
           if (j && ev.state && ev.state !== 'JOB_STATE_UNSPECIFIED') j.state = ev.state;
           if (j) updateRow(j);

@@ -17,7 +17,7 @@ export function renderStudyResult(el, job, {signal}) {
   const tableBox = h('div', {class: 'study-table-box'});
   const xSel = h('select', {testid: 'scatter-x', 'aria-label': 'scatter x'});
   const ySel = h('select', {testid: 'scatter-y', 'aria-label': 'scatter y'});
-  const sampleNote = h('p', {class: 'plot-note', testid: 'sample-count'});
+  const sampleNote = h('p', {class: 'plot-note', testid: 'sample-count'}, 'loading the sample for the plots…');
   const scatter = plotBox('scatter-plot', 'Scatter');
   const parallel = plotBox('parallel-plot', 'Parallel coordinates', 'Every numeric column of the sample; colour follows the last axis. Drag on an axis to brush.');
   scatter.box.querySelector('h3').append(' ', h('label', {class: 'inline'}, 'x ', xSel), ' ', h('label', {class: 'inline'}, 'y ', ySel));
