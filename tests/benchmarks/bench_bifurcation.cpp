@@ -113,8 +113,10 @@ void BM_FoldCurve(benchmark::State& state) {
   o.secondary_max = 6.0;
   o.curve.parameter_min = 0.0;
   o.curve.parameter_max = 0.2;
-  // Steps of up to 0.5 scaled units (the default 0.05 takes ~750 points and ~100 s to cover it).
+  // Steps of up to 0.5 scaled units (the default 0.05 takes ~750 points and ~100 s to cover it),
+  // the first 0.05 (from the default 1e-3 the growth by 1.5 takes 15 points each way to reach 0.5).
   o.curve.max_step = 0.5;
+  o.curve.initial_step = 0.05;
   std::size_t points = 0;
   double lo = 0, hi = 0;
   for (auto _ : state) {
@@ -131,6 +133,8 @@ void BM_FoldCurve(benchmark::State& state) {
   state.counters["kappa_last"] = hi;
   state.SetLabel("fold of cycles from zeta_y 0.011926 at kappa 5, kappa 4.2 .. 6, the library's 2 threads");
 }
-BENCHMARK(BM_FoldCurve)->Unit(benchmark::kMillisecond)->Iterations(1);
+// CPU: the process's (both threads), against the wall-clock Time: on a loaded machine the wall
+// time measures the other programs too.
+BENCHMARK(BM_FoldCurve)->Unit(benchmark::kMillisecond)->Iterations(1)->MeasureProcessCPUTime()->UseRealTime();
 
 }  // namespace

@@ -584,10 +584,10 @@ TEST(BifurcationDrive, FoldSystemJacobianMatchesDifferences) {
   // A step as the curve takes them (max_step 0.5 scaled units).
   constexpr double kStep = 0.5;
   const Vector u1 = u0 + kStep * t0;
-  // Central differences of scaled step 1e-4 (1e-4 of a 1 % slip): truncation ~1e-8 of a column;
-  // the g row's own differences (scaled step 1e-5 along v, parameter steps 1e-6) and the bordered
-  // solves' round-off leave ~3e-6 on its smallest entries (measured). A missing or wrong
-  // derivative is an O(1) relative error of its column.
+  // Central differences of scaled step 1e-4 (1e-4 of a 1 % slip): truncation ~1e-8 of a column
+  // (measured 1.2e-8). The fold row's own differences: central along v (scaled step 1e-5), one-
+  // sided in the parameters (steps ~1e-6: truncation ~1e-6 of the row, measured 1.1e-6). A
+  // missing or wrong derivative is an O(1) relative error of its column.
   constexpr double kScaledStep = 1e-4;
   constexpr double kShootingColumns = 1e-6;  // relative, per column of the shooting rows
   constexpr double kFoldRow = 1e-4;          // relative, the fold condition's row (weighted norm)

@@ -144,6 +144,10 @@ BifurcationDiagram bifurcationDiagram(const AnalysisCase& c, const BifurcationRe
     // change smoothly along it), the corrector's jump guard still applies.
     constexpr double kCurveStepFactor = 5;
     two.curve.max_step = kCurveStepFactor * cycle_options.max_step;
+    // The first step a tenth of the longest: from a branch's 1e-3 the growth by 1.5 a step takes
+    // 15 points each way to reach 0.5, most of a fold curve's cost.
+    constexpr double kFirstCurveStep = 0.1;  // of the longest
+    two.curve.initial_step = std::max(cycle_options.initial_step, kFirstCurveStep * two.curve.max_step);
     for (std::size_t k : d.equilibria.special)
       if (d.equilibria.points[k].event == EquilibriumEvent::kHopf)
         d.hopf_curves.push_back(continueHopfCurve(sys, d.equilibria.points[k], two));

@@ -3,9 +3,11 @@
 #include <Eigen/LU>
 #include <Eigen/SVD>
 #include <cmath>
+#include <functional>
 #include <future>
 #include <memory>
 #include <numbers>
+#include <vector>
 
 #include "arclength.hpp"
 #include "shooting.hpp"
@@ -268,7 +270,41 @@ double CycleFoldSystem::bordered(const Matrix& a, Vector* v, Vector* w) const {
 Vector CycleFoldSystem::residual(const Vector& u, Matrix* j) {
   const int nm = n_ * m_;
   Matrix jf;
-  const Vector r = shooting(u, &jf, true);
+  // d/dU (w' A(U) v), the fold condition's row. In the parameters: w' (A(p + h) - A(p)) v / h
+  // with A exact at both (the parameter steps' truncation, ~1e-6 relative, is far below what
+  // Newton's method notices), rather than the difference along v of the residual's own
+  // parameter columns, which are differences themselves (their round-off over the small step
+  // along v made Newton's method linear). A(p + h) needs no v: both run on a second thread (the
+  // caller's cancellation token with it) while this one integrates the residual at U.
+  double hp[2];
+  std::vector<Vector> at;
+  for (int which = 0; which < 2 && j; ++which) {
+    hp[which] = s_.parameterStep(which, Parameters{u[nm + 1], u[nm + 2]});
+    Vector up = u;
+    up[nm + 1 + which] += hp[which];
+    at.push_back(up);
+  }
+  std::vector<Matrix> ja(4);
+  const CancellationToken* token = currentCancellation();
+  auto inParallel = [&](const std::function<void()>& here, const std::function<void()>& there) {
+    auto second = std::async(std::launch::async, [&] {
+      const CancellationScope scope(token);
+      there();
+    });
+    try {
+      here();
+    } catch (...) {
+      second.wait();
+      throw;
+    }
+    second.get();
+  };
+  Vector r;
+  if (j)
+    inParallel([&] { r = shooting(u, &jf, true); },
+               [&] { for (int k = 0; k < 2; ++k) (void)shooting(at[k], &ja[2 + k], false); });
+  else
+    r = shooting(u, &jf, true);
   Vector v, w;
   const double g = bordered(jf.leftCols(nm + 1), &v, &w);
   last_v_ = v;
@@ -279,44 +315,19 @@ Vector CycleFoldSystem::residual(const Vector& u, Matrix* j) {
   if (!j) return out;
   j->resize(nm + 2, size());
   j->topRows(nm + 1) = jf;
-  // d/dU (w' A(U) v). In the states and the period: A(U) v by central differences of the
-  // residual along v (scaled step), whose Jacobian there is exact (variational). In the
-  // parameters: w' (A(p + h) - A(p - h)) v / 2h with A exact at both, rather than the
-  // difference along v of the residual's own parameter columns, which are differences
-  // themselves (their round-off over the small step along v made Newton's method linear).
+  // In the states and the period: A(U) v by central differences of the residual along v (scaled
+  // step), whose Jacobian there is exact (variational), one on each thread.
   constexpr double kScaledStep = 1e-5;
   Vector dir = Vector::Zero(size());
   dir.head(nm + 1) = v;
   const double eps = kScaledStep / std::max(dir.cwiseProduct(weights_).norm(), 1e-300);
-  std::vector<Vector> at = {u + eps * dir, u - eps * dir};
-  double hp[2];
-  for (int which = 0; which < 2; ++which) {
-    hp[which] = s_.parameterStep(which, Parameters{u[nm + 1], u[nm + 2]});
-    Vector up = u, down = u;
-    up[nm + 1 + which] += hp[which];
-    down[nm + 1 + which] -= hp[which];
-    at.push_back(up);
-    at.push_back(down);
-  }
-  // Six independent Jacobians: half on a second thread (the caller's cancellation token
-  // with it), the machine's two cores busy.
-  std::vector<Matrix> ja(at.size());
-  const CancellationToken* token = currentCancellation();
-  auto second = std::async(std::launch::async, [&] {
-    const CancellationScope scope(token);
-    for (std::size_t k = 1; k < at.size(); k += 2) (void)shooting(at[k], &ja[k], false);
-  });
-  try {
-    for (std::size_t k = 0; k < at.size(); k += 2) (void)shooting(at[k], &ja[k], false);
-  } catch (...) {
-    second.wait();
-    throw;
-  }
-  second.get();
+  const Vector up = u + eps * dir, down = u - eps * dir;
+  inParallel([&] { (void)shooting(up, &ja[0], false); }, [&] { (void)shooting(down, &ja[1], false); });
   j->row(nm + 1).setZero();
   j->block(nm + 1, 0, 1, nm + 1) = -((ja[0] - ja[1]).transpose() * w).transpose() / (2 * eps);
+  const Matrix a = jf.leftCols(nm + 1);
   for (int which = 0; which < 2; ++which)
-    (*j)(nm + 1, nm + 1 + which) = -w.dot((ja[2 + 2 * which] - ja[3 + 2 * which]) * v) / (2 * hp[which]);
+    (*j)(nm + 1, nm + 1 + which) = -w.dot((ja[2 + which] - a) * v) / hp[which];
   return out;
 }
 
