@@ -42,7 +42,8 @@ target_sources(wheelset_server_core PRIVATE src/invalid_field.cpp)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 target_sources(wheelset_server_core PRIVATE
-  src/http_gateway.cpp src/http_job_routes.cpp src/http_router.cpp src/http_request.cpp src/http_rpc.cpp
+  src/http_gateway.cpp src/http_job_routes.cpp src/http_study_routes.cpp src/http_study_table.cpp src/http_table_cache.cpp
+  src/http_router.cpp src/http_request.cpp src/http_rpc.cpp
   src/http_status.cpp src/http_events.cpp src/http_job_result.cpp src/http_static.cpp src/http_guard.cpp)
 target_link_libraries(wheelset_server_core PUBLIC PkgConfig::HTTPLIB)
 # The dashboard's files when --dashboard-dir is not given and nothing is installed beside the

@@ -11,9 +11,10 @@ std::int64_t sequenceValue(const std::string& text, const char* what) {
   std::size_t used = 0;
   long long v = -1;
   try {
-    v = std::stoll(text, &used);
+    // Digits only (std::stoll would take a sign and leading blanks).
+    if (!text.empty() && text.find_first_not_of("0123456789") == std::string::npos) v = std::stoll(text, &used);
   } catch (...) {
-    used = 0;
+    used = 0;  // out of range
   }
   if (used == 0 || used != text.size() || v < 0)
     throw HttpError(400, "INVALID_ARGUMENT", std::string(what) + " is an event sequence >= 0, got '" + text + "'", what);

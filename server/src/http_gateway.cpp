@@ -23,7 +23,9 @@
 //   POST   /api/jobs/{id}/rerun             RerunJob, 201
 //   GET    /api/jobs/{id}/events[?after=N]  WatchJob as Server-Sent Events (http_events.hpp)
 //   GET    /api/jobs/{id}/result            the JobResult (GetJobResult), 413 over kMaxResultJsonBytes
-//   GET    /api/jobs/{id}/table, /table/sample, /study.csv   a study's rows (http_job_routes.cpp)
+//   GET    /api/jobs/{id}/table?offset=&limit=&sort=&order=&filter=COL:LO:HI&failed=   a study's rows, a page
+//   GET    /api/jobs/{id}/table/sample?max_rows=  (+ the same sort, filter, failed)    evenly spaced rows
+//   GET    /api/jobs/{id}/study.csv         the study's CSV, streamed (http_study_routes.cpp)
 //   GET    anything else                    the dashboard's files (http_static.hpp)
 
 namespace wheelset::server {
@@ -53,7 +55,8 @@ grpc::ChannelArguments HttpGateway::inProcessArguments() {
 }
 
 HttpGateway::HttpGateway(HttpOptions options, std::shared_ptr<grpc::Channel> channel)
-    : options_(std::move(options)), rpc_(std::move(channel), options_.call_budget), router_(std::make_unique<Router>()) {
+    : options_(std::move(options)), rpc_(std::move(channel), options_.call_budget), router_(std::make_unique<Router>()),
+      tables_(std::make_unique<StudyTableCache>()) {
   guard_.loopback = options_.loopback;
   guard_.tls = options_.tls.enabled();
   if (options_.tls.enabled())
@@ -92,6 +95,7 @@ HttpGateway::HttpGateway(HttpOptions options, std::shared_ptr<grpc::Channel> cha
   server_->Options(".*", all);
   addRoutes();
   addJobRoutes();
+  addStudyRoutes();
 }
 
 HttpGateway::~HttpGateway() { stop(); }
@@ -156,8 +160,9 @@ void HttpGateway::serveStatic(const httplib::Request& req, httplib::Response& re
   if (!std::filesystem::is_directory(options_.dashboard_dir, ec)) {
     res.status = 503;
     res.set_content("The dashboard's files are missing: no directory " + options_.dashboard_dir +
-                        " (--dashboard-dir; the default is the installed <prefix>/share/wheelset/dashboard, else the "
-                        "build tree's clients/dashboard/site). The JSON API under /api/ works.\n",
+                        (options_.dashboard_dir_given ? std::string(" (--dashboard-dir)")
+                                                      : " (looked for " + defaultDashboardPlaces() + "; --dashboard-dir DIR names another)") +
+                        ". The JSON API under /api/ works.\n",
                     "text/plain; charset=utf-8");
     return;
   }

@@ -20,6 +20,7 @@
 
 #include "http_guard.hpp"
 #include "http_rpc.hpp"
+#include "http_table_cache.hpp"
 #include "tls_credentials.hpp"
 
 // httplib.h stays out of this header: it includes <resolv.h>, whose macro `_res` breaks Eigen's
@@ -45,6 +46,9 @@ inline constexpr std::size_t kHttpKeepAliveMaxRequests = 100;
 /// GET /api/jobs/{id}/result: the largest serialised result answered as JSON (the JSON is about
 /// twice that); a study's rows come paged from /table or whole as /study.csv instead.
 inline constexpr std::int64_t kMaxResultJsonBytes = 32 << 20;
+/// Event streams open at once, at most this share of --max-http-clients: each holds a connection's
+/// thread for as long as it is open, and the rest stay free for the page's other requests.
+inline constexpr double kEventStreamShareOfClients = 0.75;
 /// --max-http-clients: its default and range.
 inline constexpr int kDefaultHttpClients = 32;
 inline constexpr int kMaxHttpClients = 1024;
@@ -53,6 +57,7 @@ struct HttpOptions {
   std::string host;  // as given to --http, brackets of an IPv6 literal removed
   int port = 0;      // 0: a free port
   std::string dashboard_dir;
+  bool dashboard_dir_given = false;  // by --dashboard-dir (else the default, defaultDashboardDir())
   int max_clients = kDefaultHttpClients;  // connections served at once (the thread pool)
   bool loopback = true;                   // the address is loopback: Host headers are checked
   TlsFiles tls;                           // cert and key given: HTTPS with them
@@ -84,17 +89,22 @@ class HttpGateway {
  private:
   void addRoutes();
   void addJobRoutes();
+  void addStudyRoutes();
   void dispatch(const httplib::Request& req, httplib::Response& res);
   void serveStatic(const httplib::Request& req, httplib::Response& res);
   void serveEvents(const httplib::Request& req, httplib::Response& res, const std::string& job_id);
+  /// A study job's table: GetJob first (authorisation, existence, kind), then the cache or the result.
+  std::shared_ptr<const StudyTable> studyTableOf(const httplib::Request& req, const std::string& job_id);
 
   HttpOptions options_;
   RpcClient rpc_;
   GuardConfig guard_;
   std::unique_ptr<Router> router_;
+  std::unique_ptr<StudyTableCache> tables_;
   std::unique_ptr<httplib::Server> server_;
   std::thread thread_;
   std::atomic<bool> shutting_down_{false};
+  std::atomic<int> event_streams_{0};  // open now
 };
 
 }  // namespace wheelset::server

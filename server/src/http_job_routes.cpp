@@ -39,17 +39,6 @@ v1::JobState stateParam(const std::string& text) {
   return state;
 }
 
-int intParam(const std::string& text, const char* name) {
-  try {
-    std::size_t used = 0;
-    const long v = std::stol(text, &used);
-    if (used == text.size() && v >= std::numeric_limits<int>::min() && v <= std::numeric_limits<int>::max())
-      return static_cast<int>(v);
-  } catch (...) {
-  }
-  throw HttpError(400, "INVALID_ARGUMENT", std::string(name) + " is an integer, got '" + text + "'", name);
-}
-
 bool boolParam(const std::string& text, const char* name) {
   if (text == "true" || text == "1") return true;
   if (text == "false" || text == "0" || text.empty()) return false;
@@ -69,7 +58,7 @@ void HttpGateway::addJobRoutes() {
   router_->add("GET", "/api/jobs", [this](const httplib::Request& req, httplib::Response& res, const std::smatch&) {
     v1::ListJobsRequest request;
     if (auto s = requestParam(req, "state")) request.set_state(stateParam(*s));
-    if (auto s = requestParam(req, "page_size")) request.set_page_size(intParam(*s, "page_size"));
+    request.set_page_size(requestInt(req, "page_size", 0, INT_MIN, INT_MAX));  // the service checks its range
     if (auto s = requestParam(req, "page_token")) request.set_page_token(*s);
     if (auto s = requestParam(req, "with_payload")) request.set_with_payload(boolParam(*s, "with_payload"));
     v1::ListJobsResponse response;
@@ -126,8 +115,14 @@ void HttpGateway::addJobRoutes() {
 
 namespace {
 
-// One event stream's state between httplib's calls of its content provider.
+// One event stream's state between httplib's calls of its content provider; counted among the
+// gateway's open streams while it lives.
 struct EventStreamState {
+  explicit EventStreamState(std::atomic<int>& open) : open_streams(open) {}
+  ~EventStreamState() { --open_streams; }
+  EventStreamState(const EventStreamState&) = delete;
+  EventStreamState& operator=(const EventStreamState&) = delete;
+  std::atomic<int>& open_streams;
   std::unique_ptr<JobEventStream> stream;
   std::optional<v1::JobEvent> pending;  // read before the headers went out
   bool ended = false;                   // the stream ended before the headers went out
@@ -138,7 +133,14 @@ struct EventStreamState {
 
 void HttpGateway::serveEvents(const httplib::Request& req, httplib::Response& res, const std::string& job_id) {
   const std::int64_t after = resumeSequence(requestHeader(req, "Last-Event-ID"), requestParam(req, "after"));
-  auto state = std::make_shared<EventStreamState>();
+  const int most = std::max(1, static_cast<int>(options_.max_clients * kEventStreamShareOfClients));
+  if (++event_streams_ > most) {
+    --event_streams_;
+    throw HttpError(429, "RESOURCE_EXHAUSTED",
+                    "too many event streams open at once (" + std::to_string(most) + " of --max-http-clients " +
+                        std::to_string(options_.max_clients) + "); retry later or poll GET /api/jobs/" + job_id);
+  }
+  auto state = std::make_shared<EventStreamState>(event_streams_);
   state->stream = std::make_unique<JobEventStream>(rpc_.stub(), authorizationOf(req), job_id, after);
   v1::JobEvent first;
   switch (state->stream->next(std::chrono::system_clock::now() + kSseFirstAnswerWait, &first)) {

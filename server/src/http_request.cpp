@@ -1,8 +1,10 @@
 #include "http_request.hpp"
 
+#include <cctype>
 #include <chrono>
 #include <cmath>
 
+#include "http_status.hpp"
 #include "log.hpp"
 
 namespace wheelset::server {
@@ -23,6 +25,21 @@ std::optional<std::string> requestHeader(const httplib::Request& req, const char
 std::optional<std::string> requestParam(const httplib::Request& req, const char* name) {
   if (!req.has_param(name)) return std::nullopt;
   return req.get_param_value(name);
+}
+
+int requestInt(const httplib::Request& req, const char* name, int fallback, int lo, int hi) {
+  const auto text = requestParam(req, name);
+  if (!text) return fallback;
+  try {
+    std::size_t used = 0;
+    const long long v = std::stoll(*text, &used);
+    if (!text->empty() && !std::isspace(static_cast<unsigned char>(text->front())) && used == text->size() && v >= lo && v <= hi)
+      return static_cast<int>(v);
+  } catch (...) {
+  }
+  throw HttpError(400, "INVALID_ARGUMENT",
+                  std::string(name) + " is an integer in " + std::to_string(lo) + ".." + std::to_string(hi) + ", got '" + *text + "'",
+                  name);
 }
 
 void sendJson(httplib::Response& res, int status, const std::string& json) {

@@ -4,6 +4,7 @@
 
 #include <httplib.h>
 
+#include <climits>
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -12,6 +13,8 @@ namespace wheelset::server {
 
 std::optional<std::string> requestHeader(const httplib::Request& req, const char* name);
 std::optional<std::string> requestParam(const httplib::Request& req, const char* name);
+/// An integer query value in [lo, hi], `fallback` when absent; HttpError 400 naming it otherwise.
+int requestInt(const httplib::Request& req, const char* name, int fallback, int lo, int hi);
 
 /// A JSON answer (never cached: every answer is the service's state now).
 void sendJson(httplib::Response& res, int status, const std::string& json);

@@ -53,11 +53,19 @@ std::string contentTypeOf(const std::filesystem::path& file) {
   return it == types.end() ? "application/octet-stream" : it->second;
 }
 
+namespace {
+std::string installedDashboardDir() {
+  return (std::filesystem::path(ownExecutableDir()) / kInstalledDashboard).lexically_normal().string();
+}
+}  // namespace
+
 std::string defaultDashboardDir() {
-  const std::filesystem::path installed = (std::filesystem::path(ownExecutableDir()) / kInstalledDashboard).lexically_normal();
+  const std::string installed = installedDashboardDir();
   std::error_code ec;
-  if (std::filesystem::is_directory(installed, ec)) return installed.string();
+  if (std::filesystem::is_directory(installed, ec)) return installed;
   return WHEELSET_BUILD_DASHBOARD_DIR;
 }
+
+std::string defaultDashboardPlaces() { return installedDashboardDir() + ", then " + WHEELSET_BUILD_DASHBOARD_DIR; }
 
 }  // namespace wheelset::server

@@ -20,5 +20,7 @@ std::string contentTypeOf(const std::filesystem::path& file);
 /// Where the dashboard is when --dashboard-dir is not given: the installed
 /// <exe>/../share/wheelset/dashboard when it exists, else the build tree's site directory.
 std::string defaultDashboardDir();
+/// The places defaultDashboardDir() looks, in order, for a message saying where the files were sought.
+std::string defaultDashboardPlaces();
 
 }  // namespace wheelset::server

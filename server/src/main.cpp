@@ -68,10 +68,11 @@ const char* kUsage =
     "                    is then an admin: add users with 'wheelset-server users add' instead)\n"
     "  --http ADDR       also serve the web dashboard and its JSON API (/api/...) on HOST:PORT (off\n"
     "                    unless given; port 0 picks a free port, logged as\n"
-    "                    {\"event\":\"http_listening\",\"port\":N}). The same rules as --listen: beyond\n"
-    "                    loopback it needs TLS or --insecure, and users or --open. With --tls-cert and\n"
-    "                    --tls-key it serves HTTPS with them (even on loopback; with --tls-client-ca\n"
-    "                    browsers must present a client certificate too, and still send a token).\n"
+    "                    {\"event\":\"http_listening\",\"port\":N}). The same rules as for --listen:\n"
+    "                    beyond loopback it needs TLS or --insecure, and users or --open. Given TLS\n"
+    "                    files (--tls-cert, --tls-key) it serves HTTPS with them, even on loopback;\n"
+    "                    with a client CA browsers must present a certificate too and still send a\n"
+    "                    token. HTTPS reads the files once: a renewed certificate needs a restart.\n"
     "                    Calls go through the service: the same users, roles, budgets and log lines\n"
     "  --dashboard-dir DIR  the dashboard's files (default: the installed ../share/wheelset/dashboard\n"
     "                    beside this program, else the build tree's clients/dashboard/site); when\n"
@@ -204,6 +205,7 @@ int main(int argc, char** argv) {
   bool insecure = false;  // plaintext beyond loopback allowed
   bool open = false;      // a store without users (every caller an admin) beyond loopback allowed
   std::string http;       // --http HOST:PORT, "" = no dashboard
+  std::string http_origin;  // where --http came from (a config file's FILE:LINE, or "")
   HttpOptions http_options;
   bool dashboard_dir_given = false, http_clients_given = false;
   std::vector<Argument> args;
@@ -282,12 +284,12 @@ int main(int argc, char** argv) {
     } else if (a == "--tls-client-ca") {
       if (!value(&tls.client_ca) || tls.client_ca.empty()) return usageError("--tls-client-ca needs a PEM CA file");
     } else if (a == "--http") {
-      if (!value(&http) || !parseHttpAddress(http, &http_options))
-        return usageError("--http needs HOST:PORT (port 0..65535; an IPv6 address in brackets), got '" + http + "'");
+      if (!value(&http) || http.empty()) return usageError("--http needs HOST:PORT");
+      http_origin = args[i].origin;  // the address is checked after the loop (--help may follow)
     } else if (a == "--dashboard-dir") {
       if (!value(&http_options.dashboard_dir) || http_options.dashboard_dir.empty())
         return usageError("--dashboard-dir needs a directory");
-      dashboard_dir_given = true;
+      dashboard_dir_given = http_options.dashboard_dir_given = true;
     } else if (a == "--max-http-clients") {
       if (!value(&v) || !parseInt(v, 1, kMaxHttpClients, &http_options.max_clients))
         return usageError(std::string("--max-http-clients is 1..") + std::to_string(kMaxHttpClients) + ", got '" + v + "'");
@@ -305,6 +307,8 @@ int main(int argc, char** argv) {
   if (!isLoopback(listen) && !tls.enabled() && !insecure)
     return usageError("--listen " + listen + " is beyond loopback: serving there needs TLS (--tls-cert and --tls-key), "
                       "or --insecure to allow plaintext");
+  if (!http.empty() && !parseHttpAddress(http, &http_options))
+    return usageErrorAt(http_origin, "--http needs HOST:PORT (port 0..65535; an IPv6 address in brackets), got '" + http + "'");
   if (http.empty() && (dashboard_dir_given || http_clients_given))
     return usageError(std::string(dashboard_dir_given ? "--dashboard-dir" : "--max-http-clients") +
                       " applies to the dashboard: give --http HOST:PORT as well");
