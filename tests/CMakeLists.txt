@@ -213,6 +213,37 @@ add_test(NAME e2e.cli_bifurcation
                  $<TARGET_FILE:wheelset-server> ${WHEELSET_PROTO_PYTHON_DIR})
 set_tests_properties(e2e.cli_bifurcation PROPERTIES LABELS "e2e;server" TIMEOUT 120 ENVIRONMENT "MPLBACKEND=Agg")
 
+# The dashboard's JSON API and static files (wheelset-server --http, issue 20) over a real socket:
+# every route and its error codes, Server-Sent Events and their resume, the study table against
+# the CSV of `wheelset job get`, /api/rpc/Evaluate against gRPC, users over HTTPS, the guards
+# (Host, Origin, Content-Type, body size), static files, the security headers.
+add_test(NAME e2e.http_api
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/e2e/http_api.py $<TARGET_FILE:wheelset-server>
+                 $<TARGET_FILE:wheelset> ${WHEELSET_PROTO_PYTHON_DIR} ${CMAKE_BINARY_DIR}/clients/dashboard/site)
+set_tests_properties(e2e.http_api PROPERTIES LABELS "e2e;server;http" TIMEOUT 120)
+
+# The dashboard in a real browser (tests/browser): playwright-core from the committed lock, installed
+# by `npm ci` in the build tree (never node_modules in the source tree), driving Debian's chromium
+# against a server with --http; screenshots into tests/screenshots of the build tree.
+find_program(WHEELSET_NODE node REQUIRED)
+find_program(WHEELSET_NPM npm REQUIRED)  # as clients/dashboard finds it
+set(browser_src ${CMAKE_CURRENT_SOURCE_DIR}/browser)
+set(browser_dir ${CMAKE_CURRENT_BINARY_DIR}/browser)
+set(browser_stamp ${browser_dir}/npm-ci.stamp)
+add_custom_command(
+  OUTPUT ${browser_stamp}
+  COMMAND ${CMAKE_COMMAND} -E make_directory ${browser_dir}
+  COMMAND ${CMAKE_COMMAND} -E copy_if_different ${browser_src}/package.json ${browser_src}/package-lock.json ${browser_dir}/
+  COMMAND ${CMAKE_COMMAND} -E chdir ${browser_dir} ${WHEELSET_NPM} ci --ignore-scripts --no-audit --no-fund
+  COMMAND ${CMAKE_COMMAND} -E touch ${browser_stamp}
+  DEPENDS ${browser_src}/package.json ${browser_src}/package-lock.json
+  COMMENT "Browser tests: npm ci (playwright-core) in ${browser_dir}"
+  VERBATIM)
+add_custom_target(wheelset_browser_tests ALL DEPENDS ${browser_stamp})
+add_test(NAME browser.dashboard COMMAND ${WHEELSET_NODE} --test ${browser_src}/dashboard.test.mjs)
+set_tests_properties(browser.dashboard PROPERTIES LABELS "e2e;browser" TIMEOUT 300 ENVIRONMENT
+  "WHEELSET_SERVER=$<TARGET_FILE:wheelset-server>;WHEELSET_CLI=$<TARGET_FILE:wheelset>;WHEELSET_DASHBOARD_SITE=${CMAKE_BINARY_DIR}/clients/dashboard/site;WHEELSET_SCREENSHOT_DIR=${CMAKE_CURRENT_BINARY_DIR}/screenshots;WHEELSET_BROWSER_NODE_DIR=${browser_dir}")
+
 # Regression: the figures the README quotes against their baselines (tests/regression).
 add_test(NAME regression.readme_figures
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/regression/check_figures.py $<TARGET_FILE:wheelset>)
