@@ -8,7 +8,8 @@
 // byte-compared with `wheelset job get --out-dir`; a long study started through the API and
 // cancelled from the jobs page, the state turning cancelled without a reload; two jobs compared (a
 // `differs` cell); the load time of a 10 000-row study's page (navigation start to its table rows
-// and both plots drawn), printed. Any console error, page error or visible error box on a normal
+// and both plots drawn), printed; a store with users: the token box on the 401, a viewer's jobs
+// page without action buttons. Any console error, page error or visible error box on a normal
 // path fails the test. Screenshots: start.png, optimisation.png, study.png, jobs.png, compare.png
 // in WHEELSET_SCREENSHOT_DIR.
 import {after, before, test} from 'node:test';
@@ -30,8 +31,8 @@ const kSample_ms = 20;         // how often the live view is sampled while the o
 const kViewport = {width: 1400, height: 1000};
 const kNoReload = 'wheelsetNoReloadMarker';  // a window property that a reload would drop
 // The optimisation's Ipopt iterations: the quick case's 3 take about 0.2 s (lines 0.5 Hz apart),
-// over before the job page has subscribed (about 0.6 s after the submit), so their points would
-// arrive in one replayed burst; 12 go on for a few seconds, long enough to see the plot grow.
+// too few samples of the page while they arrive; 12 take about a second. (The job waits in the
+// queue until its page watches: see the blocker below.)
 const kOptimisationIterations = 12;
 
 // The 10 000-row study of the spec: 100 x 100 levels, one linearised output.
@@ -151,7 +152,11 @@ test('start page: a form error next to its field, then an optimisation started',
   assert.match(await errorBoxText(page), /guidance_stiffness_n_m/, 'the error box shows it too');
   assert.match(page.url(), /#\/start$/, 'the page stays on the form');
 
-  // The quick optimisation.
+  // The quick optimisation. Its page must watch before it iterates (on a loaded machine the page
+  // takes longer to subscribe than the iterations take): both workers busy (the 10 000-row study
+  // and this blocker), it waits in the queue until the blocker is cancelled.
+  const blocker = (await server.api.startJob(kLongStudy)).job_id;
+  await server.api.waitJob(blocker, ['JOB_STATE_RUNNING', ...kFinalStates], kJob_ms);
   await ky.fill('');
   await page.locator(testid('field-line_spacing_hz')).fill('0.5');
   await page.locator(testid('field-max_iterations')).fill(String(kOptimisationIterations));
@@ -168,6 +173,9 @@ test('start page: a form error next to its field, then an optimisation started',
 
   // Live: the events list and the history plot's points grow while it runs, without a reload.
   await page.evaluate((k) => { window[k] = true; }, kNoReload);
+  await page.waitForFunction((sel) => /queued|running|succeeded/.test(document.querySelector(sel)?.textContent || ''),
+                             `${testid('job-page')} ${testid('job-state')}`, {timeout: kUi_ms});
+  await server.api.call('POST', `/api/jobs/${blocker}/cancel`, {});
   const seen = {events: new Set(), points: new Set(), states: new Set()};
   const deadline = Date.now() + kJob_ms;
   for (;;) {
@@ -184,6 +192,7 @@ test('start page: a form error next to its field, then an optimisation started',
   }
   const final = [...seen.states].pop();
   assert.match(final, /succeeded/, `the optimisation succeeds on the page (states seen: ${[...seen.states]})`);
+  console.log(`dashboard: the optimisation's page saw ${[...seen.events]} events and ${[...seen.points]} plot points`);
   const growing = (set) => [...set].filter((n) => n > 0).length;
   assert.ok(growing(seen.events) >= 2, `events arrive live: counts seen ${[...seen.events]}`);
   assert.ok(growing(seen.points) >= 2, `the history plot grows live: points seen ${[...seen.points]} (events ${[...seen.events]})`);
@@ -285,6 +294,35 @@ test('a 10 000-row study: its page loads (table and plots)', async () => {
               `${os.cpus().length} cores`);
   assert.match(await page.locator(testid('study-count')).innerText(), new RegExp(`of ${kBigRows} rows`));
   await leave(page, 'the 10 000-row study page');
+});
+
+test('a store with users: the token box, then a viewer sees the jobs without actions', async () => {
+  const guarded = await startServer(P.server, P.site, [], [['ada', 'admin'], ['vera', 'viewer']]);
+  try {
+    const job = await guarded.api.startJob(kCsvStudy);  // as ada
+    await guarded.api.waitJob(job.job_id, kFinalStates, kJob_ms);
+    const {page, w} = await newPage('token');
+    // Without a token every call is a 401 (Chromium logs each): the token box.
+    await w.expectErrors(async () => {
+      await page.goto(`${guarded.base}/#/jobs`);
+      await page.locator(testid('token-input')).waitFor({timeout: kUi_ms});
+    });
+    await page.locator(testid('token-input')).fill(guarded.tokens.vera);
+    await page.locator(testid('token-save')).click();
+    const row = page.locator(`${testid('job-row')}[data-job-id="${job.job_id}"]`);
+    await row.waitFor({timeout: kUi_ms});
+    await page.waitForFunction((sel) => /vera/.test(document.querySelector(sel)?.textContent || ''), testid('caller'),
+                               {timeout: kUi_ms});
+    assert.match(await page.locator(testid('caller')).innerText(), /viewer/, 'the header shows the caller and role');
+    assert.equal(await page.locator(testid('token-input')).isVisible(), false, 'the token box is gone');
+    for (const button of ['cancel-button', 'rerun-button', 'delete-button'])
+      assert.equal(await row.locator(testid(button)).count(), 0, `a viewer gets no ${button}`);
+    assert.equal(await page.evaluate(() => sessionStorage.length > 0), true, 'the token is kept in sessionStorage');
+    await leave(page, 'the jobs page as a viewer');
+  } finally {
+    await guarded.stop();
+    fs.rmSync(guarded.work, {recursive: true, force: true});
+  }
 });
 
 test('no console error, page error or error box on the normal paths', () => {

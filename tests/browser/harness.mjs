@@ -50,10 +50,18 @@ export async function launchBrowser({chromium, executablePath}) {
 const sleep = (ms) => new Promise((r) => setTimeout(r, ms));
 
 // A wheelset-server with a fresh store in a new temporary directory: {base, grpcAddress, work,
-// log, api, stop()}.
-export async function startServer(server, site, extra = []) {
+// log, api, tokens, stop()}; `users` [[name, role], ...] are added to the store first (tokens: name
+// -> token; api then calls as the first of them).
+export async function startServer(server, site, extra = [], users = []) {
   const work = fs.mkdtempSync(path.join(os.tmpdir(), 'wheelset_browser_'));
   const log = path.join(work, 'server.log');
+  const tokens = {};
+  for (const [name, role] of users) {
+    const file = path.join(work, `${name}.token`);
+    execFileSync(server, ['users', 'add', name, '--role', role, '--store', path.join(work, 'jobs.db'), '--token-out', file],
+                 {timeout: kCommand_ms, stdio: 'pipe'});
+    tokens[name] = fs.readFileSync(file, 'utf8').trim();
+  }
   const out = fs.openSync(log, 'a');
   const proc = spawn(server, ['--listen', '127.0.0.1:0', '--http', '127.0.0.1:0', '--store', path.join(work, 'jobs.db'),
                               '--dashboard-dir', site, ...extra], {stdio: ['ignore', 'ignore', out]});
@@ -76,7 +84,7 @@ export async function startServer(server, site, extra = []) {
   }
   const base = `http://127.0.0.1:${httpPort}`;
   return {
-    base, work, log, grpcAddress: `127.0.0.1:${grpcPort}`, api: new Api(base),
+    base, work, log, tokens, grpcAddress: `127.0.0.1:${grpcPort}`, api: new Api(base, users.length ? tokens[users[0][0]] : ''),
     async stop() {
       if (proc.exitCode !== null) return proc.exitCode;
       const exited = new Promise((r) => proc.once('exit', (code) => r(code)));
@@ -91,10 +99,13 @@ export async function startServer(server, site, extra = []) {
 
 // The JSON API from Node (the checks' own calls: starting jobs, waiting for states).
 export class Api {
-  constructor(base) { this.base = base; }
+  constructor(base, token = '') {
+    this.base = base;
+    this.token = token;
+  }
 
   async call(method, route, body) {
-    const init = {method, headers: {}};
+    const init = {method, headers: this.token ? {Authorization: `Bearer ${this.token}`} : {}};
     if (body !== undefined) {
       init.headers['Content-Type'] = 'application/json';
       init.body = JSON.stringify(body);
