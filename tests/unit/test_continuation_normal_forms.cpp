@@ -811,6 +811,79 @@ TEST(TwoParameterCurves, BautinFoldOfCyclesCurveIsMuMinusNuSquaredOverFour) {
   EXPECT_GT(nu_hi, 1.5 - 0.1);
 }
 
+// Continued towards nu = 0, the fold curve mu = -nu^2 / 4 (r^2 = nu / 2) meets the Hopf curve
+// mu = 0 at the Bautin point (0, 0), where its cycles shrink to nothing; past it the curve
+// would retrace itself (r -> -r, nu = 2 r^2 turns): it ends there, at equilibrium.
+TEST(TwoParameterCurves, BautinFoldOfCyclesCurveEndsAtTheBautinPoint) {
+  const BautinForm s(kOmega);
+  const EquilibriumPoint h = hopfOfBautin(s);
+  ASSERT_EQ(h.event, EquilibriumEvent::kHopf);
+  const CycleBranch b = continueCyclesFromHopf(s, h, branchOptions(-0.5, 0.25, -1));
+  const std::size_t fold_index = theOnlyCycleEvent(b, CycleEvent::kFold);
+  ASSERT_LT(fold_index, b.cycles.size());
+  TwoParameterOptions o;
+  o.secondary_min = -0.5;
+  o.secondary_max = 1.0;
+  o.curve = branchOptions(-1.0, 0.5, +1);  // mu up to the Bautin point's 0 and beyond
+  const TwoParameterCurve curve = continueCycleFoldCurve(s, b.cycles[fold_index], o);
+  EXPECT_EQ(curve.end, BranchEnd::kAtEquilibrium);
+  ASSERT_GE(curve.points.size(), 3u);
+  double nu_lo = INFINITY;
+  for (const CurvePoint& c : curve.points) {
+    nu_lo = std::min(nu_lo, c.parameters.secondary);
+    EXPECT_GT(c.parameters.secondary, 0) << "no point past the Bautin point";
+    EXPECT_NEAR(c.parameters.primary, -c.parameters.secondary * c.parameters.secondary / 4, kFoldCurveParameterTolerance);
+  }
+  // Its last point a step from the Bautin point: cycles below a tenth of the start's r^2 = 1/2,
+  // i.e. nu < 0.1 (kTurnAtBautin of the library, on the amplitude r = sqrt(nu / 2)).
+  constexpr double kNearBautin = 0.1 * 0.1 * 1.0;  // nu = 2 r^2 with r < 0.1 sqrt(1/2)
+  EXPECT_LT(nu_lo, kNearBautin);
+  std::printf("fold curve towards the Bautin point: %zu points, down to nu = %.3g (%s)\n", curve.points.size(), nu_lo,
+              toString(curve.end));
+}
+
+// The fold-of-cycles system's Jacobian against central differences of its residual, column by
+// column, at the fold and, its references moved, a step along the curve (the drive's is checked
+// in test_bifurcation_drive): g's row comes from differences of exact Jacobians along the
+// bordered systems' null vectors and in the parameters; a missing derivative is an O(1) error.
+TEST(TwoParameterCurves, BautinFoldSystemJacobianMatchesDifferences) {
+  const BautinForm s(kOmega);
+  const EquilibriumPoint h = hopfOfBautin(s);
+  const CycleBranch b = continueCyclesFromHopf(s, h, branchOptions(-0.5, 0.25, -1));
+  const std::size_t fold_index = theOnlyCycleEvent(b, CycleEvent::kFold);
+  ASSERT_LT(fold_index, b.cycles.size());
+  CycleFoldSystem f(s, b.cycles[fold_index]);
+  const Vector w = f.weights();
+  // Central differences, scaled step 1e-5: truncation ~1e-10 of a column; the fold row's own
+  // differences (one-sided in the parameters, steps ~1e-6) ~1e-6 of the row.
+  constexpr double kScaledStep = 1e-5;
+  constexpr double kColumns = 1e-4;  // relative to the Jacobian's norm (weighted)
+  auto check = [&](const Vector& u) {
+    Matrix j;
+    (void)f.residual(u, &j);
+    Matrix d(j.rows(), j.cols());
+    for (int k = 0; k < f.size(); ++k) {
+      const double step = kScaledStep / w[k];
+      Vector up = u, down = u;
+      up[k] += step;
+      down[k] -= step;
+      d.col(k) = (f.residual(up) - f.residual(down)) / (2 * step);
+    }
+    const Matrix scale = w.cwiseInverse().asDiagonal();
+    const double norm = (d * scale).norm();
+    for (int k = 0; k < f.size(); ++k)
+      EXPECT_LT((j.col(k) - d.col(k)).norm() / w[k], kColumns * norm) << "column " << k;
+    return j;
+  };
+  const Vector u0 = f.start();
+  const Matrix j0 = check(u0);
+  Eigen::FullPivLU<Matrix> lu(j0 * w.cwiseInverse().asDiagonal());
+  const Vector t = lu.kernel().col(0).cwiseQuotient(w);
+  const Vector u1 = u0 + 0.1 * t / t.cwiseProduct(w).norm();
+  f.accept(u1);
+  (void)check(u1);
+}
+
 // ---------------------------------------------------------------------------------------------
 // 6. Options validation names the field.
 

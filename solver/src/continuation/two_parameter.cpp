@@ -31,8 +31,15 @@ struct CurveRun {
   std::function<void(const Vector& u)> accepted;  // updates the problems' references
   /// The tangent t at u for the problem with the moved references (none: t itself).
   std::function<Vector(const Vector& u, const Vector& t)> retangent;
+  /// The size of the cycles at u (fold curves; none for the Hopf curve).
+  std::function<double(const Vector& u)> amplitude;
   int i1 = 0, i2 = 0;
 };
+
+// A turn of a fold curve with cycles this small against the curve's largest (scaled state
+// amplitude) is at a Bautin point (the amplitude there is zero, the points around it a step
+// away: on the drive's curve at kappa 4.04, 10.7 kN of traction against 296 kN at the start).
+constexpr double kTurnAtBautin = 0.1;
 
 TwoParameterCurve runOneWay(const CurveRun& run, const TwoParameterOptions& o, Vector u, int direction,
                             const char* what) {
@@ -45,6 +52,7 @@ TwoParameterCurve runOneWay(const CurveRun& run, const TwoParameterOptions& o, V
   guess[run.i2] = direction / problem.weights[run.i2];
   Vector t = detail::branchTangent(j, problem.weights, guess);
   curve.points.push_back(run.point_of(u));
+  double largest = run.amplitude ? run.amplitude(u) : 0;
   double ds = c.initial_step;
   curve.end = BranchEnd::kMaxPoints;
   const double range = o.secondary_max - o.secondary_min;
@@ -89,6 +97,17 @@ TwoParameterCurve runOneWay(const CurveRun& run, const TwoParameterOptions& o, V
       }
     }
     const double p1 = next->u[run.i1], p2 = next->u[run.i2];
+    // A fold curve that turns in p2 with small cycles has arrived at the Hopf curve (a Bautin
+    // point: the fold of cycles is born there at zero amplitude); beyond it the curve retraces
+    // itself (its cycles phase-shifted): it ends at the point before the turn.
+    if (run.amplitude) {
+      const double a = run.amplitude(next->u);
+      largest = std::max(largest, a);
+      if ((t[run.i2] > 0) != (next->tangent[run.i2] > 0) && a < kTurnAtBautin * largest) {
+        curve.end = BranchEnd::kAtEquilibrium;
+        break;
+      }
+    }
     u = next->u;
     t = next->tangent;
     run.accepted(u);
@@ -122,8 +141,12 @@ TwoParameterCurve runBothWays(const CurveRun& run, const TwoParameterOptions& o,
   TwoParameterCurve joined;
   joined.points.assign(down.points.rbegin(), down.points.rend());
   joined.points.insert(joined.points.end(), up.points.begin() + 1, up.points.end());
-  // The curve's end is the worse of its two ends' (a failed corrector before a bound).
-  joined.end = down.end == BranchEnd::kStepTooSmall ? down.end : up.end;
+  // The curve's end: a failed corrector on either side, else an arrival at a Bautin point, else
+  // the second side's.
+  auto either = [&](BranchEnd e) { return down.end == e || up.end == e; };
+  joined.end = either(BranchEnd::kStepTooSmall)    ? BranchEnd::kStepTooSmall
+               : either(BranchEnd::kAtEquilibrium) ? BranchEnd::kAtEquilibrium
+                                                   : up.end;
   return joined;
 }
 
@@ -388,6 +411,18 @@ Cycle CycleFoldSystem::cycle(const Vector& u) const {
   return c;
 }
 
+double CycleFoldSystem::scaledAmplitude(const Vector& u) const {
+  Cycle c = cycle(u);
+  const OrbitSamples orbit = sampleOrbit(s_, c);
+  Vector lo = orbit.states.front(), hi = lo;
+  for (const auto& x : orbit.states) {
+    lo = lo.cwiseMin(x);
+    hi = hi.cwiseMax(x);
+  }
+  c.state_amplitudes = 0.5 * (hi - lo);
+  return detail::scaledAmplitude(s_, c);
+}
+
 CurvePoint CycleFoldSystem::point(const Vector& u) const {
   const Cycle cyc = cycle(u);
   CurvePoint c;
@@ -431,6 +466,7 @@ TwoParameterCurve continueCycleFoldCurve(const DynamicalSystem& s, const Cycle& 
   // The corrector's tangent satisfies the phase condition of the references it was computed
   // with; moved to the accepted point, the condition asks for a slightly different phase.
   run.retangent = [system](const Vector& u, const Vector& t) { return system->phaseTangent(u, t); };
+  run.amplitude = [system](const Vector& u) { return system->scaledAmplitude(u); };
   return runBothWays(run, o, u0, "fold-of-cycles curve");
 }
 

@@ -35,7 +35,9 @@ struct TwoParameterCurve {
 /// The Hopf curve through a located Hopf point (event kHopf), both directions in p2 joined.
 TwoParameterCurve continueHopfCurve(const DynamicalSystem& s, const EquilibriumPoint& hopf,
                                     const TwoParameterOptions& o);
-/// The fold-of-cycles curve through a located fold of cycles (event kFold).
+/// The fold-of-cycles curve through a located fold of cycles (event kFold). A side that turns in
+/// p2 with small cycles (a tenth of the curve's largest) has arrived at a Bautin point on the
+/// Hopf curve and ends there (BranchEnd::kAtEquilibrium).
 TwoParameterCurve continueCycleFoldCurve(const DynamicalSystem& s, const Cycle& fold, const TwoParameterOptions& o,
                                          const ShootingOptions& so = {});
 
@@ -74,6 +76,8 @@ class CycleFoldSystem {
   Vector phaseTangent(const Vector& u, const Vector& t) const;
   /// The cycle at U (its segments and period; no multipliers).
   Cycle cycle(const Vector& u) const;
+  /// Its largest state amplitude in the system's scaled units.
+  double scaledAmplitude(const Vector& u) const;
 
  private:
   Vector shooting(const Vector& u, Matrix* jacobian, bool parameter_columns) const;
