@@ -32,6 +32,7 @@
 #include <string>
 #include <vector>
 
+#include "fold_system_differences.hpp"
 #include "wheelset/case/bifurcation.hpp"
 #include "wheelset/case/case_models.hpp"
 #include "wheelset/continuation/cycle_continuation.hpp"
@@ -594,15 +595,8 @@ TEST(BifurcationDrive, FoldSystemJacobianMatchesDifferences) {
   auto check = [&](const Vector& u, const std::string& where) {
     Matrix j;
     (void)f.residual(u, &j);
-    const int rows = static_cast<int>(j.rows()), last = rows - 1;
-    Matrix d(rows, f.size());
-    for (int k = 0; k < f.size(); ++k) {
-      const double h = kScaledStep / w[k];
-      Vector up = u, down = u;
-      up[k] += h;
-      down[k] -= h;
-      d.col(k) = (f.residual(up) - f.residual(down)) / (2 * h);
-    }
+    const int last = static_cast<int>(j.rows()) - 1;
+    const Matrix d = test::foldSystemDifferences(f, u, kScaledStep);
     double worst = 0;
     for (int k = 0; k < f.size(); ++k) {
       const double e = (j.col(k).head(last) - d.col(k).head(last)).norm() / d.col(k).head(last).norm();

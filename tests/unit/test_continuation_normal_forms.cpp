@@ -25,6 +25,7 @@
 #include <string>
 #include <vector>
 
+#include "fold_system_differences.hpp"
 #include "rejected_field.hpp"
 #include "wheelset/continuation/cycle_continuation.hpp"
 #include "wheelset/continuation/equilibrium_continuation.hpp"
@@ -861,14 +862,7 @@ TEST(TwoParameterCurves, BautinFoldSystemJacobianMatchesDifferences) {
   auto check = [&](const Vector& u) {
     Matrix j;
     (void)f.residual(u, &j);
-    Matrix d(j.rows(), j.cols());
-    for (int k = 0; k < f.size(); ++k) {
-      const double step = kScaledStep / w[k];
-      Vector up = u, down = u;
-      up[k] += step;
-      down[k] -= step;
-      d.col(k) = (f.residual(up) - f.residual(down)) / (2 * step);
-    }
+    const Matrix d = test::foldSystemDifferences(f, u, kScaledStep);
     const Matrix scale = w.cwiseInverse().asDiagonal();
     const double norm = (d * scale).norm();
     for (int k = 0; k < f.size(); ++k)
