@@ -44,8 +44,10 @@ pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 target_sources(wheelset_server_core PRIVATE
   src/http_gateway.cpp src/http_job_routes.cpp src/http_study_routes.cpp src/http_study_table.cpp src/http_table_cache.cpp
   src/http_router.cpp src/http_request.cpp src/http_rpc.cpp
-  src/http_status.cpp src/http_events.cpp src/http_job_result.cpp src/http_static.cpp src/http_guard.cpp)
-target_link_libraries(wheelset_server_core PUBLIC PkgConfig::HTTPLIB)
+  src/http_status.cpp src/http_events.cpp src/http_job_result.cpp src/http_static.cpp src/http_guard.cpp src/http_body.cpp)
+# zlib: the gateway gzips its answers itself (http_body.hpp: httplib's brotli is too slow).
+find_package(ZLIB REQUIRED)
+target_link_libraries(wheelset_server_core PUBLIC PkgConfig::HTTPLIB ZLIB::ZLIB)
 # The dashboard's files when --dashboard-dir is not given and nothing is installed beside the
 # program: the build tree's assembled site (clients/dashboard).
 set_property(SOURCE src/http_static.cpp APPEND PROPERTY COMPILE_DEFINITIONS

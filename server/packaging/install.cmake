@@ -5,7 +5,8 @@
 #   libexec/wheelset/          the job workers and wheelset-optimise (found from bin/ by a relative
 #                              path, so any prefix works)
 #   lib/python3/dist-packages/ wheelset_client (+ its generated stubs in wheelset_client/_generated)
-#   share/wheelset/            data/ (the reference set's CSV files), python/ (the plot scripts)
+#   share/wheelset/            data/ (the reference set's CSV files), python/ (the plot scripts),
+#                              dashboard/ (the pages wheelset-server --http serves)
 #   share/doc/wheelset/        README, CHANGELOG, LICENSE, NOTICE, third_party/, server/, python/
 #   share/man/man1/            the programs' man pages (help2man, at build time)
 #   etc/wheelset/server.conf, lib/systemd/system/wheelset-server.service: /etc/... and
@@ -56,6 +57,9 @@ install(FILES ${PROJECT_SOURCE_DIR}/clients/python/main_job_plots.py DESTINATION
 
 # Data: the reference set and the measured inputs beside it (also embedded in the programs).
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/solver/data/ DESTINATION ${WHEELSET_INSTALL_DATADIR}/data)
+# The dashboard's static site (clients/dashboard: the pages and the vendored uPlot and ECharts with
+# their licences), which wheelset-server --http finds at bin/../share/wheelset/dashboard.
+install(DIRECTORY ${WHEELSET_DASHBOARD_SITE_DIR}/ DESTINATION ${WHEELSET_INSTALL_DATADIR}/dashboard)
 
 # Documentation and licences. LICENSE, NOTICE and the third-party texts (target wheelset_licences)
 # are optional only while they do not exist yet in a checkout; the package test requires them.

@@ -46,7 +46,8 @@ std::int64_t resumeSequence(const std::optional<std::string>& last_event_id, con
 }
 
 JobEventStream::JobEventStream(v1::WheelsetService::Stub& stub, const std::string& authorization,
-                               const std::string& job_id, std::int64_t after_sequence) {
+                               const std::string& job_id, std::int64_t after_sequence)
+    : after_sequence_(after_sequence) {
   try {
     prepareContext(ctx_, authorization);
   } catch (...) {
@@ -119,7 +120,9 @@ JobEventStream::Next JobEventStream::next(std::chrono::system_clock::time_point 
   while (pending_ != Pending::kDone) {
     bool got = false;
     if (!step(deadline, event, &got)) return Next::kTimeout;
-    if (got) return Next::kEvent;
+    // WatchJob sends a finished job's final event again to a watcher already past it (its
+    // documented resume: the final state is always told); a reconnect must see no event twice.
+    if (got && event->sequence() > after_sequence_) return Next::kEvent;
   }
   return Next::kEnd;
 }

@@ -69,6 +69,7 @@ class JobEventStream {
   v1::JobEvent incoming_;
   grpc::Status status_;
   Pending pending_ = Pending::kNone;
+  std::int64_t after_sequence_ = 0;  // events at or before it are not passed on
 };
 
 }  // namespace wheelset::server

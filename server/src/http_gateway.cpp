@@ -1,5 +1,7 @@
 #include "http_gateway.hpp"
 
+#include "http_body.hpp"
+
 #include <httplib.h>
 
 #include <fstream>
@@ -7,6 +9,7 @@
 #include <iterator>
 #include <nlohmann/json.hpp>
 
+#include "http_body.hpp"
 #include "http_request.hpp"
 #include "http_router.hpp"
 #include "http_static.hpp"
@@ -73,13 +76,14 @@ HttpGateway::HttpGateway(HttpOptions options, std::shared_ptr<grpc::Channel> cha
   httplib::Headers security;
   for (const auto& [name, value] : securityHeaders()) security.emplace(name, value);
   server_->set_default_headers(security);
-  server_->set_pre_routing_handler([](const httplib::Request&, httplib::Response&) {
-    startRequestClock();
+  server_->set_pre_routing_handler([](const httplib::Request& req, httplib::Response&) {
+    startRequestClock(req);
     return httplib::Server::HandlerResponse::Unhandled;
   });
   // httplib's own refusals (a body over the limit, a malformed request) get the error JSON too.
   server_->set_error_handler(httplib::Server::HandlerWithResponse([](const httplib::Request&, httplib::Response& res) {
-    if (!res.body.empty()) return httplib::Server::HandlerResponse::Unhandled;
+    // Answered already (a route's own error: its body is a content provider, see http_body.hpp).
+    if (!res.body.empty() || res.has_header("Content-Type")) return httplib::Server::HandlerResponse::Unhandled;
     sendError(res, HttpError(res.status, codeOfHttpStatus(res.status),
                              res.status == 413 ? "the request body is over " + std::to_string(kMaxHttpBodyBytes) + " bytes"
                                                : std::string("the request was refused (HTTP ") + std::to_string(res.status) + ")"));
@@ -172,11 +176,19 @@ void HttpGateway::serveStatic(const httplib::Request& req, httplib::Response& re
     res.set_content("not found: " + req.path + "\n", "text/plain; charset=utf-8");
     return;
   }
-  std::ifstream in(*file, std::ios::binary);
-  std::string body((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  if (!in.good() && !in.eof()) throw HttpError(500, "INTERNAL", "cannot read " + file->string());
-  res.set_header("Cache-Control", "no-cache");  // not content-hashed: revalidated every time
-  res.set_content(std::move(body), contentTypeOf(*file));
+  StaticContent content;
+  try {
+    content = staticContent(*file);
+  } catch (const std::runtime_error& e) {
+    throw HttpError(500, "INTERNAL", e.what());
+  }
+  res.set_header("Cache-Control", "no-cache");  // not content-hashed: revalidated every time (ETag)
+  res.set_header("ETag", content.etag);
+  if (requestHeader(req, "If-None-Match") == content.etag) {
+    res.status = 304;
+    return;
+  }
+  setBody(res, content.body, acceptsGzip(req));
 }
 
 void HttpGateway::addRoutes() {

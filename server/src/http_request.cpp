@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 
+#include "http_body.hpp"
 #include "http_status.hpp"
 #include "log.hpp"
 
@@ -13,7 +14,11 @@ namespace {
 struct RequestClock {
   std::chrono::steady_clock::time_point started{};
   std::int64_t streamed_bytes = 0;
+  bool accepts_gzip = false;
 };
+// A JSON answer is made once and sent once: zlib's fastest level (a 5000-row sample, ~0.5 MB, in
+// a few milliseconds) rather than its smallest.
+constexpr int kJsonGzipLevel = 1;
 thread_local RequestClock t_request;
 }  // namespace
 
@@ -45,10 +50,12 @@ int requestInt(const httplib::Request& req, const char* name, int fallback, int 
 void sendJson(httplib::Response& res, int status, const std::string& json) {
   res.status = status;
   res.set_header("Cache-Control", "no-store");
-  res.set_content(json, "application/json");
+  setBody(res, makeBody(json, "application/json", kJsonGzipLevel), t_request.accepts_gzip);
 }
 
-void startRequestClock() { t_request = RequestClock{std::chrono::steady_clock::now(), 0}; }
+void startRequestClock(const httplib::Request& req) {
+  t_request = RequestClock{std::chrono::steady_clock::now(), 0, acceptsGzip(req)};
+}
 
 void noteStreamedBytes(std::int64_t bytes) { t_request.streamed_bytes += bytes; }
 

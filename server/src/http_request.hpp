@@ -16,12 +16,13 @@ std::optional<std::string> requestParam(const httplib::Request& req, const char*
 /// An integer query value in [lo, hi], `fallback` when absent; HttpError 400 naming it otherwise.
 int requestInt(const httplib::Request& req, const char* name, int fallback, int lo, int hi);
 
-/// A JSON answer (never cached: every answer is the service's state now).
+/// A JSON answer (never cached: every answer is the service's state now), gzip'd when the request
+/// being served accepts it (http_body.hpp).
 void sendJson(httplib::Response& res, int status, const std::string& json);
 
 /// The request being served on this thread starts now (httplib serves a connection's requests
 /// one after another on one thread).
-void startRequestClock();
+void startRequestClock(const httplib::Request& req);
 /// A streamed answer wrote `bytes` more (the log line's "bytes").
 void noteStreamedBytes(std::int64_t bytes);
 /// The log line of the request just answered.

@@ -1,8 +1,15 @@
 #include "http_static.hpp"
 
+#include <fstream>
+#include <iterator>
 #include <map>
+#include <mutex>
+#include <stdexcept>
 
 #include "worker_process.hpp"
+// After the Eigen headers worker_process.hpp brings: httplib.h includes <resolv.h>, whose macro
+// `_res` (*__res_state()) rewrites a parameter name of Eigen's product kernels included after it.
+#include "http_body.hpp"
 
 namespace wheelset::server {
 
@@ -10,6 +17,16 @@ namespace {
 constexpr std::string_view kIndex = "/index.html";
 // Relative to the executable's directory (bindir): GNUInstallDirs' datadir beside bindir.
 constexpr const char* kInstalledDashboard = "../share/wheelset/dashboard";
+// Static files are compressed once, at zlib's smallest: the 1.1 MB ECharts bundle in ~0.1 s.
+constexpr int kStaticGzipLevel = 9;
+// The site is ~1.5 MB; a directory of far more is not cached whole (the cache starts over).
+constexpr std::size_t kMaxCachedStaticBytes = 64u << 20;
+
+struct CachedFile {
+  std::uintmax_t size = 0;
+  std::filesystem::file_time_type modified{};
+  StaticContent content;
+};
 }  // namespace
 
 std::optional<std::filesystem::path> staticFile(const std::filesystem::path& root, std::string_view url_path) {
@@ -33,6 +50,36 @@ std::optional<std::filesystem::path> staticFile(const std::filesystem::path& roo
   const auto inside = file.lexically_relative(base);
   if (inside.empty() || *inside.begin() == "..") return std::nullopt;
   return file;
+}
+
+StaticContent staticContent(const std::filesystem::path& file) {
+  static std::mutex mutex;
+  static std::map<std::string, CachedFile> cache;
+  static std::size_t cached_bytes = 0;
+  std::error_code ec;
+  const auto size = std::filesystem::file_size(file, ec);
+  const auto modified = std::filesystem::last_write_time(file, ec);
+  if (ec) throw std::runtime_error("cannot read " + file.string() + ": " + ec.message());
+  {
+    const std::lock_guard<std::mutex> lock(mutex);
+    const auto it = cache.find(file.string());
+    if (it != cache.end() && it->second.size == size && it->second.modified == modified) return it->second.content;
+  }
+  std::ifstream in(file, std::ios::binary);
+  std::string raw((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (!in.good() && !in.eof()) throw std::runtime_error("cannot read " + file.string());
+  const auto ns = std::chrono::duration_cast<std::chrono::nanoseconds>(modified.time_since_epoch()).count();
+  StaticContent content{makeBody(std::move(raw), contentTypeOf(file), kStaticGzipLevel),
+                        "W/\"" + std::to_string(size) + "-" + std::to_string(static_cast<std::uint64_t>(ns)) + "\""};
+  const std::lock_guard<std::mutex> lock(mutex);
+  if (cached_bytes + size > kMaxCachedStaticBytes) {
+    cache.clear();
+    cached_bytes = 0;
+  }
+  auto& slot = cache[file.string()];
+  cached_bytes = cached_bytes - slot.size + size;  // slot.size: 0 for a new entry
+  slot = CachedFile{size, modified, content};
+  return content;
 }
 
 std::string contentTypeOf(const std::filesystem::path& file) {

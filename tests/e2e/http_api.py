@@ -562,13 +562,13 @@ def check_events(api, job_id):
         got = [num(e.get("id", "0")) for e in again if e.get("event") == "job"]
         check(r.status == 200 and got == list(range(k + 1, n + 1)) and again and again[-1].get("event") == "end",
               f"resume with {what} {k}: events {k + 1}..{n} exactly, then end ({r.status}: {got})")
-    # At or beyond a finished job's last event WatchJob sends that event again (it carries the
-    # final state the watcher may have missed: JobManager::waitEvents): the final one, nothing older.
+    # At a finished job's last event WatchJob sends that event again (JobManager::waitEvents); the
+    # gateway passes on only events after Last-Event-ID, so a reconnect sees none twice: just end.
     r = EventStream(api, f"/api/jobs/{job_id}/events", {"Last-Event-ID": str(n)})
     again = r.rest()
     repeated = [num(e.get("id")) for e in again if e.get("event") == "job"]
-    check(r.status == 200 and repeated in ([], [n]) and again and again[-1].get("event") == "end" and r.closed,
-          f"resume after the last event of a finished job: at most that final event again, then end, the stream "
+    check(r.status == 200 and repeated == [] and again and again[-1].get("event") == "end" and r.closed,
+          f"resume after the last event of a finished job: no event again, then end, the stream "
           f"closes ({[e.get('event') for e in again]}, ids {repeated})")
     r = api.get(f"/api/jobs/{job_id}/events?after=abc")
     check(r.status == 400, f"GET /events?after=abc: 400 ({r.brief()})")

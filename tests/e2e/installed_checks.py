@@ -5,8 +5,10 @@ through the installed CLI (--server) and a small job through the installed Pytho
 runs in the installed worker (libexec/wheelset: the server finds it from its own directory)."""
 import json
 import os
+import ssl
 import subprocess
 import sys
+import urllib.request
 
 import rpc_checks
 from rpc_checks import check, start_server, stop_server
@@ -142,14 +144,42 @@ def check_small_job(address, site_dir, worker_dir, connection=PLAINTEXT):
           f"({p.returncode}: {p.stdout.strip()} {p.stderr.strip()[-300:]})")
 
 
+def check_dashboard(bin_dir, log, connection=PLAINTEXT):
+    """The dashboard (--http) from the installed site, bin/../share/wheelset/dashboard: its page and
+    a vendored library, over HTTPS with the server's certificate when the server has TLS."""
+    with open(log) as f:
+        lines = [json.loads(line) for line in f if line.startswith("{") and '"http_listening"' in line]
+    if not lines:
+        check(False, "the installed server logs http_listening with --http")
+        return
+    site = os.path.realpath(os.path.join(bin_dir, "..", "share", "wheelset", "dashboard"))
+    listening = lines[-1]
+    check(os.path.realpath(listening.get("dashboard_dir", "")) == site and listening.get("dashboard_present"),
+          f"the installed server serves the installed dashboard {site} ({listening})")
+    scheme = "https" if listening.get("tls") else "http"
+    context = ssl.create_default_context(cafile=connection["tls_ca"]) if "tls_ca" in connection else None
+    host = connection.get("tls_server_name", "localhost") if scheme == "https" else "127.0.0.1"
+    for path, expect in (("/", b"<title>"), ("/vendor/uPlot.iife.min.js", b"uPlot")):
+        url = f"{scheme}://{host}:{listening['port']}{path}"
+        try:
+            with urllib.request.urlopen(url, timeout=COMMAND_TIMEOUT_S, context=context) as r:
+                body = r.read()
+                ok = r.status == 200 and expect in body
+        except OSError as e:
+            ok, body = False, str(e).encode()
+        check(ok, f"GET {url}: 200 with {expect.decode()} ({body[:120]!r})")
+
+
 def check_running_server(bin_dir, probe, site_dir, worker_dir, work, extra=(), connection=PLAINTEXT):
-    """The installed server started by hand (its options `extra`, e.g. TLS): health, a quick call,
-    a small job as the clients connect with `connection` (e.g. a submitter's token over TLS),
-    SIGTERM."""
+    """The installed server started by hand (its options `extra`, e.g. TLS) with the dashboard on a
+    free loopback port: health, the dashboard's page, a quick call, a small job as the clients
+    connect with `connection` (e.g. a submitter's token over TLS), SIGTERM."""
     check_probe_version(probe, check_versions(bin_dir))
-    proc, address, log = start_installed_server(os.path.join(bin_dir, "wheelset-server"), work, extra)
+    proc, address, log = start_installed_server(os.path.join(bin_dir, "wheelset-server"), work,
+                                                (*extra, "--http", "127.0.0.1:0"))
     try:
         check_health(probe, address, site_dir, connection)
+        check_dashboard(bin_dir, log, connection)
         check_quick_call(os.path.join(bin_dir, "wheelset"), address, work, log, connection)
         check_small_job(address, site_dir, worker_dir, connection)
     finally:
