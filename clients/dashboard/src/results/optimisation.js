@@ -95,13 +95,16 @@ function optimumTable(r) {
     h('td', {class: 'num'}, fmtNumber(v.gradient))));
   const conRows = (r.constraints || []).map((c) => {
     const bound = [c.lower !== undefined ? `≥ ${fmtNumber(c.lower)}` : '', c.upper !== undefined ? `≤ ${fmtNumber(c.upper)}` : ''].filter(Boolean).join(', ');
-    return h('tr', {class: c.active ? 'active' : '', testid: 'constraint-row'},
+    // A negative slack off the bound: the point breaks the constraint (e.g. stopped at max_iterations).
+    const violated = !c.active && c.slack < 0;
+    return h('tr', {class: c.active ? 'active' : violated ? 'violated' : '', testid: 'constraint-row'},
       h('th', {scope: 'row'}, c.name || c.output, c.scenario && !(c.name || '').includes(c.scenario) ? h('span', {class: 'muted'}, ` @ ${c.scenario}`) : null),
       h('td', {class: 'num'}, fmtValue(c.output, c.reference_value)),
       h('td', {class: 'num strong'}, fmtValue(c.output, c.value)),
       h('td', {}, `${bound} ${unitOf(c.output)}`.trim()),
       h('td', {class: 'num'}, fmtNumber(c.slack)),
-      h('td', {}, c.active ? h('span', {class: 'badge active-badge'}, `active (${c.active_bound})`) : 'no'),
+      h('td', {}, c.active ? h('span', {class: 'badge active-badge'}, `active (${c.active_bound})`)
+        : violated ? h('span', {class: 'badge violated-badge'}, 'violated') : 'no'),
       h('td', {class: 'num'}, c.active ? fmtNumber(c.sensitivity) : '—'));
   });
   const head = (...cols) => h('tr', {class: 'section-head'}, cols.map((c) => h('th', {scope: 'col'}, c)));
