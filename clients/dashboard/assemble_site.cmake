@@ -11,6 +11,24 @@ endforeach()
 file(REMOVE_RECURSE ${SITE_DIR})
 file(COPY ${SRC_DIR}/ DESTINATION ${SITE_DIR})
 
+# index.html's <!-- modulepreload --> becomes a modulepreload link per module of src/ but app.js
+# (which index.html loads itself): the browser fetches the whole module graph at once instead of
+# one import level after another (three levels: ~180 ms of a page's start here).
+file(GLOB_RECURSE modules RELATIVE ${SRC_DIR} ${SRC_DIR}/*.js)
+list(REMOVE_ITEM modules app.js)
+list(SORT modules)
+set(preload "")
+foreach(m IN LISTS modules)
+  string(APPEND preload "<link rel=\"modulepreload\" href=\"${m}\">\n  ")
+endforeach()
+file(READ ${SITE_DIR}/index.html index)
+string(FIND "${index}" "<!-- modulepreload -->" marker)
+if(marker EQUAL -1)
+  message(FATAL_ERROR "assemble_site.cmake: src/index.html has no <!-- modulepreload --> marker")
+endif()
+string(REPLACE "<!-- modulepreload -->" "${preload}" index "${index}")
+file(WRITE ${SITE_DIR}/index.html "${index}")
+
 # The builds the page loads as classic scripts (globals uPlot and echarts) and uPlot's styles.
 set(vendored
   uplot/dist/uPlot.iife.min.js

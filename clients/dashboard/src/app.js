@@ -4,6 +4,7 @@ import {onUnauthenticated, setToken} from './api.js';
 import {clear} from './dom.js';
 import {clearErrors, installErrorBox, showError} from './errors.js';
 import {loadModelInfo} from './session.js';
+import {ensureEcharts} from './plots.js';
 import {renderJobsPage} from './pages/jobs.js';
 import {renderJobPage} from './pages/job.js';
 import {renderComparePage} from './pages/compare.js';
@@ -78,4 +79,7 @@ window.addEventListener('hashchange', () => {
   clearErrors();  // errors belong to the page they happened on
   route();
 });
+// A job page most likely plots with ECharts (a study, a front): its 1.1 MB starts loading now, so
+// that the browser compiles it while the page's first requests are answered.
+if (parseHash().name === 'job') ensureEcharts().catch(() => {});  // a failure is reported where it is used
 showWhoAmI().then(route);
