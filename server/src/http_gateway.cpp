@@ -1,12 +1,8 @@
 #include "http_gateway.hpp"
 
-#include "http_body.hpp"
-
 #include <httplib.h>
 
-#include <fstream>
 #include <google/protobuf/dynamic_message.h>
-#include <iterator>
 #include <nlohmann/json.hpp>
 
 #include "http_body.hpp"
