@@ -82,11 +82,10 @@ std::shared_ptr<const StudyTable> HttpGateway::studyTableOf(const httplib::Reque
   const std::string authorization = req.get_header_value("Authorization");
   const v1::Job job = fetchJob(rpc_, authorization, job_id);  // authorisation and existence, every time
   requireStudy(job);
-  if (auto cached = tables_->find(job.job_id())) return cached;
-  const v1::JobResult result = fetchJobResult(rpc_, authorization, job, kNoResultLimit, "");
-  auto table = std::make_shared<const StudyTable>(studyTable(job.job_id(), job.request().study(), result.study()));
-  tables_->put(table);
-  return table;
+  return tables_->findOrLoad(job.job_id(), [&] {
+    const v1::JobResult result = fetchJobResult(rpc_, authorization, job, kNoResultLimit, "");
+    return std::make_shared<const StudyTable>(studyTable(job.job_id(), job.request().study(), result.study()));
+  });
 }
 
 void HttpGateway::addStudyRoutes() {

@@ -5,6 +5,8 @@
 // (authorisation and existence) before it uses the cache. Thread-safe.
 
 #include <cstddef>
+#include <functional>
+#include <future>
 #include <list>
 #include <memory>
 #include <mutex>
@@ -27,6 +29,12 @@ class StudyTableCache {
   std::shared_ptr<const StudyTable> find(const std::string& job_id);
   /// Keeps `table` (a table larger than the bound is not kept), evicting the least recently used.
   void put(std::shared_ptr<const StudyTable> table);
+  /// The table of `job_id`: from the cache, else from `load` (then kept). Concurrent callers for
+  /// the same job wait for one load (a study page asks for its table and its sample at once: two
+  /// parses of a 77 MB result otherwise); a load's exception reaches each of them, and the next
+  /// call loads again.
+  std::shared_ptr<const StudyTable> findOrLoad(const std::string& job_id,
+                                               const std::function<std::shared_ptr<const StudyTable>()>& load);
   std::size_t bytes() const;
   std::size_t size() const;
 
@@ -40,6 +48,7 @@ class StudyTableCache {
   mutable std::mutex mutex_;
   Order order_;
   std::unordered_map<std::string, Order::iterator> by_id_;
+  std::unordered_map<std::string, std::shared_future<std::shared_ptr<const StudyTable>>> loading_;
   std::size_t bytes_ = 0;
 };
 

@@ -4,8 +4,12 @@
 // naming it, pages and evenly spaced samples, and the LRU cache bounded by bytes.
 #include <gtest/gtest.h>
 
+#include <atomic>
+#include <chrono>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
+#include <thread>
 #include <memory>
 #include <string>
 #include <vector>
@@ -211,4 +215,36 @@ TEST(HttpTableCache, TheLeastRecentlyUsedTableGoesFirstAndTheBytesStayBounded) {
   ws::StudyTableCache tiny(one / 2);
   tiny.put(make("job-4"));  // larger than the whole cache: not kept
   EXPECT_EQ(tiny.size(), 0u);
+}
+
+TEST(HttpTableCache, ConcurrentMissesOfOneJobLoadItOnceAndAFailedLoadIsRetried) {
+  ws::StudyTableCache cache;
+  std::atomic<int> loads{0};
+  // Long enough that the second caller (50 ms later) arrives while the first still loads.
+  constexpr auto kLoadTime = std::chrono::milliseconds(300);
+  const auto slowLoad = [&] {
+    ++loads;
+    std::this_thread::sleep_for(kLoadTime);
+    return std::make_shared<const ws::StudyTable>(tableOf({Row{1, 2, ""}}, "job-s"));
+  };
+  std::shared_ptr<const ws::StudyTable> a, b;
+  std::thread first([&] { a = cache.findOrLoad("job-s", slowLoad); });
+  std::this_thread::sleep_for(kLoadTime / 6);
+  std::thread second([&] { b = cache.findOrLoad("job-s", slowLoad); });
+  first.join();
+  second.join();
+  EXPECT_EQ(loads.load(), 1);
+  ASSERT_NE(a, nullptr);
+  EXPECT_EQ(a, b);  // the same parsed table
+  EXPECT_EQ(cache.findOrLoad("job-s", slowLoad), a);  // kept: no further load
+  EXPECT_EQ(loads.load(), 1);
+
+  int failing = 0;
+  const auto failLoad = [&]() -> std::shared_ptr<const ws::StudyTable> {
+    ++failing;
+    throw std::runtime_error("the result stream broke");
+  };
+  EXPECT_THROW(cache.findOrLoad("job-f", failLoad), std::runtime_error);
+  EXPECT_THROW(cache.findOrLoad("job-f", failLoad), std::runtime_error);
+  EXPECT_EQ(failing, 2);  // a failure is not cached
 }
