@@ -52,7 +52,11 @@ std::shared_ptr<const DriveModel> DriveSystem::model(const Parameters& p) const 
   return remember(m);
 }
 
-Vector DriveSystem::rhs(const Vector& x, const Parameters& p, Matrix* jacobian) const {
+// flatten: GCC 12 leaves the dual numbers' operators out of line in the model's expressions (an
+// 80-byte value copied in and out per operation); inlined here, the same operations in the same
+// order (bit-identical results) take a tenth off a cycle branch, whose variational RK4 steps call
+// this four times each.
+__attribute__((flatten)) Vector DriveSystem::rhs(const Vector& x, const Parameters& p, Matrix* jacobian) const {
   const auto m = model(p);
   const PolachCreepModel::LoadTerms& q0 = m->staticLoadTerms();
   if (!jacobian) {
