@@ -34,6 +34,7 @@
 #include <Eigen/Core>
 #include <optional>
 #include <string>
+#include <type_traits>
 
 #include "wheelset/contact/creep_force.hpp"
 #include "wheelset/drive/motor.hpp"
@@ -123,11 +124,25 @@ class DriveModel {
 
   /// The right-hand side at constant wheel loads given by their creep terms, in any scalar (dual
   /// numbers: the exact Jacobian of the fixed-load drive, without a Q^(2/3) per evaluation).
+  /// At constant loads a creep force depends on its creepage alone: in dual numbers it is
+  /// evaluated with one derivative direction and chained, F(s) with dF/ds ds/dy (the same value,
+  /// the same derivative to round-off; the Polach force in N directions cost more than the
+  /// rest of the equations).
   template <class T>
   State<T> derivativeAtLoads(const State<T>& y, const PolachCreepModel::LoadTerms& q1,
                              const PolachCreepModel::LoadTerms& q2) const {
     const double v = speed();
-    return derivativeWith<T>(y, [&](int j, const T& s) { return creep_.force(s, v, j == 0 ? q1 : q2); }, nullptr);
+    if constexpr (std::is_same_v<T, double>) {
+      return derivativeWith<T>(y, [&](int j, const T& s) { return creep_.force(s, v, j == 0 ? q1 : q2); }, nullptr);
+    } else {
+      return derivativeWith<T>(
+          y,
+          [&](int j, const T& s) {
+            const Dual<1> f = creep_.force(Dual<1>::variable(s.v, 0), v, j == 0 ? q1 : q2);
+            return T(f.v, s.d * f.d[0]);
+          },
+          nullptr);
+    }
   }
 
   // Model data.
