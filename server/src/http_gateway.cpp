@@ -69,6 +69,10 @@ HttpGateway::HttpGateway(HttpOptions options, std::shared_ptr<grpc::Channel> cha
   server_->set_read_timeout(kHttpIoTimeout);
   server_->set_write_timeout(kHttpIoTimeout);
   server_->set_keep_alive_max_count(kHttpKeepAliveMaxRequests);
+  // httplib writes a response's headers and body in separate sends: with Nagle's algorithm the
+  // body waits for the client's delayed ACK of the headers, 40 ms a request on a kept-alive
+  // connection (the browser's 23 module requests took 0.4 s instead of 0.05 s).
+  server_->set_tcp_nodelay(true);
   httplib::Headers security;
   for (const auto& [name, value] : securityHeaders()) security.emplace(name, value);
   server_->set_default_headers(security);
