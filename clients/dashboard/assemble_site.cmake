@@ -1,7 +1,7 @@
-# cmake -DSRC_DIR=... -DNODE_MODULES=... -DSITE_DIR=... -P assemble_site.cmake
+# cmake -DSRC_DIR=... -DNODE_MODULES=... -DECHARTS_BUNDLE=... -DSITE_DIR=... -P assemble_site.cmake
 # Lays out the dashboard's static site anew: src/ as it is, the vendored library builds in
 # vendor/ and each vendored package's licence in vendor/LICENSES/<package>.txt.
-foreach(var SRC_DIR NODE_MODULES SITE_DIR)
+foreach(var SRC_DIR NODE_MODULES ECHARTS_BUNDLE SITE_DIR)
   if(NOT DEFINED ${var})
     message(FATAL_ERROR "assemble_site.cmake: ${var} is not set")
   endif()
@@ -31,18 +31,18 @@ file(WRITE ${SITE_DIR}/index.html "${index}")
 
 # The builds the page loads as classic scripts (globals uPlot and echarts) and uPlot's styles.
 set(vendored
-  uplot/dist/uPlot.iife.min.js
-  uplot/dist/uPlot.min.css
-  echarts/dist/echarts.min.js)
+  ${NODE_MODULES}/uplot/dist/uPlot.iife.min.js
+  ${NODE_MODULES}/uplot/dist/uPlot.min.css
+  ${ECHARTS_BUNDLE})
 foreach(f IN LISTS vendored)
-  if(NOT EXISTS ${NODE_MODULES}/${f})
-    message(FATAL_ERROR "assemble_site.cmake: ${NODE_MODULES}/${f} is missing (did npm ci run?)")
+  if(NOT EXISTS ${f})
+    message(FATAL_ERROR "assemble_site.cmake: ${f} is missing (did npm ci and the ECharts bundle run?)")
   endif()
-  file(COPY ${NODE_MODULES}/${f} DESTINATION ${SITE_DIR}/vendor)
+  file(COPY ${f} DESTINATION ${SITE_DIR}/vendor)
 endforeach()
 
-# Licences: echarts.min.js bundles zrender and tslib, so theirs go along; ECharts' NOTICE and the
-# d3 licence of its bundled code are part of its licence text.
+# Licences: our echarts.min.js bundles parts of ECharts, zrender and tslib, so all three go along;
+# ECharts' NOTICE and the d3 licence of its bundled code are part of its licence text.
 set(licence_packages uplot echarts zrender tslib)
 set(licence_files_uplot uplot/LICENSE)
 set(licence_files_echarts echarts/LICENSE echarts/NOTICE echarts/licenses/LICENSE-d3)

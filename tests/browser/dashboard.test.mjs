@@ -93,14 +93,13 @@ async function studyCount(page, text) {
 const testid = (id) => `[data-testid="${id}"]`;
 
 // In the page: performance.now() (ms since the navigation started) once the study table has rows
-// and its scatter and parallel-coordinates plots (ECharts) hold data; false before.
+// and ECharts has finished rendering its scatter and parallel coordinates with data (painted,
+// nothing progressive or animated left: plots.js's data-drawn); false before.
 function studyRendered() {
   const rows = document.querySelectorAll('[data-testid="study-table"] tbody tr').length;
   const drawn = (id) => {
     const box = document.querySelector(`[data-testid="${id}"]`);
-    const el = box?.hasAttribute('_echarts_instance_') ? box : box?.querySelector('[_echarts_instance_]');
-    const chart = el && window.echarts?.getInstanceByDom(el);
-    return Boolean(chart) && (chart.getOption()?.series || []).some((s) => (s.data || []).length > 0);
+    return Number(box?.dataset.points) > 0 && box.dataset.drawn === box.dataset.points;
   };
   return rows > 0 && drawn('scatter-plot') && drawn('parallel-plot') ? performance.now() : false;
 }

@@ -37,13 +37,17 @@ export function playwright(nodeDir) {
 }
 
 // Chromium as the spec launches it: headless, no sandbox (root in a container), nothing that
-// reaches the network, a fresh temporary profile per launch.
+// reaches the network, a fresh temporary profile per launch. Chromium 156's headless mode also
+// builds the omnibox pop-up (a WebUI page of ~400 modules, in a renderer of its own) at start,
+// at times while the page under test loads on this 2-core machine; a headless browser never shows
+// it, and a user's browser builds it when the browser starts, not when a page loads.
 export async function launchBrowser({chromium, executablePath}) {
   return chromium.launch({
     executablePath,
     headless: true,
     args: ['--no-sandbox', '--disable-gpu', '--disable-quic', '--no-first-run', '--disable-background-networking',
-           '--disable-component-update', '--disable-sync'],
+           '--disable-component-update', '--disable-sync',
+           '--disable-features=WebUIOmniboxPopup,WebUIOmniboxFullPopup,WebUIOmniboxAimPopup'],
   });
 }
 

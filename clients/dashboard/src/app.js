@@ -79,7 +79,10 @@ window.addEventListener('hashchange', () => {
   clearErrors();  // errors belong to the page they happened on
   route();
 });
-// A job page most likely plots with ECharts (a study, a front): its 1.1 MB starts loading now, so
+// A job page most likely plots with ECharts (a study, a front): its 0.6 MB starts loading now, so
 // that the browser compiles it while the page's first requests are answered.
 if (parseHash().name === 'job') ensureEcharts().catch(() => {});  // a failure is reported where it is used
-showWhoAmI().then(route);
+// The page's first requests go out beside GetModelInfo's, not after it: a page that needs the
+// caller's role or the outputs' units awaits loadModelInfo() (the same call) with its own first fetch.
+showWhoAmI();
+route();

@@ -77,7 +77,7 @@ export function decimate(columns, maxPoints) {
 }
 
 // ECharts as a classic script (global echarts), loaded once when a page first needs it, so that
-// the pages without its plots do not wait for its 1.1 MB.
+// the pages without its plots do not wait for its 0.6 MB.
 let echartsLoaded = null;
 export function ensureEcharts() {
   if (window.echarts) return Promise.resolve(window.echarts);
@@ -97,15 +97,33 @@ export function ensureEcharts() {
 }
 
 // An ECharts instance in `el` that follows its container's size: resolves to {chart, dispose()}.
+// Before a setOption with data, call drawing(el, n): the element then says when it is drawn.
 export async function echart(el, height = kPlotHeight_px + 60) {
   el.style.height = `${height}px`;
   await ensureEcharts();
   const chart = echarts.init(el, null, {renderer: 'canvas'});
-  const ro = new ResizeObserver(() => chart.resize());
+  // data-drawn: the data-points count of the last setOption (data-points, set by the caller)
+  // once ECharts has finished rendering it (painted, nothing progressive or animated left).
+  chart.on('finished', () => { if (el.dataset.points) el.dataset.drawn = el.dataset.points; });
+  // A ResizeObserver reports the size it finds when it starts observing, and a resize redraws the
+  // whole chart (60 ms for 2000 lines here): only a real change of size is passed on.
+  let size = [el.clientWidth, el.clientHeight];
+  const ro = new ResizeObserver(() => {
+    const now = [el.clientWidth, el.clientHeight];
+    if (now[0] === size[0] && now[1] === size[1]) return;
+    size = now;
+    chart.resize();
+  });
   ro.observe(el);
   return {chart, dispose: () => { ro.disconnect(); chart.dispose(); }};
 }
 
+export function drawing(el, points) {
+  delete el.dataset.drawn;
+  el.dataset.points = String(points);
+}
+
+const kLargeScatterPoints = 500;  // above it a scatter is drawn in ECharts' large mode
 const kAxisName = {nameLocation: 'middle', nameTextStyle: {color: '#334', fontSize: 12}};
 
 // Scatter of points [[x, y], ...] with axis labels (units in them).
@@ -113,12 +131,15 @@ export function scatterOption({xLabel, yLabel, points, name = 'rows', extra = []
   return {
     animation: false,
     grid: {left: 90, right: 30, top: 40, bottom: 60},
-    legend: {top: 4},
+    legend: extra.length ? {top: 4} : undefined,  // one series needs no legend
     tooltip: {trigger: 'item', formatter: (p) => `${xLabel}: ${p.value[0]}<br>${yLabel}: ${p.value[1]}`},
     xAxis: {type: 'value', name: xLabel, nameGap: 32, scale: true, axisLabel: {formatter: (v) => fmtNumber(v)}, ...kAxisName},
     yAxis: {type: 'value', name: yLabel, nameGap: 64, scale: true, axisLabel: {formatter: (v) => fmtNumber(v)}, ...kAxisName},
     series: [
-      {name, type: 'scatter', symbolSize: 5, data: points, itemStyle: {color: colour(0), opacity: 0.75}, large: points.length > 2000},
+      // Large mode above kLargeScatterPoints: the points drawn as one path (2000 symbols as
+      // elements took 200-250 ms here, the one path a few ms); tooltips still find the point.
+      {name, type: 'scatter', symbolSize: 5, data: points, itemStyle: {color: colour(0), opacity: 0.75},
+       large: true, largeThreshold: kLargeScatterPoints},
       ...extra,
     ],
   };

@@ -5,6 +5,7 @@ import {api} from '../api.js';
 import {actionButtons} from '../actions.js';
 import {fill, h, jsonBlock} from '../dom.js';
 import {showError} from '../errors.js';
+import {loadModelInfo} from '../session.js';
 import {fmtBytes, fmtClock, fmtDuration, fmtNumber, fmtTime, isFinal, kindName, stateName} from '../format.js';
 import {hasProgress, progressBar, progressOf} from '../progress.js';
 import {watchJob} from '../sse.js';
@@ -35,7 +36,9 @@ export async function renderJobPage(root, jobId, signal) {
       h('section', {class: 'card'}, h('h2', {}, 'Result'), resultBox),
       h('section', {class: 'card'}, h('h2', {}, 'Request'), requestBox)));
 
-  let job = (await api.getJob(jobId, {signal})).job;
+  // The caller's role (the actions) and the outputs' units: GetModelInfo, asked for beside the job.
+  const [response] = await Promise.all([api.getJob(jobId, {signal}), loadModelInfo().catch(() => null)]);
+  let job = response.job;
   let lastEvent = null;
   let resultShown = false;
   let history = null;

@@ -10,6 +10,7 @@ import {fill, h, sortable} from '../dom.js';
 import {showError} from '../errors.js';
 import {fmtTime, isFinal, kindName, stateName} from '../format.js';
 import {hasProgress, progressBar, progressOf} from '../progress.js';
+import {loadModelInfo} from '../session.js';
 import {watchJob} from '../sse.js';
 
 const kPageSize = 50;          // jobs per page (the spec's paging unit)
@@ -101,7 +102,9 @@ export function renderJobsPage(root, signal) {
     if (st.loading) return;
     st.loading = true;
     try {
-      const r = await api.listJobs({state: stateSel.value, page_size: kPageSize, page_token: st.tokens[st.page]}, {signal});
+      // The caller's role decides the actions shown: GetModelInfo beside the first page (then at once).
+      const [r] = await Promise.all([api.listJobs({state: stateSel.value, page_size: kPageSize, page_token: st.tokens[st.page]}, {signal}),
+                                     loadModelInfo().catch(() => null)]);
       st.jobs = r.jobs || [];
       st.next = r.next_page_token || '';
       render();

@@ -5,7 +5,7 @@ import {api} from '../api.js';
 import {fill, h} from '../dom.js';
 import {showError} from '../errors.js';
 import {fmtNumber, prettyUnit, withUnit} from '../format.js';
-import {echart, parallelOption, plotBox, scatterOption} from '../plots.js';
+import {drawing, echart, parallelOption, plotBox, scatterOption} from '../plots.js';
 import {StudyTable} from '../tables.js';
 
 const kSampleRows = 2000;  // points a plot draws at most (the page stays responsive at 100 000 rows)
@@ -88,6 +88,7 @@ export function renderStudyResult(el, job, {signal}) {
     const yc = sample.columns[yi];
     const option = scatterOption({xLabel: withUnit(xc.name, xc.unit), yLabel: withUnit(yc.name, yc.unit), points, name: `${points.length} rows`});
     option.tooltip.formatter = (p) => `${xc.name}: ${fmtNumber(p.value[0], prettyUnit(xc.unit))}<br>${yc.name}: ${fmtNumber(p.value[1], prettyUnit(yc.unit))}`;
+    drawing(scatter.body, points.length);
     scatterChart.chart.setOption(option, true);
     scatter.noteEl.textContent = `${yc.name} against ${xc.name}: ${points.length} points`;
   }
@@ -97,8 +98,8 @@ export function renderStudyResult(el, job, {signal}) {
     const idx = sample.columns.map((c, i) => [c, i]).filter(([c]) => c.role !== 'error');
     const axes = idx.map(([c]) => ({name: withUnit(c.name, c.unit)}));
     const rows = sample.rows.filter((r) => idx.every(([, i]) => Number.isFinite(r[i]))).map((r) => idx.map(([, i]) => r[i]));
+    drawing(parallel.body, rows.length);
     parallelChart.chart.setOption(parallelOption({axes, rows}), true);
-    parallel.body.dataset.lines = String(rows.length);
   }
 
   table.load();
