@@ -244,6 +244,11 @@ add_test(NAME browser.dashboard COMMAND ${WHEELSET_NODE} --test ${browser_src}/d
 set_tests_properties(browser.dashboard PROPERTIES LABELS "e2e;browser" TIMEOUT 300 ENVIRONMENT
   "WHEELSET_SERVER=$<TARGET_FILE:wheelset-server>;WHEELSET_CLI=$<TARGET_FILE:wheelset>;WHEELSET_DASHBOARD_SITE=${CMAKE_BINARY_DIR}/clients/dashboard/site;WHEELSET_SCREENSHOT_DIR=${CMAKE_CURRENT_BINARY_DIR}/screenshots;WHEELSET_BROWSER_NODE_DIR=${browser_dir}")
 
+# The dashboard's page-free modules (formatting, units, the JSON reviver, the event-stream parser,
+# filters, decimation, plot options) under Node's test runner: no browser, no npm packages.
+add_test(NAME dashboard.front_end COMMAND ${WHEELSET_NODE} --test ${CMAKE_CURRENT_SOURCE_DIR}/dashboard/front_end.test.mjs)
+set_tests_properties(dashboard.front_end PROPERTIES LABELS "unit;dashboard" TIMEOUT 60)
+
 # Regression: the figures the README quotes against their baselines (tests/regression).
 add_test(NAME regression.readme_figures
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/regression/check_figures.py $<TARGET_FILE:wheelset>)
