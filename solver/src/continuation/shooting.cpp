@@ -34,45 +34,67 @@ const char* toString(CycleEvent e) {
 
 namespace detail {
 
-Vector flow(const DynamicalSystem& s, const Vector& x0, const Parameters& p, double duration, int steps, Matrix* phi) {
-  const double h = duration / steps;
-  Vector x = x0;
-  if (!phi) {
-    for (int k = 0; k < steps; ++k) {
-      const Vector k1 = s.rhs(x, p);
-      const Vector k2 = s.rhs(x + 0.5 * h * k1, p);
-      const Vector k3 = s.rhs(x + 0.5 * h * k2, p);
-      const Vector k4 = s.rhs(x + h * k3, p);
-      x += (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
-    }
-    return x;
-  }
+namespace {
+
+// RK4 with the variational equations Phi' = J Phi integrated by the same stages, Phi in
+// Eigen::Matrix<double, N, N>: N fixed (the drive's 9 states) lets Eigen unroll and vectorise
+// the 9 x 9 products, Eigen::Dynamic serves every other size. Preallocated stages and
+// coefficient-wise (lazy) products: the variational step runs n^3 flops four times per step;
+// for a state of ~10 the allocations and the blocked GEMM's packing would cost more than the
+// products themselves.
+template <int N>
+Vector variationalFlow(const DynamicalSystem& s, const Vector& x0, const Parameters& p, double h, int steps,
+                       Matrix& phi) {
+  using Square = Eigen::Matrix<double, N, N>;
   const int n = static_cast<int>(x0.size());
-  Matrix& f = *phi;
-  f = Matrix::Identity(n, n);
-  // Preallocated stages and coefficient-wise (lazy) products: the variational step runs n^3
-  // flops four times per step; for a state of ~10 the allocations and the blocked GEMM's
-  // packing would cost more than the products themselves.
-  Matrix j(n, n), l1(n, n), l2(n, n), l3(n, n), l4(n, n), stage(n, n);
-  Vector xs(n);
+  Square f = Square::Identity(n, n), l1(n, n), l2(n, n), l3(n, n), l4(n, n), stage(n, n);
+  Matrix jacobian(n, n);  // the system's df/dx (its interface's dynamic matrix)
+  const Eigen::Map<const Square> j(jacobian.data(), n, n);
+  Vector x = x0, xs(n);
   for (int k = 0; k < steps; ++k) {
     if ((k & 255) == 0) checkCancelled("cycle shooting (RK4 steps)");
-    const Vector k1 = s.rhs(x, p, &j);
+    const Vector k1 = s.rhs(x, p, &jacobian);
     l1.noalias() = j.lazyProduct(f);
     xs = x + 0.5 * h * k1;
-    const Vector k2 = s.rhs(xs, p, &j);
+    const Vector k2 = s.rhs(xs, p, &jacobian);
     stage = f + 0.5 * h * l1;
     l2.noalias() = j.lazyProduct(stage);
     xs = x + 0.5 * h * k2;
-    const Vector k3 = s.rhs(xs, p, &j);
+    const Vector k3 = s.rhs(xs, p, &jacobian);
     stage = f + 0.5 * h * l2;
     l3.noalias() = j.lazyProduct(stage);
     xs = x + h * k3;
-    const Vector k4 = s.rhs(xs, p, &j);
+    const Vector k4 = s.rhs(xs, p, &jacobian);
     stage = f + h * l3;
     l4.noalias() = j.lazyProduct(stage);
     x += (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
     f += (h / 6.0) * (l1 + 2.0 * l2 + 2.0 * l3 + l4);
+  }
+  phi = f;
+  return x;
+}
+
+// The drive's state size (continuation/drive_system.hpp), the one whose branches are long.
+constexpr int kFixedVariationalSize = 9;
+
+}  // namespace
+
+Vector flow(const DynamicalSystem& s, const Vector& x0, const Parameters& p, double duration, int steps, Matrix* phi) {
+  const double h = duration / steps;
+  if (phi) {
+    if (x0.size() == kFixedVariationalSize) return variationalFlow<kFixedVariationalSize>(s, x0, p, h, steps, *phi);
+    return variationalFlow<Eigen::Dynamic>(s, x0, p, h, steps, *phi);
+  }
+  Vector x = x0, xs(x0.size());
+  for (int k = 0; k < steps; ++k) {
+    const Vector k1 = s.rhs(x, p);
+    xs = x + 0.5 * h * k1;
+    const Vector k2 = s.rhs(xs, p);
+    xs = x + 0.5 * h * k2;
+    const Vector k3 = s.rhs(xs, p);
+    xs = x + h * k3;
+    const Vector k4 = s.rhs(xs, p);
+    x += (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
   }
   return x;
 }
