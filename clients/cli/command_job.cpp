@@ -124,6 +124,25 @@ void printJob(const Args& a, const v1::Job& j, const std::vector<v1::JobEvent>& 
   if (a.flag("json")) std::cout << jobJson(j).dump(2) << '\n';
 }
 
+// `job list`'s --state or --kind by its short name ("running", "study"; any case); UNSPECIFIED
+// when the option is not given.
+template <class Enum, class Parse>
+Enum enumOption(const Args& a, const char* option, const std::string& prefix, Parse parse, const char* names) {
+  if (!a.has(option)) return Enum{};
+  const std::string text = a.text(option, "");
+  std::string upper = prefix;
+  for (char c : text) upper += static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
+  Enum value{};
+  if (!parse(upper, &value) || value == Enum{}) {
+    std::string field = "--";
+    field.append(option);
+    std::string shown = "'";
+    shown.append(text).append("'");
+    throw ValidationError(field, shown, field + " is " + names);
+  }
+  return value;
+}
+
 std::string requireId(const std::vector<std::string>& argv, const char* verb) {
   if (argv.size() < 2 || argv[1].rfind("--", 0) == 0)
     throw ValidationError("job " + std::string(verb), "(missing)", std::string("job ") + verb + " takes a job id");
@@ -154,10 +173,10 @@ int runJob(const std::vector<std::string>& argv) {
   const std::string id = verb == "list" ? "" : requireId(argv, verb.c_str());
   const std::vector<std::string> rest(argv.begin() + (verb == "list" ? 1 : 2), argv.end());
   std::set<std::string> names = remoteOptionNames();
-  names.insert({"state", "page-size", "out-dir"});
+  names.insert({"state", "kind", "owner", "page-size", "out-dir"});
   const Args a(rest, names, {"json"});
   if (!a.has("server")) throw ValidationError("--server", "(missing)", "job commands need --server HOST:PORT");
-  for (const char* o : {"state", "page-size"})
+  for (const char* o : {"state", "kind", "owner", "page-size"})
     if (verb != "list" && a.has(o))
       throw ValidationError(std::string("--") + o, a.text(o, ""), std::string("--") + o + " applies to job list");
   if (a.has("out-dir") && verb != "get" && verb != "watch")
@@ -188,21 +207,17 @@ int runJob(const std::vector<std::string>& argv) {
     return 0;
   }
   if (verb == "list") {
-    v1::JobState state = v1::JOB_STATE_UNSPECIFIED;
-    if (a.has("state")) {
-      const std::string s = "JOB_STATE_" + a.text("state", "");
-      std::string upper;
-      for (char c : s) upper += static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
-      if (!v1::JobState_Parse(upper, &state) || state == v1::JOB_STATE_UNSPECIFIED)
-        throw ValidationError("--state", "'" + a.text("state", "") + "'",
-                              "--state is queued, running, succeeded, failed, cancelled or interrupted");
-    }
+    v1::ListJobsRequest filter;
+    filter.set_state(enumOption<v1::JobState>(a, "state", "JOB_STATE_", v1::JobState_Parse,
+                                              "queued, running, succeeded, failed, cancelled or interrupted"));
+    filter.set_kind(enumOption<v1::JobKind>(a, "kind", "JOB_KIND_", v1::JobKind_Parse, "study, optimisation, forced or analysis"));
+    filter.set_owner(a.text("owner", ""));
     const int page_size = a.integer("page-size", 100);
     require(page_size >= 1 && page_size <= 500, "--page-size", page_size, "1 <= --page-size <= 500");
     nlohmann::json jobs = nlohmann::json::array();
     std::string token;
     do {  // every page
-      const v1::ListJobsResponse page = client.listJobs(state, page_size, token);
+      const v1::ListJobsResponse page = client.listJobs(filter, page_size, token);
       for (const auto& j : page.jobs()) {
         if (a.flag("json")) jobs.push_back(jobJson(j));
         else printJobLine(j);

@@ -77,7 +77,8 @@ class RemoteClient {
   v1::Job cancelJob(const std::string& id);
   /// A new job with a finished job's stored request (RerunJob).
   v1::Job rerunJob(const std::string& id);
-  v1::ListJobsResponse listJobs(v1::JobState state, int page_size, const std::string& page_token);
+  /// One page of the jobs `filter`'s state, kind and owner match (its other fields are ignored).
+  v1::ListJobsResponse listJobs(const v1::ListJobsRequest& filter, int page_size, const std::string& page_token);
   /// The server's versions, libraries, work limits and outputs (GetModelInfo).
   v1::GetModelInfoResponse modelInfo();
   /// Streams the events after `after` to `on_event` until the job is final (reconnecting after a

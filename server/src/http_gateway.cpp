@@ -14,7 +14,7 @@
 //   GET    /api/health                      {"status":"SERVING"} (no call; 503 NOT_SERVING while stopping)
 //   GET    /api/model-info                  GetModelInfo
 //   POST   /api/rpc/{Method}                any unary method by name, the body its request's JSON
-//   GET    /api/jobs?state=&page_size=&page_token=&with_payload=    ListJobs
+//   GET    /api/jobs?state=&kind=&owner=&page_size=&page_token=&with_payload=    ListJobs
 //   POST   /api/jobs                        a JobRequest: StartStudy|StartOptimisation|StartForced|StartAnalysis, 201
 //   GET    /api/jobs/{id}                   GetJob
 //   DELETE /api/jobs/{id}                   DeleteJob

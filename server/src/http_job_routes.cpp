@@ -25,18 +25,30 @@ std::string authorizationOf(const httplib::Request& req) { return req.get_header
 
 void answer(httplib::Response& res, int status, const google::protobuf::Message& m) { sendJson(res, status, messageJson(m)); }
 
-// ListJobs' state: "running", "JOB_STATE_RUNNING" (any case), "" for every state.
-v1::JobState stateParam(const std::string& text) {
-  if (text.empty()) return v1::JOB_STATE_UNSPECIFIED;
+// An enum of ListJobs by its short name or its own ("running" or "JOB_STATE_RUNNING", any case);
+// "" for every value (UNSPECIFIED).
+template <class Enum, class Parse>
+Enum enumParam(const std::string& text, const std::string& prefix, Parse parse, const char* field, const char* names) {
+  if (text.empty()) return Enum{};
   std::string upper;
   for (char c : text) upper += static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
-  if (upper.rfind("JOB_STATE_", 0) != 0) upper = "JOB_STATE_" + upper;
-  v1::JobState state = v1::JOB_STATE_UNSPECIFIED;
-  if (!v1::JobState_Parse(upper, &state) || state == v1::JOB_STATE_UNSPECIFIED)
-    throw HttpError(400, "INVALID_ARGUMENT",
-                    "state is queued, running, succeeded, failed, cancelled or interrupted (or JOB_STATE_...), got '" + text + "'",
-                    "state");
-  return state;
+  if (upper.rfind(prefix, 0) != 0) upper.insert(0, prefix);
+  Enum value{};
+  if (!parse(upper, &value) || value == Enum{}) {
+    std::string rule = std::string(field) + " is " + names + " (or " + prefix + "...), got '";
+    rule.append(text).append("'");
+    throw HttpError(400, "INVALID_ARGUMENT", rule, field);
+  }
+  return value;
+}
+
+v1::JobState stateParam(const std::string& text) {
+  return enumParam<v1::JobState>(text, "JOB_STATE_", v1::JobState_Parse, "state",
+                                 "queued, running, succeeded, failed, cancelled or interrupted");
+}
+
+v1::JobKind kindParam(const std::string& text) {
+  return enumParam<v1::JobKind>(text, "JOB_KIND_", v1::JobKind_Parse, "kind", "study, optimisation, forced or analysis");
 }
 
 bool boolParam(const std::string& text, const char* name) {
@@ -61,6 +73,8 @@ void HttpGateway::addJobRoutes() {
     request.set_page_size(requestInt(req, "page_size", 0, INT_MIN, INT_MAX));  // the service checks its range
     if (auto s = requestParam(req, "page_token")) request.set_page_token(*s);
     if (auto s = requestParam(req, "with_payload")) request.set_with_payload(boolParam(*s, "with_payload"));
+    if (auto s = requestParam(req, "kind")) request.set_kind(kindParam(*s));
+    if (auto s = requestParam(req, "owner")) request.set_owner(*s);  // the service checks its length
     v1::ListJobsResponse response;
     rpc_.call("ListJobs", authorizationOf(req), request, &response);
     answer(res, 200, response);

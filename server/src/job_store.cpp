@@ -233,7 +233,7 @@ std::vector<v1::JobEvent> JobStore::events(const std::string& job_id, std::int64
   return out;
 }
 
-JobStore::Page JobStore::list(v1::JobState state, int page_size, const std::string& page_token, bool with_payload) {
+JobStore::Page JobStore::list(const ListFilter& filter, int page_size, const std::string& page_token, bool with_payload) {
   std::int64_t before = INT64_MAX;
   if (!page_token.empty()) {
     char* end = nullptr;
@@ -243,11 +243,16 @@ JobStore::Page JobStore::list(v1::JobState state, int page_size, const std::stri
                      "Invalid input. page_token = '" + page_token + "'. Violated constraint: a token from ListJobs");
   }
   std::lock_guard lock(mutex_);
-  std::string sql = std::string("SELECT ") + kJobColumns + " FROM jobs WHERE ordinal < :before" +
-                    (state == v1::JOB_STATE_UNSPECIFIED ? "" : " AND state = :state") +
-                    " ORDER BY ordinal DESC LIMIT :limit";
+  std::string sql = std::string("SELECT ") + kJobColumns + " FROM jobs WHERE ordinal < :before";
+  if (filter.state != v1::JOB_STATE_UNSPECIFIED) sql += " AND state = :state";
+  if (filter.kind != v1::JOB_KIND_UNSPECIFIED) sql += " AND kind = :kind";
+  if (!filter.owner.empty()) sql += " AND owner = :owner";
+  sql += " ORDER BY ordinal DESC LIMIT :limit";
   Stmt q(db_, sql.c_str());
-  q.bind(":before", before).bind(":state", static_cast<std::int64_t>(state));
+  q.bind(":before", before);
+  if (filter.state != v1::JOB_STATE_UNSPECIFIED) q.bind(":state", static_cast<std::int64_t>(filter.state));
+  if (filter.kind != v1::JOB_KIND_UNSPECIFIED) q.bind(":kind", static_cast<std::int64_t>(filter.kind));
+  if (!filter.owner.empty()) q.bind(":owner", filter.owner);
   q.bind(":limit", static_cast<std::int64_t>(page_size) + 1);  // one more: is there a next page?
   q.bind(":with_request", with_payload ? 1 : 0).bind(":max_result", with_payload ? kMaxInlineResultBytes : -1);
   Page p;

@@ -129,10 +129,21 @@ class JobStore {
     std::vector<v1::Job> jobs;
     std::string next_page_token;
   };
-  /// Newest first; state UNSPECIFIED = all; page_token "" or from the previous page. With
-  /// payloads, the page's requests and inline results stay within kMaxPagePayloadBytes: the
-  /// page ends before the job that would exceed it (its first job always has its request).
-  Page list(v1::JobState state, int page_size, const std::string& page_token, bool with_payload);
+  /// Which jobs a listing holds: UNSPECIFIED state or kind and an empty owner match every job.
+  struct ListFilter {
+    v1::JobState state = v1::JOB_STATE_UNSPECIFIED;
+    v1::JobKind kind = v1::JOB_KIND_UNSPECIFIED;
+    std::string owner;
+  };
+  /// The jobs the filter matches, newest first; page_token "" or from the previous page (of the
+  /// same filter). With payloads, the page's requests and inline results stay within
+  /// kMaxPagePayloadBytes: the page ends before the job that would exceed it (its first job
+  /// always has its request).
+  Page list(const ListFilter& filter, int page_size, const std::string& page_token, bool with_payload);
+  /// Jobs in one state (UNSPECIFIED: all).
+  Page list(v1::JobState state, int page_size, const std::string& page_token, bool with_payload) {
+    return list(ListFilter{state, v1::JOB_KIND_UNSPECIFIED, ""}, page_size, page_token, with_payload);
+  }
 
   struct Deleted {
     v1::Job job;  // as it was, without request and result

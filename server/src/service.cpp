@@ -286,10 +286,22 @@ grpc::Status WheelsetService::ListJobs(grpc::ServerContext* ctx, const v1::ListJ
     require(size >= 1 && size <= kMaxPageSize, "page_size", req->page_size(),
             "0 (default " + std::to_string(kDefaultPageSize) + ") or 1 <= page_size <= " + std::to_string(kMaxPageSize));
     require(v1::JobState_IsValid(req->state()), "state", req->state(), "state is a known JobState");
-    auto page = store_.list(req->state(), size, req->page_token(), req->with_payload());
+    require(v1::JobKind_IsValid(req->kind()), "kind", req->kind(), "kind is a known JobKind");
+    if (req->owner().size() > kMaxUserNameChars) {
+      std::string shown = "'";  // pieces appended one by one: GCC 12's -Wrestrict misfires on "x" + string
+      shown.append(req->owner(), 0, kMaxUserNameChars).append("…' (").append(std::to_string(req->owner().size()));
+      shown.append(" characters)");
+      std::string rule = "owner is a user's name: at most ";
+      rule.append(std::to_string(kMaxUserNameChars)).append(" characters");
+      throw ValidationError("owner", shown, rule);
+    }
+    auto page = store_.list(JobStore::ListFilter{req->state(), req->kind(), req->owner()}, size, req->page_token(),
+                            req->with_payload());
     for (auto& j : page.jobs) *res->add_jobs() = std::move(j);
     res->set_next_page_token(page.next_page_token);
     detail["jobs"] = res->jobs_size();
+    if (req->kind() != v1::JOB_KIND_UNSPECIFIED) detail["kind"] = v1::JobKind_Name(req->kind());
+    if (!req->owner().empty()) detail["owner_filter"] = req->owner();
   });
 }
 

@@ -317,6 +317,11 @@ test('a store with users: the token box, then a viewer sees the jobs without act
     for (const button of ['cancel-button', 'rerun-button', 'delete-button'])
       assert.equal(await row.locator(testid(button)).count(), 0, `a viewer gets no ${button}`);
     assert.equal(await page.evaluate(() => sessionStorage.length > 0), true, 'the token is kept in sessionStorage');
+    // The owner filter asks the server: vera started nothing, ada the study.
+    await page.locator(testid('owner-filter')).fill('vera');
+    await row.waitFor({state: 'detached', timeout: kUi_ms});
+    await page.locator(testid('owner-filter')).fill('ada');
+    await row.waitFor({timeout: kUi_ms});
     await leave(page, 'the jobs page as a viewer');
   } finally {
     await guarded.stop();

@@ -849,6 +849,24 @@ def check_list(api, ids):
     check_error(api.get("/api/jobs?page_size=501"), 400, "INVALID_ARGUMENT", "?page_size=501", words=["page_size"])
     check_error(api.get("/api/jobs?with_payload=maybe"), 400, "INVALID_ARGUMENT", "?with_payload=maybe",
                 words=["with_payload"])
+    # kind and owner, filtered by the server (this store is open: every owner is "").
+    kinds = {}
+    for j in jobs:
+        kinds.setdefault(j.get("kind"), []).append(j["job_id"])
+    for short, full in (("study", "JOB_KIND_STUDY"), ("optimisation", "JOB_KIND_OPTIMISATION")):
+        a, b = api.get(f"/api/jobs?kind={short}"), api.get(f"/api/jobs?kind={full}&page_size=1")
+        ka = [j["job_id"] for j in (a.json or {}).get("jobs", [])]
+        kb = [j["job_id"] for j in (b.json or {}).get("jobs", [])]
+        check(a.status == 200 and ka == kinds.get(full, []) and ka and kb == ka[:1],
+              f"?kind={short}: only its jobs, newest first, as ?kind={full} ({len(ka)} of {len(jobs)})")
+    r = api.get("/api/jobs?kind=study&state=succeeded")
+    both = {(j.get("kind"), j.get("state")) for j in (r.json or {}).get("jobs", [])}
+    check(r.status == 200 and both <= {("JOB_KIND_STUDY", "JOB_STATE_SUCCEEDED")}, f"?kind=study&state=succeeded ({both})")
+    r = api.get("/api/jobs?owner=nobody")
+    check(r.status == 200 and (r.json or {}).get("jobs", []) == [], "?owner=nobody: no jobs")
+    check_error(api.get("/api/jobs?kind=banana"), 400, "INVALID_ARGUMENT", "?kind=banana", words=["kind", "banana"])
+    check_error(api.get("/api/jobs?owner=" + "x" * 65), 400, "INVALID_ARGUMENT", "?owner=<65 characters>",
+                words=["owner", "64"])
 
 
 def check_job_routes(api, opt_id, study_id):

@@ -15,6 +15,7 @@ anyone's; no token or a wrong one is UNAUTHENTICATED; a user revoked while the s
 refused from its next call (a watcher within a poll), and one added is accepted. The CLI with --token-file (and without, and with a missing file),
 and the Python client with token_file=.
 """
+import json
 import os
 import subprocess
 import sys
@@ -295,11 +296,36 @@ def main():
         owners = {j["job_id"]: j["owner"] for j in pc.list_jobs()}
         check(owners.get(running.job_id) == "sam" and owners.get(rerun.job_id) == "sue",
               f"Python Client(token_file=): list_jobs with owners ({owners})")
+        # ListJobs' filters, on the server: owner, kind, both.
+        sues = [j["job_id"] for j in pc.list_jobs(owner="sue")]
+        check(sues == [rerun.job_id], f"list_jobs(owner='sue'): sue's one job, the re-run ({sues})")
+        sams = pc.list_jobs(owner="sam", page_size=1)  # one a page: the filter holds across pages
+        check({running.job_id, watched.job_id} <= {j["job_id"] for j in sams} and all(j["owner"] == "sam" for j in sams),
+              f"list_jobs(owner='sam', page_size=1): sam's jobs only ({[(j['job_id'], j['owner']) for j in sams]})")
+        check(pc.list_jobs(kind="study") == [] and len(pc.list_jobs(kind="forced")) == len(owners),
+              "list_jobs(kind=...): no studies, every job forced")
+        check([j["job_id"] for j in pc.list_jobs(kind="forced", owner="sue")] == [rerun.job_id],
+              "list_jobs(kind='forced', owner='sue'): the re-run")
+        check(pc.list_jobs(owner="nobody") == [], "list_jobs(owner='nobody'): none")
+        try:
+            pc.list_jobs(owner="x" * 65)
+            check(False, "list_jobs(owner=<65 characters>) refused")
+        except ServerError as e:
+            check(e.code == "INVALID_ARGUMENT" and "owner" in e.details,
+                  f"list_jobs(owner=<65 characters>): INVALID_ARGUMENT naming owner ({e.code}: {e.details[:120]})")
         try:
             pc.start_job("forced", case={"line_spacing_hz": 0.5})
             check(False, "Python client as a viewer: start_job refused")
         except ServerError as e:
             check(e.code == "PERMISSION_DENIED", f"Python client as a viewer: start_job PERMISSION_DENIED ({e.code})")
+    c = subprocess.run([CLI, "job", "list", "--server", address, "--token-file", vera, "--owner", "sue", "--kind", "forced",
+                        "--json"], capture_output=True, text=True, timeout=COMMAND_TIMEOUT_S, env=env)
+    listed = [j["job_id"] for j in json.loads(c.stdout)["jobs"]] if c.returncode == 0 else c.stderr
+    check(listed == [rerun.job_id], f"job list --owner sue --kind forced: the re-run ({listed})")
+    c = subprocess.run([CLI, "job", "list", "--server", address, "--token-file", vera, "--kind", "banana"],
+                       capture_output=True, text=True, timeout=COMMAND_TIMEOUT_S, env=env)
+    check(c.returncode == 2 and "--kind" in c.stderr and "banana" in c.stderr,
+          f"job list --kind banana: exit 2 naming the option and the value ({c.returncode}: {c.stderr.strip()[:160]})")
     os.environ["WHEELSET_TOKEN_FILE"] = vera
     with Client(address) as pc:
         check(pc.get_job(running.job_id)["owner"] == "sam", "Python Client with $WHEELSET_TOKEN_FILE")

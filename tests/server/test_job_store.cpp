@@ -125,6 +125,41 @@ TEST_F(JobStoreTest, ListsNewestFirstByStateInPages) {
   EXPECT_EQ(cancelled.jobs[0].job_id(), "job-1");
 }
 
+TEST_F(JobStoreTest, ListsByKindAndOwnerAcrossPages) {
+  ws::JobStore store(path_);
+  // job-0 .. job-5: kinds study, optimisation, study, ...; owners ann, bob, ann, bob, ...
+  for (int i = 0; i < 6; ++i) {
+    v1::Job j = newJob("job-" + std::to_string(i));
+    j.set_kind(i % 2 == 0 ? v1::JOB_KIND_STUDY : v1::JOB_KIND_OPTIMISATION);
+    j.set_owner(i % 3 == 0 ? "ann" : "bob");
+    store.insert(j);
+  }
+  const auto ids = [](const ws::JobStore::Page& p) {
+    std::vector<std::string> out;
+    for (const auto& j : p.jobs) out.push_back(j.job_id());
+    return out;
+  };
+  ws::JobStore::ListFilter studies;
+  studies.kind = v1::JOB_KIND_STUDY;
+  EXPECT_EQ(ids(store.list(studies, 50, "", false)), (std::vector<std::string>{"job-4", "job-2", "job-0"}));
+  // One a page: the next page's token continues the filtered listing, not the whole one.
+  auto p1 = store.list(studies, 1, "", false);
+  auto p2 = store.list(studies, 1, p1.next_page_token, false);
+  auto p3 = store.list(studies, 1, p2.next_page_token, false);
+  EXPECT_EQ(ids(p1).at(0) + ids(p2).at(0) + ids(p3).at(0), "job-4job-2job-0");
+  EXPECT_TRUE(p3.next_page_token.empty());
+  ws::JobStore::ListFilter anns;
+  anns.owner = "ann";
+  EXPECT_EQ(ids(store.list(anns, 50, "", false)), (std::vector<std::string>{"job-3", "job-0"}));
+  anns.kind = v1::JOB_KIND_STUDY;
+  EXPECT_EQ(ids(store.list(anns, 50, "", false)), (std::vector<std::string>{"job-0"}));
+  anns.state = v1::JOB_STATE_RUNNING;
+  EXPECT_TRUE(store.list(anns, 50, "", false).jobs.empty());
+  ws::JobStore::ListFilter nobody;
+  nobody.owner = "nobody";
+  EXPECT_TRUE(store.list(nobody, 50, "", false).jobs.empty());
+}
+
 TEST_F(JobStoreTest, EvaluationCacheIsKeyedByModelCaseAndOutputsAndSurvivesAReopen) {
   {
     ws::JobStore store(path_);

@@ -118,8 +118,8 @@ const enc = encodeURIComponent;
 export const api = {
   health: (o) => request('/api/health', o),
   modelInfo: (o) => request('/api/model-info', o),
-  listJobs: ({state, page_size, page_token, with_payload} = {}, o) =>
-    request(withQuery('/api/jobs', {state, page_size, page_token, with_payload}), o),
+  listJobs: ({state, kind, owner, page_size, page_token, with_payload} = {}, o) =>
+    request(withQuery('/api/jobs', {state, kind, owner, page_size, page_token, with_payload}), o),
   getJob: (id, o) => request(`/api/jobs/${enc(id)}`, o),
   startJob: (jobRequest, o) => request('/api/jobs', {...o, method: 'POST', body: jobRequest}),
   cancelJob: (id, o) => request(`/api/jobs/${enc(id)}/cancel`, {...o, method: 'POST'}),

@@ -220,15 +220,17 @@ class Client:
     def rerun(self, job_id):
         return self._call("RerunJob", pb.RerunJobRequest(job_id=job_id)).job.job_id
 
-    def list_jobs(self, state=None, page_size=100, with_payload=False):
-        """Every job (newest first), optionally in one state ("running", ...), all pages. Summaries
-        unless with_payload: then requests and results up to 2 MiB (a larger result is None with
-        result_bytes set: get_job fetches it)."""
+    def list_jobs(self, state=None, kind=None, owner=None, page_size=100, with_payload=False):
+        """Every job (newest first), all pages; optionally only those in one state ("running", ...),
+        of one kind ("study", "optimisation", "forced", "analysis") or started by one user (owner,
+        a user's name), filtered by the server. Summaries unless with_payload: then requests and
+        results up to 2 MiB (a larger result is None with result_bytes set: get_job fetches it)."""
         jobs, token = [], ""
         st = m.enum_value(pb.JobState.DESCRIPTOR, state) if state else 0
+        kd = m.enum_value(pb.JobKind.DESCRIPTOR, kind) if kind else 0
         while True:
-            r = self._call("ListJobs", pb.ListJobsRequest(state=st, page_size=page_size, page_token=token,
-                                                          with_payload=with_payload))
+            r = self._call("ListJobs", pb.ListJobsRequest(state=st, kind=kd, owner=owner or "", page_size=page_size,
+                                                          page_token=token, with_payload=with_payload))
             jobs += [m.job(j, pb) for j in r.jobs]
             token = r.next_page_token
             if not token:

@@ -1,7 +1,7 @@
-// The jobs page: every job with kind, state, owner, progress and times; filters (state on the
-// server, kind and id/owner text on this page), sortable headers (within the page), paging by
-// the server's page tokens (50 per page), cancel / re-run / delete as the role allows, and a
-// selection to compare.
+// The jobs page: every job with kind, state, owner, progress and times; filters (state, kind and
+// owner on the server, a job-id text on the page shown), sortable headers (within the page shown:
+// the server pages newest first), paging by the server's page tokens (50 per page), cancel /
+// re-run / delete as the role allows, and a selection to compare.
 // Live without refresh: ListJobs is polled every 2 s (new jobs, state changes) and each running
 // or queued job on the page (up to kMaxLiveStreams) streams its events for its progress.
 import {api, isAwaitingToken} from '../api.js';
@@ -17,6 +17,7 @@ const kPageSize = 50;          // jobs per page (the spec's paging unit)
 const kPoll_ms = 2000;         // new jobs and state changes appear within this
 // Each stream holds one of the browser's 6 connections to the server: leave room for the API.
 const kMaxLiveStreams = 3;
+const kOwnerDelay_ms = 400;    // typing an owner waits this long before asking the server
 
 const kStates = ['', 'queued', 'running', 'succeeded', 'failed', 'cancelled', 'interrupted'];
 const kKinds = ['', 'optimisation', 'study', 'analysis', 'forced'];
@@ -47,13 +48,16 @@ export function renderJobsPage(root, signal) {
     streams: new Map(),     // job id → watcher
     rows: new Map(),        // job id → {tr, cells, actionsKey}
     loading: false,
+    again: false,           // load() once more when the one in flight is done
   };
 
   const stateSel = h('select', {testid: 'state-filter', 'aria-label': 'state'},
                      kStates.map((s) => h('option', {value: s}, s || 'any state')));
   const kindSel = h('select', {testid: 'kind-filter', 'aria-label': 'kind'},
                     kKinds.map((k) => h('option', {value: k}, k || 'any kind')));
-  const textIn = h('input', {type: 'search', testid: 'text-filter', placeholder: 'job id or owner', 'aria-label': 'job id or owner'});
+  const ownerIn = h('input', {type: 'search', testid: 'owner-filter', placeholder: 'user name', 'aria-label': 'owner',
+                             title: 'Only the jobs this user started (the exact name; empty: everybody\'s)'});
+  const textIn = h('input', {type: 'search', testid: 'text-filter', placeholder: 'job id, this page', 'aria-label': 'job id on this page'});
   const compareBtn = h('button', {type: 'button', class: 'btn btn-primary', testid: 'compare-button', disabled: true}, 'Compare selected');
   const prevBtn = h('button', {type: 'button', class: 'btn', testid: 'prev-page', disabled: true}, '‹ Newer');
   const nextBtn = h('button', {type: 'button', class: 'btn', testid: 'next-page', disabled: true}, 'Older ›');
@@ -77,15 +81,20 @@ export function renderJobsPage(root, signal) {
         h('div', {class: 'spacer'}),
         h('a', {class: 'btn btn-primary', href: '#/start'}, 'Start a job')),
       h('div', {class: 'toolbar'},
-        h('label', {}, 'State ', stateSel), h('label', {}, 'Kind ', kindSel), h('label', {}, 'Find ', textIn),
+        h('label', {}, 'State ', stateSel), h('label', {}, 'Kind ', kindSel), h('label', {}, 'Owner ', ownerIn),
+        h('label', {}, 'Find ', textIn),
         h('div', {class: 'spacer'}), compareBtn),
       h('div', {class: 'table-wrap'},
         h('table', {class: 'data jobs', testid: 'jobs-table'}, h('thead', {}, h('tr', {}, headCells)), tbody)),
       empty,
       h('div', {class: 'pager'}, prevBtn, pageInfo, nextBtn)));
 
-  stateSel.addEventListener('change', () => { st.tokens = ['']; st.page = 0; load(); });
-  kindSel.addEventListener('change', render);
+  // A new server-side filter starts again from the newest page.
+  const refilter = () => { st.tokens = ['']; st.page = 0; load(); };
+  stateSel.addEventListener('change', refilter);
+  kindSel.addEventListener('change', refilter);
+  let ownerTimer = null;
+  ownerIn.addEventListener('input', () => { clearTimeout(ownerTimer); ownerTimer = setTimeout(refilter, kOwnerDelay_ms); });
   textIn.addEventListener('input', render);
   prevBtn.addEventListener('click', () => { if (st.page > 0) { st.page -= 1; load(); } });
   nextBtn.addEventListener('click', () => {
@@ -99,12 +108,16 @@ export function renderJobsPage(root, signal) {
   });
 
   async function load({quiet = false} = {}) {
-    if (st.loading) return;
+    if (st.loading) {  // a filter changed while a page was on its way: ask again after it
+      if (!quiet) st.again = true;
+      return;
+    }
     st.loading = true;
     try {
       // The caller's role decides the actions shown: GetModelInfo beside the first page (then at once).
-      const [r] = await Promise.all([api.listJobs({state: stateSel.value, page_size: kPageSize, page_token: st.tokens[st.page]}, {signal}),
-                                     loadModelInfo().catch(() => null)]);
+      const query = {state: stateSel.value, kind: kindSel.value, owner: ownerIn.value.trim(), page_size: kPageSize,
+                     page_token: st.tokens[st.page]};
+      const [r] = await Promise.all([api.listJobs(query, {signal}), loadModelInfo().catch(() => null)]);
       st.jobs = r.jobs || [];
       st.next = r.next_page_token || '';
       render();
@@ -113,6 +126,7 @@ export function renderJobsPage(root, signal) {
       if (!signal.aborted) showError(e, quiet ? 'refreshing the jobs' : 'listing the jobs');
     } finally {
       st.loading = false;
+      if (st.again) { st.again = false; load(); }
     }
   }
 
@@ -140,10 +154,8 @@ export function renderJobsPage(root, signal) {
   }
 
   function visibleJobs() {
-    const kind = kindSel.value;
     const text = textIn.value.trim().toLowerCase();
-    const list = st.jobs.filter((j) => (!kind || kindName(j.kind) === kind) &&
-      (!text || j.job_id.toLowerCase().includes(text) || (j.owner || '').toLowerCase().includes(text)));
+    const list = st.jobs.filter((j) => !text || j.job_id.toLowerCase().includes(text));
     const {key, dir} = st.sort;
     const value = (j) => {
       if (key === 'kind') return kindName(j.kind);
