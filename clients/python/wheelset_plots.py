@@ -229,7 +229,8 @@ def main(argv=None):
     p.add_argument("--tls-cert", metavar="FILE", help="this client's certificate (PEM), for mutual TLS; with --tls-key")
     p.add_argument("--tls-key", metavar="FILE", help="its private key (PEM)")
     p.add_argument("--tls-server-name", metavar="NAME", help="the name the server's certificate must carry")
-    p.add_argument("--out-dir", default=".", metavar="DIR", help="where the PNGs go (default .)")
+    p.add_argument("--out-dir", metavar="DIR",
+                   help="where the PNGs go (default: next to the files of --from-dir DIR, else .)")
     p.add_argument("--pads", choices=("rigid", "elastic"), default="rigid", help="pad preset of the one-case plots")
     p.add_argument("--case", default="{}", metavar="JSON",
                    help='AnalysisCase fields for every case, e.g. \'{"wear": "worn"}\'')
@@ -237,6 +238,7 @@ def main(argv=None):
     p.add_argument("--all", action="store_true", help="every plot")
     p.add_argument("plots", nargs="*", metavar="PLOT", help="plots to write (see below)")
     a = p.parse_args(argv)
+    a.out_dir = a.out_dir or a.from_dir or "."
     if a.from_dir:
         unknown = [n for n in a.plots if n not in main_job_plots.FIGURES and n not in FILE_FIGURES]
         if unknown:

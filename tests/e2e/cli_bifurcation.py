@@ -218,5 +218,12 @@ pngs = [os.path.join(tmp, "file_plots", n + ".png") for n in ("bifurcation", "bi
 check(p.returncode == 0 and all(os.path.exists(x) and open(x, "rb").read(8) == PNG_SIGNATURE for x in pngs),
       f"wheelset_plots.py --from-dir DIR bifurcation: the diagram and the two-parameter PNGs ({p.returncode}: "
       f"{p.stderr.strip()[-300:]})")
+# Without --out-dir the PNGs go next to the files they are drawn from, not into the current directory.
+p = subprocess.run([sys.executable, PLOTS, "--from-dir", os.path.join(local_dir, "two"), "bifurcation"],
+                   capture_output=True, text=True, env={**os.environ, "MPLBACKEND": "Agg"}, timeout=PLOT_TIMEOUT_S,
+                   cwd=tmp)
+beside = os.path.join(local_dir, "two", "bifurcation.png")
+check(p.returncode == 0 and os.path.exists(beside) and not os.path.exists(os.path.join(tmp, "bifurcation.png")),
+      f"wheelset_plots.py --from-dir DIR without --out-dir: the PNGs in DIR ({p.returncode}: {p.stderr.strip()[-200:]})")
 
 sys.exit(finish(tmp, started, TEST_BUDGET_S))
