@@ -42,6 +42,7 @@ void printStudy(const Args& a, const optimiser::StudySpec& s, const optimiser::S
   if (a.flag("json")) std::cout << j.dump(2) << '\n';
   else std::printf("study (%s): %zu cases, %d failed, %.2f s -> %s\n", optimiser::toString(s.design).data(), r.rows.size(),
                    r.failed, wall_time_s, path.c_str());
+  for (const std::string& w : optimiser::studyWarnings(s, r)) std::cerr << "warning: " << w << '\n';
 }
 
 int runStudy(const std::vector<std::string>& argv) {

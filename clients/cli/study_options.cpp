@@ -46,7 +46,8 @@ nlohmann::json studyJson(const optimiser::StudySpec& s, const optimiser::StudyRe
   }
   return {{"case", s.base.toJson()}, {"design", std::string(optimiser::toString(s.design))},
           {"cases", r.rows.size()},  {"failed", r.failed},
-          {"csv", csv_path},         {"rows", rows}};
+          {"csv", csv_path},         {"rows", rows},
+          {"warnings", optimiser::studyWarnings(s, r)}};
 }
 
 }  // namespace wheelset::cli

@@ -158,6 +158,57 @@ StudyResult studyResult(const std::vector<std::vector<double>>& points, std::vec
   return r;
 }
 
+// The unstable rows listed in a warning at most; the count names them all.
+constexpr std::size_t kListedUnstableRows = 20;
+
+std::vector<std::string> studyWarnings(const StudySpec& s, const StudyResult& r) {
+  std::string linear;
+  for (CaseOutput o : s.outputs)
+    if (info(o).cost == OutputCost::kLinearForcedResponse) {
+      if (!linear.empty()) linear += ", ";
+      linear += info(o).name;
+    }
+  if (linear.empty()) return {};
+  const std::string margin = info(CaseOutput::kStabilityMargin).name;
+  if (std::find(s.outputs.begin(), s.outputs.end(), CaseOutput::kStabilityMargin) == s.outputs.end())
+    return {"the linearised outputs (" + linear + ") describe a steady state only where the stationary regime is "
+            "stable (" + margin + " <= 0), which this study cannot tell: request " + margin + " alongside them"};
+  std::size_t evaluated = 0;
+  std::vector<std::size_t> unstable;
+  for (std::size_t k = 0; k < r.rows.size(); ++k) {
+    const CaseOutcome& o = r.rows[k].outcome;
+    if (!o.ok) continue;
+    ++evaluated;
+    const auto it = o.values.find(margin);
+    if (it != o.values.end() && !linearOutputsDescribeSteadyState(it->second)) unstable.push_back(k + 1);
+  }
+  if (unstable.empty()) return {};
+  std::string rows;
+  for (std::size_t i = 0; i < unstable.size() && i < kListedUnstableRows; ++i) {
+    if (!rows.empty()) rows += ", ";
+    rows += std::to_string(unstable[i]);
+  }
+  if (unstable.size() > kListedUnstableRows) {
+    rows += " and ";
+    rows += std::to_string(unstable.size() - kListedUnstableRows);
+    rows += " more";
+  }
+  std::string w = std::to_string(unstable.size());
+  w += " of ";
+  w += std::to_string(evaluated);
+  w += " evaluated rows have an unstable stationary regime (";
+  w += margin;
+  w += " > 0): their linearised outputs (";
+  w += linear;
+  w += ") describe no steady state (a disturbance grows); linearised outputs need ";
+  w += margin;
+  w += " <= 0. Use the time-domain outputs (*_rms_time_*) or the free-motion and bifurcation analyses there "
+       "(rows ";
+  w += rows;
+  w += ", numbered from 1 in row order)";
+  return {w};
+}
+
 void writeStudyCsv(const std::string& path, const StudySpec& s, const StudyResult& r) {
   std::ofstream f(path);
   if (!f) throw ValidationError("study.csv", "'" + path + "'", "the study CSV is writable");
@@ -167,6 +218,11 @@ void writeStudyCsv(const std::string& path, const StudySpec& s, const StudyResul
 void writeStudyCsv(std::ostream& f, const StudySpec& s, const StudyResult& r) {
   f << "# design study: " << toString(s.design) << ", " << r.rows.size() << " cases, " << r.failed << " failed\n";
   f << "# base case: " << s.base.toJson().dump() << '\n';
+  for (std::string w : studyWarnings(s, r)) {
+    for (char& ch : w)
+      if (ch == '\n' || ch == '\r') ch = ' ';  // one comment line each
+    f << "# warning: " << w << '\n';
+  }
   for (const auto& v : s.variables) f << v.name << ',';
   for (CaseOutput o : s.outputs) f << info(o).name << ',';
   f << "error\n";

@@ -2,6 +2,7 @@
 #include "wheelset/case/case_evaluation.hpp"
 
 #include <algorithm>
+#include <cstdio>
 
 #include "wheelset/case/bifurcation.hpp"
 #include "wheelset/drive/campbell.hpp"
@@ -127,6 +128,30 @@ CaseOutput parseCaseOutput(const std::string& name, const std::string& field) {
   throw ValidationError(field, "'" + name + "'", field + " is one of " + known);
 }
 
+bool linearOutputsDescribeSteadyState(double margin) { return margin <= 0; }
+
+std::string unstableRegimeWarning(double margin, const std::vector<std::string>& outputs) {
+  std::string names;
+  for (const std::string& n : outputs) {
+    if (!names.empty()) names += ", ";
+    names += n;
+  }
+  char value[32];
+  std::snprintf(value, sizeof value, "%+.3g", margin);
+  std::string w = "the stationary regime is unstable (stability_margin_per_s = ";
+  w += value;
+  w += " 1/s > 0): the linearised outputs";
+  if (!names.empty()) {
+    w += " (";
+    w += names;
+    w += ")";
+  }
+  w += " describe no steady state, since a disturbance about this regime grows; linearised outputs need a "
+       "stable regime (stability_margin_per_s <= 0). Use the time-domain outputs (*_rms_time_*, forced "
+       "--method time) or the free-motion and bifurcation analyses (limit cycles) instead";
+  return w;
+}
+
 namespace {
 
 // Whether an output of that cost class is among the outputs.
@@ -207,6 +232,14 @@ CaseEvaluation CaseEvaluator::evaluateValid(const AnalysisCase& c, const std::ve
     e.linear = linearForcedResponse(op.model, op.regime, *loads_, 1.0, keep_spectra_);
     if (e.harmonics)
       addTorqueHarmonics(*e.linear, torqueHarmonicLines(op.model, op.regime, *e.harmonics, e.supply_frequency_hz));
+    // The regime's stability from the eigen-decomposition the frequency response already made
+    // (equal to linearStability's max_real_part: the same solve of the same matrix).
+    if (!linearOutputsDescribeSteadyState(e.linear->regime_max_real_part)) {
+      std::vector<std::string> names;
+      for (CaseOutput o : outputs)
+        if (info(o).cost == OutputCost::kLinearForcedResponse) names.emplace_back(info(o).name);
+      e.warnings.push_back(unstableRegimeWarning(e.linear->regime_max_real_part, names));
+    }
   }
   if (need_time) {
     ForcedResponseOptions time_options = caseTimeOptions(c);

@@ -117,6 +117,10 @@ AnalysisReport forced(const AnalysisCase& c, const AnalysisOptions& o) {
   CaseEvaluator evaluator(/*keep_spectra=*/true, /*torque_harmonics=*/harmonics);
   const CaseEvaluation e = evaluator.evaluate(c, outputs);
   AnalysisReport r;
+  const std::string stem(toString(c.pads));
+  // The evaluator's (linearised about an unstable regime), named by pad preset as the contact
+  // loss's warning is: a command may report both presets.
+  for (const std::string& w : e.warnings) r.warnings.push_back(stem + " pads: " + w);
   nlohmann::json& p = r.summary;
   p = {{"case", c.toJson()},
        {"model", e.model},
@@ -126,7 +130,6 @@ AnalysisReport forced(const AnalysisCase& c, const AnalysisOptions& o) {
        {"regime", regimeJson(e.regime)},
        {"outputs", e.values},
        {"contact_force_rms_n", {e.values.at("contact_force_wheel1_rms_n"), e.values.at("contact_force_wheel2_rms_n")}}};
-  const std::string stem(toString(c.pads));
   if (e.linear) {
     ReportTable t = driveSpectrumTable("drive_spectra_linear_" + stem, e.linear->method);
     t.json_pointer = "/linear/csv";
@@ -135,7 +138,11 @@ AnalysisReport forced(const AnalysisCase& c, const AnalysisOptions& o) {
       for (int k = 0; k < kDriveOutputs; ++k) t.columns[k + 1].values.push_back(std::abs(e.linear->lines[k][n]));
     }
     r.tables.push_back(std::move(t));
-    p["linear"] = {{"method", e.linear->method}};
+    // The regime linearised about: unstable, the linear response describes no steady state
+    // (the evaluator's warning, below).
+    p["linear"] = {{"method", e.linear->method},
+                   {"stability_margin_per_s", e.linear->regime_max_real_part},
+                   {"describes_steady_state", linearOutputsDescribeSteadyState(e.linear->regime_max_real_part)}};
     for (int k = 0; k < kDriveOutputs; ++k) p["linear"]["rms"][kDriveOutputNames[k]] = e.linear->rms[k];
     if (e.harmonics) {
       // The harmonic lines apart from the load lines' table: their amplitudes per output, and the

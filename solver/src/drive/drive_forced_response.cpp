@@ -188,6 +188,7 @@ LinearForcedResponse linearForcedResponse(const DriveFrequencyResponse& h, const
     requireFiniteResult(kDriveOutputNames[c], out.rms[c], "RMS of the linearised response");
   }
   out.loads_rms = out.rms;
+  out.regime_max_real_part = h.maxRealPart();
   return out;
 }
 

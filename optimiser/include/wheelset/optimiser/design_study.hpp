@@ -78,8 +78,18 @@ StudyExpansion expandStudy(const StudySpec& s, const std::vector<std::vector<dou
 StudyResult studyResult(const std::vector<std::vector<double>>& points, std::vector<CaseOutcome> outcomes);
 
 StudyResult runStudy(const StudySpec& s, const BatchProgress& progress = {});
+
+/// What a reader of the study's rows must know, from the spec and the rows alone (so that every
+/// route, local, server and MPI, derives the same): with linearised outputs among the outputs
+/// (traction_force_rms_n, ...: they describe a steady state only about a stable regime,
+/// linearOutputsDescribeSteadyState), the rows whose stability_margin_per_s is > 0, counted and
+/// listed (numbered from 1 in row order); or, without stability_margin_per_s among the outputs,
+/// that it should be requested alongside to tell. Empty otherwise.
+std::vector<std::string> studyWarnings(const StudySpec& s, const StudyResult& r);
+
 /// CSV: one row per case, every input then every output (empty when the case failed) and the
-/// error; '#' header lines carry the base case as JSON.
+/// error; '#' header lines carry the base case as JSON, then one "# warning: " line per
+/// studyWarnings (comment lines, so the columns are as without them).
 void writeStudyCsv(const std::string& path, const StudySpec& s, const StudyResult& r);
 /// The same CSV to a stream (the HTTP gateway's study.csv: byte for byte the file's).
 void writeStudyCsv(std::ostream& out, const StudySpec& s, const StudyResult& r);

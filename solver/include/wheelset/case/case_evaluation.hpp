@@ -85,6 +85,18 @@ const CaseOutputInfo& info(CaseOutput o);
 /// By name; ValidationError naming `field` and listing the known names otherwise.
 CaseOutput parseCaseOutput(const std::string& name, const std::string& field = "output");
 
+/// Linearised outputs (cost class kLinearForcedResponse: traction_force_rms_n, motor_torque_rms_nm,
+/// friction_wheel*_rms_n, coupling_torque_rms_nm) are the steady response about the stationary
+/// regime; they describe one only when that regime is stable: its stability margin
+/// (stability_margin_per_s, the largest real part of the linearised drive's eigenvalues, 1/s)
+/// <= 0. Above 0 a disturbance grows (e.g. into a stick-slip limit cycle) and the numbers are
+/// not what the drive does; the time-domain outputs, free-motion and bifurcation say what it does.
+bool linearOutputsDescribeSteadyState(double stability_margin_per_s);
+/// The warning such a case carries (CaseEvaluation::warnings, the forced analysis's report):
+/// the margin, the rule and what to use instead; `outputs` names the linearised outputs concerned
+/// (empty: "the linearised outputs").
+std::string unstableRegimeWarning(double stability_margin_per_s, const std::vector<std::string>& outputs = {});
+
 /// The result of one case: the requested outputs by name, and what was found on the way.
 struct CaseEvaluation {
   std::map<std::string, double> values;  // output name -> value (SI, see caseOutputs())
@@ -95,6 +107,9 @@ struct CaseEvaluation {
   std::optional<LinearForcedResponse> linear;
   std::optional<ForcedResponse> time;
   std::string model;                     // the drive model's description
+  /// What a reader of the values must know: a linearised output requested about an unstable
+  /// regime (unstableRegimeWarning). The values themselves are as without it.
+  std::vector<std::string> warnings;
   /// With the converter's torque harmonics (CaseEvaluator's torque_harmonics): their amplitudes
   /// (converter.*) and the fixed supply's frequency f1 they pulsate at; the forced responses
   /// (linear and time) and their RMS outputs include them.

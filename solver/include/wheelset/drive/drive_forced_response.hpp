@@ -103,6 +103,10 @@ struct LinearForcedResponse {
   std::array<double, kDriveOutputs> rms{};                // all lines: the loads' and the harmonics'
   std::array<double, kDriveOutputs> loads_rms{};          // the load lines' alone (= rms without harmonics)
   std::vector<TorqueHarmonicLine> harmonics;              // empty without harmonics
+  /// The stability margin of the regime linearised about: the largest real part of the
+  /// linearised drive's eigenvalues, 1/s (DriveFrequencyResponse::maxRealPart). > 0: the regime
+  /// is unstable, a disturbance grows, and these lines and RMS describe no steady state.
+  double regime_max_real_part = 0;
 };
 /// keep_lines false: the RMS only (what an objective needs), no line spectra kept.
 LinearForcedResponse linearForcedResponse(const DriveModel& m, const StationaryRegime& r, const VerticalSpectra& loads,

@@ -75,6 +75,10 @@ class DriveFrequencyResponse {
   void responseLines(const double* f_hz, const std::complex<double>* dq1, const std::complex<double>* dq2,
                      std::size_t n, double scale, std::array<double, kDriveOutputs>& sum_norm,
                      const std::array<std::complex<double>*, kDriveOutputs>& lines) const;
+  /// The largest real part of A's eigenvalues (1/s), from the eigen-decomposition above: the
+  /// regime's stability margin, linearStability's max_real_part (the same solve of the same A),
+  /// at no extra cost. > 0: the regime is unstable and H describes no steady state.
+  double maxRealPart() const { return lambda_.real().maxCoeff(); }
 
  private:
   Eigen::Matrix<std::complex<double>, kDriveOutputs, 9> cv_;
