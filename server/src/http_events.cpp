@@ -109,7 +109,10 @@ bool JobEventStream::step(std::chrono::system_clock::time_point deadline, v1::Jo
         finish();  // the stream ended: its status next
       }
       break;
-    case Pending::kFinish: pending_ = Pending::kDone; break;
+    case Pending::kFinish:
+      pending_ = Pending::kDone;
+      noteCallerOf(ctx_);
+      break;
     case Pending::kNone:
     case Pending::kDone: break;
   }

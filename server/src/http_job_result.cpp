@@ -41,6 +41,7 @@ v1::JobResult fetchJobResult(RpcClient& rpc, const std::string& authorization, c
     }
   }
   const grpc::Status status = reader->Finish();
+  noteCallerOf(ctx);
   if (!broken.empty()) throw HttpError(500, "INTERNAL", "GetJobResult " + job.job_id() + ": " + broken);
   if (!status.ok()) throw errorOfStatus(status, invalidFieldOf(ctx));
   try {

@@ -3,6 +3,8 @@
 #include <cctype>
 #include <chrono>
 #include <cmath>
+#include <optional>
+#include <string>
 
 #include "http_body.hpp"
 #include "http_status.hpp"
@@ -15,6 +17,7 @@ struct RequestClock {
   std::chrono::steady_clock::time_point started{};
   std::int64_t streamed_bytes = 0;
   bool accepts_gzip = false;
+  std::optional<std::string> user;  // set once a call of the request is authenticated
 };
 // A JSON answer is made once and sent once: zlib's fastest level (a 5000-row sample, ~0.5 MB, in
 // a few milliseconds) rather than its smallest.
@@ -54,18 +57,22 @@ void sendJson(httplib::Response& res, int status, const std::string& json) {
 }
 
 void startRequestClock(const httplib::Request& req) {
-  t_request = RequestClock{std::chrono::steady_clock::now(), 0, acceptsGzip(req)};
+  t_request = RequestClock{std::chrono::steady_clock::now(), 0, acceptsGzip(req), std::nullopt};
 }
 
 void noteStreamedBytes(std::int64_t bytes) { t_request.streamed_bytes += bytes; }
+
+void noteRequestUser(const std::string& name) { t_request.user = name; }
 
 void logRequest(const httplib::Request& req, const httplib::Response& res) {
   const bool timed = t_request.started != std::chrono::steady_clock::time_point{};
   const double ms =
       timed ? std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t_request.started).count() : 0.0;
   const std::int64_t bytes = res.body.empty() ? t_request.streamed_bytes : static_cast<std::int64_t>(res.body.size());
-  logLine({{"event", "http"}, {"method", req.method}, {"path", req.path}, {"status", res.status},
-           {"duration_ms", std::round(ms * 1000) / 1000}, {"bytes", bytes}});
+  nlohmann::json line = {{"event", "http"}, {"method", req.method}, {"path", req.path}, {"status", res.status},
+                         {"duration_ms", std::round(ms * 1000) / 1000}, {"bytes", bytes}};
+  if (t_request.user) line["user"] = *t_request.user;
+  logLine(std::move(line));
   t_request = RequestClock{};
 }
 

@@ -25,6 +25,8 @@ void sendJson(httplib::Response& res, int status, const std::string& json);
 void startRequestClock(const httplib::Request& req);
 /// A streamed answer wrote `bytes` more (the log line's "bytes").
 void noteStreamedBytes(std::int64_t bytes);
+/// The user the request's calls ran as ("" on an open store), for its log line's "user".
+void noteRequestUser(const std::string& name);
 /// The log line of the request just answered.
 void logRequest(const httplib::Request& req, const httplib::Response& res);
 

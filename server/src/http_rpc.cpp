@@ -2,6 +2,9 @@
 
 #include <google/protobuf/util/json_util.h>
 
+#include <optional>
+
+#include "http_request.hpp"
 #include "invalid_field.hpp"
 
 namespace wheelset::server {
@@ -79,10 +82,19 @@ void prepareContext(grpc::ClientContext& ctx, const std::string& authorization) 
   }
 }
 
-std::string invalidFieldOf(const grpc::ClientContext& ctx) {
+namespace {
+std::optional<std::string> trailer(const grpc::ClientContext& ctx, const char* key) {
   const auto& trailers = ctx.GetServerTrailingMetadata();
-  const auto it = trailers.find(kInvalidFieldMetadata);
-  return it == trailers.end() ? std::string() : decodeMetadataText(std::string_view(it->second.data(), it->second.size()));
+  const auto it = trailers.find(key);
+  if (it == trailers.end()) return std::nullopt;
+  return decodeMetadataText(std::string_view(it->second.data(), it->second.size()));
+}
+}  // namespace
+
+std::string invalidFieldOf(const grpc::ClientContext& ctx) { return trailer(ctx, kInvalidFieldMetadata).value_or(""); }
+
+void noteCallerOf(const grpc::ClientContext& ctx) {
+  if (auto name = trailer(ctx, kCallerMetadata)) noteRequestUser(*name);
 }
 
 RpcClient::RpcClient(std::shared_ptr<grpc::Channel> channel, std::chrono::duration<double> call_budget)
@@ -114,6 +126,7 @@ void RpcClient::call(const google::protobuf::MethodDescriptor& method, const std
   cq.Next(&got, &ok);
   cq.Shutdown();
   while (cq.Next(&got, &ok)) {}
+  noteCallerOf(ctx);
   if (!status.ok()) throw errorOfStatus(status, invalidFieldOf(ctx));
   grpc::Slice whole;  // stays empty for an empty reply (every field at its default)
   if ((received.Valid() && !received.DumpToSingleSlice(&whole).ok()) ||

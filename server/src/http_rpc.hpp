@@ -53,6 +53,9 @@ bool isComputeMethod(const google::protobuf::MethodDescriptor& method);
 void prepareContext(grpc::ClientContext& ctx, const std::string& authorization);
 /// The field a refused call names (its trailing metadata wheelset-invalid-field), or "".
 std::string invalidFieldOf(const grpc::ClientContext& ctx);
+/// The user the finished call ran as (its trailing metadata wheelset-caller), noted for the
+/// request's log line (noteRequestUser); nothing when the call was not authenticated.
+void noteCallerOf(const grpc::ClientContext& ctx);
 
 class RpcClient {
  public:

@@ -13,6 +13,9 @@
 namespace wheelset::server {
 
 inline constexpr const char* kInvalidFieldMetadata = "wheelset-invalid-field";
+/// The user a call ran as (its name, encoded as above), once the call is authenticated: the HTTP
+/// gateway's log line names the user as the RPC line does (the caller learns only its own name).
+inline constexpr const char* kCallerMetadata = "wheelset-caller";
 
 /// The field of the exception being handled ("" when it names none). Call inside a catch block.
 std::string invalidFieldOfCurrentException();

@@ -135,6 +135,7 @@ grpc::Status WheelsetService::handle(grpc::ServerContext* ctx, const char* rpc, 
   std::optional<Caller> caller;
   try {
     caller = authenticate(users_, credentialsOf(*ctx));
+    ctx->AddTrailingMetadata(kCallerMetadata, encodeMetadataText(caller->name));
     authorise(*caller, rpc);
     const CallerScope as(&*caller);
     body(detail);

@@ -1032,8 +1032,15 @@ def check_users_server(work):
         lines = read_log_events(log, 0, "http")
         check(any(x.get("status") == 401 for x in lines) and any(x.get("status") == 403 for x in lines),
               f"the HTTP log records the refusals ({len(lines)} lines)")
-        if not any(x.get("user") for x in lines):
-            print("     note: the HTTP log lines name no user (the spec's optional \"user\"); the RPC lines do")
+        users = {x.get("user") for x in lines if x.get("path", "").startswith("/api/jobs")}
+        check({"vera", "sam", "ada"} <= users,
+              f"the HTTP log lines name the user the calls ran as ({sorted(u for u in users if u)})")
+        unauthenticated = [x for x in lines if x.get("status") == 401]
+        check(unauthenticated and not any("user" in x for x in unauthenticated),
+              f"... and none for an unauthenticated request ({len(unauthenticated)} lines)")
+        events = [x for x in lines if x.get("path", "").endswith("/events") and x.get("status") == 200]
+        check(events and all(x.get("user") == "vera" for x in events),
+              f"... an event stream's line too ({[x.get('user') for x in events]})")
         check("vera" in err.get("message", ""), "... a refusal names the user")
         # SIGTERM with a stream open: the server ends it and exits.
         long_id, _ = started_job(api["sam"], LONG_STUDY, "a long study as sam")
