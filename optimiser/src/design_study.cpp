@@ -1,7 +1,9 @@
 #include "wheelset/optimiser/design_study.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <fstream>
+#include <optional>
 
 #include "wheelset/numerics/csv_text.hpp"
 #include "wheelset/optimiser/latin_hypercube.hpp"
@@ -162,6 +164,18 @@ StudyResult studyResult(const std::vector<std::vector<double>>& points, std::vec
 constexpr std::size_t kListedUnstableRows = 20;
 
 std::vector<std::string> studyWarnings(const StudySpec& s, const StudyResult& r) {
+  const std::string margin = info(CaseOutput::kStabilityMargin).name;
+  std::vector<std::optional<double>> margins(r.rows.size());
+  for (std::size_t k = 0; k < r.rows.size(); ++k) {
+    const CaseOutcome& o = r.rows[k].outcome;
+    if (!o.ok) continue;
+    const auto it = o.values.find(margin);
+    margins[k] = it != o.values.end() ? it->second : std::nan("");  // NaN: evaluated, no margin
+  }
+  return studyWarnings(s, margins);
+}
+
+std::vector<std::string> studyWarnings(const StudySpec& s, const std::vector<std::optional<double>>& margins) {
   std::string linear;
   for (CaseOutput o : s.outputs)
     if (info(o).cost == OutputCost::kLinearForcedResponse) {
@@ -175,12 +189,10 @@ std::vector<std::string> studyWarnings(const StudySpec& s, const StudyResult& r)
             "stable (" + margin + " <= 0), which this study cannot tell: request " + margin + " alongside them"};
   std::size_t evaluated = 0;
   std::vector<std::size_t> unstable;
-  for (std::size_t k = 0; k < r.rows.size(); ++k) {
-    const CaseOutcome& o = r.rows[k].outcome;
-    if (!o.ok) continue;
+  for (std::size_t k = 0; k < margins.size(); ++k) {
+    if (!margins[k]) continue;  // a failed row
     ++evaluated;
-    const auto it = o.values.find(margin);
-    if (it != o.values.end() && !linearOutputsDescribeSteadyState(it->second)) unstable.push_back(k + 1);
+    if (!std::isnan(*margins[k]) && !linearOutputsDescribeSteadyState(*margins[k])) unstable.push_back(k + 1);
   }
   if (unstable.empty()) return {};
   std::string rows;

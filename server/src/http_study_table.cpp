@@ -3,9 +3,11 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 
 #include "http_status.hpp"
 #include "translate.hpp"
+#include "wheelset/optimiser/design_study.hpp"
 
 namespace wheelset::server {
 
@@ -73,6 +75,7 @@ std::size_t StudyTable::bytes() const {
   for (const auto& c : columns) n += sizeof(TableColumn) + c.name.size() + c.unit.size() + c.role.size();
   for (const auto& v : numbers) n += sizeof(v) + v.capacity() * sizeof(double);
   for (const auto& e : errors) n += sizeof(e) + (e.capacity() > sizeof(e) ? e.capacity() : 0);
+  for (const auto& w : warnings) n += sizeof(w) + w.capacity();
   return n + failed_rows.capacity();
 }
 
@@ -101,6 +104,14 @@ StudyTable studyTable(const std::string& job_id, const v1::StartStudyRequest& re
       t.errors[r] = row.result().error();
     }
   }
+  // The warnings from the margins already in the table (no second copy of the result).
+  const auto margin = std::find(spec.outputs.begin(), spec.outputs.end(), CaseOutput::kStabilityMargin);
+  std::vector<std::optional<double>> margins(rows);
+  for (std::size_t r = 0; r < rows; ++r)
+    if (!t.failed(r))
+      margins[r] = margin == spec.outputs.end() ? std::nan("")
+                                                : t.numbers[spec.variables.size() + (margin - spec.outputs.begin())][r];
+  t.warnings = optimiser::studyWarnings(spec, margins);
   return t;
 }
 
@@ -179,7 +190,7 @@ nlohmann::json tableJson(const StudyTable& table, const std::vector<std::size_t>
     rows.push_back(std::move(row));
   }
   return {{"job_id", table.job_id}, {"columns", std::move(columns)}, {"total_rows", table.rows()},
-          {"matched_rows", matched.size()}, {"offset", offset}, {"rows", std::move(rows)}};
+          {"matched_rows", matched.size()}, {"offset", offset}, {"rows", std::move(rows)}, {"warnings", table.warnings}};
 }
 
 }  // namespace wheelset::server

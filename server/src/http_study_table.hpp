@@ -31,6 +31,7 @@ struct StudyTable {
   std::vector<std::vector<double>> numbers;  // per input and output column, one per row; NaN = missing
   std::vector<std::string> errors;           // per row: why it failed ("" when it succeeded)
   std::vector<char> failed_rows;             // per row: 1 when it failed
+  std::vector<std::string> warnings;         // optimiser::studyWarnings: what study.csv's "# warning:" lines say
   std::size_t rows() const { return errors.size(); }
   bool failed(std::size_t row) const { return failed_rows[row] != 0; }
   /// Memory it holds, about (the cache's measure).
@@ -77,8 +78,9 @@ inline constexpr int kDefaultSampleRows = 2000;
 /// included; all of them when matched <= count. `stride`: the spacing (1 when all).
 std::vector<std::size_t> samplePositions(std::size_t matched, std::size_t count, double* stride);
 
-/// The answer: {"job_id","columns","total_rows","matched_rows","offset","rows"} with rows[k] the
+/// The answer: {"job_id","columns","total_rows","matched_rows","offset","rows","warnings"} with rows[k] the
 /// table's row matched[positions[k]]; numbers as JSON numbers, a missing one null, the error a string.
+/// "warnings": the study's warnings (study.csv's "# warning:" lines), on every page and sample.
 nlohmann::json tableJson(const StudyTable& table, const std::vector<std::size_t>& matched,
                          const std::vector<std::size_t>& positions, std::size_t offset);
 

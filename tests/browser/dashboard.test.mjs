@@ -229,6 +229,12 @@ test('a finished study: table, filter, plots, and its CSV downloaded as the CLI 
   const downloaded = fs.readFileSync(await download.path());
   const cli = cliStudyCsv(P.cli, server.grpcAddress, ids.study, path.join(server.work, 'job_get'));
   assert.ok(downloaded.equals(cli), `the downloaded CSV is the CLI's byte for byte (${downloaded.length} / ${cli.length} bytes)`);
+  // The page shows the study's warnings as the CSV's "# warning:" lines say them (this study asks
+  // for a linearised output without stability_margin_per_s: the note to request it).
+  const csvWarnings = cli.toString().split('\n').filter((l) => l.startsWith('# warning: ')).map((l) => l.slice(11));
+  assert.ok(csvWarnings.length > 0 && /stability_margin_per_s/.test(csvWarnings[0]), 'the CSV has the note');
+  const shown = await page.locator(`${testid('study-warnings')} li`).allInnerTexts();
+  assert.deepEqual(shown, csvWarnings, 'the page shows the CSV\'s warnings');
 
   // A filter on speed 10..20 m/s: the rows the CSV has there (inclusive bounds).
   const lines = cli.toString().split('\n').filter((l) => l && !l.startsWith('#'));

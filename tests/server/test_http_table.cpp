@@ -17,6 +17,9 @@
 #include "http_status.hpp"
 #include "http_study_table.hpp"
 #include "http_table_cache.hpp"
+#include "design_message.hpp"
+#include "translate.hpp"
+#include "wheelset/optimiser/design_study.hpp"
 
 namespace ws = wheelset::server;
 namespace v1 = wheelset::v1;
@@ -64,6 +67,44 @@ int httpStatusOfQuery(const ws::StudyTable& t, std::optional<std::string> sort, 
 }
 
 }  // namespace
+
+// The warnings read off the table's margin column are the ones study.csv writes from the result
+// (optimiser::studyWarnings on the converted result): two routes to the same text.
+TEST(HttpStudyTable, ItsWarningsAreStudyCsvsForRowsAboutAnUnstableRegime) {
+  v1::StartStudyRequest request;
+  auto* v = request.add_variables();
+  v->set_name("coupling_damping_degree");
+  v->set_lower(0.01);
+  v->set_upper(0.5);
+  v->set_levels(3);
+  request.add_outputs("traction_force_rms_n");
+  request.add_outputs("stability_margin_per_s");
+  v1::StudyResult result;
+  const auto row = [&](double input, double margin) {
+    auto* r = result.add_rows();
+    r->add_inputs(input);
+    r->mutable_result()->set_ok(true);
+    (*r->mutable_result()->mutable_values())["traction_force_rms_n"] = 1000;
+    (*r->mutable_result()->mutable_values())["stability_margin_per_s"] = margin;
+  };
+  row(0.01, 1.43);  // unstable
+  row(0.255, -3);
+  auto* bad = result.add_rows();
+  bad->add_inputs(0.5);
+  bad->mutable_result()->set_ok(false);
+  bad->mutable_result()->set_error("no stationary regime, here");
+  result.set_failed(1);
+  const ws::StudyTable t = ws::studyTable("job-w", request, result);
+  const auto expected = wheelset::optimiser::studyWarnings(ws::toStudySpec(request), wheelset::proto::fromMessage(result));
+  ASSERT_EQ(expected.size(), 1u);
+  EXPECT_NE(expected[0].find("1 of 2 evaluated rows"), std::string::npos) << expected[0];
+  EXPECT_EQ(t.warnings, expected);
+  EXPECT_EQ(ws::tableJson(t, {0}, {0}, 0)["warnings"], nlohmann::json(expected));
+  // Every row stable: no warning on either route.
+  (*result.mutable_rows(0)->mutable_result()->mutable_values())["stability_margin_per_s"] = -1;
+  EXPECT_TRUE(ws::studyTable("job-w", request, result).warnings.empty());
+  EXPECT_TRUE(wheelset::optimiser::studyWarnings(ws::toStudySpec(request), wheelset::proto::fromMessage(result)).empty());
+}
 
 TEST(HttpStudyTable, TheColumnsAreTheStudysVariablesOutputsWithUnitsAndTheErrorInStudyCsvOrder) {
   v1::StartStudyRequest request;

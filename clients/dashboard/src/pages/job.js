@@ -15,6 +15,7 @@ import {renderAnalysisResult} from '../results/analysis.js';
 import {renderForcedResult} from '../results/forced.js';
 
 const kMaxEvents = 200;  // events kept in the list (the store keeps them all)
+const kEventsIdleWait_ms = 2000;  // a finished job's events wait for an idle page at most this long
 
 export async function renderJobPage(root, jobId, signal) {
   const summary = h('dl', {class: 'summary'});
@@ -142,7 +143,7 @@ export async function renderJobPage(root, jobId, signal) {
   }
 
   const after = kind === 'optimisation' ? 0 : Math.max(0, (job.last_sequence || 0) - kMaxEvents);
-  watchJob(jobId, {
+  const startEvents = () => watchJob(jobId, {
     after, signal,
     onEvent: (ev) => {
       if (hasProgress(ev)) lastEvent = ev;
@@ -159,5 +160,14 @@ export async function renderJobPage(root, jobId, signal) {
     onEnd: () => { if (!resultShown) refresh(); },
     onError: (e) => showError(e, `events of ${jobId}`),
   });
+  if (isFinal(job.state) && kind !== 'optimisation') {
+    // A finished job's events are its history: asked for once the page is idle, so that the
+    // result's requests and drawing come first (an optimisation's history plot needs them at once).
+    await showResult();
+    const idle = window.requestIdleCallback || ((fn) => setTimeout(fn, 0));
+    idle(() => { if (!signal.aborted) startEvents(); }, {timeout: kEventsIdleWait_ms});
+    return;
+  }
+  startEvents();
   if (isFinal(job.state)) await showResult();
 }

@@ -15,6 +15,8 @@ export function renderStudyResult(el, job, {signal}) {
   const csvBtn = h('button', {type: 'button', class: 'btn', testid: 'csv-download', title: 'The whole study as the CLI writes it'},
                    `Download ${jobId}-study.csv`);
   const tableBox = h('div', {class: 'study-table-box'});
+  // The study's warnings (e.g. rows about an unstable regime), as study.csv's "# warning:" lines.
+  const warningsBox = h('ul', {class: 'warnings', testid: 'study-warnings', hidden: true});
   const xSel = h('select', {testid: 'scatter-x', 'aria-label': 'scatter x'});
   const ySel = h('select', {testid: 'scatter-y', 'aria-label': 'scatter y'});
   const sampleNote = h('p', {class: 'plot-note', testid: 'sample-count'}, 'loading the sample for the plots…');
@@ -23,6 +25,7 @@ export function renderStudyResult(el, job, {signal}) {
   scatter.box.querySelector('h3').append(' ', h('label', {class: 'inline'}, 'x ', xSel), ' ', h('label', {class: 'inline'}, 'y ', ySel));
   fill(el,
     h('div', {class: 'toolbar'}, h('div', {class: 'spacer'}), csvBtn),
+    warningsBox,
     tableBox,
     sampleNote,
     h('div', {class: 'grid-2 plots'}, scatter.box, parallel.box));
@@ -68,6 +71,10 @@ export function renderStudyResult(el, job, {signal}) {
       sample = await api.sample(jobId, {...query, sort: undefined, order: undefined, max_rows: kSampleRows}, {signal: ctrl.signal});
       await chartsReady;
       if (ctrl.signal.aborted) return;
+      if (sample.warnings?.length && warningsBox.hidden) {
+        fill(warningsBox, sample.warnings.map((w) => h('li', {}, w)));
+        warningsBox.hidden = false;
+      }
       const s = sample.rows.length;
       const m = sample.matched_rows;
       sampleNote.textContent = s < m ? `plot shows ${s} of ${m} rows (sampled evenly: about 1 in ${Math.round(sample.stride)})` : `plot shows ${s} of ${m} rows`;

@@ -5,6 +5,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <iosfwd>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -86,6 +87,10 @@ StudyResult runStudy(const StudySpec& s, const BatchProgress& progress = {});
 /// listed (numbered from 1 in row order); or, without stability_margin_per_s among the outputs,
 /// that it should be requested alongside to tell. Empty otherwise.
 std::vector<std::string> studyWarnings(const StudySpec& s, const StudyResult& r);
+/// The same from the rows' stability margins already read off (the dashboard's parsed table):
+/// `margins[k]` row k's stability_margin_per_s, std::nullopt for a failed row (ignored when the
+/// spec does not request the margin).
+std::vector<std::string> studyWarnings(const StudySpec& s, const std::vector<std::optional<double>>& margins);
 
 /// CSV: one row per case, every input then every output (empty when the case failed) and the
 /// error; '#' header lines carry the base case as JSON, then one "# warning: " line per
