@@ -95,7 +95,7 @@ export async function renderJobPage(root, jobId, signal) {
     try {
       if (kind === 'study') {
         if (!job.result_bytes) fill(resultBox, noResult());
-        else renderStudyResult(resultBox, job, ctx);
+        else await renderStudyResult(resultBox, job, ctx);
         return;
       }
       let result = job.result;
@@ -161,8 +161,9 @@ export async function renderJobPage(root, jobId, signal) {
     onError: (e) => showError(e, `events of ${jobId}`),
   });
   if (isFinal(job.state) && kind !== 'optimisation') {
-    // A finished job's events are its history: asked for once the page is idle, so that the
-    // result's requests and drawing come first (an optimisation's history plot needs them at once).
+    // A finished job's events are its history: asked for once its result is drawn and the page
+    // is idle, so that the result's requests and drawing come first (an optimisation's history
+    // plot needs them at once).
     await showResult();
     const idle = window.requestIdleCallback || ((fn) => setTimeout(fn, 0));
     idle(() => { if (!signal.aborted) startEvents(); }, {timeout: kEventsIdleWait_ms});

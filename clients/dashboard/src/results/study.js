@@ -10,6 +10,7 @@ import {StudyTable} from '../tables.js';
 
 const kSampleRows = 2000;  // points a plot draws at most (the page stays responsive at 100 000 rows)
 
+// Resolves once the table's first page and the plots are drawn.
 export function renderStudyResult(el, job, {signal}) {
   const jobId = job.job_id;
   const csvBtn = h('button', {type: 'button', class: 'btn', testid: 'csv-download', title: 'The whole study as the CLI writes it'},
@@ -109,8 +110,8 @@ export function renderStudyResult(el, job, {signal}) {
     parallelChart.chart.setOption(parallelOption({axes, rows}), true);
   }
 
-  table.load();
-  loadSample();
+  // Settles when the first page and the plots are drawn (each reports its own failure).
+  return Promise.all([table.load(), loadSample()]);
 }
 
 // The CSV with the Authorization header (no token in a URL) → a Blob → a download named
