@@ -16,6 +16,7 @@
 #include "remote_client.hpp"
 #include "remote_design.hpp"
 #include "design_message.hpp"
+#include "enum_word.hpp"
 #include "report_message.hpp"
 #include "pareto_output.hpp"
 #include "study_output.hpp"
@@ -130,17 +131,12 @@ template <class Enum, class Parse>
 Enum enumOption(const Args& a, const char* option, const std::string& prefix, Parse parse, const char* names) {
   if (!a.has(option)) return Enum{};
   const std::string text = a.text(option, "");
-  std::string upper = prefix;
-  for (char c : text) upper += static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
-  Enum value{};
-  if (!parse(upper, &value) || value == Enum{}) {
-    std::string field = "--";
-    field.append(option);
-    std::string shown = "'";
-    shown.append(text).append("'");
-    throw ValidationError(field, shown, field + " is " + names);
-  }
-  return value;
+  if (const auto value = proto::parseEnumWord<Enum>(text, prefix, parse)) return *value;
+  std::string field = "--";
+  field.append(option);
+  std::string shown = "'";
+  shown.append(text).append("'");
+  throw ValidationError(field, shown, field + " is " + names);
 }
 
 std::string requireId(const std::vector<std::string>& argv, const char* verb) {

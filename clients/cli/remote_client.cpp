@@ -335,10 +335,8 @@ v1::GetModelInfoResponse RemoteClient::modelInfo() {
 v1::ListJobsResponse RemoteClient::listJobs(const v1::ListJobsRequest& filter, int page_size, const std::string& page_token) {
   grpc::ClientContext ctx;
   prepare(ctx, kControlCallDeadline_s);
-  v1::ListJobsRequest req;
-  req.set_state(filter.state());
-  req.set_kind(filter.kind());
-  req.set_owner(filter.owner());
+  v1::ListJobsRequest req = filter;
+  req.set_with_payload(false);
   req.set_page_size(page_size);
   req.set_page_token(page_token);  // summaries (with_payload unset): a page stays small
   v1::ListJobsResponse reply;

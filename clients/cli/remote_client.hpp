@@ -77,7 +77,7 @@ class RemoteClient {
   v1::Job cancelJob(const std::string& id);
   /// A new job with a finished job's stored request (RerunJob).
   v1::Job rerunJob(const std::string& id);
-  /// One page of the jobs `filter`'s state, kind and owner match (its other fields are ignored).
+  /// One page of summaries of the jobs `filter`'s state, kind and owner match (its page fields are set here).
   v1::ListJobsResponse listJobs(const v1::ListJobsRequest& filter, int page_size, const std::string& page_token);
   /// The server's versions, libraries, work limits and outputs (GetModelInfo).
   v1::GetModelInfoResponse modelInfo();

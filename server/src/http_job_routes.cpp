@@ -3,8 +3,8 @@
 #include <httplib.h>
 
 #include <algorithm>
-#include <cctype>
 
+#include "enum_word.hpp"
 #include "http_events.hpp"
 #include "http_gateway.hpp"
 #include "http_job_result.hpp"
@@ -30,16 +30,10 @@ void answer(httplib::Response& res, int status, const google::protobuf::Message&
 template <class Enum, class Parse>
 Enum enumParam(const std::string& text, const std::string& prefix, Parse parse, const char* field, const char* names) {
   if (text.empty()) return Enum{};
-  std::string upper;
-  for (char c : text) upper += static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
-  if (upper.rfind(prefix, 0) != 0) upper.insert(0, prefix);
-  Enum value{};
-  if (!parse(upper, &value) || value == Enum{}) {
-    std::string rule = std::string(field) + " is " + names + " (or " + prefix + "...), got '";
-    rule.append(text).append("'");
-    throw HttpError(400, "INVALID_ARGUMENT", rule, field);
-  }
-  return value;
+  if (const auto value = proto::parseEnumWord<Enum>(text, prefix, parse)) return *value;
+  std::string rule = std::string(field) + " is " + names + " (or " + prefix + "...), got '";
+  rule.append(text).append("'");
+  throw HttpError(400, "INVALID_ARGUMENT", rule, field);
 }
 
 v1::JobState stateParam(const std::string& text) {
